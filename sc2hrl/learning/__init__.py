@@ -1,0 +1,7 @@
+"""Replay, schedules and the DQN policy module (no env or Hydra knowledge)."""
+
+from sc2hrl.learning.dqn import DQNPolicy
+from sc2hrl.learning.replay import Batch, ReplayBuffer
+from sc2hrl.learning.schedules import ExponentialEpsilon
+
+__all__ = ["Batch", "DQNPolicy", "ExponentialEpsilon", "ReplayBuffer"]

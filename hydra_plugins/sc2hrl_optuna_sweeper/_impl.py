@@ -1,0 +1,176 @@
+"""The sweep loop: open the study, ask a batch, launch it through Hydra's launcher, tell."""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+import socket
+import uuid
+import zlib
+from pathlib import Path
+from typing import Any
+
+import optuna
+from hydra.core.plugins import Plugins
+from hydra.core.utils import JobReturn, JobStatus
+from hydra.plugins.sweeper import Sweeper
+from hydra.types import HydraContext, TaskFunction
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+from optuna.trial import TrialState
+
+from sc2hrl.experiment import trial as trial_api
+
+from . import budget, reports, search_space
+from .config import Direction
+
+log = logging.getLogger(__name__)
+
+
+def storage_url(storage: str | None, sweep_dir: str) -> str:
+    """The storage URL the jobs get: default SQLite file in the sweep dir, paths made absolute."""
+    if storage is None:
+        return f"sqlite:///{Path(sweep_dir).absolute() / 'optuna.db'}"
+    if storage in ("inmemory", trial_api.INMEMORY_PREFIX):
+        return f"{trial_api.INMEMORY_PREFIX}{uuid.uuid4().hex}"
+    for prefix in ("sqlite:///", trial_api.JOURNAL_PREFIX):
+        if storage.startswith(prefix) and not storage.startswith(prefix + ":memory:"):
+            path = storage[len(prefix):]
+            path = path[2:] if prefix == trial_api.JOURNAL_PREFIX and path.startswith("//") else path
+            return prefix + str(Path(path).absolute())
+    return storage
+
+
+class OptunaSweeperImpl(Sweeper):
+    """See ``OptunaSweeperConf`` (config.py) for the settings and docs/sweeps.md for their use."""
+
+    def __init__(
+        self,
+        sampler: DictConfig,
+        pruner: DictConfig,
+        direction: Any,
+        storage: str | None,
+        study_name: str,
+        n_trials: int,
+        n_jobs: int,
+        params: DictConfig | None,
+        trial_subdir: bool,
+        plots: bool,
+        tensorboard: bool,
+        heartbeat_interval: int | None,
+    ) -> None:
+        self.sampler_cfg = sampler
+        self.pruner_spec = OmegaConf.to_container(pruner, resolve=True) if pruner else None
+        self.direction = direction.name if isinstance(direction, Direction) else str(direction)
+        self.storage, self.study_name = storage, study_name
+        self.n_trials, self.n_jobs = n_trials, max(1, n_jobs)
+        self.params = params
+        self.trial_subdir, self.plots, self.tensorboard = trial_subdir, plots, tensorboard
+        self.heartbeat_interval = heartbeat_interval
+        self.job_idx = 0
+
+    def setup(self, *, hydra_context: HydraContext, task_function: TaskFunction, config: DictConfig) -> None:
+        """Keep the config and build the launcher that runs the trials."""
+        self.config, self.hydra_context = config, hydra_context
+        self.launcher = Plugins.instance().instantiate_launcher(
+            config=config, hydra_context=hydra_context, task_function=task_function
+        )
+        self.sweep_dir = str(config.hydra.sweep.dir)
+
+    def _open_study(self, url: str) -> optuna.Study:
+        storage = trial_api.open_storage(url, heartbeat_interval=self.heartbeat_interval)
+        pruner = trial_api.build_pruner(self.pruner_spec)
+        seed = self.sampler_cfg.get("seed")
+        try:
+            study = optuna.create_study(
+                storage=storage, study_name=self.study_name, direction=self.direction,
+                sampler=instantiate(self.sampler_cfg), pruner=pruner,
+            )
+            log.info("Created study %r in %s", self.study_name, url)
+        except optuna.exceptions.DuplicatedStudyError:
+            # a joining process (resume or another worker) must not repeat the creator's draws
+            if seed is not None:
+                seed = (seed + zlib.crc32(f"{socket.gethostname()}:{os.getpid()}".encode())) % 2**31
+            sampler = instantiate(self.sampler_cfg, **({} if seed is None else {"seed": seed}))
+            study = optuna.load_study(study_name=self.study_name, storage=storage, sampler=sampler, pruner=pruner)
+            if study.direction.name.lower() != self.direction:
+                raise ValueError(f"study {self.study_name!r} exists with direction {study.direction.name}")
+            log.info("Joined study %r in %s (%d trials so far)", self.study_name, url, len(study.trials))
+        study.set_user_attr(trial_api.PRUNER_ATTR, self.pruner_spec)
+        return study
+
+    def _overrides(self, trial: optuna.trial.Trial, space: dict, fixed: list[str], url: str) -> list[str]:
+        env = "++hydra.job.env_set."
+        out = [f"{name}={search_space.format_value(trial._suggest(name.lstrip('+'), dist))}"
+               for name, dist in space.items()]
+        out += fixed
+        out += [
+            f"{env}{trial_api.ENV_STORAGE}={search_space.quote(url)}",
+            f"{env}{trial_api.ENV_STUDY}={search_space.quote(self.study_name)}",
+            f"{env}{trial_api.ENV_TRIAL}={trial.number}",
+        ]
+        if self.trial_subdir:
+            out.append(f"hydra.sweep.subdir={trial.number}")
+        return out
+
+    def _tell(self, study: optuna.Study, trial: optuna.trial.Trial, ret: JobReturn, writer: Any) -> None:
+        error: BaseException | None = None
+        if ret.status == JobStatus.FAILED:
+            error = ret._return_value  # JobReturn.return_value would re-raise it
+        if isinstance(error, optuna.TrialPruned):
+            study.tell(trial, state=TrialState.PRUNED)
+            log.info("Trial %d pruned", trial.number)
+        elif error is not None:
+            self._fail(study, trial, f"{type(error).__name__}: {error}")
+        else:
+            try:
+                value = float(ret.return_value)
+            except (TypeError, ValueError):
+                value = math.nan
+            if not math.isfinite(value):
+                self._fail(study, trial, f"objective returned {ret.return_value!r}, not a finite float")
+            else:
+                study.tell(trial, value)
+                log.info("Trial %d finished: %s with %s", trial.number, value, trial.params)
+        reports.hparams(writer, study, trial.number)
+
+    @staticmethod
+    def _fail(study: optuna.Study, trial: optuna.trial.Trial, reason: str) -> None:
+        log.warning("Trial %d failed: %s", trial.number, reason)
+        trial.set_user_attr(budget.FAIL_REASON, reason)
+        study.tell(trial, state=TrialState.FAIL)
+
+    def sweep(self, arguments: list[str]) -> None:
+        """Run batches of ``n_jobs`` trials until the study has spent ``n_trials``."""
+        params = [f"{k}={v}" for k, v in (self.params or {}).items()]
+        space, fixed = search_space.parse(params + list(arguments))
+        Path(self.sweep_dir).mkdir(parents=True, exist_ok=True)
+        url = storage_url(self.storage, self.sweep_dir)
+        if url.startswith(trial_api.INMEMORY_PREFIX):
+            trial_api.register_storage(url, optuna.storages.InMemoryStorage())
+        study = self._open_study(url)
+        log.info("Search space: %s; fixed: %s", space, fixed)
+        heartbeat = budget.Heartbeat(study._storage, self.heartbeat_interval)
+        writer = reports.hparams_writer(self.sweep_dir) if self.tensorboard else None
+        try:
+            while trials := budget.ask(study, self.n_trials, self.n_jobs):
+                heartbeat.beat_for(trials)
+                try:
+                    overrides = [self._overrides(t, space, fixed, url) for t in trials]
+                    returns = self.launcher.launch(overrides, initial_job_idx=self.job_idx)
+                except BaseException as e:  # Ctrl-C, a launcher or config error: redo these later
+                    for t in trials:
+                        budget.discard(study, t, f"interrupted: {type(e).__name__}")
+                    raise
+                self.job_idx += len(returns)
+                for t, ret in zip(trials, returns):
+                    self._tell(study, t, ret, writer)
+        except KeyboardInterrupt:
+            log.warning("Interrupted: finished trials are kept, the interrupted ones redone on rerun")
+            raise SystemExit(130) from None
+        finally:
+            heartbeat.stop()
+            if writer is not None:
+                writer.close()
+            reports.write(study, self.sweep_dir, url, plots=self.plots)

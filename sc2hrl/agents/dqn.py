@@ -1,0 +1,151 @@
+"""The DQN base agent: observations to tensors, epsilon-greedy acting, counters, modes."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import torch
+
+from sc2hrl.learning.dqn import DQNPolicy
+from sc2hrl.learning.schedules import ExponentialEpsilon
+
+Expert = Callable[[Any, dict], int]
+
+
+class DQNAgent:
+    """Acts epsilon-greedily over a :class:`DQNPolicy` and feeds it transitions.
+
+    Learning mode explores and optimises; testing mode (:meth:`eval`) acts greedily and never
+    touches the optimiser or the replay. During the first ``supervised_episodes`` learning
+    episodes a scripted ``expert(obs, info) -> action`` acts instead, filling the replay with
+    useful transitions (the report's "supervised" mode).
+
+    Args:
+        policy: the policy module that owns networks, optimiser and replay.
+        n_actions: size of the discrete action space.
+        epsilon: exploration schedule over the total number of steps taken.
+        batch_size: mini-batch size of each gradient step.
+        learning_starts: env steps before the first gradient step.
+        train_frequency: env steps between updates; ``gradient_steps`` per update.
+        target_update_period: copy the target every this many ``target_update_unit``
+            (``episodes`` as in the report, or ``steps``).
+    """
+
+    def __init__(self, policy: DQNPolicy, n_actions: int, epsilon: ExponentialEpsilon, batch_size: int = 32,
+                 learning_starts: int = 1000, train_frequency: int = 1, gradient_steps: int = 1,
+                 target_update_period: int = 5, target_update_unit: str = "episodes",
+                 device: str | torch.device = "cpu", seed: int = 0, expert: Expert | None = None,
+                 supervised_episodes: int = 0):
+        if target_update_unit not in ("episodes", "steps"):
+            raise ValueError(f"agent.target_update_unit must be 'episodes' or 'steps', got {target_update_unit!r}")
+        if supervised_episodes > 0 and expert is None:
+            raise ValueError("agent.supervised_episodes > 0 needs a scripted expert for this env (env.expert)")
+        self.policy = policy
+        self.n_actions = int(n_actions)
+        self.epsilon = epsilon
+        self.batch_size = int(batch_size)
+        self.learning_starts = int(learning_starts)
+        self.train_frequency = int(train_frequency)
+        self.gradient_steps = int(gradient_steps)
+        self.target_update_period = int(target_update_period)
+        self.target_update_unit = target_update_unit
+        self.device = torch.device(device)
+        self.expert = expert
+        self.supervised_episodes = int(supervised_episodes)
+        self.rng = np.random.default_rng(seed)
+        self.learning = True
+        self.steps = 0
+        self.episodes = 0
+        self._loss_sum = torch.zeros((), device=self.device)
+        self._q_sum = torch.zeros((), device=self.device)
+        self._n_losses = 0
+
+    # -- modes ---------------------------------------------------------------------------
+    def train(self) -> DQNAgent:
+        """Learning mode: explore, store, optimise."""
+        self.learning = True
+        self.policy.network.train()
+        return self
+
+    def eval(self) -> DQNAgent:
+        """Testing mode: greedy, no updates (dropout off)."""
+        self.learning = False
+        self.policy.network.eval()
+        return self
+
+    # -- acting --------------------------------------------------------------------------
+    def to_tensor(self, obs) -> torch.Tensor:
+        """One observation (or a stacked batch) as a float32 batch tensor on the agent's device."""
+        t = torch.as_tensor(np.asarray(obs), device=self.device).float()
+        return t.unsqueeze(0) if t.dim() == len(self.policy.replay.obs_shape) else t
+
+    @torch.no_grad()
+    def greedy(self, obs) -> np.ndarray:
+        """Greedy actions for a batch of observations."""
+        return self.policy(self.to_tensor(obs)).argmax(dim=1).cpu().numpy()
+
+    @property
+    def current_epsilon(self) -> float:
+        return self.epsilon(self.steps) if self.learning else 0.0
+
+    @property
+    def supervised(self) -> bool:
+        """True while the scripted expert acts (first ``supervised_episodes`` learning episodes)."""
+        return self.learning and self.episodes < self.supervised_episodes
+
+    def act(self, obs, info: dict | None = None) -> int:
+        """One action: the expert's (supervised episodes), random with prob. epsilon, else greedy."""
+        if self.supervised:
+            return int(self.expert(obs, info or {}))
+        if self.learning and self.rng.random() < self.epsilon(self.steps):
+            return int(self.rng.integers(self.n_actions))
+        return int(self.greedy(obs)[0])
+
+    # -- learning ------------------------------------------------------------------------
+    def observe(self, obs, action: int, reward: float, next_obs, terminated: bool) -> None:
+        """Store a transition, count the step and optimise on schedule."""
+        if not self.learning:
+            return
+        self.policy.store(obs, action, reward, next_obs, terminated)
+        self.steps += 1
+        if self.steps >= self.learning_starts and self.steps % self.train_frequency == 0:
+            for _ in range(self.gradient_steps):
+                loss, q_mean = self.policy.optimise(self.policy.sample(self.batch_size))
+                self._loss_sum += loss
+                self._q_sum += q_mean
+                self._n_losses += 1
+        if self.target_update_unit == "steps" and self.steps % self.target_update_period == 0:
+            self.policy.update_target()
+
+    def end_episode(self) -> None:
+        """Count a finished learning episode; copy the target network on the report's schedule."""
+        if not self.learning:
+            return
+        self.episodes += 1
+        if self.target_update_unit == "episodes" and self.episodes % self.target_update_period == 0:
+            self.policy.update_target()
+
+    def pop_stats(self) -> tuple[float, float]:
+        """Mean loss and mean Q since the last call (NaN if no update happened); one host sync."""
+        if self._n_losses == 0:
+            return float("nan"), float("nan")
+        loss = (self._loss_sum / self._n_losses).item()
+        q = (self._q_sum / self._n_losses).item()
+        self._loss_sum.zero_()
+        self._q_sum.zero_()
+        self._n_losses = 0
+        return loss, q
+
+    # -- state ---------------------------------------------------------------------------
+    def get_state(self, with_replay: bool = False) -> dict:
+        """Counters, exploration rng and the policy module's state: one checkpoint dict."""
+        return {"steps": self.steps, "episodes": self.episodes, "rng": self.rng.bit_generator.state,
+                "policy": self.policy.get_state(with_replay)}
+
+    def set_state(self, state: dict) -> None:
+        self.steps = int(state["steps"])
+        self.episodes = int(state["episodes"])
+        self.rng.bit_generator.state = state["rng"]
+        self.policy.set_state(state["policy"])

@@ -1,0 +1,53 @@
+"""World <-> feature-layer coordinates, with the minigames' fixed camera.
+
+The map scripts pan the camera to the playable region's centre moved 3 units down, (33, 25), and
+lock it; pysc2's camera is 24 world units wide. Screens are square (S x S pixels), so the view is
+24 x 24 world units. Feature arrays are indexed (y, x); action points are (x, y).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+MAP_SIZE = 64
+PLAYABLE = (22.0, 20.0, 44.0, 36.0)  # x0, y0, x1, y1 (world units)
+CAMERA_CENTER = (33.0, 25.0)
+CAMERA_WIDTH = 24.0
+
+
+def world_to_screen(x, y, size, cam=CAMERA_CENTER, width=CAMERA_WIDTH):
+    """Continuous screen coordinates (pixel units, not floored) of world points."""
+    s = size / width
+    return (np.asarray(x) - cam[0]) * s + size / 2, (cam[1] - np.asarray(y)) * s + size / 2
+
+
+def world_to_screen_px(x, y, size, cam=CAMERA_CENTER, width=CAMERA_WIDTH):
+    """Integer pixel of world points: ``floor((x - cam_x) * S / 24 + S / 2)`` and likewise y."""
+    sx, sy = world_to_screen(x, y, size, cam, width)
+    return np.floor(sx).astype(np.int64), np.floor(sy).astype(np.int64)
+
+
+def screen_to_world(px, py, size, cam=CAMERA_CENTER, width=CAMERA_WIDTH):
+    """World point at the centre of screen pixel (px, py)."""
+    s = width / size
+    return cam[0] + (np.asarray(px) + 0.5 - size / 2) * s, cam[1] - (np.asarray(py) + 0.5 - size / 2) * s
+
+
+def world_to_minimap(x, y, size):
+    """Continuous minimap coordinates: the minimap shows the whole 64 x 64 map."""
+    s = size / MAP_SIZE
+    return np.asarray(x) * s, (MAP_SIZE - np.asarray(y)) * s
+
+
+def minimap_to_world(px, py, size):
+    """World point at the centre of minimap pixel (px, py)."""
+    s = MAP_SIZE / size
+    return (np.asarray(px) + 0.5) * s, MAP_SIZE - (np.asarray(py) + 0.5) * s
+
+
+def clamp_to_playable(pos, radius):
+    """Clip positions (..., 2) so that units of ``radius`` (...) stay inside the playable region."""
+    x0, y0, x1, y1 = PLAYABLE
+    pos[..., 0] = np.clip(pos[..., 0], x0 + radius, x1 - radius)
+    pos[..., 1] = np.clip(pos[..., 1], y0 + radius, y1 - radius)
+    return pos

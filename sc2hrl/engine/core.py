@@ -1,0 +1,241 @@
+"""The batched world: many minigame worlds in numpy arrays, advanced together one game loop at a time.
+
+State lives in arrays of shape ``(n_worlds, n_units, ...)`` (unit slots; a dead slot is reused).
+The pysc2 facade (:mod:`sc2hrl.engine.sc2env`) drives one world through pysc2 FunctionCalls;
+training code drives many through :meth:`BatchedWorld.step` with simple per-world commands.
+Per-loop game mechanics are in :mod:`sc2hrl.engine.mechanics`, map rules in
+:mod:`sc2hrl.engine.maps`, feature rendering in :mod:`sc2hrl.engine.render_features`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sc2hrl.engine import camera, mechanics, units
+from sc2hrl.engine.maps import get_map
+
+# Order kinds (one queue of Q orders per unit; slot 0 is the current order).
+IDLE, MOVE, ATTACK_MOVE, ATTACK_UNIT, PATROL, HOLD = 0, 1, 2, 3, 4, 5
+QUEUE = 8
+
+# Simple commands for BatchedWorld.step: (command, x, y) per world, x/y in screen pixels.
+NOOP, CMD_MOVE, CMD_ATTACK, CMD_SELECT_ARMY, CMD_STOP, CMD_HOLD = 0, 1, 2, 3, 4, 5
+
+
+class BatchedWorld:
+    """``n_worlds`` independent worlds of one minigame, stepped together.
+
+    Args:
+      map_name: a registered map ("MoveToBeacon", "CollectMineralShards", "DefeatRoaches",
+        "ComplexDomain").
+      n_worlds: number of worlds.
+      seed: base seed; world ``i`` draws from ``np.random.default_rng([seed, i])``, so a world's
+        episodes do not depend on how many worlds run beside it.
+      screen_size: size S of the square screens :meth:`screens` renders.
+      step_mul: game loops per :meth:`step`.
+      episode_loops: episode length in game loops (default: the map's 1920).
+      auto_reset: reset a world as soon as its episode ends (its done flag is still reported).
+      auto_select: select every own unit at reset and before each step (handy for training).
+    """
+
+    def __init__(self, map_name, n_worlds=1, seed=None, screen_size=64, step_mul=8,
+                 episode_loops=None, auto_reset=True, auto_select=False):
+        self.map = get_map(map_name)
+        self.n_worlds = int(n_worlds)
+        self.screen_size = int(screen_size)
+        self.step_mul = int(step_mul)
+        self.episode_loops = int(episode_loops or self.map.episode_loops)
+        self.auto_reset = auto_reset
+        self.auto_select = auto_select
+        if seed is None:
+            seed = int(np.random.SeedSequence().entropy % (2**31))
+        self.seed = int(seed)
+        self.rngs = [np.random.default_rng([self.seed, i]) for i in range(self.n_worlds)]
+        self._episodes = np.zeros(self.n_worlds, dtype=np.int64)
+        self._alloc()
+        self.reset()
+
+    # ----------------------------------------------------------------- state
+    def _alloc(self):
+        n, u = self.n_worlds, self.map.max_units
+        self.alive = np.zeros((n, u), dtype=bool)
+        self.kind = np.zeros((n, u), dtype=np.int64)
+        self.alliance = np.zeros((n, u), dtype=np.int64)
+        self.pos = np.zeros((n, u, 2))
+        self.hp = np.zeros((n, u))
+        self.cd = np.zeros((n, u))  # weapon cooldown left, in loops
+        self.tag = np.zeros((n, u), dtype=np.int64)
+        self.selected = np.zeros((n, u), dtype=bool)
+        self.groups = np.zeros((n, 10, u), dtype=bool)
+        self.okind = np.zeros((n, u, QUEUE), dtype=np.int64)
+        self.opos = np.zeros((n, u, QUEUE, 2))
+        self.otgt = np.zeros((n, u, QUEUE), dtype=np.int64)
+        self.otag = np.zeros((n, u, QUEUE), dtype=np.int64)
+        self.ppos = np.zeros((n, u, 2))  # patrol start point
+        self.atgt = np.full((n, u), -1, dtype=np.int64)  # auto-acquired target slot
+        self.atag = np.zeros((n, u), dtype=np.int64)
+        self.died = np.zeros((n, u), dtype=bool)  # units that died in the last loop
+        self.died_kind = np.zeros((n, u), dtype=np.int64)
+        self.died_alliance = np.zeros((n, u), dtype=np.int64)
+        self.game_loop = np.zeros(n, dtype=np.int64)
+        self.score = np.zeros(n, dtype=np.int64)
+        self.collected_minerals = np.zeros(n, dtype=np.int64)
+        self.done = np.zeros(n, dtype=bool)
+        self.map_ended = np.zeros(n, dtype=bool)  # ended by the map (time up / all dead)
+        self._next_tag = np.ones(n, dtype=np.int64)
+        self.map_state = self.map.alloc_state(n)
+
+    def reset(self, worlds=None):
+        """Start new episodes in ``worlds`` (indices or a bool mask; default all)."""
+        idx = np.arange(self.n_worlds) if worlds is None else np.asarray(worlds)
+        if idx.dtype == bool:
+            idx = np.nonzero(idx)[0]
+        for w in idx:
+            self._clear_world(w)
+            self._episodes[w] += 1
+            self.map.spawn(self, int(w))
+        if self.auto_select:
+            self.select_army_all()
+
+    def _clear_world(self, w):
+        for arr in (self.alive, self.selected, self.groups, self.okind, self.died):
+            arr[w] = False if arr.dtype == bool else 0
+        self.atgt[w] = -1
+        self.game_loop[w] = 0
+        self.score[w] = 0
+        self.collected_minerals[w] = 0
+        self.done[w] = False
+        self.map_ended[w] = False
+
+    def add_unit(self, w, kind, alliance, x, y, hp=None):
+        """Create a unit in the first free slot of world ``w``; returns the slot."""
+        free = np.nonzero(~self.alive[w])[0]
+        if free.size == 0:
+            raise RuntimeError(f"{self.map.name}: more than {self.map.max_units} units")
+        s = free[0]
+        self.alive[w, s] = True
+        self.kind[w, s] = kind
+        self.alliance[w, s] = alliance
+        self.pos[w, s] = camera.clamp_to_playable(np.array([x, y], dtype=float), units.RADIUS[kind])
+        self.hp[w, s] = units.HP_MAX[kind] if hp is None else hp
+        self.cd[w, s] = 0.0
+        self.selected[w, s] = False
+        self.groups[w, :, s] = False
+        self.okind[w, s] = IDLE
+        self.atgt[w, s] = -1
+        self.tag[w, s] = self._next_tag[w]
+        self._next_tag[w] += 1
+        return s
+
+    def remove_unit(self, w, s):
+        """Remove a unit without a death (map scripts' ``UnitRemove``)."""
+        self.alive[w, s] = False
+        self.selected[w, s] = False
+        self.groups[w, :, s] = False
+        self.okind[w, s] = IDLE
+
+    def renew_unit(self, w, s):
+        """Give a unit a new identity (the scripts re-create units): new tag, no orders, no groups."""
+        self.tag[w, s] = self._next_tag[w]
+        self._next_tag[w] += 1
+        self.okind[w, s] = IDLE
+        self.atgt[w, s] = -1
+        self.selected[w, s] = False
+        self.groups[w, :, s] = False
+
+    def own_army(self):
+        """Mask (n_worlds, n_units) of alive own units that can take orders."""
+        return self.alive & (self.alliance == units.SELF) & (units.SPEED[self.kind] > 0)
+
+    def select_army_all(self, worlds=None):
+        """Select all own army units (in ``worlds``, a bool mask; default all)."""
+        army = self.own_army()
+        if worlds is None:
+            self.selected[:] = army
+        else:
+            self.selected[worlds] = army[worlds]
+
+    # ---------------------------------------------------------------- orders
+    def issue(self, w, mask, kind, point=None, target=-1, queued=False):
+        """Give order ``kind`` to the own movable units of world ``w`` in ``mask`` (n_units bool).
+
+        ``point`` is a world (x, y) for MOVE/ATTACK_MOVE/PATROL; ``target`` a unit slot for
+        ATTACK_UNIT. ``queued`` appends to each unit's queue (dropped when the queue is full);
+        otherwise the queue is replaced. STOP is ``kind=IDLE`` with ``queued=False``.
+        """
+        mask = mask & self.own_army()[w]
+        if not mask.any():
+            return
+        pt = np.zeros(2) if point is None else np.asarray(point, dtype=float)
+        for s in np.nonzero(mask)[0]:
+            if queued and kind != IDLE:
+                free = np.nonzero(self.okind[w, s] == IDLE)[0]
+                if free.size == 0:
+                    continue
+                q = free[0]
+            else:
+                self.okind[w, s] = IDLE
+                self.atgt[w, s] = -1
+                q = 0
+            if kind == IDLE:
+                continue
+            self.okind[w, s, q] = kind
+            self.opos[w, s, q] = pt
+            self.otgt[w, s, q] = max(target, 0)
+            self.otag[w, s, q] = self.tag[w, target] if target >= 0 else 0
+            if kind == PATROL and q == 0:
+                self.ppos[w, s] = self.pos[w, s]
+
+    def unit_at(self, w, point, own_only=False, tolerance=0.0):
+        """Slot of the alive unit (not neutral) whose disc holds ``point``; -1 if none."""
+        d = np.linalg.norm(self.pos[w] - np.asarray(point, dtype=float), axis=1)
+        ok = self.alive[w] & (self.alliance[w] != units.NEUTRAL)
+        if own_only:
+            ok &= self.alliance[w] == units.SELF
+        ok &= d <= units.RADIUS[self.kind[w]] + tolerance
+        if not ok.any():
+            return -1
+        return int(np.argmin(np.where(ok, d, np.inf)))
+
+    # ------------------------------------------------------------------ time
+    def advance(self, n_loops):
+        """Advance every running world ``n_loops`` game loops (worlds that end stop there)."""
+        for _ in range(int(n_loops)):
+            running = ~self.done
+            if not running.any():
+                return
+            mechanics.advance_loop(self, running)
+            self.map.on_loop(self, running)
+            self.game_loop[running] += 1
+            map_over = running & ((self.game_loop >= self.map.episode_loops) | self.map.is_over(self))
+            self.map_ended |= map_over
+            self.done |= map_over | (running & (self.game_loop >= self.episode_loops))
+
+    def step(self, commands):
+        """One agent step in every world: apply ``commands``, advance ``step_mul`` loops.
+
+        Args:
+          commands: int array (n_worlds, 3) of ``(command, x, y)``; command is NOOP, CMD_MOVE
+            (move the selected units to screen pixel (x, y)), CMD_ATTACK (attack the unit under
+            the pixel, or attack-move there), CMD_SELECT_ARMY, CMD_STOP or CMD_HOLD.
+
+        Returns:
+          ``(rewards, dones)``: float32 (n_worlds,) score change and bool (n_worlds,) episode ends.
+          With ``auto_reset`` the ended worlds are already reset when this returns.
+        """
+        if self.auto_select:
+            self.select_army_all()
+        mechanics.apply_commands(self, np.asarray(commands, dtype=np.int64))
+        before = self.score.copy()
+        self.advance(self.step_mul)
+        rewards = (self.score - before).astype(np.float32)
+        dones = self.done.copy()
+        if self.auto_reset and dones.any():
+            self.reset(np.nonzero(dones)[0])
+        return rewards, dones
+
+    def screens(self):
+        """player_relative screens (n_worlds, S, S) uint8 (0 none, 1 self, 3 neutral, 4 enemy)."""
+        from sc2hrl.engine.render_features import player_relative_screens
+
+        return player_relative_screens(self, self.screen_size)

@@ -1,0 +1,49 @@
+"""What a minigame map provides to the batched world."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class MinigameMap:
+    """Base class of the minigame maps (spawn rules, per-loop triggers, end condition).
+
+    Class attributes:
+      name: the pysc2 map name.
+      max_units: unit slots per world.
+      has_combat: whether the combat step is needed.
+      collisions: whether separation is needed (more than one ground unit).
+      episode_loops: the map's episode timer (120 game seconds = 1920 loops).
+    """
+
+    name = "base"
+    max_units = 1
+    has_combat = False
+    collisions = False
+    episode_loops = 1920
+
+    def alloc_state(self, n_worlds):
+        """Per-world map state (a dict of arrays) kept in ``world.map_state``."""
+        return {}
+
+    def spawn(self, world, w):
+        """Create the units of world ``w`` at the start of an episode."""
+        raise NotImplementedError
+
+    def on_loop(self, world, running):
+        """The map's triggers after each game loop (scoring, respawns, waves)."""
+
+    def is_over(self, world):
+        """bool (n_worlds,): the map ended the episode (besides the timer)."""
+        return np.zeros(world.n_worlds, dtype=bool)
+
+
+def uniform(rng, box):
+    """A uniform random point of ``box`` = (x0, y0, x1, y1), like ``RegionRandomPoint``."""
+    x0, y0, x1, y1 = box
+    return np.array([rng.uniform(x0, x1), rng.uniform(y0, y1)])
+
+
+def line_offsets(n):
+    """The scripts' y offsets 0, +1, -1, +2, -2, ... for ``n`` units: ``(i // 2) * (1 - 2 * (i % 2))``."""
+    return [(i // 2) * (1 - 2 * (i % 2)) for i in range(1, n + 1)]

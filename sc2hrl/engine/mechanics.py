@@ -1,0 +1,256 @@
+"""Game mechanics of one game loop, vectorised over worlds and units.
+
+Per loop, in this order (all worlds at once):
+
+1. orders: a finished attack order (its target is gone) is popped;
+2. combat (maps with enemies): auto-targets are dropped when dead or beyond the leash, idle /
+   attack-moving / holding / patrolling units acquire the nearest hostile unit within weapon
+   range + ``units.SCAN_MARGIN``; units whose target is within weapon range (edge to edge)
+   fire when their cooldown is over (damage - armour, at least 0.5); an attacked idle unit and
+   its idle allies within ``units.ALERT_RADIUS`` turn on the attacker;
+3. movement at the unit's speed towards its chase target or order point; arrival pops the order
+   (a patrol turns round), and so does being blocked near the goal by other units;
+4. separation: overlapping ground units are pushed apart by half their overlap each; positions
+   are clipped to the playable region;
+5. deaths: units at 0 HP are removed at once (the scripts remove corpses on death).
+
+Hits land instantly (no projectile travel or attack wind-up); see docs/engine.md.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sc2hrl.engine import camera, units
+
+IDLE, MOVE, ATTACK_MOVE, ATTACK_UNIT, PATROL, HOLD = 0, 1, 2, 3, 4, 5
+BLOCKED_RADIUS = 1.0  # a unit this close to its goal that cannot move on has arrived
+
+
+def pop_orders(world, mask):
+    """Drop the current order of the units in ``mask`` (n_worlds, n_units)."""
+    if not mask.any():
+        return
+    for arr in (world.okind, world.opos, world.otgt, world.otag):
+        arr[mask, :-1] = arr[mask, 1:]
+    world.okind[mask, -1] = IDLE
+    world.atgt[mask] = -1
+
+
+def _gather(a, idx):
+    """``a[w, idx[w, u]]`` for every (w, u)."""
+    return np.take_along_axis(a, idx, axis=1)
+
+
+def _validate_attack_orders(world):
+    cur = world.okind[:, :, 0]
+    att = cur == ATTACK_UNIT
+    if att.any():
+        t = world.otgt[:, :, 0]
+        gone = att & (~_gather(world.alive, t) | (_gather(world.tag, t) != world.otag[:, :, 0]))
+        pop_orders(world, gone)
+
+
+def _combat(world, running, dist, edge):
+    """Target acquisition and firing. Returns (target slot or -1, in_range) per unit."""
+    kind, alive, ally = world.kind, world.alive, world.alliance
+    cur = world.okind[:, :, 0]
+    rng = units.RANGE[kind]
+    can = alive & units.CAN_ATTACK[kind] & running[:, None]
+    acquiring = can & ((cur == IDLE) | (cur == ATTACK_MOVE) | (cur == PATROL) | (cur == HOLD))
+    combatant = alive & units.COMBATANT[kind] & (ally != units.NEUTRAL)
+    hostile = (ally[:, :, None] != ally[:, None, :]) & combatant[:, :, None] & combatant[:, None, :]
+
+    # Drop auto-targets that died, were replaced, or ran beyond the leash.
+    at = world.atgt
+    has = at >= 0
+    ats = np.where(has, at, 0)
+    e_at = np.take_along_axis(edge, ats[:, :, None], axis=2)[:, :, 0]
+    scan = np.where(cur == HOLD, rng, rng + units.SCAN_MARGIN)
+    bad = has & (~_gather(alive, ats) | (_gather(world.tag, ats) != world.atag) | ~acquiring
+                 | (e_at > scan + units.LEASH) | ((cur == HOLD) & (e_at > rng)))
+    at[bad] = -1
+
+    # Acquire the nearest hostile unit in scan range.
+    cand = np.where(hostile & (edge <= scan[:, :, None]), edge, np.inf)
+    nearest = np.argmin(cand, axis=2)
+    found = acquiring & (at < 0) & np.isfinite(_gather_min(cand, nearest))
+    at[found] = nearest[found]
+    world.atag[found] = _gather(world.tag, nearest)[found]
+
+    tgt = np.where(cur == ATTACK_UNIT, world.otgt[:, :, 0], np.where(acquiring, at, -1))
+    tgt = np.where(can, tgt, -1)
+    has_t = tgt >= 0
+    ts = np.where(has_t, tgt, 0)
+    e = np.take_along_axis(edge, ts[:, :, None], axis=2)[:, :, 0]
+    in_range = has_t & (e <= rng)
+    fire = in_range & (world.cd <= 0)
+    if fire.any():
+        wf, uf = np.nonzero(fire)
+        vf = ts[wf, uf]
+        dmg = units.hit_damage(kind[wf, uf], kind[wf, vf])
+        n, u = alive.shape
+        world.hp -= np.bincount(wf * u + vf, weights=dmg, minlength=n * u).reshape(n, u)
+        world.cd[wf, uf] += units.COOLDOWN[kind[wf, uf]]
+        _alert(world, wf, uf, vf, hostile, dist, acquiring & (cur != ATTACK_MOVE))
+    world.cd = np.where(world.cd > 0, world.cd - 1.0, world.cd)
+    return tgt, in_range
+
+
+def _gather_min(cand, idx):
+    return np.take_along_axis(cand, idx[:, :, None], axis=2)[:, :, 0]
+
+
+def _alert(world, wf, uf, vf, hostile, dist, idle):
+    """Idle victims, and idle allies near a victim, turn on a hostile attacker."""
+    n, u = world.alive.shape
+    attacker = np.full((n, u), -1, dtype=np.int64)
+    ok = hostile[wf, uf, vf]
+    attacker[wf[ok], vf[ok]] = uf[ok]
+    attacked = attacker >= 0
+    if not attacked.any():
+        return
+    same = world.alliance[:, :, None] == world.alliance[:, None, :]
+    near = same & attacked[:, None, :] & (dist <= units.ALERT_RADIUS)  # (w, helper, victim)
+    cand = np.where(near, dist, np.inf)
+    victim = np.argmin(cand, axis=2)
+    join = idle & (world.atgt < 0) & np.isfinite(_gather_min(cand, victim))
+    a = _gather(attacker, victim)
+    world.atgt[join] = a[join]
+    world.atag[join] = _gather(world.tag, a)[join]
+
+
+def _move(world, running, tgt, in_range):
+    """Move units towards chase targets or order points; pop arrived orders."""
+    kind, pos = world.kind, world.pos
+    cur = world.okind[:, :, 0]
+    has_t = tgt >= 0
+    chase = has_t & ~in_range & (cur != HOLD)
+    walking = ((cur == MOVE) | (cur == ATTACK_MOVE) | (cur == PATROL)) & ~has_t
+    mv = (chase | walking) & world.alive & running[:, None]
+    if not mv.any():
+        return mv, None, None
+    ts = np.where(has_t, tgt, 0)
+    tpos = np.take_along_axis(pos, ts[:, :, None].repeat(2, axis=2), axis=1)
+    goal = np.where(chase[:, :, None], tpos, world.opos[:, :, 0])
+    d = goal - pos
+    dist = np.sqrt((d * d).sum(axis=2))
+    sp = units.SPEED[kind]
+    scale = np.where(dist > sp, sp / np.maximum(dist, 1e-12), 1.0)
+    old = pos.copy()
+    world.pos = np.where(mv[:, :, None], pos + d * scale[:, :, None], pos)
+    arrived = mv & walking & (dist <= sp)
+    _finish_walks(world, arrived)
+    return mv & walking & ~arrived, old, goal
+
+
+def _finish_walks(world, arrived):
+    if not arrived.any():
+        return
+    cur = world.okind[:, :, 0]
+    turn = arrived & (cur == PATROL)
+    if turn.any():
+        start = world.ppos[turn].copy()
+        world.ppos[turn] = world.opos[turn, 0]
+        world.opos[turn, 0] = start
+    pop_orders(world, arrived & (cur != PATROL))
+
+
+def _separate(world, dist, diff):
+    """Push overlapping ground units apart (half the overlap each)."""
+    kind = world.kind
+    col = world.alive & units.COLLIDES[kind]
+    r = units.RADIUS[kind]
+    overlap = r[:, :, None] + r[:, None, :] - dist
+    n, u = col.shape
+    pair = col[:, :, None] & col[:, None, :] & (overlap > 0) & ~np.eye(u, dtype=bool)[None]
+    if not pair.any():
+        return
+    # Direction from i to j; coincident units separate along x by slot order.
+    safe = np.maximum(dist, 1e-9)[..., None]
+    idx = np.arange(u)
+    fallback = np.sign(idx[None, :] - idx[:, None])[None, :, :, None] * np.array([1.0, 0.0])
+    direction = np.where(dist[..., None] > 1e-9, diff / safe, fallback)
+    push = (direction * (np.where(pair, overlap, 0.0) / 2)[..., None]).sum(axis=2)
+    world.pos -= push
+
+
+def _pairwise(pos, kind):
+    diff = pos[:, None, :, :] - pos[:, :, None, :]  # diff[w, i, j] = pos_j - pos_i
+    dist = np.sqrt((diff * diff).sum(axis=3))
+    r = units.RADIUS[kind]
+    return diff, dist, dist - r[:, :, None] - r[:, None, :]
+
+
+def advance_loop(world, running):
+    """Advance the worlds in ``running`` (bool (n_worlds,)) by one game loop."""
+    m = world.map
+    _validate_attack_orders(world)
+    tgt = np.full(world.alive.shape, -1, dtype=np.int64)
+    in_range = np.zeros(world.alive.shape, dtype=bool)
+    if m.has_combat:
+        _, dist, edge = _pairwise(world.pos, world.kind)
+        tgt, in_range = _combat(world, running, dist, edge)
+    walking, old, goal = _move(world, running, tgt, in_range)
+    if m.collisions:
+        diff, dist, _ = _pairwise(world.pos, world.kind)
+        _separate(world, dist, diff)
+        if old is not None and walking.any():
+            moved = np.linalg.norm(world.pos - old, axis=2)
+            near = np.linalg.norm(goal - world.pos, axis=2) < BLOCKED_RADIUS
+            _finish_walks(world, walking & near & (moved < 0.5 * units.SPEED[world.kind]))
+    camera.clamp_to_playable(world.pos, units.RADIUS[world.kind])
+    _deaths(world)
+
+
+def _deaths(world):
+    died = world.alive & units.COMBATANT[world.kind] & (world.hp <= 0)
+    world.died = died
+    if died.any():
+        world.died_kind = world.kind.copy()
+        world.died_alliance = world.alliance.copy()
+        world.alive[died] = False
+        world.selected[died] = False
+        world.groups &= ~died[:, None, :]
+        world.okind[died] = IDLE
+        world.atgt[died] = -1
+
+
+def apply_commands(world, commands):
+    """Apply simple per-world commands (see :meth:`BatchedWorld.step`) to the selected units."""
+    cmd = commands[:, 0]
+    live = ~world.done
+    sel = world.selected & world.own_army() & live[:, None]
+    s = world.screen_size
+    wx, wy = camera.screen_to_world(commands[:, 1], commands[:, 2], s)
+    point = np.stack([wx, wy], axis=1)
+    army = cmd == 3
+    if army.any():
+        world.select_army_all(army & live)
+        sel = world.selected & world.own_army() & live[:, None]
+    for code, kind in ((1, MOVE), (2, ATTACK_MOVE), (4, IDLE), (5, HOLD)):
+        m = sel & (cmd == code)[:, None]
+        if not m.any():
+            continue
+        world.okind[m] = IDLE
+        world.atgt[m] = -1
+        world.okind[m, 0] = kind
+        world.opos[m, 0] = np.broadcast_to(point[:, None, :], world.pos.shape)[m]
+    att = (cmd == 2) & live
+    if att.any():
+        _attack_units_under(world, att, point, sel)
+
+
+def _attack_units_under(world, att, point, sel):
+    """Turn attack-moves at a pixel holding a unit into attacks on that unit."""
+    d = np.linalg.norm(world.pos - point[:, None, :], axis=2)
+    ok = world.alive & units.COMBATANT[world.kind] & (d <= units.RADIUS[world.kind])
+    cand = np.where(ok, d, np.inf)
+    tgt = np.argmin(cand, axis=1)
+    hit = att & np.isfinite(cand[np.arange(len(tgt)), tgt])
+    m = sel & hit[:, None]
+    if m.any():
+        world.okind[m, 0] = ATTACK_UNIT
+        t = np.broadcast_to(tgt[:, None], world.alive.shape)
+        world.otgt[m, 0] = t[m]
+        world.otag[m, 0] = _gather(world.tag, t)[m]

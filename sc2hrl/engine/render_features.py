@@ -1,0 +1,119 @@
+"""Feature layers of the batched world: units drawn as discs of their radius.
+
+A unit covers every pixel whose centre lies inside its disc, and always the pixel holding its
+centre. Neutral units (beacon, shards) are drawn first, so own and enemy units lie on top.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from sc2hrl.engine import camera, units
+
+DRAW_ORDER = (units.BEACON, units.SHARD, units.ROACH, units.MARINE)
+_OWNER = np.zeros(5, dtype=np.int32)
+for _rel, _owner in units.OWNER.items():
+    _OWNER[_rel] = _owner
+
+
+@functools.lru_cache(maxsize=64)
+def _offsets(r_px):
+    k = int(np.ceil(r_px)) + 1
+    dy, dx = np.mgrid[-k:k + 1, -k:k + 1]
+    return dx.ravel(), dy.ravel()
+
+
+def rasterize(world, size, worlds=None, minimap=False):
+    """Pixels covered by the alive units: arrays (w, u, py, px), in draw order.
+
+    Screen layers use pysc2's camera; ``minimap=True`` maps the whole 64 x 64 map instead.
+    ``worlds`` (bool (n_worlds,)) restricts the worlds drawn.
+    """
+    if minimap:
+        scale = size / camera.MAP_SIZE
+
+        def to_px(x, y):
+            return camera.world_to_minimap(x, y, size)
+    else:
+        scale = size / camera.CAMERA_WIDTH
+
+        def to_px(x, y):
+            return camera.world_to_screen(x, y, size)
+    alive = world.alive if worlds is None else world.alive & worlds[:, None]
+    out = []
+    for k in DRAW_ORDER:
+        wi, ui = np.nonzero(alive & (world.kind == k))
+        if wi.size == 0:
+            continue
+        cx, cy = to_px(world.pos[wi, ui, 0], world.pos[wi, ui, 1])
+        r = units.RADIUS[k] * scale
+        dx, dy = _offsets(round(r, 6))
+        bx, by = np.floor(cx).astype(np.int64), np.floor(cy).astype(np.int64)
+        px = bx[:, None] + dx[None, :]
+        py = by[:, None] + dy[None, :]
+        inside = (px + 0.5 - cx[:, None]) ** 2 + (py + 0.5 - cy[:, None]) ** 2 <= r * r
+        inside |= (dx == 0)[None, :] & (dy == 0)[None, :]
+        inside &= (px >= 0) & (px < size) & (py >= 0) & (py < size)
+        n = inside.sum(axis=1)
+        out.append((np.repeat(wi, n), np.repeat(ui, n), py[inside], px[inside]))
+    if not out:
+        e = np.zeros(0, dtype=np.int64)
+        return e, e, e, e
+    return tuple(np.concatenate(parts) for parts in zip(*out))
+
+
+def player_relative_screens(world, size):
+    """(n_worlds, S, S) uint8 player_relative screens of all worlds."""
+    out = np.zeros((world.n_worlds, size, size), dtype=np.uint8)
+    w, u, py, px = rasterize(world, size)
+    out[w, py, px] = world.alliance[w, u]
+    return out
+
+
+@functools.lru_cache(maxsize=16)
+def static_layers(size, minimap):
+    """(height_map, visibility_map, pathable) of the playable region at ``size`` pixels."""
+    if minimap:
+        x, y = camera.minimap_to_world(np.arange(size), np.arange(size), size)
+    else:
+        x, y = camera.screen_to_world(np.arange(size), np.arange(size), size)
+    x0, y0, x1, y1 = camera.PLAYABLE
+    inside = ((y[:, None] >= y0) & (y[:, None] <= y1)) & ((x[None, :] >= x0) & (x[None, :] <= x1))
+    height = np.where(inside, 127, 0).astype(np.int32)  # the minigames are flat
+    vis = np.where(inside, 2, 0).astype(np.int32)  # the scripts reveal the region: visible
+    return height, vis, inside.astype(np.int32)
+
+
+def unit_layers(world, w, size, layers, names, minimap=False):
+    """Fill the unit layers of world ``w`` into ``layers`` (n_layers, size, size) int32.
+
+    ``names`` is pysc2's ScreenFeatures or MinimapFeatures field tuple (layer order).
+    """
+    mask = np.zeros(world.n_worlds, dtype=bool)
+    mask[w] = True
+    _, u, py, px = rasterize(world, size, mask, minimap)
+    idx = {n: i for i, n in enumerate(names)}
+    h, v, p = static_layers(size, minimap)
+    layers[idx["height_map"]] = h
+    layers[idx["visibility_map"]] = v
+    layers[idx["pathable"]] = p
+    if u.size == 0:
+        return
+    kind = world.kind[w, u]
+    ally = world.alliance[w, u]
+    layers[idx["player_id"], py, px] = _OWNER[ally]
+    layers[idx["player_relative"], py, px] = ally
+    layers[idx["unit_type"], py, px] = units.GAME_TYPE[kind]
+    layers[idx["selected"], py, px] = world.selected[w, u]
+    if minimap:
+        return
+    hp = world.hp[w, u]
+    hmax = units.HP_MAX[kind]
+    layers[idx["unit_hit_points"], py, px] = hp.astype(np.int32)
+    layers[idx["unit_hit_points_ratio"], py, px] = np.where(hmax > 0, hp / np.maximum(hmax, 1) * 255, 0)
+    dens = np.zeros((size, size), dtype=np.int32)
+    np.add.at(dens, (py, px), 1)
+    layers[idx["unit_density"]] = dens
+    layers[idx["unit_density_aa"]] = np.minimum(dens * 255, 255)

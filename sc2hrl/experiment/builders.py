@@ -1,0 +1,70 @@
+"""Build the leaf objects of a run from its config (shared by train, evaluate and distill)."""
+
+from __future__ import annotations
+
+import random
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+
+from sc2hrl.agents.dqn import DQNAgent
+from sc2hrl.envs.factory import make_env
+from sc2hrl.learning import DQNPolicy, ExponentialEpsilon, ReplayBuffer
+
+
+def _value(option: Any) -> str:
+    """The string of an enum-typed config field (plain strings pass through)."""
+    return str(getattr(option, "value", option))
+
+
+def seed_everything(seed: int) -> None:
+    """Seed python's, numpy's and torch's global generators."""
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    torch.manual_seed(seed)
+
+
+def build_env(cfg: DictConfig, render_mode: str | None = None) -> gym.Env:
+    """The env of ``cfg.env`` wrapped by the ``action_space`` and ``reward`` options."""
+    env_cfg = cfg.env
+    env = make_env(env_cfg.id, OmegaConf.to_container(env_cfg.kwargs), env_cfg.max_episode_steps, render_mode)
+    env = instantiate(cfg.action_space)(env)
+    env = instantiate(cfg.reward)(env)
+    return env
+
+
+def spaces_of(env: gym.Env) -> tuple[tuple[int, ...], int]:
+    """Observation shape and number of discrete actions, with a clear error for other spaces."""
+    if not isinstance(env.action_space, gym.spaces.Discrete):
+        raise ValueError(f"DQN needs a discrete action space, env has {env.action_space}; "
+                         "use a toy env (sc2hrl/Toy*) or an action_space option that discretises it")
+    return tuple(env.observation_space.shape), int(env.action_space.n)
+
+
+def build_expert(cfg: DictConfig, env: gym.Env) -> Any:
+    """The env's scripted expert, or None."""
+    if cfg.env.get("expert") is None:
+        return None
+    values = getattr(env.unwrapped, "action_values", None)
+    return instantiate(cfg.env.expert, **({"action_values": list(values)} if values is not None else {}))
+
+
+def build_agent(cfg: DictConfig, env: gym.Env, device: torch.device) -> DQNAgent:
+    """Network -> replay -> policy module -> agent, each handed to the next (constructor injection)."""
+    a = cfg.agent
+    obs_shape, n_actions = spaces_of(env)
+    network = instantiate(cfg.network, in_shape=list(obs_shape), n_actions=n_actions).to(device)
+    replay = ReplayBuffer(a.replay_capacity, obs_shape, a.replay_dtype, device=device, seed=cfg.seed)
+    policy = DQNPolicy(network, instantiate(cfg.optim), replay, gamma=a.gamma, loss=_value(a.loss),
+                       double_dqn=a.double_dqn, grad_clip=a.grad_clip)
+    epsilon = ExponentialEpsilon(a.eps_start, a.eps_end, a.eps_decay)
+    return DQNAgent(policy, n_actions, epsilon, batch_size=a.batch_size, learning_starts=a.learning_starts,
+                    train_frequency=a.train_frequency, gradient_steps=a.gradient_steps,
+                    target_update_period=a.target_update_period,
+                    target_update_unit=_value(a.target_update_unit),
+                    device=device, seed=cfg.seed, expert=build_expert(cfg, env),
+                    supervised_episodes=a.supervised_episodes)

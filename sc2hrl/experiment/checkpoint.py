@@ -1,0 +1,60 @@
+"""Checkpoints: one state dict per file, written to a temporary file and renamed."""
+
+from __future__ import annotations
+
+import os
+import random
+import re
+from pathlib import Path
+
+import numpy as np
+import torch
+
+LATEST = "latest.pt"
+BEST = "best.pt"
+_PERIODIC = re.compile(r"^ep_(\d+)\.pt$")
+
+
+def save_atomic(state: dict, path: Path) -> None:
+    """``torch.save`` to ``path.tmp`` then rename: a crash never leaves a half-written file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    torch.save(state, tmp)
+    os.replace(tmp, path)
+
+
+def load(path: Path, map_location: str | torch.device = "cpu") -> dict:
+    """Load a checkpoint with a one-line error when it is missing or unreadable."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no checkpoint at {path}")
+    try:
+        return torch.load(path, map_location=map_location, weights_only=False)
+    except Exception as e:  # torch raises several types for corrupt files
+        raise ValueError(f"cannot read checkpoint {path}: {e}") from e
+
+
+def periodic(directory: Path) -> list[tuple[int, Path]]:
+    """``(episode, path)`` of the periodic checkpoints ``ep_000050.pt`` ..., in episode order."""
+    if not directory.is_dir():
+        return []
+    found = [(int(m.group(1)), p) for p in directory.iterdir() if (m := _PERIODIC.match(p.name))]
+    return sorted(found)
+
+
+def prune(directory: Path, keep: int) -> None:
+    """Delete all but the newest ``keep`` periodic checkpoints (keep = 0 keeps all)."""
+    if keep > 0:
+        for _, path in periodic(directory)[:-keep]:
+            path.unlink(missing_ok=True)
+
+
+def rng_state() -> dict:
+    """Global generator states of python, numpy and torch."""
+    return {"python": random.getstate(), "numpy": np.random.get_state(), "torch": torch.get_rng_state()}
+
+
+def set_rng_state(state: dict) -> None:
+    random.setstate(state["python"])
+    np.random.set_state(state["numpy"])
+    torch.set_rng_state(state["torch"])

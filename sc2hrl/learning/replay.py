@@ -1,0 +1,107 @@
+"""Replay buffers preallocated at their capacity.
+
+Observations are stored in a configurable dtype (``uint8`` for screens: 4x smaller than
+float32); they are cast to float32 on sampling. Transitions carry ``k``, the number of env
+steps they span (1 for primitive actions, the skill length for skill transitions), so the
+same buffer serves one-step DQN and the SMDP ``gamma**k`` target.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+import torch
+
+DTYPES = {"float32": torch.float32, "float16": torch.float16, "uint8": torch.uint8, "int8": torch.int8}
+
+
+class Batch(NamedTuple):
+    """A sampled mini-batch (all tensors on the buffer's device)."""
+
+    obs: torch.Tensor
+    action: torch.Tensor
+    reward: torch.Tensor
+    next_obs: torch.Tensor
+    terminated: torch.Tensor
+    k: torch.Tensor
+
+
+def storage_dtype(name: str) -> torch.dtype:
+    """The torch dtype for a config string (``float32``, ``float16``, ``uint8``, ``int8``)."""
+    if name not in DTYPES:
+        raise ValueError(f"agent.replay_dtype: unknown dtype {name!r}, choose one of {sorted(DTYPES)}")
+    return DTYPES[name]
+
+
+class ReplayBuffer:
+    """Uniform replay of ``(s, a, R, s', terminated, k)`` in preallocated tensors.
+
+    ``terminated`` means a true end of the MDP (no bootstrap); a time-limit truncation is
+    stored as not terminated, so its target still bootstraps from ``s'``.
+    """
+
+    def __init__(self, capacity: int, obs_shape: Sequence[int], obs_dtype: str = "float32",
+                 device: str | torch.device = "cpu", seed: int = 0):
+        if capacity <= 0:
+            raise ValueError(f"agent.replay_capacity must be > 0, got {capacity}")
+        self.capacity = int(capacity)
+        self.obs_shape = tuple(obs_shape)
+        self.device = torch.device(device)
+        dt = storage_dtype(obs_dtype)
+        self.obs = torch.zeros((self.capacity, *self.obs_shape), dtype=dt, device=self.device)
+        self.next_obs = torch.zeros_like(self.obs)
+        self.action = torch.zeros(self.capacity, dtype=torch.int64, device=self.device)
+        self.reward = torch.zeros(self.capacity, dtype=torch.float32, device=self.device)
+        self.terminated = torch.zeros(self.capacity, dtype=torch.float32, device=self.device)
+        self.k = torch.ones(self.capacity, dtype=torch.float32, device=self.device)
+        self.pos = 0
+        self.size = 0
+        self.generator = torch.Generator(device=self.device)
+        self.generator.manual_seed(int(seed))
+
+    def __len__(self) -> int:
+        return self.size
+
+    def nbytes(self) -> int:
+        """Bytes held by the preallocated storage."""
+        return sum(t.element_size() * t.nelement() for t in
+                   (self.obs, self.next_obs, self.action, self.reward, self.terminated, self.k))
+
+    def add(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1) -> None:
+        """Store one transition, overwriting the oldest once full."""
+        i = self.pos
+        self.obs[i] = torch.as_tensor(np.asarray(obs), device=self.device)
+        self.next_obs[i] = torch.as_tensor(np.asarray(next_obs), device=self.device)
+        self.action[i] = int(action)
+        self.reward[i] = float(reward)
+        self.terminated[i] = float(terminated)
+        self.k[i] = float(k)
+        self.pos = (i + 1) % self.capacity
+        self.size = min(self.size + 1, self.capacity)
+
+    def sample(self, batch_size: int) -> Batch:
+        """A uniform mini-batch (with replacement), observations as float32."""
+        if self.size == 0:
+            raise RuntimeError("cannot sample from an empty replay buffer")
+        idx = torch.randint(0, self.size, (batch_size,), generator=self.generator, device=self.device)
+        return Batch(self.obs[idx].float(), self.action[idx], self.reward[idx],
+                     self.next_obs[idx].float(), self.terminated[idx], self.k[idx])
+
+    def state_dict(self) -> dict:
+        """The filled part of the buffer and its cursor (for resumable checkpoints)."""
+        n = self.size
+        return {"obs": self.obs[:n].clone(), "next_obs": self.next_obs[:n].clone(),
+                "action": self.action[:n].clone(), "reward": self.reward[:n].clone(),
+                "terminated": self.terminated[:n].clone(), "k": self.k[:n].clone(),
+                "pos": self.pos, "size": n, "generator": self.generator.get_state()}
+
+    def load_state_dict(self, state: dict) -> None:
+        n = int(state["size"])
+        if n > self.capacity:
+            raise ValueError(f"checkpointed replay holds {n} transitions, capacity is {self.capacity}")
+        for name in ("obs", "next_obs", "action", "reward", "terminated", "k"):
+            getattr(self, name)[:n] = state[name].to(self.device)
+        self.pos, self.size = int(state["pos"]), n
+        self.generator.set_state(state["generator"])

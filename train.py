@@ -1,0 +1,49 @@
+"""Train an agent: ``python train.py [env=cartpole] [agent=dqn] [key=value ...]``.
+
+Builds env, network, policy module and agent from the composed config, then runs the
+training loop into Hydra's run directory. Returns the sweep objective (mean evaluation return).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
+from sc2hrl.experiment import checkpoint as ckpt
+from sc2hrl.experiment.builders import build_agent, build_env, seed_everything
+from sc2hrl.experiment.run_dir import resume_config
+from sc2hrl.experiment.schemas import register_configs
+from sc2hrl.experiment.train_loop import Trainer
+from sc2hrl.experiment.validate import ConfigError, resolve_device, validate_train
+
+register_configs()
+
+
+@hydra.main(config_path="conf", config_name="train", version_base="1.3")
+def main(cfg: DictConfig) -> float:
+    try:
+        run_dir = Path(HydraConfig.get().runtime.output_dir)
+        if cfg.resume:
+            run_dir, cfg = resume_config(cfg)
+        validate_train(cfg)
+        device = resolve_device(cfg.device)
+        seed_everything(cfg.seed)
+        env = build_env(cfg)
+        env.action_space.seed(cfg.seed)
+        agent = build_agent(cfg, env, device)
+        trainer = Trainer(agent, env, make_eval_env=lambda: build_env(cfg), cfg=cfg, run_dir=run_dir)
+        if cfg.resume:
+            trainer.restore(ckpt.load(run_dir / "checkpoints" / ckpt.LATEST, map_location=device))
+    except (ConfigError, FileNotFoundError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        sys.exit(2)
+    return trainer.run()
+
+
+if __name__ == "__main__":
+    main()

@@ -15,7 +15,7 @@ from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
 from sc2hrl.experiment import checkpoint as ckpt
-from sc2hrl.experiment.builders import build_agent, build_env, seed_everything
+from sc2hrl.experiment.builders import build_agent, build_env, seed_everything, set_threads
 from sc2hrl.experiment.run_dir import resume_config
 from sc2hrl.experiment.schemas import register_configs
 from sc2hrl.experiment.train_loop import Trainer
@@ -32,6 +32,7 @@ def main(cfg: DictConfig) -> float:
             run_dir, cfg = resume_config(cfg)
         validate_train(cfg)
         device = resolve_device(cfg.device)
+        set_threads(cfg.num_threads)
         seed_everything(cfg.seed)
         env = build_env(cfg)
         env.action_space.seed(cfg.seed)

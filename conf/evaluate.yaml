@@ -9,6 +9,7 @@ checkpoint: latest # latest | best | all | a file name in <run>/checkpoints
 num_envs: 16       # envs stepped together (one batched forward pass per step)
 seed: 12345        # test episode i is reset with seed + i
 device: auto
+num_threads: 1     # torch CPU threads (0: torch default)
 
 hydra:
   run:

@@ -12,6 +12,7 @@ defaults:
 
 seed: 0            # seeds python, numpy, torch, the envs and the replay sampler
 device: auto       # auto | cpu | cuda | cuda:N
+num_threads: 1     # torch CPU threads (1 is fastest for small nets beside the env loop; 0: torch default)
 resume: null       # a run directory to continue (python train.py resume=outputs/...)
 
 train:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import logging
 import threading
+import warnings
 
 import optuna
 from optuna.trial import TrialState
@@ -23,6 +24,10 @@ from optuna.trial import TrialState
 log = logging.getLogger(__name__)
 FAIL_REASON = "fail_reason"
 DISCARDED = "discarded"
+# heartbeats are experimental in Optuna and meant for Study.optimize; we drive them ourselves
+for _message in (r".*heartbeat_interval", r".*fail_stale_trials"):
+    warnings.filterwarnings("ignore", message=_message, category=optuna.exceptions.ExperimentalWarning)
+warnings.filterwarnings("ignore", message="Heartbeat of storage is supposed to be used with Study.optimize")
 
 
 def is_spent(trial: optuna.trial.FrozenTrial) -> bool:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import re
+import warnings
 from collections import Counter
 from pathlib import Path
 from typing import Any
@@ -73,7 +74,9 @@ def _plots(study: optuna.Study, complete: list, out: Path) -> None:
         figures["contour"] = lambda: vis.plot_contour(study, params=names[:2])
     for name, draw in figures.items():
         try:
-            axes = draw()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+                axes = draw()
             fig = getattr(axes, "figure", None) or axes.flat[0].figure
             fig.savefig(out / f"{name}.png", dpi=100, bbox_inches="tight")
             plt.close(fig)

@@ -78,10 +78,12 @@ def format_value(value: Any) -> str:
     """A sampled value as override text (strings quoted when the grammar would misread them)."""
     if isinstance(value, str):
         try:
-            OverridesParser.create().parse_override(f"k={value}")
-            return value
+            parsed = OverridesParser.create().parse_override(f"k={value}")
+            if not parsed.is_sweep_override() and parsed.value() == value:
+                return value
         except Exception:
-            return quote(value)
+            pass
+        return quote(value)
     if value is None:
         return "null"
     return str(value).lower() if isinstance(value, bool) else repr(value)

@@ -200,16 +200,36 @@ class BatchedWorld:
     # ------------------------------------------------------------------ time
     def advance(self, n_loops):
         """Advance every running world ``n_loops`` game loops (worlds that end stop there)."""
-        for _ in range(int(n_loops)):
+        for i in range(int(n_loops)):
             running = ~self.done
             if not running.any():
+                return
+            if mechanics.is_static(self, running):
+                # Nothing moves or fights, so every loop of the stretch sees the same state: run
+                # the triggers once; if none fired, jump to the end of the step (same result).
+                before = self.score.copy()
+                self.map.on_loop(self, running)
+                self.game_loop[running] += 1
+                self._end_episodes(running)
+                if (self.score != before).any():
+                    continue
+                running &= ~self.done
+                end = min(self.episode_loops, self.map.episode_loops)
+                self.game_loop[running] = np.minimum(self.game_loop[running] + (n_loops - i - 1), end)
+                self._end_episodes(running)
                 return
             mechanics.advance_loop(self, running)
             self.map.on_loop(self, running)
             self.game_loop[running] += 1
-            map_over = running & ((self.game_loop >= self.map.episode_loops) | self.map.is_over(self))
-            self.map_ended |= map_over
-            self.done |= map_over | (running & (self.game_loop >= self.episode_loops))
+            self._end_episodes(running)
+
+    def _end_episodes(self, running):
+        map_over = self.game_loop >= self.map.episode_loops
+        if self.map.can_end:
+            map_over |= self.map.is_over(self)
+        map_over &= running
+        self.map_ended |= map_over
+        self.done |= map_over | (running & (self.game_loop >= self.episode_loops))
 
     def step(self, commands):
         """One agent step in every world: apply ``commands``, advance ``step_mul`` loops.

@@ -37,6 +37,15 @@ def pop_orders(world, mask):
     world.atgt[mask] = -1
 
 
+class _SlotView:
+    """The first ``hi`` unit slots of a world, as writable views of its arrays."""
+
+    def __init__(self, world, hi):
+        for name in ("alive", "kind", "alliance", "okind", "otgt", "atgt", "atag", "tag", "cd", "hp",
+                     "pos"):
+            setattr(self, name, getattr(world, name)[:, :hi])
+
+
 def _gather(a, idx):
     """``a[w, idx[w, u]]`` for every (w, u)."""
     return np.take_along_axis(a, idx, axis=1)
@@ -51,10 +60,10 @@ def _validate_attack_orders(world):
         pop_orders(world, gone)
 
 
-def _combat(world, running, dist, edge):
-    """Target acquisition and firing. Returns (target slot or -1, in_range) per unit."""
-    kind, alive, ally = world.kind, world.alive, world.alliance
-    cur = world.okind[:, :, 0]
+def _combat(v, running, dist, edge):
+    """Target acquisition and firing on the slot view ``v``; returns (target or -1, in_range)."""
+    kind, alive, ally = v.kind, v.alive, v.alliance
+    cur = v.okind[:, :, 0]
     rng = units.RANGE[kind]
     can = alive & units.CAN_ATTACK[kind] & running[:, None]
     acquiring = can & ((cur == IDLE) | (cur == ATTACK_MOVE) | (cur == PATROL) | (cur == HOLD))
@@ -62,12 +71,13 @@ def _combat(world, running, dist, edge):
     hostile = (ally[:, :, None] != ally[:, None, :]) & combatant[:, :, None] & combatant[:, None, :]
 
     # Drop auto-targets that died, were replaced, or ran beyond the leash.
-    at = world.atgt
+    at = v.atgt
     has = at >= 0
-    ats = np.where(has, at, 0)
+    beyond = at >= at.shape[1]  # a target in a slot past the view is dead
+    ats = np.where(has & ~beyond, at, 0)
     e_at = np.take_along_axis(edge, ats[:, :, None], axis=2)[:, :, 0]
     scan = np.where(cur == HOLD, rng, rng + units.SCAN_MARGIN)
-    bad = has & (~_gather(alive, ats) | (_gather(world.tag, ats) != world.atag) | ~acquiring
+    bad = has & (beyond | ~_gather(alive, ats) | (_gather(v.tag, ats) != v.atag) | ~acquiring
                  | (e_at > scan + units.LEASH) | ((cur == HOLD) & (e_at > rng)))
     at[bad] = -1
 
@@ -76,24 +86,24 @@ def _combat(world, running, dist, edge):
     nearest = np.argmin(cand, axis=2)
     found = acquiring & (at < 0) & np.isfinite(_gather_min(cand, nearest))
     at[found] = nearest[found]
-    world.atag[found] = _gather(world.tag, nearest)[found]
+    v.atag[found] = _gather(v.tag, nearest)[found]
 
-    tgt = np.where(cur == ATTACK_UNIT, world.otgt[:, :, 0], np.where(acquiring, at, -1))
+    tgt = np.where(cur == ATTACK_UNIT, v.otgt[:, :, 0], np.where(acquiring, at, -1))
     tgt = np.where(can, tgt, -1)
     has_t = tgt >= 0
     ts = np.where(has_t, tgt, 0)
     e = np.take_along_axis(edge, ts[:, :, None], axis=2)[:, :, 0]
     in_range = has_t & (e <= rng)
-    fire = in_range & (world.cd <= 0)
+    fire = in_range & (v.cd <= 0)
     if fire.any():
         wf, uf = np.nonzero(fire)
         vf = ts[wf, uf]
         dmg = units.hit_damage(kind[wf, uf], kind[wf, vf])
         n, u = alive.shape
-        world.hp -= np.bincount(wf * u + vf, weights=dmg, minlength=n * u).reshape(n, u)
-        world.cd[wf, uf] += units.COOLDOWN[kind[wf, uf]]
-        _alert(world, wf, uf, vf, hostile, dist, acquiring & (cur != ATTACK_MOVE))
-    world.cd = np.where(world.cd > 0, world.cd - 1.0, world.cd)
+        v.hp -= np.bincount(wf * u + vf, weights=dmg, minlength=n * u).reshape(n, u)
+        v.cd[wf, uf] += units.COOLDOWN[kind[wf, uf]]
+        _alert(v, wf, uf, vf, hostile, dist, acquiring & (cur != ATTACK_MOVE))
+    v.cd[...] = np.where(v.cd > 0, v.cd - 1.0, v.cd)
     return tgt, in_range
 
 
@@ -101,47 +111,65 @@ def _gather_min(cand, idx):
     return np.take_along_axis(cand, idx[:, :, None], axis=2)[:, :, 0]
 
 
-def _alert(world, wf, uf, vf, hostile, dist, idle):
+def _alert(v, wf, uf, vf, hostile, dist, idle):
     """Idle victims, and idle allies near a victim, turn on a hostile attacker."""
-    n, u = world.alive.shape
+    n, u = v.alive.shape
     attacker = np.full((n, u), -1, dtype=np.int64)
     ok = hostile[wf, uf, vf]
     attacker[wf[ok], vf[ok]] = uf[ok]
     attacked = attacker >= 0
     if not attacked.any():
         return
-    same = world.alliance[:, :, None] == world.alliance[:, None, :]
+    same = v.alliance[:, :, None] == v.alliance[:, None, :]
     near = same & attacked[:, None, :] & (dist <= units.ALERT_RADIUS)  # (w, helper, victim)
     cand = np.where(near, dist, np.inf)
     victim = np.argmin(cand, axis=2)
-    join = idle & (world.atgt < 0) & np.isfinite(_gather_min(cand, victim))
+    join = idle & (v.atgt < 0) & np.isfinite(_gather_min(cand, victim))
     a = _gather(attacker, victim)
-    world.atgt[join] = a[join]
-    world.atag[join] = _gather(world.tag, a)[join]
+    v.atgt[join] = a[join]
+    v.atag[join] = _gather(v.tag, a)[join]
 
 
 def _move(world, running, tgt, in_range):
-    """Move units towards chase targets or order points; pop arrived orders."""
-    kind, pos = world.kind, world.pos
+    """Move units towards chase targets or order points; pop arrived orders.
+
+    Returns (walking units that have not arrived, their positions before, (slots, goals)) for
+    the blocked check, or (None, None, None) when nothing moves.
+    """
     cur = world.okind[:, :, 0]
-    has_t = tgt >= 0
-    chase = has_t & ~in_range & (cur != HOLD)
-    walking = ((cur == MOVE) | (cur == ATTACK_MOVE) | (cur == PATROL)) & ~has_t
-    mv = (chase | walking) & world.alive & running[:, None]
-    if not mv.any():
-        return mv, None, None
-    ts = np.where(has_t, tgt, 0)
-    tpos = np.take_along_axis(pos, ts[:, :, None].repeat(2, axis=2), axis=1)
-    goal = np.where(chase[:, :, None], tpos, world.opos[:, :, 0])
+    walking = (cur == MOVE) | (cur == ATTACK_MOVE) | (cur == PATROL)
+    if tgt is None:  # no combat this loop: only walks
+        mv = walking & world.alive & running[:, None]
+        chase = None
+    else:
+        has_t = tgt >= 0
+        chase = has_t & ~in_range & (cur != HOLD)
+        walking &= ~has_t
+        mv = (chase | walking) & world.alive & running[:, None]
+    cols = np.nonzero(mv.any(axis=0))[0]  # compact to the slots that move somewhere
+    if cols.size == 0:
+        return None, None, None
+    mv, walking = mv[:, cols], walking[:, cols]
+    pos = world.pos[:, cols]
+    goal = world.opos[:, cols, 0]
+    if chase is not None and chase.any():
+        ts = np.where(chase, tgt, 0)[:, cols]
+        tpos = np.take_along_axis(world.pos, ts[:, :, None].repeat(2, axis=2), axis=1)
+        goal = np.where(chase[:, cols, None], tpos, goal)
     d = goal - pos
     dist = np.sqrt((d * d).sum(axis=2))
-    sp = units.SPEED[kind]
-    scale = np.where(dist > sp, sp / np.maximum(dist, 1e-12), 1.0)
-    old = pos.copy()
-    world.pos = np.where(mv[:, :, None], pos + d * scale[:, :, None], pos)
-    arrived = mv & walking & (dist <= sp)
-    _finish_walks(world, arrived)
-    return mv & walking & ~arrived, old, goal
+    sp = units.SPEED[world.kind[:, cols]]
+    scale = np.where(mv, np.minimum(sp / np.maximum(dist, 1e-12), 1.0), 0.0)
+    world.pos[:, cols] = pos + d * scale[:, :, None]
+    walking &= mv
+    arrived = walking & (dist <= sp)
+    still = np.zeros(world.alive.shape, dtype=bool)
+    still[:, cols] = walking & ~arrived
+    if arrived.any():
+        full = np.zeros(world.alive.shape, dtype=bool)
+        full[:, cols] = arrived
+        _finish_walks(world, full)
+    return still, pos, (cols, goal)
 
 
 def _finish_walks(world, arrived):
@@ -156,14 +184,17 @@ def _finish_walks(world, arrived):
     pop_orders(world, arrived & (cur != PATROL))
 
 
-def _separate(world, dist, diff):
+def _separate(world):
     """Push overlapping ground units apart (half the overlap each)."""
-    kind = world.kind
-    col = world.alive & units.COLLIDES[kind]
-    r = units.RADIUS[kind]
-    overlap = r[:, :, None] + r[:, None, :] - dist
-    n, u = col.shape
-    pair = col[:, :, None] & col[:, None, :] & (overlap > 0) & ~np.eye(u, dtype=bool)[None]
+    col = world.alive & units.COLLIDES[world.kind]
+    cols = np.nonzero(col.any(axis=0))[0]  # compact to the slots that can collide
+    if cols.size < 2:
+        return
+    col = col[:, cols]
+    pos = world.pos[:, cols]
+    diff, dist, edge = _pairwise(pos, world.kind[:, cols])
+    u = cols.size
+    pair = col[:, :, None] & col[:, None, :] & (edge < 0) & ~np.eye(u, dtype=bool)[None]
     if not pair.any():
         return
     # Direction from i to j; coincident units separate along x by slot order.
@@ -171,8 +202,8 @@ def _separate(world, dist, diff):
     idx = np.arange(u)
     fallback = np.sign(idx[None, :] - idx[:, None])[None, :, :, None] * np.array([1.0, 0.0])
     direction = np.where(dist[..., None] > 1e-9, diff / safe, fallback)
-    push = (direction * (np.where(pair, overlap, 0.0) / 2)[..., None]).sum(axis=2)
-    world.pos -= push
+    push = (direction * (np.where(pair, -edge, 0.0) / 2)[..., None]).sum(axis=2)
+    world.pos[:, cols] = pos - push
 
 
 def _pairwise(pos, kind):
@@ -182,25 +213,47 @@ def _pairwise(pos, kind):
     return diff, dist, dist - r[:, :, None] - r[:, None, :]
 
 
+def is_static(world, running):
+    """True when no running world can change without an action: no orders, no combat."""
+    return not world.map.has_combat and not (world.okind[running, :, 0] != IDLE).any()
+
+
 def advance_loop(world, running):
     """Advance the worlds in ``running`` (bool (n_worlds,)) by one game loop."""
     m = world.map
-    _validate_attack_orders(world)
-    tgt = np.full(world.alive.shape, -1, dtype=np.int64)
-    in_range = np.zeros(world.alive.shape, dtype=bool)
-    if m.has_combat:
-        _, dist, edge = _pairwise(world.pos, world.kind)
-        tgt, in_range = _combat(world, running, dist, edge)
+    cur = world.okind[:, :, 0]
+    # Combat runs on maps with enemies, and anywhere a unit was ordered to attack one (a marine
+    # can shoot the other marine on CollectMineralShards).
+    fighting = m.has_combat or (cur == ATTACK_UNIT).any()
+    if fighting:
+        _validate_attack_orders(world)
+        # Alive units sit in the lowest slots (a new unit takes the first free one): fight on
+        # the slots up to the last alive one only.
+        n, u = world.alive.shape
+        hi = int(np.nonzero(world.alive.any(axis=0))[0].max(initial=-1)) + 1
+        view = _SlotView(world, hi)
+        _, dist, edge = _pairwise(view.pos, view.kind)
+        t, r = _combat(view, running, dist, edge)
+        tgt = np.full((n, u), -1, dtype=np.int64)
+        in_range = np.zeros((n, u), dtype=bool)
+        tgt[:, :hi], in_range[:, :hi] = t, r
+    else:
+        tgt = in_range = None
     walking, old, goal = _move(world, running, tgt, in_range)
+    if walking is None and not fighting:
+        return  # nothing moved
     if m.collisions:
-        diff, dist, _ = _pairwise(world.pos, world.kind)
-        _separate(world, dist, diff)
-        if old is not None and walking.any():
-            moved = np.linalg.norm(world.pos - old, axis=2)
-            near = np.linalg.norm(goal - world.pos, axis=2) < BLOCKED_RADIUS
-            _finish_walks(world, walking & near & (moved < 0.5 * units.SPEED[world.kind]))
+        _separate(world)
+        if walking is not None and walking.any():
+            cols, goal = goal
+            moved = np.linalg.norm(world.pos[:, cols] - old, axis=2)
+            near = np.linalg.norm(goal - world.pos[:, cols], axis=2) < BLOCKED_RADIUS
+            blocked = np.zeros(world.alive.shape, dtype=bool)
+            blocked[:, cols] = near & (moved < 0.5 * units.SPEED[world.kind[:, cols]])
+            _finish_walks(world, walking & blocked)
     camera.clamp_to_playable(world.pos, units.RADIUS[world.kind])
-    _deaths(world)
+    if fighting:
+        _deaths(world)
 
 
 def _deaths(world):
@@ -248,8 +301,8 @@ def _attack_units_under(world, att, point, sel):
     cand = np.where(ok, d, np.inf)
     tgt = np.argmin(cand, axis=1)
     hit = att & np.isfinite(cand[np.arange(len(tgt)), tgt])
-    m = sel & hit[:, None]
-    if m.any():
+    m = sel & hit[:, None] & (np.arange(world.alive.shape[1])[None, :] != tgt[:, None])
+    if m.any():  # (a unit does not attack itself)
         world.okind[m, 0] = ATTACK_UNIT
         t = np.broadcast_to(tgt[:, None], world.alive.shape)
         world.otgt[m, 0] = t[m]

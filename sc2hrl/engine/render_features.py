@@ -13,6 +13,8 @@ import numpy as np
 from sc2hrl.engine import camera, units
 
 DRAW_ORDER = (units.BEACON, units.SHARD, units.ROACH, units.MARINE)
+_RANK = np.zeros(len(units.UNITS), dtype=np.int64)
+_RANK[list(DRAW_ORDER)] = np.arange(len(DRAW_ORDER))
 _OWNER = np.zeros(5, dtype=np.int32)
 for _rel, _owner in units.OWNER.items():
     _OWNER[_rel] = _owner
@@ -42,26 +44,24 @@ def rasterize(world, size, worlds=None, minimap=False):
         def to_px(x, y):
             return camera.world_to_screen(x, y, size)
     alive = world.alive if worlds is None else world.alive & worlds[:, None]
-    out = []
-    for k in DRAW_ORDER:
-        wi, ui = np.nonzero(alive & (world.kind == k))
-        if wi.size == 0:
-            continue
-        cx, cy = to_px(world.pos[wi, ui, 0], world.pos[wi, ui, 1])
-        r = units.RADIUS[k] * scale
-        dx, dy = _offsets(round(r, 6))
-        bx, by = np.floor(cx).astype(np.int64), np.floor(cy).astype(np.int64)
-        px = bx[:, None] + dx[None, :]
-        py = by[:, None] + dy[None, :]
-        inside = (px + 0.5 - cx[:, None]) ** 2 + (py + 0.5 - cy[:, None]) ** 2 <= r * r
-        inside |= (dx == 0)[None, :] & (dy == 0)[None, :]
-        inside &= (px >= 0) & (px < size) & (py >= 0) & (py < size)
-        n = inside.sum(axis=1)
-        out.append((np.repeat(wi, n), np.repeat(ui, n), py[inside], px[inside]))
-    if not out:
+    wi, ui = np.nonzero(alive)
+    if wi.size == 0:
         e = np.zeros(0, dtype=np.int64)
         return e, e, e, e
-    return tuple(np.concatenate(parts) for parts in zip(*out))
+    kind = world.kind[wi, ui]
+    order = np.argsort(_RANK[kind], kind="stable")
+    wi, ui, kind = wi[order], ui[order], kind[order]
+    cx, cy = to_px(world.pos[wi, ui, 0], world.pos[wi, ui, 1])
+    r = units.RADIUS[kind] * scale
+    dx, dy = _offsets(round(float(r.max()), 6))  # one stencil, big enough for every unit
+    bx, by = np.floor(cx).astype(np.int64), np.floor(cy).astype(np.int64)
+    px = bx[:, None] + dx[None, :]
+    py = by[:, None] + dy[None, :]
+    inside = (px + 0.5 - cx[:, None]) ** 2 + (py + 0.5 - cy[:, None]) ** 2 <= (r * r)[:, None]
+    inside |= ((dx == 0) & (dy == 0))[None, :]
+    inside &= (px >= 0) & (px < size) & (py >= 0) & (py < size)
+    n = inside.sum(axis=1)
+    return np.repeat(wi, n), np.repeat(ui, n), py[inside], px[inside]
 
 
 def player_relative_screens(world, size):

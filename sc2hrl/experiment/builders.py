@@ -21,6 +21,14 @@ def _value(option: Any) -> str:
     return str(getattr(option, "value", option))
 
 
+def set_threads(num_threads: int) -> None:
+    """``torch.set_num_threads`` (0 keeps torch's default)."""
+    if num_threads < 0:
+        raise ValueError(f"num_threads must be >= 0, got {num_threads}")
+    if num_threads > 0:
+        torch.set_num_threads(num_threads)
+
+
 def seed_everything(seed: int) -> None:
     """Seed python's, numpy's and torch's global generators."""
     random.seed(seed)

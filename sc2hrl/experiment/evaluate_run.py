@@ -8,7 +8,7 @@ from omegaconf import DictConfig
 from tqdm.auto import tqdm
 
 from sc2hrl.experiment import checkpoint as ckpt
-from sc2hrl.experiment.builders import build_agent, build_env, seed_everything
+from sc2hrl.experiment.builders import build_agent, build_env, seed_everything, set_threads
 from sc2hrl.experiment.evaluation import evaluate
 from sc2hrl.experiment.results import CsvLog, plot_histogram, plot_progression
 from sc2hrl.experiment.validate import ConfigError, resolve_device
@@ -36,6 +36,7 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     """Evaluate the selected checkpoints of a run; writes CSV and PNGs into ``out_dir`` and
     ``<run>/results``; returns one summary dict per checkpoint."""
     device = resolve_device(cfg.device)
+    set_threads(cfg.num_threads)
     seed_everything(cfg.seed)
     make_env = lambda: build_env(train_cfg)  # noqa: E731
     probe = make_env()

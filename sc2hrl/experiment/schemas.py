@@ -91,6 +91,7 @@ class TrainConfig:
     eval: EvalSection = field(default_factory=EvalSection)
     seed: int = 0  # seeds python, numpy, torch, the envs and the replay sampler
     device: str = "auto"  # auto (cuda when present), cpu, cuda, cuda:1, ...
+    num_threads: int = 1  # torch CPU threads; 1 is fastest for small nets beside a Python env loop; 0 = torch default
     resume: str | None = None  # a run directory to continue
 
 
@@ -102,6 +103,7 @@ class EvaluateConfig:
     num_envs: int = 16  # envs stepped together
     seed: int = 12345  # seed of the test episodes
     device: str = "auto"
+    num_threads: int = 1  # torch CPU threads; 0 = torch default
     reset_options: dict[str, Any] = field(default_factory=dict)
     progress: bool | None = None
 

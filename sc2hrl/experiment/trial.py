@@ -14,18 +14,24 @@ The job loads the study and the trial from the storage, with the pruner the swee
 study's user attributes (``sc2hrl:pruner``), so pruning decisions are taken against every trial in
 the storage, by whichever process runs the job. Outside a sweep :func:`report` is a no-op.
 
-Usage in the loop (after each periodic evaluation)::
+Usage in the loop::
 
     from sc2hrl.experiment import trial
-    if trial.report(mean_return, step):
+    if trial.report(mean_return, step):  # after each periodic evaluation
         ...  # final checkpoint, results files
         raise optuna.TrialPruned()
+    ...
+    if stop.requested:  # Ctrl-C/SIGTERM caught politely, final checkpoint written
+        trial.stop_requested(stop.signal_name)  # in a sweep: KeyboardInterrupt, the sweep stops
 """
 
 from __future__ import annotations
 
 import os
+import random
 import threading
+import time
+import warnings
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # optuna is imported lazily: a plain training run never pays for it
@@ -74,10 +80,25 @@ def open_storage(url: str, heartbeat_interval: int | None = None) -> Any:
             backend = optuna.storages.journal.JournalFileBackend(path)
             storage: Any = optuna.storages.JournalStorage(backend)
         else:
-            kwargs = {"connect_args": {"timeout": 60}} if url.startswith("sqlite") else {}
-            storage = optuna.storages.RDBStorage(url, engine_kwargs=kwargs, heartbeat_interval=heartbeat_interval)
+            storage = _rdb_storage(url, heartbeat_interval)
         _storages[url] = storage
         return storage
+
+
+def _rdb_storage(url: str, heartbeat_interval: int | None, attempts: int = 5) -> Any:
+    """Optuna's RDB storage; retried because processes that meet on an empty database race to
+    create its tables (PostgreSQL: a UniqueViolation on CREATE TYPE) and only one wins."""
+    import optuna
+    import sqlalchemy.exc
+
+    kwargs = {"connect_args": {"timeout": 60}} if url.startswith("sqlite") else {}
+    for attempt in range(attempts):
+        try:
+            return optuna.storages.RDBStorage(url, engine_kwargs=kwargs, heartbeat_interval=heartbeat_interval)
+        except sqlalchemy.exc.DBAPIError:
+            if attempt == attempts - 1:
+                raise
+            time.sleep(0.2 + random.random())
 
 
 def build_pruner(spec: dict | None) -> optuna.pruners.BasePruner:
@@ -134,5 +155,28 @@ def report(value: float, step: int) -> bool:
     handle = current()
     if handle is None:
         return False
-    handle.report(float(value), int(step))
+    import optuna
+
+    try:
+        handle.report(float(value), int(step))
+    except optuna.exceptions.UpdateFinishedTrialError:
+        # another sweep process failed this trial as stale (ours lost its heartbeat): train on
+        warnings.warn(f"Optuna trial {handle.number} was already finished by another process")
+        return False
     return bool(handle.should_prune())
+
+
+def active() -> bool:
+    """Whether this job runs as a trial of an Optuna sweep (cheap: reads the environment)."""
+    return _identity() is not None
+
+
+def stop_requested(signal_name: str = "SIGINT") -> None:
+    """Call when the loop stopped early on Ctrl-C/SIGTERM, after its final checkpoint.
+
+    In a sweep it raises KeyboardInterrupt, so that the sweeper records the trial as interrupted
+    (redone on rerun) and stops, instead of taking the partial run's return as the trial's value.
+    Outside a sweep it does nothing.
+    """
+    if active():
+        raise KeyboardInterrupt(f"{signal_name} during Optuna trial {os.environ[ENV_TRIAL]}")

@@ -14,6 +14,7 @@ class MinigameMap:
       has_combat: whether the combat step is needed.
       collisions: whether separation is needed (more than one ground unit).
       episode_loops: the map's episode timer (120 game seconds = 1920 loops).
+      can_end: whether :meth:`is_over` can end an episode before the timer.
     """
 
     name = "base"
@@ -21,6 +22,7 @@ class MinigameMap:
     has_combat = False
     collisions = False
     episode_loops = 1920
+    can_end = False  # whether is_over can end an episode before the timer
 
     def alloc_state(self, n_worlds):
         """Per-world map state (a dict of arrays) kept in ``world.map_state``."""

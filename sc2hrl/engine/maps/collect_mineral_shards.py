@@ -37,11 +37,15 @@ def pick_up(world, running):
     """Marines touching shards pick them up: returns the pickups per world (n_worlds,)."""
     marine = world.alive & (world.kind == units.MARINE) & (world.alliance == units.SELF)
     shard = world.alive & (world.kind == units.SHARD)
-    d = np.linalg.norm(world.pos[:, :, None, :] - world.pos[:, None, :, :], axis=3)
-    touch = marine[:, :, None] & shard[:, None, :] & (d <= PICKUP) & running[:, None, None]
+    mc, sc = np.nonzero(marine.any(axis=0))[0], np.nonzero(shard.any(axis=0))[0]
+    if mc.size == 0 or sc.size == 0:
+        return np.zeros(world.n_worlds, dtype=np.int64)
+    d = world.pos[:, mc, None, :] - world.pos[:, None, sc, :]
+    d = (d * d).sum(axis=3)
+    touch = marine[:, mc, None] & shard[:, None, sc] & (d <= PICKUP * PICKUP) & running[:, None, None]
     taken = touch.any(axis=1)
     if taken.any():
-        world.alive[taken] = False
+        world.alive[:, sc] &= ~taken
     return taken.sum(axis=1)
 
 

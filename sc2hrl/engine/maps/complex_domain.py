@@ -50,6 +50,7 @@ class ComplexDomain(MinigameMap):
     name = "ComplexDomain"
     max_units = N_MARINES + 1 + N_SHARDS + len(ROACH_OFFSETS)
     has_combat = True
+    can_end = True
     collisions = True
 
     def alloc_state(self, n_worlds):

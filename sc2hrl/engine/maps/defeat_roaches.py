@@ -61,6 +61,7 @@ class DefeatRoaches(MinigameMap):
     name = "DefeatRoaches"
     max_units = MAX_MARINES + len(ROACH_OFFSETS)
     has_combat = True
+    can_end = True
     collisions = True
 
     def spawn(self, world, w):

@@ -3,7 +3,8 @@
 It "trains" for ``steps`` steps, reports a value after each one through ``trial.report`` (like the
 training loop's periodic evaluations), writes a results file, and returns the last value. Config
 lists of trial numbers make it misbehave on purpose: ``fail_on`` raises, ``nan_on`` returns NaN,
-``bad_on`` reports poor values (a pruning target).
+``bad_on`` reports poor values (a pruning target). Ctrl-C is caught like the training loop does
+(sc2hrl.experiment.interrupt.StopRequest) and handed to ``trial.stop_requested``.
 """
 
 import math
@@ -17,6 +18,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from sc2hrl.experiment import trial
+from sc2hrl.experiment.interrupt import StopRequest
 
 
 @hydra.main(config_path="conf", config_name="config", version_base="1.3")
@@ -26,20 +28,29 @@ def main(cfg: DictConfig) -> float:
     out = Path(HydraConfig.get().runtime.output_dir) / "results"
     out.mkdir(parents=True, exist_ok=True)
     value, pruned = 0.0, False
-    for step in range(1, cfg.steps + 1):
-        time.sleep(cfg.sleep)
-        value = -((cfg.x - 0.3) ** 2) - (math.log10(cfg.y / 2.0)) ** 2 - 1.0 / step
-        if number in cfg.bad_on:
-            value -= 100.0
-        if trial.report(value, step):
-            pruned = True
-            break
-        if number in cfg.fail_on and step == 2:
-            raise RuntimeError(f"trial {number} fails on purpose")
-    (out / "done.txt").write_text(f"{number} {value} pruned={pruned}\n")
+    with StopRequest() as stop:  # like the training loop: Ctrl-C ends the run politely
+        for step in range(1, cfg.steps + 1):
+            if stop.requested:
+                break
+            time.sleep(cfg.sleep)
+            value = _step(cfg, number, step)
+            if trial.report(value, step):
+                pruned = True
+                break
+            if number in cfg.fail_on and step == 2:
+                raise RuntimeError(f"trial {number} fails on purpose")
+    (out / "done.txt").write_text(f"{number} {value} pruned={pruned} stopped={stop.requested} pid={os.getpid()}\n")
+    if stop.requested:
+        trial.stop_requested(stop.signal_name)
     if pruned:
         raise optuna.TrialPruned()
     return math.nan if number in cfg.nan_on else value
+
+
+def _step(cfg: DictConfig, number: int, step: int) -> float:
+    """The value reported after ``step``."""
+    value = -((cfg.x - 0.3) ** 2) - (math.log10(cfg.y / 2.0)) ** 2 - 1.0 / step
+    return value - 100.0 if number in cfg.bad_on else value
 
 
 if __name__ == "__main__":

@@ -1,0 +1,29 @@
+# @package _global_
+# The 2019 report's Pendulum run (its appendix): gamma 0.99, batch 128, lr 1e-4,
+# eps 0.95 -> 0.01 over 40000 steps, target every 5 episodes, save every 50, replay 2e6,
+# 3000 episodes, 50 test episodes every 300. Test the best model with
+#   python evaluate.py run=<run dir> checkpoint=best episodes=1000
+defaults:
+  - override /env: pendulum
+  - override /agent: dqn
+  - override /network: mlp
+  - override /optim: adam
+agent:
+  gamma: 0.99
+  batch_size: 128
+  eps_start: 0.95
+  eps_end: 0.01
+  eps_decay: 40000
+  target_update_period: 5
+  target_update_unit: episodes
+  replay_capacity: 2000000
+  double_dqn: false
+  loss: mse
+optim:
+  lr: 1.0e-4
+train:
+  episodes: 3000
+  model_save_period: 50
+eval:
+  every_episodes: 300
+  episodes: 50

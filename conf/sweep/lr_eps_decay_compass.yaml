@@ -1,0 +1,27 @@
+# @package _global_
+# lr x eps_decay for the compass agent on MoveToBeacon (the report: lr 2e-4, eps decay 80000,
+# ~21-22 beacons at best after 2000 episodes). Same sweeper settings as lr_eps_decay.yaml,
+# ranges centred on the report's values and a MoveToBeacon budget.
+#
+#   python train.py -m +sweep=lr_eps_decay_compass
+#   (equivalent: python train.py -m +sweep=lr_eps_decay env=move2beacon agent=compass, with the
+#    toy budget of lr_eps_decay.yaml unless you override train.episodes/eval.*)
+defaults:
+  - lr_eps_decay
+  - override /env: move2beacon
+  - override /agent: compass
+
+train:
+  episodes: 600
+eval:
+  every_episodes: 100
+  episodes: 10
+
+hydra:
+  sweeper:
+    n_trials: 20
+    pruner:
+      n_warmup_steps: 200
+    params:
+      optim.lr: tag(log, interval(2e-5, 2e-3))
+      agent.eps_decay: tag(log, interval(10000, 300000))

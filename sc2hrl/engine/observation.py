@@ -1,0 +1,160 @@
+"""pysc2 observations of one world, built directly with pysc2's named arrays.
+
+The result has exactly the keys, shapes and dtypes that ``features.Features.transform_obs``
+produces for the same agent interface format (without going through protobuf).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sc2hrl.engine import camera, units
+from sc2hrl.engine.actions import available_actions
+from sc2hrl.engine.render_features import unit_layers
+
+from sc2hrl import pysc2_compat  # noqa: F401  (before pysc2)
+from pysc2.lib import actions as sc_actions  # noqa: E402
+from pysc2.lib import features, named_array  # noqa: E402
+
+NamedDict, NamedNumpyArray = named_array.NamedDict, named_array.NamedNumpyArray
+N_SCREEN, N_MINIMAP = len(features.SCREEN_FEATURES), len(features.MINIMAP_FEATURES)
+N_FU = len(features.FeatureUnit)
+FU = features.FeatureUnit
+# Specific ability ids of orders (what the game reports in unit.orders) -> raw function ids.
+_ORDER_ABILITY = {1: 16, 2: 23, 3: 23, 4: 17, 5: 18}  # move, attack, attack, patrol, hold
+_ORDER_FUNC = np.array([0] + [sc_actions.RAW_ABILITY_ID_TO_FUNC_ID.get(_ORDER_ABILITY[k], 0)
+                              for k in range(1, 6)], dtype=np.int64)
+
+
+_TEMPLATES = {}
+
+
+def _named_zeros(shape, names, dtype=np.int32):
+    """A fresh zero NamedNumpyArray; copies a cached template (pysc2's constructor is slow)."""
+    key = (shape, tuple(map(str, names)) if isinstance(names, list) else str(names), dtype)
+    if key not in _TEMPLATES:
+        _TEMPLATES[key] = NamedNumpyArray(np.zeros(shape, dtype=dtype), names=names)
+    return _TEMPLATES[key].copy()
+
+
+def _unit_vec(world, w, slots):
+    k = world.kind[w, slots]
+    rows = np.zeros((len(slots), len(features.UnitLayer)), dtype=np.int32)
+    rows[:, 0] = units.GAME_TYPE[k]
+    rows[:, 1] = world.alliance[w, slots]
+    rows[:, 2] = world.hp[w, slots]
+    rows[:, 6] = 100
+    out = _named_zeros(rows.shape, [None, features.UnitLayer])
+    out.view(np.ndarray)[:] = rows
+    return out
+
+
+def feature_units(world, w, size):
+    """The ``feature_units`` array (n, 46) int64 of world ``w``, pysc2's columns."""
+    slots = np.nonzero(world.alive[w])[0]
+    k = world.kind[w, slots]
+    out = np.zeros((len(slots), N_FU), dtype=np.int64)
+    hp, hmax = world.hp[w, slots], units.HP_MAX[k]
+    px, py = camera.world_to_screen_px(world.pos[w, slots, 0], world.pos[w, slots, 1], size)
+    ok = world.okind[w, slots]
+    out[:, FU.unit_type] = units.GAME_TYPE[k]
+    out[:, FU.alliance] = world.alliance[w, slots]
+    out[:, FU.health] = hp
+    out[:, FU.build_progress] = 100
+    out[:, FU.health_ratio] = np.where(hmax > 0, hp / np.maximum(hmax, 1) * 255, 0)
+    out[:, FU.display_type] = 1
+    out[:, FU.owner] = [units.OWNER[a] for a in world.alliance[w, slots]]
+    out[:, FU.x], out[:, FU.y] = px, py
+    out[:, FU.radius] = units.RADIUS[k] * size / camera.CAMERA_WIDTH
+    out[:, FU.cloak] = 3
+    out[:, FU.is_selected] = world.selected[w, slots]
+    own = world.alliance[w, slots] == units.SELF
+    out[:, FU.weapon_cooldown] = np.where(own, np.ceil(world.cd[w, slots]), 0)
+    out[:, FU.order_length] = np.where(own, (ok != 0).sum(axis=1), 0)
+    for i, col in enumerate((FU.order_id_0, FU.order_id_1, FU.order_id_2, FU.order_id_3)):
+        out[:, col] = np.where(own, _ORDER_FUNC[ok[:, i]], 0)
+    out[:, FU.is_on_screen] = 1
+    return NamedNumpyArray(out, [None, FU], dtype=np.int64)
+
+
+def build(world, w, aif, map_name, last_actions=()):
+    """The observation NamedDict of world ``w`` for agent interface format ``aif``."""
+    empty = np.zeros((0, len(features.UnitLayer)), dtype=np.int32)
+    sel = np.nonzero(world.selected[w] & world.alive[w])[0]
+    army = np.nonzero(world.own_army()[w])[0]
+    food = int(units.FOOD[world.kind[w, army]].sum())
+    groups = np.zeros((10, 2), dtype=np.int32)
+    for g in np.nonzero(world.groups[w].any(axis=1))[0]:
+        members = np.nonzero(world.groups[w, g] & world.alive[w])[0]
+        groups[g] = (units.GAME_TYPE[world.kind[w, members[0]]], len(members))
+    score = _named_zeros((len(features.ScoreCumulative),), features.ScoreCumulative)
+    score[0] = world.score[w]
+    score[7] = world.collected_minerals[w]  # ScoreCumulative.collected_minerals
+    player = _named_zeros((len(features.Player),), features.Player)
+    player[:] = (1, world.collected_minerals[w], 0, food, 0, food, 0, 0, len(army), 0, 0)
+    out = NamedDict({
+        "action_result": np.zeros(0, dtype=np.int32),
+        "alerts": np.zeros(0, dtype=np.int32),
+        "build_queue": empty, "cargo": empty,
+        "cargo_slots_available": np.array([0], dtype=np.int32),
+        "control_groups": groups,
+        "game_loop": np.array([world.game_loop[w]], dtype=np.int32),
+        "last_actions": np.array(list(last_actions), dtype=np.int32),
+        "map_name": map_name,
+        "multi_select": _unit_vec(world, w, sel) if len(sel) > 1 else empty,
+        "single_select": _unit_vec(world, w, sel) if len(sel) == 1 else empty,
+        "player": player,
+        "production_queue": np.zeros((0, len(features.ProductionQueue)), dtype=np.int32),
+        "score_cumulative": score,
+        "score_by_category": _named_zeros(
+            (len(features.ScoreByCategory), len(features.ScoreCategories)),
+            [features.ScoreByCategory, features.ScoreCategories]),
+        "score_by_vital": _named_zeros((len(features.ScoreByVital), len(features.ScoreVitals)),
+                                       [features.ScoreByVital, features.ScoreVitals]),
+        "upgrades": np.zeros(0, dtype=np.int32),
+        "home_race_requested": np.array([0], dtype=np.int32),
+        "away_race_requested": np.array([0], dtype=np.int32),
+        "available_actions": np.array(available_actions(world, w), dtype=np.int32),
+    })
+    dims = aif.feature_dimensions
+    if dims:
+        s, m = int(dims.screen.x), int(dims.minimap.x)
+        screen = _named_zeros((N_SCREEN, s, s), [features.ScreenFeatures, None, None])
+        unit_layers(world, w, s, screen.view(np.ndarray), features.ScreenFeatures._fields)
+        out["feature_screen"] = screen
+        mini = _named_zeros((N_MINIMAP, m, m), [features.MinimapFeatures, None, None])
+        unit_layers(world, w, m, mini.view(np.ndarray), features.MinimapFeatures._fields, minimap=True)
+        mini[features.MinimapFeatures._fields.index("camera")] = _camera_layer(m)
+        out["feature_minimap"] = mini
+    if aif.rgb_dimensions:  # not rendered by the engine: zeros of the right shape
+        rs, rm = aif.rgb_dimensions.screen, aif.rgb_dimensions.minimap
+        out["rgb_screen"] = np.zeros((rs.y, rs.x, 3), dtype=np.int32)
+        out["rgb_minimap"] = np.zeros((rm.y, rm.x, 3), dtype=np.int32)
+    if aif.use_feature_units:
+        out["feature_units"] = feature_units(world, w, int(dims.screen.x))
+        out["feature_effects"] = np.zeros((0, len(features.EffectPos)), dtype=np.int32)
+    if aif.use_raw_units:
+        out["raw_units"] = np.zeros((0, N_FU), dtype=np.int64)
+        out["raw_effects"] = np.zeros((0, len(features.EffectPos)), dtype=np.int32)
+    if aif.use_feature_units or aif.use_raw_units:
+        out["radar"] = np.zeros((0, len(features.Radar)), dtype=np.int32)
+    if aif.use_unit_counts:
+        out["unit_counts"] = np.zeros((0, len(features.UnitCounts)), dtype=np.int32)
+    if aif.use_camera_position:
+        cx, cy = camera.world_to_minimap(*camera.CAMERA_CENTER, int(dims.minimap.x))
+        out["camera_position"] = np.array([int(cx), int(cy)], dtype=np.int32)
+        size = camera.CAMERA_WIDTH * int(dims.minimap.x) / camera.MAP_SIZE
+        out["camera_size"] = np.array([int(size), int(size)], dtype=np.int32)
+    return out
+
+
+_CAMERA = {}
+
+
+def _camera_layer(m):
+    if m not in _CAMERA:
+        x, y = camera.minimap_to_world(np.arange(m), np.arange(m), m)
+        h = camera.CAMERA_WIDTH / 2
+        cx, cy = camera.CAMERA_CENTER
+        _CAMERA[m] = ((np.abs(y[:, None] - cy) <= h) & (np.abs(x[None, :] - cx) <= h)).astype(np.int32)
+    return _CAMERA[m]

@@ -1,0 +1,37 @@
+"""Shared helpers: run the entry points in subprocesses into tmp_path."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import sc2hrl  # noqa: F401 - pysc2 workarounds first
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# Tiny budgets that still optimise: learning starts after 50 steps, well inside 8 episodes.
+TINY = ["train.episodes=8", "agent.learning_starts=50", "agent.batch_size=16", "train.model_save_period=4",
+        "agent.replay_capacity=2000", "train.progress=false"]
+
+
+def run_entry(script: str, *overrides: str, check: bool = True, timeout: int = 240,
+              env: dict | None = None) -> subprocess.CompletedProcess:
+    """Run ``python <script> <overrides>`` from the repo root; fail with its output if it fails."""
+    full_env = {**os.environ, "HYDRA_FULL_ERROR": "0", **(env or {})}
+    proc = subprocess.run([sys.executable, str(ROOT / script), *overrides], cwd=ROOT, capture_output=True,
+                          text=True, timeout=timeout, env=full_env)
+    if check and proc.returncode != 0:
+        pytest.fail(f"{script} {' '.join(overrides)} exited {proc.returncode}\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+@pytest.fixture
+def tiny_run(tmp_path) -> Path:
+    """A finished tiny CartPole training run directory."""
+    run = tmp_path / "run"
+    run_entry("train.py", *TINY, "eval.every_episodes=4", "eval.episodes=2", f"hydra.run.dir={run}")
+    return run

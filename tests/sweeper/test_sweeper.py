@@ -1,0 +1,88 @@
+"""End-to-end sweeps of the tiny app: results, resume, pruning, failures, Ctrl-C."""
+
+import signal
+import subprocess
+import time
+
+import yaml
+
+from sweeper_helpers import app_command, load_study, run_app, states, sweep_env
+
+
+def sqlite(path) -> str:
+    return f"sqlite:///{path / 'optuna.db'}"
+
+
+def test_sweep_writes_study_and_results(tmp_path):
+    sweep = tmp_path / "sweep"
+    run_app(sweep, "hydra.sweeper.plots=true", "hydra.sweeper.tensorboard=true")
+    study = load_study(sqlite(sweep))
+    assert states(study) == {n: "COMPLETE" for n in range(4)}
+    for t in study.trials:  # each trial ran with its own sampled parameters in its own run dir
+        assert (sweep / str(t.number) / "results" / "done.txt").read_text().startswith(f"{t.number} ")
+        cfg = yaml.safe_load((sweep / str(t.number) / ".hydra" / "config.yaml").read_text())
+        assert cfg["x"] == t.params["x"] and cfg["y"] == t.params["y"]
+        assert 0 <= t.params["x"] <= 1 and 0.1 <= t.params["y"] <= 10
+    results = yaml.safe_load((sweep / "optimization_results.yaml").read_text())
+    assert results["best_value"] == study.best_value and results["best_params"] == study.best_params
+    assert len((sweep / "trials.csv").read_text().splitlines()) == 5
+    assert {p.name for p in (sweep / "plots").iterdir()} == {
+        "optimization_history.png", "param_importances.png", "contour.png"}
+    assert sorted(p.name for p in (sweep / "tb").glob("trial_*")) == [f"trial_{n:04d}" for n in range(4)]
+
+
+def test_rerun_resumes_with_missing_trials_only(tmp_path):
+    sweep = tmp_path / "sweep"
+    run_app(sweep, "hydra.sweeper.n_trials=2")
+    first = {t.number: t.params for t in load_study(sqlite(sweep)).trials}
+    run_app(sweep, "hydra.sweeper.n_trials=5")
+    study = load_study(sqlite(sweep))
+    assert states(study) == {n: "COMPLETE" for n in range(5)}
+    assert {n: study.trials[n].params for n in first} == first
+    new = [tuple(t.params.values()) for t in study.trials]
+    assert len(set(new)) == 5  # the joining process does not repeat the creator's random draws
+    run_app(sweep, "hydra.sweeper.n_trials=5")  # nothing left to do
+    assert len(load_study(sqlite(sweep)).trials) == 5
+
+
+def test_pruned_trial_is_recorded_and_its_run_dir_complete(tmp_path):
+    sweep = tmp_path / "sweep"
+    run_app(sweep, "hydra.sweeper.n_trials=2", "hydra/sweeper/pruner=median",
+            "hydra.sweeper.pruner.n_startup_trials=1", "bad_on=[1]")
+    study = load_study(sqlite(sweep))
+    assert states(study) == {0: "COMPLETE", 1: "PRUNED"}
+    assert study.trials[1].intermediate_values == {1: study.trials[1].value}  # stopped at step 1
+    assert "pruned=True" in (sweep / "1" / "results" / "done.txt").read_text()
+
+
+def test_failing_trials_do_not_stop_the_sweep(tmp_path):
+    sweep = tmp_path / "sweep"
+    proc = run_app(sweep, "fail_on=[1]", "nan_on=[2]")
+    study = load_study(sqlite(sweep))
+    assert states(study) == {0: "COMPLETE", 1: "FAIL", 2: "FAIL", 3: "COMPLETE"}
+    assert "RuntimeError: trial 1 fails on purpose" in study.trials[1].user_attrs["fail_reason"]
+    assert "nan" in study.trials[2].user_attrs["fail_reason"]
+    assert "Trial 1 failed" in proc.stderr + proc.stdout
+    run_app(sweep)  # failed trials are spent: a rerun does not redo them
+    assert len(load_study(sqlite(sweep)).trials) == 4
+
+
+def test_ctrl_c_keeps_finished_trials_and_rerun_redoes_the_interrupted(tmp_path):
+    sweep = tmp_path / "sweep"
+    cmd = app_command(sweep, "hydra.sweeper.n_trials=3", "sleep=0.5")
+    proc = subprocess.Popen(cmd, cwd=tmp_path, env=sweep_env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 60
+    while not (sweep / "1").exists() and time.time() < deadline:  # trial 1 has started
+        time.sleep(0.05)
+    time.sleep(0.3)
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=60)
+    assert proc.returncode == 130, out
+    study = load_study(sqlite(sweep))
+    assert states(study) == {0: "COMPLETE", 1: "FAIL"}
+    assert study.trials[1].user_attrs["discarded"].startswith("interrupted")
+    assert "stopped=True" in (sweep / "1" / "results" / "done.txt").read_text()  # ended politely
+    assert (sweep / "optimization_results.yaml").exists()
+    run_app(sweep, "hydra.sweeper.n_trials=3")
+    assert [s for s in states(load_study(sqlite(sweep))).values()].count("COMPLETE") == 3

@@ -1,0 +1,104 @@
+import numpy as np
+import pytest
+import torch
+
+from sc2hrl.agents.dqn import DQNAgent
+from sc2hrl.experiment import checkpoint as ckpt
+from sc2hrl.learning import DQNPolicy, ExponentialEpsilon, ReplayBuffer
+from sc2hrl.networks import MLP
+
+
+def make_agent(**kw):
+    torch.manual_seed(0)
+    policy = DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p, lr=1e-3),
+                       ReplayBuffer(100, (3,), seed=0))
+    defaults = dict(batch_size=4, learning_starts=5, target_update_period=2, seed=0)
+    return DQNAgent(policy, 2, ExponentialEpsilon(1.0, 0.0, 1e9), **{**defaults, **kw})
+
+
+def feed(agent, n, terminated=False):
+    for _ in range(n):
+        agent.observe(np.ones(3), 1, 1.0, np.ones(3), terminated)
+
+
+def test_updates_start_after_learning_starts_and_follow_frequency():
+    agent = make_agent(learning_starts=5, train_frequency=2, gradient_steps=3)
+    feed(agent, 4)
+    assert agent.policy.updates == 0
+    feed(agent, 6)  # steps 5..10: updates at 6, 8, 10, three gradient steps each
+    assert agent.steps == 10 and agent.policy.updates == 9
+    loss, q = agent.pop_stats()
+    assert np.isfinite(loss) and np.isfinite(q)
+    assert np.isnan(agent.pop_stats()[0])  # stats were reset
+
+
+def test_target_update_every_n_episodes():
+    agent = make_agent(learning_starts=1)
+    feed(agent, 20)
+    assert not torch.equal(agent.policy.network.net[1].weight, agent.policy.target.net[1].weight)
+    agent.end_episode()
+    assert not torch.equal(agent.policy.network.net[1].weight, agent.policy.target.net[1].weight)
+    agent.end_episode()  # second episode: period 2
+    assert torch.equal(agent.policy.network.net[1].weight, agent.policy.target.net[1].weight)
+
+
+def test_target_update_every_n_steps():
+    agent = make_agent(learning_starts=1, target_update_unit="steps", target_update_period=3)
+    feed(agent, 3)
+    assert torch.equal(agent.policy.network.net[1].weight, agent.policy.target.net[1].weight)
+    feed(agent, 1)
+    assert not torch.equal(agent.policy.network.net[1].weight, agent.policy.target.net[1].weight)
+
+
+def test_epsilon_one_is_uniform_and_test_mode_is_greedy_without_updates():
+    agent = make_agent()
+    actions = [agent.act(np.zeros(3)) for _ in range(400)]
+    assert 150 < sum(actions) < 250  # eps = 1: uniform over 2 actions
+    agent.eval()
+    greedy = agent.greedy(np.zeros((1, 3)))[0]
+    assert all(agent.act(np.zeros(3)) == greedy for _ in range(20))
+    feed(agent, 10)
+    agent.end_episode()
+    assert agent.steps == 0 and agent.episodes == 0 and len(agent.policy.replay) == 0
+    assert agent.current_epsilon == 0.0
+
+
+def test_supervised_episodes_use_expert():
+    calls = []
+    agent = make_agent(expert=lambda obs, info: calls.append(1) or 1, supervised_episodes=1)
+    assert all(agent.act(np.zeros(3)) == 1 for _ in range(30)) and len(calls) == 30
+    agent.end_episode()
+    assert not agent.supervised
+    with pytest.raises(ValueError, match="expert"):
+        make_agent(supervised_episodes=2)
+
+
+def test_checkpoint_round_trip_gives_identical_predictions(tmp_path):
+    agent = make_agent(learning_starts=1)
+    feed(agent, 30)
+    agent.end_episode()
+    ckpt.save_atomic({"agent": agent.get_state(with_replay=True)}, tmp_path / "c.pt")
+    assert not (tmp_path / "c.pt.tmp").exists()
+    other = make_agent(learning_starts=1)
+    other.set_state(ckpt.load(tmp_path / "c.pt")["agent"])
+    x = torch.randn(16, 3)
+    assert torch.equal(agent.policy(x), other.policy(x))
+    assert torch.equal(agent.policy.target(x), other.policy.target(x))
+    assert (other.steps, other.episodes, len(other.policy.replay)) == (30, 1, 30)
+    assert agent.act(np.zeros(3)) == other.act(np.zeros(3))  # same exploration rng
+    # the optimiser state came along: one more identical step gives identical weights
+    feed(agent, 1)
+    feed(other, 1)
+    assert torch.equal(agent.policy(x), other.policy(x))
+
+
+def test_checkpoint_errors(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        ckpt.load(tmp_path / "missing.pt")
+    (tmp_path / "bad.pt").write_bytes(b"not a checkpoint")
+    with pytest.raises(ValueError, match="cannot read"):
+        ckpt.load(tmp_path / "bad.pt")
+    for ep in (10, 20, 30):
+        ckpt.save_atomic({}, tmp_path / f"ep_{ep:06d}.pt")
+    ckpt.prune(tmp_path, keep=2)
+    assert [e for e, _ in ckpt.periodic(tmp_path)] == [20, 30]

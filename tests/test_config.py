@@ -1,0 +1,106 @@
+"""Compose and instantiate every option of every group and every experiment file."""
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
+
+from sc2hrl.experiment.builders import build_agent, build_env
+from sc2hrl.experiment.schemas import register_configs
+from sc2hrl.experiment.validate import ConfigError, validate_train
+from tests.conftest import ROOT, run_entry
+
+CONF = ROOT / "conf"
+GROUPS = ["env", "agent", "network", "optim", "action_space", "reward"]
+register_configs()
+
+
+def options(group):
+    return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
+
+
+def compose_train(*overrides):
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose("train", overrides=list(overrides))
+
+
+def test_every_group_has_options():
+    for group in GROUPS:
+        assert options(group), group
+
+
+def _compatible(group, option):
+    """Screen networks need screen envs: pair each network with an env it accepts."""
+    if group == "network" and option in ("report_conv",):
+        return False
+    return True
+
+
+@pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in options(g)])
+def test_compose_and_instantiate_each_option(group, option):
+    cfg = compose_train(f"{group}={option}")
+    assert OmegaConf.is_struct(cfg)
+    validate_train(cfg)
+    if group == "network" and not _compatible(group, option):
+        net = instantiate(cfg.network, in_shape=[1, 64, 64], n_actions=4)
+        assert net(torch.zeros(1, 1, 64, 64)).shape == (1, 4)
+        return
+    env = build_env(cfg)
+    agent = build_agent(cfg, env, torch.device("cpu"))
+    obs, _ = env.reset(seed=0)
+    assert 0 <= agent.act(obs) < env.action_space.n
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in (CONF / "experiment").glob("*.yaml")))
+def test_experiment_files_compose_and_build(name):
+    cfg = compose_train(f"experiment={name}")
+    validate_train(cfg)
+    env = build_env(cfg)
+    build_agent(cfg, env, torch.device("cpu"))
+
+
+def test_struct_mode_rejects_unknown_key():
+    from hydra.errors import ConfigCompositionException
+
+    with pytest.raises(ConfigCompositionException):
+        compose_train("optim.lrr=1")
+    with pytest.raises(ConfigCompositionException):
+        compose_train("agent.eps_decayy=3")
+
+
+def test_schema_rejects_wrong_type():
+    from hydra.errors import ConfigCompositionException
+
+    with pytest.raises(ConfigCompositionException):
+        compose_train("agent.batch_size=lots")
+    with pytest.raises(ConfigCompositionException):
+        compose_train("agent.loss=l3")
+
+
+@pytest.mark.parametrize("override,key", [
+    ("optim.lr=-1e-4", "optim.lr"),
+    ("agent.eps_end=0.99", "agent.eps_end"),
+    ("agent.batch_size=5000", "agent.batch_size"),
+    ("agent.gamma=1.5", "agent.gamma"),
+    ("train.episodes=0", "train.episodes"),
+])
+def test_semantic_errors_name_the_key(override, key):
+    cfg = compose_train(override, "agent.replay_capacity=1000")
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+        validate_train(cfg)
+
+
+@pytest.mark.parametrize("overrides,expect", [
+    (["optim.lrr=1"], "lrr"),
+    (["env=nonsense"], "nonsense"),
+    (["optim.lr=-1"], "error: optim.lr must be > 0"),
+    (["agent.batch_size=64", "agent.replay_capacity=32"], "error: agent.batch_size (64) must not exceed"),
+])
+def test_cli_fails_before_any_work(tmp_path, overrides, expect):
+    proc = run_entry("train.py", *overrides, f"hydra.run.dir={tmp_path / 'run'}", check=False, timeout=120)
+    assert proc.returncode != 0
+    assert expect in proc.stderr
+    assert not (tmp_path / "run" / "checkpoints").exists()
+    if expect.startswith("error:"):  # our own checks: one line, no traceback
+        assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1

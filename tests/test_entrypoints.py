@@ -1,0 +1,104 @@
+"""Smoke, resume, determinism, interrupt and sweep tests of train.py / evaluate.py."""
+
+import csv
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from sc2hrl.experiment import checkpoint as ckpt
+from tests.conftest import ROOT, TINY, run_entry
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_train_smoke_really_optimises(tiny_run):
+    state = ckpt.load(tiny_run / "checkpoints" / "latest.pt")
+    assert state["agent"]["policy"]["updates"] > 0
+    assert state["agent"]["episodes"] == 8
+    for name in (".hydra/config.yaml", "checkpoints/ep_000004.pt", "checkpoints/ep_000008.pt",
+                 "checkpoints/best.pt", "results/episodes.csv", "results/train_evaluations.csv",
+                 "results/training.png"):
+        assert (tiny_run / name).is_file(), name
+    assert list((tiny_run / "tb").glob("events.out.tfevents.*"))
+    episodes = rows(tiny_run / "results" / "episodes.csv")
+    assert len(episodes) == 8 and {"return", "length", "epsilon", "loss", "wall_time"} <= set(episodes[0])
+    assert any(r["loss"] not in ("", "nan") for r in episodes)
+    assert len(rows(tiny_run / "results" / "train_evaluations.csv")) == 2
+
+
+def test_evaluate_smoke(tiny_run, tmp_path):
+    proc = run_entry("evaluate.py", f"run={tiny_run}", "episodes=3", "checkpoint=all", "num_envs=2",
+                     f"hydra.run.dir={tmp_path / 'eval'}")
+    results = tiny_run / "results"
+    for name in ("evaluations.csv", "progression.png", "reward_histogram.png"):
+        assert (results / name).is_file() and (tmp_path / "eval" / name).is_file()
+    evals = rows(results / "evaluations.csv")
+    assert {r["checkpoint"] for r in evals} == {"ep_000004.pt", "ep_000008.pt"}  # latest == ep 8, not repeated
+    assert len(evals) == 6
+    assert "ep_000008.pt" in proc.stdout
+    best = run_entry("evaluate.py", f"run={tiny_run}", "episodes=2", "checkpoint=best",
+                     f"hydra.run.dir={tmp_path / 'eval2'}")
+    assert "best.pt" in best.stdout
+
+
+@pytest.mark.parametrize("run", ["does/not/exist", "."])
+def test_evaluate_bad_run_dir_is_one_line(tmp_path, run):
+    proc = run_entry("evaluate.py", f"run={run}", f"hydra.run.dir={tmp_path / 'e'}", check=False)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().startswith("error: run:") and "Traceback" not in proc.stderr
+
+
+def test_resume_continues_exactly(tmp_path):
+    common = [*TINY, "train.save_replay=true", "seed=3"]
+    straight = tmp_path / "straight"
+    run_entry("train.py", *common, f"hydra.run.dir={straight}")
+    split = tmp_path / "split"
+    run_entry("train.py", *common, "train.episodes=4", f"hydra.run.dir={split}")
+    run_entry("train.py", f"resume={split}", "train.episodes=8", f"hydra.run.dir={tmp_path / 'resume_log'}")
+    a, b = rows(straight / "results" / "episodes.csv"), rows(split / "results" / "episodes.csv")
+    assert [r["episode"] for r in b] == [str(i) for i in range(1, 9)]
+    assert [(r["return"], r["loss"]) for r in a] == [(r["return"], r["loss"]) for r in b]
+    assert ckpt.load(split / "checkpoints" / "latest.pt")["agent"]["episodes"] == 8
+
+
+def test_same_seed_same_losses_and_returns(tmp_path):
+    for name in ("a", "b"):
+        run_entry("train.py", *TINY, "seed=11", f"hydra.run.dir={tmp_path / name}")
+    a, b = rows(tmp_path / "a" / "results" / "episodes.csv"), rows(tmp_path / "b" / "results" / "episodes.csv")
+    assert [(r["return"], r["loss"], r["mean_q"]) for r in a] == [(r["return"], r["loss"], r["mean_q"]) for r in b]
+    run_entry("train.py", *TINY, "seed=12", f"hydra.run.dir={tmp_path / 'c'}")
+    c = rows(tmp_path / "c" / "results" / "episodes.csv")
+    assert [r["loss"] for r in a] != [r["loss"] for r in c]
+
+
+@pytest.mark.slow
+def test_sigint_exits_cleanly_with_a_checkpoint(tmp_path):
+    run = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, str(ROOT / "train.py"), "train.episodes=100000",
+                             "agent.learning_starts=50", "train.progress=false", f"hydra.run.dir={run}"],
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    csv_path = run / "results" / "episodes.csv"
+    deadline = time.time() + 120
+    while time.time() < deadline and not (csv_path.exists() and len(csv_path.read_text().splitlines()) > 5):
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, err
+    assert "Traceback" not in err and "SIGINT: stopping" in err
+    state = ckpt.load(run / "checkpoints" / "latest.pt")
+    assert state["agent"]["episodes"] >= 5 and state["agent"]["steps"] > 50
+
+
+def test_basic_multirun_sweep(tmp_path):
+    sweep = tmp_path / "sweep"
+    run_entry("train.py", "-m", "optim.lr=1e-4,2e-4", *TINY, f"hydra.sweep.dir={sweep}")
+    for job, lr in (("0", 1e-4), ("1", 2e-4)):
+        assert (sweep / job / "checkpoints" / "latest.pt").is_file()
+        assert (sweep / job / "results" / "episodes.csv").is_file()
+        assert f"lr: {lr}" in (sweep / job / ".hydra" / "config.yaml").read_text()

@@ -1,0 +1,123 @@
+import math
+
+import numpy as np
+import pytest
+import torch
+from torch import nn
+
+from sc2hrl.learning import DQNPolicy, ExponentialEpsilon, ReplayBuffer
+from sc2hrl.networks import MLP, ReportConvNet
+
+
+def test_epsilon_known_values():
+    eps = ExponentialEpsilon(start=0.95, end=0.05, decay=80000)
+    assert eps(0) == pytest.approx(0.95)
+    assert eps(80000) == pytest.approx(0.05 + 0.9 * math.exp(-1))
+    assert eps(10**9) == pytest.approx(0.05)
+    with pytest.raises(ValueError, match="eps_end"):
+        ExponentialEpsilon(start=0.1, end=0.5)
+
+
+def test_replay_wraps_around_and_keeps_dtype():
+    buf = ReplayBuffer(4, (2, 3), obs_dtype="uint8", seed=0)
+    assert buf.obs.dtype == torch.uint8 and buf.nbytes() == 4 * 6 * 2 + 4 * (8 + 4 + 4 + 4)
+    for i in range(6):
+        buf.add(np.full((2, 3), i), action=i % 3, reward=float(i), next_obs=np.full((2, 3), i + 1), terminated=i == 5)
+    assert len(buf) == 4 and buf.pos == 2
+    assert sorted(buf.reward.tolist()) == [2.0, 3.0, 4.0, 5.0]  # 0 and 1 overwritten
+    assert buf.obs[0, 0, 0].item() == 4 and buf.next_obs[1, 0, 0].item() == 6
+    batch = buf.sample(32)
+    assert batch.obs.dtype == torch.float32 and batch.obs.shape == (32, 2, 3)
+    # every sampled transition is consistent: next frame = frame + 1, reward = frame
+    assert torch.equal(batch.next_obs[:, 0, 0], batch.obs[:, 0, 0] + 1)
+    assert torch.equal(batch.reward, batch.obs[:, 0, 0])
+
+
+def test_replay_state_round_trip():
+    a = ReplayBuffer(8, (3,), seed=1)
+    for i in range(5):
+        a.add(np.ones(3) * i, 1, 0.5, np.ones(3), False, k=2)
+    b = ReplayBuffer(8, (3,), seed=99)
+    b.load_state_dict(a.state_dict())
+    assert len(b) == 5 and b.pos == 5
+    assert torch.equal(a.sample(16).obs, b.sample(16).obs)  # same generator state, same samples
+
+
+class FixedQ(nn.Module):
+    """A 'network' returning fixed Q rows looked up by the first observation feature."""
+
+    def __init__(self, table):
+        super().__init__()
+        self.table = nn.Parameter(torch.tensor(table, dtype=torch.float32))
+
+    def forward(self, obs):
+        return self.table[obs[:, 0].long()]
+
+
+def make_policy(table, double=False, gamma=0.9):
+    return DQNPolicy(FixedQ(table), lambda p: torch.optim.SGD(p, lr=0.1), ReplayBuffer(8, (1,)),
+                     gamma=gamma, double_dqn=double)
+
+
+def test_td_target_terminal_and_not():
+    policy = make_policy([[1.0, 3.0], [2.0, -1.0]])
+    next_obs = torch.tensor([[0.0], [1.0], [0.0]])
+    y = policy.td_target(torch.tensor([1.0, 1.0, 1.0]), next_obs, torch.tensor([0.0, 0.0, 1.0]))
+    assert torch.allclose(y, torch.tensor([1 + 0.9 * 3.0, 1 + 0.9 * 2.0, 1.0]))
+    # a k-step transition discounts by gamma**k
+    y = policy.td_target(torch.tensor([0.5]), next_obs[:1], torch.tensor([0.0]), k=torch.tensor([3.0]))
+    assert torch.allclose(y, torch.tensor([0.5 + 0.9**3 * 3.0]))
+
+
+def test_double_dqn_target_uses_online_argmax_and_target_values():
+    policy = make_policy([[1.0, 3.0]], double=True)
+    with torch.no_grad():  # online now prefers action 0; target still holds the old table
+        policy.network.table.copy_(torch.tensor([[5.0, 0.0]]))
+    y = policy.td_target(torch.tensor([0.0]), torch.tensor([[0.0]]), torch.tensor([0.0]))
+    assert torch.allclose(y, torch.tensor([0.9 * 1.0]))  # target's value of the online argmax
+    plain = make_policy([[1.0, 3.0]], double=False)
+    with torch.no_grad():
+        plain.network.table.copy_(torch.tensor([[5.0, 0.0]]))
+    assert torch.allclose(plain.td_target(torch.tensor([0.0]), torch.tensor([[0.0]]), torch.tensor([0.0])),
+                          torch.tensor([0.9 * 3.0]))
+
+
+def test_optimise_reduces_td_error_and_target_copy():
+    torch.manual_seed(0)
+    net = MLP([4], 3, hidden=[16])
+    policy = DQNPolicy(net, lambda p: torch.optim.Adam(p, lr=1e-2), ReplayBuffer(64, (4,), seed=0), gamma=0.0)
+    for i in range(64):
+        policy.store(np.random.rand(4), i % 3, float(i % 3), np.random.rand(4), True)
+    batch = policy.sample(64)
+    first, _ = policy.optimise(batch)
+    for _ in range(200):
+        last, _ = policy.optimise(batch)
+    assert last.item() < 0.1 * first.item() and policy.updates == 201
+    assert not torch.equal(policy.network.net[1].weight, policy.target.net[1].weight)
+    policy.update_target()
+    assert torch.equal(policy.network.net[1].weight, policy.target.net[1].weight)
+
+
+def test_unknown_loss():
+    with pytest.raises(ValueError, match="agent.loss"):
+        DQNPolicy(MLP([2], 2), lambda p: torch.optim.SGD(p, lr=1), ReplayBuffer(2, (2,)), loss="l3")
+
+
+@pytest.mark.parametrize("shape", [(84, 64), (1, 64, 64), (3, 84, 64)])
+def test_report_conv_net_shapes(shape):
+    net = ReportConvNet(shape, n_actions=5)
+    x = torch.zeros(2, *shape)
+    assert net(x).shape == (2, 5)
+    soft = ReportConvNet(shape, n_actions=5, softmax_output=True)
+    assert torch.allclose(soft(x).sum(1), torch.ones(2))
+
+
+def test_report_conv_net_rejects_tiny_input():
+    with pytest.raises(ValueError, match="larger input"):
+        ReportConvNet((16, 16), n_actions=4)
+
+
+def test_mlp_shapes():
+    assert MLP([6], 3, hidden=[32, 32], activation="tanh")(torch.zeros(5, 6)).shape == (5, 3)
+    with pytest.raises(ValueError, match="network.activation"):
+        MLP([6], 3, activation="swish")

@@ -1,14 +1,14 @@
 # python train.py [group=option ...] [key=value ...]     (python train.py --help lists them)
 defaults:
   - train_schema
+  - _self_
   - env: cartpole
   - agent: dqn
   - network: mlp
   - optim: adam
   - action_space: native
   - reward: native
-  - optional experiment: null
-  - _self_
+  - optional experiment: null   # last: an experiment file overrides everything above
 
 seed: 0            # seeds python, numpy, torch, the envs and the replay sampler
 device: auto       # auto | cpu | cuda | cuda:N

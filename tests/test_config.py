@@ -104,3 +104,10 @@ def test_cli_fails_before_any_work(tmp_path, overrides, expect):
     assert not (tmp_path / "run" / "checkpoints").exists()
     if expect.startswith("error:"):  # our own checks: one line, no traceback
         assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_experiment_overrides_the_primary_config():
+    cfg = compose_train("experiment=report_cartpole")
+    assert cfg.eval.every_episodes == 300 and cfg.eval.episodes == 50
+    assert cfg.agent.replay_capacity == 2_000_000 and cfg.optim.lr == 1e-4
+    assert compose_train("experiment=report_cartpole", "eval.episodes=5").eval.episodes == 5

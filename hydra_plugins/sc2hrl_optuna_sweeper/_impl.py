@@ -143,6 +143,7 @@ class OptunaSweeperImpl(Sweeper):
 
     def sweep(self, arguments: list[str]) -> None:
         """Run batches of ``n_jobs`` trials until the study has spent ``n_trials``."""
+        budget.quiet_heartbeat_warnings()
         params = [f"{k}={v}" for k, v in (self.params or {}).items()]
         space, fixed = search_space.parse(params + list(arguments))
         Path(self.sweep_dir).mkdir(parents=True, exist_ok=True)

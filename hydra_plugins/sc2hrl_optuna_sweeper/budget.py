@@ -24,10 +24,17 @@ from optuna.trial import TrialState
 log = logging.getLogger(__name__)
 FAIL_REASON = "fail_reason"
 DISCARDED = "discarded"
-# heartbeats are experimental in Optuna and meant for Study.optimize; we drive them ourselves
-for _message in (r".*heartbeat_interval", r".*fail_stale_trials"):
-    warnings.filterwarnings("ignore", message=_message, category=optuna.exceptions.ExperimentalWarning)
-warnings.filterwarnings("ignore", message="Heartbeat of storage is supposed to be used with Study.optimize")
+
+
+def quiet_heartbeat_warnings() -> None:
+    """Silence Optuna's warnings that heartbeats are experimental and meant for Study.optimize.
+
+    Called when a sweep starts, not at import: Hydra imports plugins inside ``catch_warnings``,
+    which would discard filters set at import time.
+    """
+    for message in (r".*heartbeat_interval", r".*fail_stale_trials"):
+        warnings.filterwarnings("ignore", message=message, category=optuna.exceptions.ExperimentalWarning)
+    warnings.filterwarnings("ignore", message="Heartbeat of storage is supposed to be used with Study.optimize")
 
 
 def is_spent(trial: optuna.trial.FrozenTrial) -> bool:

@@ -66,7 +66,7 @@ def _plots(study: optuna.Study, complete: list, out: Path) -> None:
     if not complete:
         return
     out.mkdir(parents=True, exist_ok=True)
-    names = sorted({k for t in complete for k in t.params})
+    names = list(dict.fromkeys(k for t in complete for k in t.params))  # search-space order
     figures: dict[str, Any] = {"optimization_history": lambda: vis.plot_optimization_history(study)}
     if len(complete) >= 2 and names:
         figures["param_importances"] = lambda: vis.plot_param_importances(study)

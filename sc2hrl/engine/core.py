@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sc2hrl.engine import camera, mechanics, units
+from sc2hrl.engine import camera, fastforward, mechanics, units
 from sc2hrl.engine.maps import get_map
 
 # Order kinds (one queue of Q orders per unit; slot 0 is the current order).
@@ -20,6 +20,7 @@ QUEUE = 8
 
 # Simple commands for BatchedWorld.step: (command, x, y) per world, x/y in screen pixels.
 NOOP, CMD_MOVE, CMD_ATTACK, CMD_SELECT_ARMY, CMD_STOP, CMD_HOLD = 0, 1, 2, 3, 4, 5
+FAST_FORWARD_MAX_WORLDS = 4
 
 
 class BatchedWorld:
@@ -36,10 +37,12 @@ class BatchedWorld:
       episode_loops: episode length in game loops (default: the map's 1920).
       auto_reset: reset a world as soon as its episode ends (its done flag is still reported).
       auto_select: select every own unit at reset and before each step (handy for training).
+      fast_forward: advance stretches of plain straight walking in closed form
+        (:mod:`sc2hrl.engine.fastforward`; same result as single loops up to float rounding).
     """
 
     def __init__(self, map_name, n_worlds=1, seed=None, screen_size=64, step_mul=8,
-                 episode_loops=None, auto_reset=True, auto_select=False):
+                 episode_loops=None, auto_reset=True, auto_select=False, fast_forward=True):
         self.map = get_map(map_name)
         self.n_worlds = int(n_worlds)
         self.screen_size = int(screen_size)
@@ -47,6 +50,7 @@ class BatchedWorld:
         self.episode_loops = int(episode_loops or self.map.episode_loops)
         self.auto_reset = auto_reset
         self.auto_select = auto_select
+        self.fast_forward = fast_forward
         if seed is None:
             seed = int(np.random.SeedSequence().entropy % (2**31))
         self.seed = int(seed)
@@ -167,6 +171,8 @@ class BatchedWorld:
         if not mask.any():
             return
         pt = np.zeros(2) if point is None else np.asarray(point, dtype=float)
+        # A point off the playable region: the unit walks to the nearest reachable point.
+        pt = camera.clamp_to_playable(pt.copy(), units.RADIUS[units.MARINE])
         for s in np.nonzero(mask)[0]:
             if queued and kind != IDLE:
                 free = np.nonzero(self.okind[w, s] == IDLE)[0]
@@ -200,36 +206,55 @@ class BatchedWorld:
     # ------------------------------------------------------------------ time
     def advance(self, n_loops):
         """Advance every running world ``n_loops`` game loops (worlds that end stop there)."""
-        for i in range(int(n_loops)):
-            running = ~self.done
+        end = min(self.episode_loops, self.map.episode_loops)
+        running = ~self.done
+        i, n_loops = 0, int(n_loops)
+        while i < n_loops:
             if not running.any():
                 return
+            # Loops until the first running world's timer runs out: until then only the map's
+            # own end condition (all marines dead: only after a death) can end an episode.
+            timer = int((end - self.game_loop[running]).min())
             if mechanics.is_static(self, running):
                 # Nothing moves or fights, so every loop of the stretch sees the same state: run
                 # the triggers once; if none fired, jump to the end of the step (same result).
                 before = self.score.copy()
                 self.map.on_loop(self, running)
                 self.game_loop[running] += 1
-                self._end_episodes(running)
-                if (self.score != before).any():
+                i += 1
+                if (self.score != before).any() or timer <= 1:
+                    running = self._end_episodes(running)
                     continue
-                running &= ~self.done
-                end = min(self.episode_loops, self.map.episode_loops)
-                self.game_loop[running] = np.minimum(self.game_loop[running] + (n_loops - i - 1), end)
+                self.game_loop[running] = np.minimum(self.game_loop[running] + (n_loops - i), end)
                 self._end_episodes(running)
                 return
+            # Closed-form stretches pay off for few worlds (the facade); with many, some world
+            # is almost always about to arrive or trigger, so the bound check would be waste.
+            k = 0
+            if self.fast_forward and n_loops - i >= 2 and running.sum() <= FAST_FORWARD_MAX_WORLDS:
+                k = min(fastforward.safe_loops(self, running), n_loops - i, timer)
+            if k >= 2:
+                fastforward.jump(self, running, k)
+                i += k
+                if timer <= k:
+                    running = self._end_episodes(running)
+                continue
             mechanics.advance_loop(self, running)
             self.map.on_loop(self, running)
             self.game_loop[running] += 1
-            self._end_episodes(running)
+            i += 1
+            if timer <= 1 or (self.map.can_end and self.died.any()):
+                running = self._end_episodes(running)
 
     def _end_episodes(self, running):
+        """Flag the running worlds whose episode is over; returns the worlds still running."""
         map_over = self.game_loop >= self.map.episode_loops
         if self.map.can_end:
             map_over |= self.map.is_over(self)
         map_over &= running
         self.map_ended |= map_over
         self.done |= map_over | (running & (self.game_loop >= self.episode_loops))
+        return running & ~self.done
 
     def step(self, commands):
         """One agent step in every world: apply ``commands``, advance ``step_mul`` loops.

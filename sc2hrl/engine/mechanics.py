@@ -46,9 +46,23 @@ class _SlotView:
             setattr(self, name, getattr(world, name)[:, :hi])
 
 
+_ROWS = {}
+
+
+def _rows(n):
+    if n not in _ROWS:
+        _ROWS[n] = np.arange(n)[:, None]
+    return _ROWS[n]
+
+
 def _gather(a, idx):
     """``a[w, idx[w, u]]`` for every (w, u)."""
-    return np.take_along_axis(a, idx, axis=1)
+    return a[_rows(idx.shape[0]), idx]
+
+
+def _gather_pair(m, idx):
+    """``m[w, u, idx[w, u]]`` for every (w, u), for a pairwise matrix m (n, u, u)."""
+    return m[_rows(idx.shape[0]), np.arange(idx.shape[1])[None, :], idx]
 
 
 def _validate_attack_orders(world):
@@ -75,7 +89,7 @@ def _combat(v, running, dist, edge):
     has = at >= 0
     beyond = at >= at.shape[1]  # a target in a slot past the view is dead
     ats = np.where(has & ~beyond, at, 0)
-    e_at = np.take_along_axis(edge, ats[:, :, None], axis=2)[:, :, 0]
+    e_at = _gather_pair(edge, ats)
     scan = np.where(cur == HOLD, rng, rng + units.SCAN_MARGIN)
     bad = has & (beyond | ~_gather(alive, ats) | (_gather(v.tag, ats) != v.atag) | ~acquiring
                  | (e_at > scan + units.LEASH) | ((cur == HOLD) & (e_at > rng)))
@@ -92,7 +106,7 @@ def _combat(v, running, dist, edge):
     tgt = np.where(can, tgt, -1)
     has_t = tgt >= 0
     ts = np.where(has_t, tgt, 0)
-    e = np.take_along_axis(edge, ts[:, :, None], axis=2)[:, :, 0]
+    e = _gather_pair(edge, ts)
     in_range = has_t & (e <= rng)
     fire = in_range & (v.cd <= 0)
     if fire.any():
@@ -108,7 +122,7 @@ def _combat(v, running, dist, edge):
 
 
 def _gather_min(cand, idx):
-    return np.take_along_axis(cand, idx[:, :, None], axis=2)[:, :, 0]
+    return _gather_pair(cand, idx)
 
 
 def _alert(v, wf, uf, vf, hostile, dist, idle):
@@ -154,13 +168,14 @@ def _move(world, running, tgt, in_range):
     goal = world.opos[:, cols, 0]
     if chase is not None and chase.any():
         ts = np.where(chase, tgt, 0)[:, cols]
-        tpos = np.take_along_axis(world.pos, ts[:, :, None].repeat(2, axis=2), axis=1)
+        tpos = world.pos[_rows(ts.shape[0]), ts]
         goal = np.where(chase[:, cols, None], tpos, goal)
     d = goal - pos
     dist = np.sqrt((d * d).sum(axis=2))
     sp = units.SPEED[world.kind[:, cols]]
     scale = np.where(mv, np.minimum(sp / np.maximum(dist, 1e-12), 1.0), 0.0)
-    world.pos[:, cols] = pos + d * scale[:, :, None]
+    world.pos[:, cols] = camera.clamp_to_playable(pos + d * scale[:, :, None],
+                                                  units.RADIUS[world.kind[:, cols]])
     walking &= mv
     arrived = walking & (dist <= sp)
     still = np.zeros(world.alive.shape, dtype=bool)
@@ -203,7 +218,7 @@ def _separate(world):
     fallback = np.sign(idx[None, :] - idx[:, None])[None, :, :, None] * np.array([1.0, 0.0])
     direction = np.where(dist[..., None] > 1e-9, diff / safe, fallback)
     push = (direction * (np.where(pair, -edge, 0.0) / 2)[..., None]).sum(axis=2)
-    world.pos[:, cols] = pos - push
+    world.pos[:, cols] = camera.clamp_to_playable(pos - push, units.RADIUS[world.kind[:, cols]])
 
 
 def _pairwise(pos, kind):
@@ -251,7 +266,6 @@ def advance_loop(world, running):
             blocked = np.zeros(world.alive.shape, dtype=bool)
             blocked[:, cols] = near & (moved < 0.5 * units.SPEED[world.kind[:, cols]])
             _finish_walks(world, walking & blocked)
-    camera.clamp_to_playable(world.pos, units.RADIUS[world.kind])
     if fighting:
         _deaths(world)
 
@@ -276,7 +290,7 @@ def apply_commands(world, commands):
     sel = world.selected & world.own_army() & live[:, None]
     s = world.screen_size
     wx, wy = camera.screen_to_world(commands[:, 1], commands[:, 2], s)
-    point = np.stack([wx, wy], axis=1)
+    point = camera.clamp_to_playable(np.stack([wx, wy], axis=1), units.RADIUS[units.MARINE])
     army = cmd == 3
     if army.any():
         world.select_army_all(army & live)

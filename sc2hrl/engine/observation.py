@@ -26,15 +26,21 @@ _ORDER_FUNC = np.array([0] + [sc_actions.RAW_ABILITY_ID_TO_FUNC_ID.get(_ORDER_AB
                               for k in range(1, 6)], dtype=np.int64)
 
 
-_TEMPLATES = {}
+_INDEX_NAMES = {}
 
 
-def _named_zeros(shape, names, dtype=np.int32):
-    """A fresh zero NamedNumpyArray; copies a cached template (pysc2's constructor is slow)."""
-    key = (shape, tuple(map(str, names)) if isinstance(names, list) else str(names), dtype)
-    if key not in _TEMPLATES:
-        _TEMPLATES[key] = NamedNumpyArray(np.zeros(shape, dtype=dtype), names=names)
-    return _TEMPLATES[key].copy()
+def _named(values, names):
+    """``values`` (an ndarray) as a NamedNumpyArray with ``names``, like pysc2's constructor.
+
+    pysc2's constructor re-validates the names on every call; here they are worked out once per
+    (shape, names) and the resulting index tables are shared (they are never mutated).
+    """
+    key = (values.shape, str(names))
+    if key not in _INDEX_NAMES:
+        _INDEX_NAMES[key] = NamedNumpyArray(np.zeros(values.shape, values.dtype), names=names)._index_names
+    out = values.view(NamedNumpyArray)
+    out._index_names = _INDEX_NAMES[key]
+    return out
 
 
 def _unit_vec(world, w, slots):
@@ -44,9 +50,7 @@ def _unit_vec(world, w, slots):
     rows[:, 1] = world.alliance[w, slots]
     rows[:, 2] = world.hp[w, slots]
     rows[:, 6] = 100
-    out = _named_zeros(rows.shape, [None, features.UnitLayer])
-    out.view(np.ndarray)[:] = rows
-    return out
+    return _named(rows, [None, features.UnitLayer])
 
 
 def feature_units(world, w, size):
@@ -74,7 +78,7 @@ def feature_units(world, w, size):
     for i, col in enumerate((FU.order_id_0, FU.order_id_1, FU.order_id_2, FU.order_id_3)):
         out[:, col] = np.where(own, _ORDER_FUNC[ok[:, i]], 0)
     out[:, FU.is_on_screen] = 1
-    return NamedNumpyArray(out, [None, FU], dtype=np.int64)
+    return _named(out, [None, FU])
 
 
 def build(world, w, aif, map_name, last_actions=()):
@@ -87,11 +91,11 @@ def build(world, w, aif, map_name, last_actions=()):
     for g in np.nonzero(world.groups[w].any(axis=1))[0]:
         members = np.nonzero(world.groups[w, g] & world.alive[w])[0]
         groups[g] = (units.GAME_TYPE[world.kind[w, members[0]]], len(members))
-    score = _named_zeros((len(features.ScoreCumulative),), features.ScoreCumulative)
+    score = np.zeros(len(features.ScoreCumulative), dtype=np.int32)
     score[0] = world.score[w]
     score[7] = world.collected_minerals[w]  # ScoreCumulative.collected_minerals
-    player = _named_zeros((len(features.Player),), features.Player)
-    player[:] = (1, world.collected_minerals[w], 0, food, 0, food, 0, 0, len(army), 0, 0)
+    player = np.array((1, world.collected_minerals[w], 0, food, 0, food, 0, 0, len(army), 0, 0),
+                      dtype=np.int32)
     out = NamedDict({
         "action_result": np.zeros(0, dtype=np.int32),
         "alerts": np.zeros(0, dtype=np.int32),
@@ -103,14 +107,14 @@ def build(world, w, aif, map_name, last_actions=()):
         "map_name": map_name,
         "multi_select": _unit_vec(world, w, sel) if len(sel) > 1 else empty,
         "single_select": _unit_vec(world, w, sel) if len(sel) == 1 else empty,
-        "player": player,
+        "player": _named(player, features.Player),
         "production_queue": np.zeros((0, len(features.ProductionQueue)), dtype=np.int32),
-        "score_cumulative": score,
-        "score_by_category": _named_zeros(
-            (len(features.ScoreByCategory), len(features.ScoreCategories)),
+        "score_cumulative": _named(score, features.ScoreCumulative),
+        "score_by_category": _named(
+            np.zeros((len(features.ScoreByCategory), len(features.ScoreCategories)), np.int32),
             [features.ScoreByCategory, features.ScoreCategories]),
-        "score_by_vital": _named_zeros((len(features.ScoreByVital), len(features.ScoreVitals)),
-                                       [features.ScoreByVital, features.ScoreVitals]),
+        "score_by_vital": _named(np.zeros((len(features.ScoreByVital), len(features.ScoreVitals)),
+                                          np.int32), [features.ScoreByVital, features.ScoreVitals]),
         "upgrades": np.zeros(0, dtype=np.int32),
         "home_race_requested": np.array([0], dtype=np.int32),
         "away_race_requested": np.array([0], dtype=np.int32),
@@ -119,13 +123,13 @@ def build(world, w, aif, map_name, last_actions=()):
     dims = aif.feature_dimensions
     if dims:
         s, m = int(dims.screen.x), int(dims.minimap.x)
-        screen = _named_zeros((N_SCREEN, s, s), [features.ScreenFeatures, None, None])
-        unit_layers(world, w, s, screen.view(np.ndarray), features.ScreenFeatures._fields)
-        out["feature_screen"] = screen
-        mini = _named_zeros((N_MINIMAP, m, m), [features.MinimapFeatures, None, None])
-        unit_layers(world, w, m, mini.view(np.ndarray), features.MinimapFeatures._fields, minimap=True)
+        screen = np.zeros((N_SCREEN, s, s), dtype=np.int32)
+        unit_layers(world, w, s, screen, features.ScreenFeatures._fields)
+        out["feature_screen"] = _named(screen, [features.ScreenFeatures, None, None])
+        mini = np.zeros((N_MINIMAP, m, m), dtype=np.int32)
+        unit_layers(world, w, m, mini, features.MinimapFeatures._fields, minimap=True)
         mini[features.MinimapFeatures._fields.index("camera")] = _camera_layer(m)
-        out["feature_minimap"] = mini
+        out["feature_minimap"] = _named(mini, [features.MinimapFeatures, None, None])
     if aif.rgb_dimensions:  # not rendered by the engine: zeros of the right shape
         rs, rm = aif.rgb_dimensions.screen, aif.rgb_dimensions.minimap
         out["rgb_screen"] = np.zeros((rs.y, rs.x, 3), dtype=np.int32)

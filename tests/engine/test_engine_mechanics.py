@@ -229,3 +229,24 @@ def test_complex_domain_cycle():
     w.advance(1)
     assert w.score[0] == 27 and st["cycle"][0] == 2
     assert (w.alive[0] & (w.kind[0] == units.ROACH)).sum() == 2
+
+
+@pytest.mark.parametrize("map_name", ["MoveToBeacon", "CollectMineralShards", "DefeatRoaches",
+                                      "ComplexDomain"])
+def test_fast_forward_matches_single_loops(map_name):
+    runs = []
+    for ff in (True, False):
+        w = BatchedWorld(map_name, 2, seed=8, auto_select=True, fast_forward=ff)
+        rng = np.random.default_rng(5)
+        trace = []
+        for _ in range(120):
+            c = np.stack([rng.choice([0, 1, 1, 2, 4]), rng.integers(0, 64), rng.integers(0, 64)])
+            r, d = w.step(np.stack([c, c[::-1] % 6]))
+            trace.append((r, d, w.pos.copy(), w.hp.copy(), w.alive.copy()))
+        runs.append(trace)
+    for (r1, d1, p1, h1, a1), (r2, d2, p2, h2, a2) in zip(*runs):
+        np.testing.assert_array_equal(r1, r2)
+        np.testing.assert_array_equal(d1, d2)
+        np.testing.assert_array_equal(a1, a2)
+        np.testing.assert_allclose(p1[a1], p2[a2], atol=1e-9)
+        np.testing.assert_allclose(h1[a1], h2[a2])

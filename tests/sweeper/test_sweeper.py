@@ -4,6 +4,7 @@ import signal
 import subprocess
 import time
 
+import pytest
 import yaml
 
 from sweeper_helpers import app_command, load_study, run_app, states, sweep_env
@@ -86,3 +87,21 @@ def test_ctrl_c_keeps_finished_trials_and_rerun_redoes_the_interrupted(tmp_path)
     assert (sweep / "optimization_results.yaml").exists()
     run_app(sweep, "hydra.sweeper.n_trials=3")
     assert [s for s in states(load_study(sqlite(sweep))).values()].count("COMPLETE") == 3
+
+
+@pytest.mark.parametrize("sampler,pruner", [("cmaes", "hyperband"), ("random", "successive_halving")])
+def test_every_sampler_and_pruner_option_runs(tmp_path, sampler, pruner):
+    sweep = tmp_path / "sweep"
+    run_app(sweep, f"hydra/sweeper/sampler={sampler}", f"hydra/sweeper/pruner={pruner}", "hydra.sweeper.n_trials=3")
+    study = load_study(sqlite(sweep))
+    assert set(states(study).values()) <= {"COMPLETE", "PRUNED"} and len(study.trials) == 3
+    assert study.user_attrs["sc2hrl:pruner"]["_target_"].lower().endswith(pruner.replace("_", "") + "pruner")
+
+
+def test_in_memory_storage_with_the_basic_launcher(tmp_path):
+    sweep = tmp_path / "sweep"
+    run_app(sweep, "hydra.sweeper.storage=inmemory", "hydra.sweeper.n_trials=3", "hydra/sweeper/pruner=median",
+            "hydra.sweeper.pruner.n_startup_trials=1", "bad_on=[1,2]")
+    results = yaml.safe_load((sweep / "optimization_results.yaml").read_text())
+    assert results["n_trials"] == {"COMPLETE": 1, "PRUNED": 2} and results["storage"].startswith("inmemory:")
+    assert not (sweep / "optuna.db").exists()

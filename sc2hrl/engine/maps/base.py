@@ -35,6 +35,14 @@ class MinigameMap:
     def on_loop(self, world, running):
         """The map's triggers after each game loop (scoring, respawns, waves)."""
 
+    def trigger_margin(self, world):
+        """float (n_worlds,): how far own units must still travel before a trigger can fire.
+
+        Used to advance straight-line stretches in one go (:mod:`sc2hrl.engine.fastforward`);
+        0 (the default) disables that.
+        """
+        return np.zeros(world.n_worlds)
+
     def is_over(self, world):
         """bool (n_worlds,): the map ended the episode (besides the timer)."""
         return np.zeros(world.n_worlds, dtype=bool)
@@ -49,3 +57,25 @@ def uniform(rng, box):
 def line_offsets(n):
     """The scripts' y offsets 0, +1, -1, +2, -2, ... for ``n`` units: ``(i // 2) * (1 - 2 * (i % 2))``."""
     return [(i // 2) * (1 - 2 * (i % 2)) for i in range(1, n + 1)]
+
+
+def reach_margin(world, kinds_reach):
+    """min over own units u and alive units t of a kind in ``kinds_reach`` of |u - t| - reach.
+
+    ``kinds_reach`` maps unit kinds to the distance at which an own unit triggers them.
+    """
+    from sc2hrl.engine import units
+
+    own = world.alive & (world.alliance == units.SELF)
+    out = np.full(world.n_worlds, np.inf)
+    oc = np.nonzero(own.any(axis=0))[0]
+    for kind, reach in kinds_reach.items():
+        tgt = world.alive & (world.kind == kind)
+        tc = np.nonzero(tgt.any(axis=0))[0]
+        if oc.size == 0 or tc.size == 0:
+            continue
+        d = world.pos[:, oc, None, :] - world.pos[:, None, tc, :]
+        d = np.sqrt((d * d).sum(axis=3)) - reach
+        ok = own[:, oc, None] & tgt[:, None, tc]
+        out = np.minimum(out, np.where(ok, d, np.inf).min(axis=(1, 2)))
+    return out

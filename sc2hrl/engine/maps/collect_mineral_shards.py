@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from sc2hrl.engine import camera, units
-from sc2hrl.engine.maps.base import MinigameMap, uniform
+from sc2hrl.engine.maps.base import MinigameMap, reach_margin, uniform
 
 SHARD_BOX = (23.0, 21.0, 43.0, 35.0)
 N_SHARDS = 20
@@ -72,3 +72,6 @@ class CollectMineralShards(MinigameMap):
         for w in np.nonzero(running & (n > 0) & (left == 0))[0]:
             marines = np.nonzero(world.alive[w] & (world.kind[w] == units.MARINE))[0]
             spawn_shards(world, w, N_SHARDS, SHARD_BOX, marines)
+
+    def trigger_margin(self, world):
+        return reach_margin(world, {units.SHARD: PICKUP})

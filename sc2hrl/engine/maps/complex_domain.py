@@ -28,8 +28,8 @@ from __future__ import annotations
 import numpy as np
 
 from sc2hrl.engine import units
-from sc2hrl.engine.maps.base import MinigameMap, uniform
-from sc2hrl.engine.maps.collect_mineral_shards import pick_up, spawn_shards
+from sc2hrl.engine.maps.base import MinigameMap, reach_margin, uniform
+from sc2hrl.engine.maps.collect_mineral_shards import PICKUP, pick_up, spawn_shards
 from sc2hrl.engine.maps.defeat_roaches import count_deaths, line_up, spawn_roaches
 
 AREAS = ((23.0, 29.0, 31.0, 35.0), (35.0, 29.0, 43.0, 35.0),
@@ -114,6 +114,9 @@ class ComplexDomain(MinigameMap):
         while len(marines) < N_MARINES:
             marines.append(world.add_unit(w, units.MARINE, units.SELF, *CENTER))
         self._new_cycle(world, w, marines)
+
+    def trigger_margin(self, world):
+        return reach_margin(world, {units.BEACON: BEACON_RADIUS, units.SHARD: PICKUP})
 
     def is_over(self, world):
         return ~(world.alive & (world.alliance == units.SELF)).any(axis=1)

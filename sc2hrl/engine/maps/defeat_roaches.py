@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sc2hrl.engine import units
+from sc2hrl.engine import camera, units
 from sc2hrl.engine.maps.base import MinigameMap, line_offsets, uniform
 
 LEFT = (23.97, 25.06, 27.98, 31.05)
@@ -44,7 +44,8 @@ def spawn_roaches(world, w, point, offsets=ROACH_OFFSETS):
 def line_up(world, w, slots, point):
     """Place the units ``slots`` at ``point`` with the scripts' y offsets 0, +1, -1, ..."""
     for s, dy in zip(slots, line_offsets(len(slots))):
-        world.pos[w, s] = (point[0], point[1] + dy)
+        world.pos[w, s] = camera.clamp_to_playable(np.array([point[0], point[1] + dy]),
+                                                   units.RADIUS[world.kind[w, s]])
 
 
 def count_deaths(world, running):
@@ -95,6 +96,9 @@ class DefeatRoaches(MinigameMap):
         spawn_roaches(world, w, rp)
         world.selected[w] = False
         world.selected[w, marines] = True
+
+    def trigger_margin(self, world):
+        return np.full(world.n_worlds, np.inf)  # its triggers are deaths only
 
     def is_over(self, world):
         return ~(world.alive & (world.alliance == units.SELF)).any(axis=1)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from sc2hrl.engine import camera, units
-from sc2hrl.engine.maps.base import MinigameMap, uniform
+from sc2hrl.engine.maps.base import MinigameMap, reach_margin, uniform
 
 BEACON_BOX = (23.5, 21.5, 42.5, 34.5)
 BEACON_HOLE = ((33.0, 28.0), 4.0)
@@ -42,7 +42,13 @@ class MoveToBeacon(MinigameMap):
         world.add_unit(w, units.BEACON, units.NEUTRAL, *beacon_point(rng, world.pos[w, m]))
 
     def on_loop(self, world, running):
-        d = np.linalg.norm(world.pos[:, 0] - world.pos[:, 1], axis=1)
-        for w in np.nonzero(running & (d <= BEACON_RADIUS))[0]:
+        d = world.pos[:, 0] - world.pos[:, 1]
+        hit = running & ((d * d).sum(axis=1) <= BEACON_RADIUS * BEACON_RADIUS)
+        if not hit.any():
+            return
+        for w in np.nonzero(hit)[0]:
             world.score[w] += 1
             world.pos[w, 1] = beacon_point(world.rngs[w], world.pos[w, 0])
+
+    def trigger_margin(self, world):
+        return reach_margin(world, {units.BEACON: BEACON_RADIUS})

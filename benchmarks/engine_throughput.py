@@ -1,0 +1,119 @@
+"""Throughput of the embedded engine, beside pysc2's own observation decoding as the yardstick.
+
+    python benchmarks/engine_throughput.py [--steps 400] [--worlds 64]
+
+Measures, on one core:
+  * the pysc2 facade (``EmbeddedSC2Env``, one env) in agent steps/s at screen 64 and 84, driven
+    by pysc2's scripted agent for the map (only ``env.step`` is timed);
+  * the batched core (``BatchedWorld``, 64 worlds) in agent steps/s (world-steps), with random
+    move/attack commands and the per-world player_relative screens rendered every step;
+  * the yardstick: the time pysc2's ``features.Features.transform_obs`` needs to decode one
+    observation of the same size (built by ``pysc2.tests.dummy_observation``); the real game
+    does this for every observation, on top of simulating and rendering.
+Writes benchmarks/results/engine_throughput.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import time
+import timeit
+from pathlib import Path
+
+import numpy as np
+
+import sc2hrl  # noqa: F401 - pysc2 workarounds first
+from pysc2.agents import scripted_agent
+from pysc2.lib import features, point
+from pysc2.tests import dummy_observation
+
+from sc2hrl.engine import BatchedWorld, make_env
+
+OUT = Path(__file__).resolve().parent / "results" / "engine_throughput.md"
+AGENTS = {"MoveToBeacon": scripted_agent.MoveToBeacon,
+          "CollectMineralShards": scripted_agent.CollectMineralShards,
+          "DefeatRoaches": scripted_agent.DefeatRoaches,
+          "ComplexDomain": scripted_agent.DefeatRoaches}
+
+
+def decode_time(size, repeat=5, number=100):
+    """Seconds pysc2's transform_obs needs for one observation with screen/minimap ``size``."""
+    aif = features.AgentInterfaceFormat(feature_dimensions=features.Dimensions(screen=size, minimap=64))
+    feats = features.Features(aif, map_size=point.Point(64, 64))
+    obs = dummy_observation.Builder(feats.observation_spec()).build()
+    return min(timeit.repeat(lambda: feats.transform_obs(obs), number=number, repeat=repeat)) / number
+
+
+def facade_rate(map_name, size, steps):
+    """Agent steps/s of the facade (env.step only), with the map's scripted agent."""
+    env = make_env(map_name, screen_size=size, minimap_size=64, random_seed=0)
+    agent = AGENTS[map_name]()
+    agent.setup(env.observation_spec()[0], env.action_spec()[0])
+    ts = env.reset()[0]
+    spent = 0.0
+    for _ in range(steps):
+        act = agent.step(ts)
+        t = time.perf_counter()
+        ts = env.step([act])[0]
+        spent += time.perf_counter() - t
+    return steps / spent
+
+
+def batched_rate(map_name, n_worlds, steps):
+    """Agent steps/s (summed over worlds) of the batched core with random commands + screens."""
+    w = BatchedWorld(map_name, n_worlds, seed=0, auto_select=True)
+    rng = np.random.default_rng(0)
+    cmds = [np.stack([rng.choice([1, 2], n_worlds), rng.integers(0, 64, n_worlds),
+                      rng.integers(0, 64, n_worlds)], axis=1) for _ in range(steps)]
+    t = time.perf_counter()
+    for c in cmds:
+        w.step(c)
+        w.screens()
+    return n_worlds * steps / (time.perf_counter() - t)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=400, help="facade steps per map and size")
+    ap.add_argument("--worlds", type=int, default=64)
+    ap.add_argument("--batched-steps", type=int, default=100)
+    args = ap.parse_args()
+    dec = {s: decode_time(s) for s in (64, 84)}
+    rows = []
+    for m in AGENTS:
+        f64 = facade_rate(m, 64, args.steps)
+        f84 = facade_rate(m, 84, args.steps)
+        b = batched_rate(m, args.worlds, args.batched_steps)
+        rows.append((m, f64, f84, b))
+        print(f"{m:22s} facade64 {f64:8.0f}/s  facade84 {f84:8.0f}/s  batched{args.worlds} {b:9.0f}/s",
+              flush=True)
+    lines = [
+        "# Embedded engine throughput",
+        "",
+        f"`python benchmarks/engine_throughput.py` on {platform.processor() or platform.machine()}, "
+        f"{os.cpu_count()} CPUs visible (one used), Python {platform.python_version()}, "
+        f"numpy {np.__version__}; {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}.",
+        "",
+        "Yardstick: pysc2 `features.transform_obs` decoding one observation (no simulation): "
+        f"screen 64: {dec[64] * 1e3:.3f} ms = {1 / dec[64]:.0f}/s; "
+        f"screen 84: {dec[84] * 1e3:.3f} ms = {1 / dec[84]:.0f}/s.",
+        "",
+        f"| Map | facade 64 (steps/s) | facade 84 (steps/s) | batched core, {args.worlds} worlds "
+        "(agent steps/s) | facade 64 step vs one decode |",
+        "|---|---|---|---|---|",
+    ]
+    for m, f64, f84, b in rows:
+        lines.append(f"| {m} | {f64:.0f} | {f84:.0f} | {b:.0f} | {(1 / f64) / dec[64]:.2f}x |")
+    lines += ["", "Facade: one env, step_mul 8, the map's pysc2 scripted agent (DefeatRoaches' on "
+              "ComplexDomain), env.step timed only. Batched: random move/attack commands, "
+              "player_relative screens (64x64) rendered every step. Targets: a facade step no "
+              "slower than one decode (ratio <= 1.00x); batched >= 50,000/s on MoveToBeacon.", ""]
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text("\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,27 @@
+# @package _global_
+# Our best Acrobot settings (benchmarks/toy_learning.py); best.pt by greedy evaluation.
+defaults:
+  - override /env: acrobot
+  - override /agent: dqn
+  - override /network: mlp
+  - override /optim: adam
+agent:
+  batch_size: 64
+  eps_start: 1.0
+  eps_end: 0.01
+  eps_decay: 10000
+  target_update_period: 500
+  target_update_unit: steps
+  replay_capacity: 100000
+  learning_starts: 1000
+optim:
+  lr: 5.0e-4
+network:
+  hidden: [128, 128]
+train:
+  episodes: 1000
+  max_steps: 80000
+  model_save_period: 50
+eval:
+  every_episodes: 20
+  episodes: 20

@@ -1,0 +1,31 @@
+# @package _global_
+# Our best CartPole settings (benchmarks/toy_learning.py): faster learning than the report's
+# (lr 5e-4, target copied every 500 steps, eps decay 5000 steps), greedy evaluation every
+# 20 episodes to pick best.pt, which is then tested on 1000 episodes.
+defaults:
+  - override /env: cartpole
+  - override /agent: dqn
+  - override /network: mlp
+  - override /optim: adam
+agent:
+  batch_size: 64
+  eps_start: 1.0
+  eps_end: 0.01
+  eps_decay: 5000
+  target_update_period: 500
+  target_update_unit: steps
+  replay_capacity: 100000
+  learning_starts: 1000
+  double_dqn: true
+  loss: huber
+optim:
+  lr: 5.0e-4
+network:
+  hidden: [128, 128]
+train:
+  episodes: 1000
+  max_steps: 60000
+  model_save_period: 50
+eval:
+  every_episodes: 20
+  episodes: 10

@@ -1,0 +1,30 @@
+# @package _global_
+# Our best Pendulum settings (benchmarks/toy_learning.py): the five-torque variant, with the
+# scripted swing-up expert acting in the first 4 episodes (the report's supervised mode) so the
+# replay holds upright states from the start; best.pt by greedy evaluation.
+defaults:
+  - override /env: pendulum5
+  - override /agent: dqn
+  - override /network: mlp
+  - override /optim: adam
+agent:
+  batch_size: 64
+  eps_start: 1.0
+  eps_end: 0.01
+  eps_decay: 20000
+  target_update_period: 500
+  target_update_unit: steps
+  replay_capacity: 200000
+  learning_starts: 1000
+  supervised_episodes: 4
+optim:
+  lr: 5.0e-4
+network:
+  hidden: [128, 128]
+train:
+  episodes: 1000
+  max_steps: 90000
+  model_save_period: 10
+eval:
+  every_episodes: 4
+  episodes: 8

@@ -1,0 +1,43 @@
+"""The real entry point under the Optuna sweeper: conf/sweep/lr_eps_decay.yaml, a tiny budget."""
+
+import subprocess
+import sys
+
+import optuna
+import pytest
+import yaml
+
+from sc2hrl.experiment import aggregate
+from sweeper_helpers import REPO, sweep_env
+
+
+def test_the_installed_package_provides_the_plugin(tmp_path):
+    """Hydra finds the sweeper without the source tree on the path (an installed sc2hrl)."""
+    env = sweep_env()
+    env.pop("PYTHONPATH")
+    code = ("from hydra.core.plugins import Plugins; from hydra.plugins.sweeper import Sweeper; "
+            "print([p.__qualname__ for p in Plugins.instance().discover(Sweeper)])")
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert "OptunaSweeper" in out.stdout, out.stdout + out.stderr
+
+
+@pytest.mark.slow
+def test_lr_eps_decay_sweep_of_train_py(tmp_path):
+    sweep = tmp_path / "sweep"
+    cmd = [sys.executable, str(REPO / "train.py"), "-m", "+sweep=lr_eps_decay", f"hydra.sweep.dir={sweep}",
+           "hydra.sweeper.n_trials=2", "hydra.sweeper.pruner.n_warmup_steps=0", "train.episodes=3",
+           "eval.every_episodes=1", "eval.episodes=1", "eval.num_envs=1", "train.model_save_period=3"]
+    proc = subprocess.run(cmd, cwd=tmp_path, env=sweep_env(), capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    study = optuna.load_study(study_name="lr_eps_decay-cartpole-dqn", storage=f"sqlite:///{sweep / 'optuna.db'}")
+    assert [t.state.name for t in study.trials] == ["COMPLETE", "COMPLETE"]
+    for t in study.trials:
+        run = sweep / str(t.number)
+        cfg = yaml.safe_load((run / ".hydra" / "config.yaml").read_text())
+        assert cfg["optim"]["lr"] == t.params["optim.lr"] and cfg["agent"]["eps_decay"] == t.params["agent.eps_decay"]
+        assert t.intermediate_values.keys() == {1, 2, 3}  # every evaluation reached the trial
+        assert (run / "results" / "episodes.csv").exists() and any((run / "checkpoints").iterdir())
+    assert yaml.safe_load((sweep / "optimization_results.yaml").read_text())["best_value"] == study.best_value
+    assert (sweep / "plots" / "contour.png").exists() and (sweep / "tb" / "trial_0001").is_dir()
+    assert aggregate.main([str(sweep)]) == 0
+    assert (sweep / "aggregate" / "learning_curve.png").exists()

@@ -15,7 +15,7 @@ from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
 from sc2hrl.experiment import checkpoint as ckpt
-from sc2hrl.experiment.builders import build_agent, build_env, seed_everything, set_threads
+from sc2hrl.experiment.builders import build_agent, build_env, build_vector_env, seed_everything, set_threads
 from sc2hrl.experiment.run_dir import resume_config
 from sc2hrl.experiment.schemas import register_configs
 from sc2hrl.experiment.train_loop import Trainer
@@ -34,8 +34,7 @@ def main(cfg: DictConfig) -> float:
         device = resolve_device(cfg.device)
         set_threads(cfg.num_threads)
         seed_everything(cfg.seed)
-        env = build_env(cfg)
-        env.action_space.seed(cfg.seed)
+        env = build_vector_env(cfg)
         agent = build_agent(cfg, env, device)
         trainer = Trainer(agent, env, make_eval_env=lambda: build_env(cfg), cfg=cfg, run_dir=run_dir)
         if cfg.resume:

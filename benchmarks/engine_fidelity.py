@@ -7,7 +7,7 @@ each map (64x64 features, step_mul 8) and writes benchmarks/results/engine_fidel
 engine's parameters come from game data; nothing here is fitted to these scores.
 """
 
-from __future__ import annotations
+from __future__ import annotations  # noqa: I001 - sc2hrl (pysc2 workarounds) before pysc2
 
 import argparse
 import contextlib

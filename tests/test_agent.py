@@ -102,3 +102,19 @@ def test_checkpoint_errors(tmp_path):
         ckpt.save_atomic({}, tmp_path / f"ep_{ep:06d}.pt")
     ckpt.prune(tmp_path, keep=2)
     assert [e for e, _ in ckpt.periodic(tmp_path)] == [20, 30]
+
+
+def test_batched_observe_matches_update_schedule_of_single_steps():
+    single, batched = make_agent(learning_starts=5, train_frequency=2), make_agent(learning_starts=5, train_frequency=2)
+    feed(single, 12)
+    for _ in range(3):
+        batched.observe_batch(np.ones((4, 3)), [1] * 4, [1.0] * 4, np.ones((4, 3)), [False] * 4)
+    assert single.steps == batched.steps == 12
+    assert single.policy.updates == batched.policy.updates == 4  # updates at steps 6, 8, 10, 12
+    assert len(batched.policy.replay) == 12
+
+
+def test_act_batch_explores_per_env():
+    agent = make_agent()
+    actions = agent.act_batch(np.zeros((500, 3)))
+    assert actions.shape == (500,) and 180 < actions.sum() < 320

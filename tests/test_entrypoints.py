@@ -102,3 +102,17 @@ def test_basic_multirun_sweep(tmp_path):
         assert (sweep / job / "checkpoints" / "latest.pt").is_file()
         assert (sweep / job / "results" / "episodes.csv").is_file()
         assert f"lr: {lr}" in (sweep / job / ".hydra" / "config.yaml").read_text()
+
+
+def test_vectorised_collection_counts_every_env(tmp_path):
+    run = tmp_path / "run"
+    run_entry("train.py", *TINY, "env.num_envs=4", "train.episodes=12", "train.save_replay=true",
+              f"hydra.run.dir={run}")
+    state = ckpt.load(run / "checkpoints" / "latest.pt")
+    episodes = rows(run / "results" / "episodes.csv")
+    assert len(episodes) == 12 and state["agent"]["episodes"] == 12
+    assert state["agent"]["policy"]["updates"] > 0
+    # 4 envs step together: the step counter moves in multiples of 4
+    assert all(int(r["step"]) % 4 == 0 for r in episodes)
+    # the replay holds every env's transitions (capacity 2000 not reached)
+    assert state["agent"]["policy"]["replay"]["size"] == state["agent"]["steps"] >= int(episodes[-1]["step"])

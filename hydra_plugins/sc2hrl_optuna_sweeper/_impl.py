@@ -88,14 +88,14 @@ class OptunaSweeperImpl(Sweeper):
                 sampler=instantiate(self.sampler_cfg), pruner=pruner,
             )
             log.info("Created study %r in %s", self.study_name, url)
-        except optuna.exceptions.DuplicatedStudyError:
+        except optuna.exceptions.DuplicatedStudyError as exists:
             # a joining process (resume or another worker) must not repeat the creator's draws
             if seed is not None:
                 seed = (seed + zlib.crc32(f"{socket.gethostname()}:{os.getpid()}".encode())) % 2**31
             sampler = instantiate(self.sampler_cfg, **({} if seed is None else {"seed": seed}))
             study = optuna.load_study(study_name=self.study_name, storage=storage, sampler=sampler, pruner=pruner)
             if study.direction.name.lower() != self.direction:
-                raise ValueError(f"study {self.study_name!r} exists with direction {study.direction.name}")
+                raise ValueError(f"study {self.study_name!r} exists with direction {study.direction.name}") from exists
             log.info("Joined study %r in %s (%d trials so far)", self.study_name, url, len(study.trials))
         study.set_user_attr(trial_api.PRUNER_ATTR, self.pruner_spec)
         return study

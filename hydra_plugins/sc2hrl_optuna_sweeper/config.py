@@ -6,7 +6,7 @@ The layout follows Hydra's official optuna sweeper (``params``, ``direction``, `
 
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Any, Dict, List, Optional
+from typing import Any
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
@@ -24,10 +24,10 @@ class TPESamplerConfig:
     """https://optuna.readthedocs.io/en/stable/reference/samplers/generated/optuna.samplers.TPESampler.html"""
 
     _target_: str = "optuna.samplers.TPESampler"
-    seed: Optional[int] = None
+    seed: int | None = None
     n_startup_trials: int = 10
     n_ei_candidates: int = 24
-    multivariate: Optional[bool] = None
+    multivariate: bool | None = None
     constant_liar: bool = True  # running trials count as bad guesses: parallel trials spread out
 
 
@@ -36,7 +36,7 @@ class RandomSamplerConfig:
     """https://optuna.readthedocs.io/en/stable/reference/samplers/generated/optuna.samplers.RandomSampler.html"""
 
     _target_: str = "optuna.samplers.RandomSampler"
-    seed: Optional[int] = None
+    seed: int | None = None
 
 
 @dataclass
@@ -44,11 +44,11 @@ class CmaEsSamplerConfig:
     """https://optuna.readthedocs.io/en/stable/reference/samplers/generated/optuna.samplers.CmaEsSampler.html"""
 
     _target_: str = "optuna.samplers.CmaEsSampler"
-    seed: Optional[int] = None
-    sigma0: Optional[float] = None
+    seed: int | None = None
+    sigma0: float | None = None
     n_startup_trials: int = 1
     consider_pruned_trials: bool = False
-    restart_strategy: Optional[str] = None
+    restart_strategy: str | None = None
     use_separable_cma: bool = False
     warn_independent_sampling: bool = True
 
@@ -99,24 +99,24 @@ class OptunaSweeperConf:
 
     _target_: str = "hydra_plugins.sc2hrl_optuna_sweeper.optuna_sweeper.OptunaSweeper"
     _recursive_: bool = False  # the sweeper builds sampler and pruner itself (seeds, storage)
-    defaults: List[Any] = field(default_factory=lambda: [{"sampler": "tpe"}, {"pruner": "none"}])
+    defaults: list[Any] = field(default_factory=lambda: [{"sampler": "tpe"}, {"pruner": "none"}])
 
     sampler: Any = MISSING
     pruner: Any = MISSING
     direction: Direction = Direction.maximize
     # null: sqlite:///<sweep dir>/optuna.db; any SQLAlchemy URL; journal:<path> for a journal file
-    storage: Optional[str] = None
+    storage: str | None = None
     study_name: str = "${hydra.job.name}"
     # finished trials (COMPLETE, PRUNED, FAIL) plus running ones of all processes on the study
     n_trials: int = 20
     n_jobs: int = 1  # trials per batch handed to the launcher at once
-    params: Optional[Dict[str, str]] = None
+    params: dict[str, str] | None = None
     trial_subdir: bool = True  # run directory <sweep dir>/<trial number> (stable across resumes)
     plots: bool = True  # PNG plots of the study in <sweep dir>/plots
     tensorboard: bool = True  # HParams of every finished trial in <sweep dir>/tb
     # seconds between heartbeats of running trials; a trial silent for 2x this long (its sweep
     # process died) is failed by the next sweep process and does not count towards n_trials
-    heartbeat_interval: Optional[int] = 60
+    heartbeat_interval: int | None = 60
 
 
 _store = ConfigStore.instance()

@@ -4,7 +4,7 @@ Hydra imports every module of every ``hydra_plugins`` package when it scans for 
 module stays light: Optuna is imported only when the sweeper is built.
 """
 
-from typing import Any, List, Optional
+from typing import Any
 
 from hydra.plugins.sweeper import Sweeper
 from hydra.types import HydraContext, TaskFunction
@@ -23,6 +23,6 @@ class OptunaSweeper(Sweeper):
         """Build the launcher for the trials (Hydra calls this before ``sweep``)."""
         self.sweeper.setup(hydra_context=hydra_context, task_function=task_function, config=config)
 
-    def sweep(self, arguments: List[str]) -> Optional[Any]:
+    def sweep(self, arguments: list[str]) -> Any | None:
         """Run the study until ``n_trials`` trials are spent; ``arguments`` extend ``params``."""
         return self.sweeper.sweep(arguments)

@@ -96,27 +96,50 @@ class DQNAgent:
         return self.learning and self.episodes < self.supervised_episodes
 
     def act(self, obs, info: dict | None = None) -> int:
-        """One action: the expert's (supervised episodes), random with prob. epsilon, else greedy."""
+        """One action for one observation (see :meth:`act_batch`)."""
+        return int(self.act_batch(np.asarray(obs)[None], [info or {}])[0])
+
+    def act_batch(self, obs, infos: list[dict] | None = None) -> np.ndarray:
+        """Actions for a batch of observations (one per env): the expert's during supervised
+        episodes, else epsilon-greedy with one batched forward pass."""
+        n = len(obs)
         if self.supervised:
-            return int(self.expert(obs, info or {}))
-        if self.learning and self.rng.random() < self.epsilon(self.steps):
-            return int(self.rng.integers(self.n_actions))
-        return int(self.greedy(obs)[0])
+            infos = infos or [{}] * n
+            return np.array([self.expert(o, i) for o, i in zip(obs, infos)], dtype=np.int64)
+        if not self.learning:
+            return self.greedy(obs)
+        explore = self.rng.random(n) < self.epsilon(self.steps)
+        randoms = self.rng.integers(self.n_actions, size=n)
+        if explore.all():  # no forward pass needed
+            return randoms
+        return np.where(explore, randoms, self.greedy(obs))
 
     # -- learning ------------------------------------------------------------------------
     def observe(self, obs, action: int, reward: float, next_obs, terminated: bool) -> None:
-        """Store a transition, count the step and optimise on schedule."""
+        """Store one transition (see :meth:`observe_batch`)."""
+        self.observe_batch(np.asarray(obs)[None], [action], [reward], np.asarray(next_obs)[None], [terminated])
+
+    def observe_batch(self, obs, actions, rewards, next_obs, terminated) -> None:
+        """Store one transition per env, count the steps and optimise on schedule.
+
+        ``train_frequency`` and the step-unit target period count env steps over all envs: with
+        ``n`` envs one call covers ``n`` steps and runs the updates of every multiple it crosses.
+        """
         if not self.learning:
             return
-        self.policy.store(obs, action, reward, next_obs, terminated)
-        self.steps += 1
-        if self.steps >= self.learning_starts and self.steps % self.train_frequency == 0:
-            for _ in range(self.gradient_steps):
+        self.policy.replay.add_batch(obs, actions, rewards, next_obs, terminated)
+        before = self.steps
+        self.steps += len(actions)
+        if self.steps >= self.learning_starts:
+            first = max(before, self.learning_starts - 1)
+            n_updates = (self.steps // self.train_frequency - first // self.train_frequency) * self.gradient_steps
+            for _ in range(n_updates):
                 loss, q_mean = self.policy.optimise(self.policy.sample(self.batch_size))
                 self._loss_sum += loss
                 self._q_sum += q_mean
                 self._n_losses += 1
-        if self.target_update_unit == "steps" and self.steps % self.target_update_period == 0:
+        period = self.target_update_period
+        if self.target_update_unit == "steps" and self.steps // period > before // period:
             self.policy.update_target()
 
     def end_episode(self) -> None:

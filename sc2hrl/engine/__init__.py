@@ -15,10 +15,9 @@ MAP_NAMES = tuple(MAPS)
 def make_env(map_name, screen_size=64, minimap_size=64, step_mul=8, random_seed=None,
              use_feature_units=False, game_steps_per_episode=None):
     """An :class:`EmbeddedSC2Env` with square feature layers of the given sizes."""
-    from sc2hrl.engine.sc2env import EmbeddedSC2Env
-
-    from sc2hrl import pysc2_compat  # noqa: F401  (before pysc2)
     from pysc2.lib import features
+
+    from sc2hrl.engine.sc2env import EmbeddedSC2Env
 
     get_map(map_name)  # ValueError listing the known maps
     aif = features.AgentInterfaceFormat(

@@ -14,12 +14,10 @@ camera is locked by the map scripts, so ``move_camera`` changes nothing.
 from __future__ import annotations
 
 import numpy as np
+from pysc2.lib import actions as sc_actions
 
 from sc2hrl.engine import camera, units
 from sc2hrl.engine.core import ATTACK_MOVE, ATTACK_UNIT, HOLD, IDLE, MOVE, PATROL
-
-from sc2hrl import pysc2_compat  # noqa: F401  (before pysc2)
-from pysc2.lib import actions as sc_actions  # noqa: E402
 
 FUNCTIONS = sc_actions.FUNCTIONS
 ALWAYS = (0, 1, 2, 3, 4)
@@ -51,12 +49,12 @@ def validate(func_call, available, aif):
         if func.id != func_id or int(func_id) < 0:
             raise KeyError(func_id)
     except (KeyError, IndexError, TypeError):
-        raise ValueError("Invalid function id: %s." % func_id) from None
+        raise ValueError(f"Invalid function id: {func_id}.") from None
     if func_id not in available:
-        raise ValueError("Function %s/%s is currently not available" % (func_id, func.name))
+        raise ValueError(f"Function {func_id}/{func.name} is currently not available")
     if len(func_call.arguments) != len(func.args):
-        raise ValueError("Wrong number of arguments for function: %s, got: %s" % (
-            func, func_call.arguments))
+        raise ValueError(
+            f"Wrong number of arguments for function: {func}, got: {func_call.arguments}")
     args = []
     for t, arg in zip(func.args, func_call.arguments):
         if t.name in ("screen", "screen2"):
@@ -68,14 +66,13 @@ def validate(func_call, available, aif):
         try:
             values = [int(np.floor(a)) for a in arg]
         except (TypeError, ValueError):
-            raise ValueError("Wrong number of values for argument of %s, got: %s" % (
-                func, func_call.arguments)) from None
+            raise ValueError(
+                f"Wrong number of values for argument of {func}, got: {func_call.arguments}") from None
         if len(sizes) != len(values):
-            raise ValueError("Wrong number of values for argument of %s, got: %s" % (
-                func, func_call.arguments))
+            raise ValueError(
+                f"Wrong number of values for argument of {func}, got: {func_call.arguments}")
         if not all(0 <= a < s for s, a in zip(sizes, values)):
-            raise ValueError("Argument is out of range for %s, got: %s" % (
-                func, func_call.arguments))
+            raise ValueError(f"Argument is out of range for {func}, got: {func_call.arguments}")
         args.append(values)
     return func, args
 

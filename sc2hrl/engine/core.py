@@ -208,7 +208,7 @@ class BatchedWorld:
         """Advance every running world ``n_loops`` game loops (worlds that end stop there)."""
         end = min(self.episode_loops, self.map.episode_loops)
         running = ~self.done
-        i, n_loops = 0, int(n_loops)
+        i, n_loops, tried = 0, int(n_loops), False
         while i < n_loops:
             if not running.any():
                 return
@@ -229,11 +229,15 @@ class BatchedWorld:
                 self._end_episodes(running)
                 return
             # Closed-form stretches pay off for few worlds (the facade); with many, some world
-            # is almost always about to arrive or trigger, so the bound check would be waste.
-            k = 0
-            if self.fast_forward and n_loops - i >= 2 and running.sum() <= FAST_FORWARD_MAX_WORLDS:
-                k = min(fastforward.safe_loops(self, running), n_loops - i, timer)
-            if k >= 2:
+            # is almost always about to arrive or trigger. One try per call: the rest of it.
+            k = min(n_loops - i, timer)
+            if (self.fast_forward and not tried and k >= 2
+                    and running.sum() <= FAST_FORWARD_MAX_WORLDS):
+                tried = True
+                jumped = fastforward.can_jump(self, running, k)
+            else:
+                jumped = False
+            if jumped:
                 fastforward.jump(self, running, k)
                 i += k
                 if timer <= k:

@@ -254,6 +254,8 @@ def advance_loop(world, running):
         tgt[:, :hi], in_range[:, :hi] = t, r
     else:
         tgt = in_range = None
+        if world.died.any():  # deaths are reported for the loop they happen in only
+            world.died[:] = False
     walking, old, goal = _move(world, running, tgt, in_range)
     if walking is None and not fighting:
         return  # nothing moved

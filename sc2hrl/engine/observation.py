@@ -7,14 +7,12 @@ produces for the same agent interface format (without going through protobuf).
 from __future__ import annotations
 
 import numpy as np
+from pysc2.lib import actions as sc_actions
+from pysc2.lib import features, named_array
 
 from sc2hrl.engine import camera, units
 from sc2hrl.engine.actions import available_actions
 from sc2hrl.engine.render_features import unit_layers
-
-from sc2hrl import pysc2_compat  # noqa: F401  (before pysc2)
-from pysc2.lib import actions as sc_actions  # noqa: E402
-from pysc2.lib import features, named_array  # noqa: E402
 
 NamedDict, NamedNumpyArray = named_array.NamedDict, named_array.NamedNumpyArray
 N_SCREEN, N_MINIMAP = len(features.SCREEN_FEATURES), len(features.MINIMAP_FEATURES)

@@ -8,18 +8,16 @@ world of :class:`sc2hrl.engine.core.BatchedWorld`.
 
 from __future__ import annotations
 
-import numpy as np
+from pysc2.env import environment
+from pysc2.lib import actions as sc_actions
+from pysc2.lib import (
+    features,
+    point,
+)
 
 from sc2hrl.engine import actions as engine_actions
 from sc2hrl.engine import observation
 from sc2hrl.engine.core import BatchedWorld
-
-from sc2hrl import pysc2_compat  # noqa: F401  (before pysc2)
-from pysc2.env import environment  # noqa: E402
-from pysc2.lib import actions as sc_actions  # noqa: E402
-from pysc2.lib import features  # noqa: E402
-
-from pysc2.lib import point  # noqa: E402
 
 MAP_SIZE = point.Point(64, 64)
 

@@ -37,27 +37,47 @@ def seed_everything(seed: int) -> None:
 
 
 def build_env(cfg: DictConfig, render_mode: str | None = None) -> gym.Env:
-    """The env of ``cfg.env`` wrapped by the ``action_space`` and ``reward`` options."""
+    """The env of ``cfg.env`` wrapped by the ``action_space`` and ``reward`` options.
+
+    An env option with a ``_target_`` (the minigames) is instantiated (all keys but ``expert``
+    and ``num_envs`` go to the constructor); one without (the
+    ``EnvConfig`` schema: toy problems, plain gymnasium ids) goes through :func:`make_env`.
+    """
     env_cfg = cfg.env
-    env = make_env(env_cfg.id, OmegaConf.to_container(env_cfg.kwargs), env_cfg.max_episode_steps, render_mode)
+    if "_target_" in env_cfg:  # `expert` and `num_envs` are the loop's business, not the constructor's
+        node = OmegaConf.masked_copy(env_cfg, [k for k in env_cfg if k not in ("expert", "num_envs")])
+        env = instantiate(node, **({"render_mode": render_mode} if render_mode else {}))
+    else:
+        env = make_env(env_cfg.id, OmegaConf.to_container(env_cfg.kwargs), env_cfg.max_episode_steps, render_mode)
     env = instantiate(cfg.action_space)(env)
     env = instantiate(cfg.reward)(env)
     return env
 
 
+def build_vector_env(cfg: DictConfig) -> gym.vector.VectorEnv:
+    """``env.num_envs`` copies of :func:`build_env` stepped together, autoreset disabled (the
+    training loop resets each finished env itself, so checkpoints see the state before a reset)."""
+    n = int(cfg.env.get("num_envs", 1))
+    return gym.vector.SyncVectorEnv([lambda: build_env(cfg) for _ in range(n)],
+                                    autoreset_mode=gym.vector.AutoresetMode.DISABLED)
+
+
 def spaces_of(env: gym.Env) -> tuple[tuple[int, ...], int]:
     """Observation shape and number of discrete actions, with a clear error for other spaces."""
-    if not isinstance(env.action_space, gym.spaces.Discrete):
-        raise ValueError(f"DQN needs a discrete action space, env has {env.action_space}; "
+    action_space = getattr(env, "single_action_space", env.action_space)
+    observation_space = getattr(env, "single_observation_space", env.observation_space)
+    if not isinstance(action_space, gym.spaces.Discrete):
+        raise ValueError(f"DQN needs a discrete action space, env has {action_space}; "
                          "use a toy env (sc2hrl/Toy*) or an action_space option that discretises it")
-    return tuple(env.observation_space.shape), int(env.action_space.n)
+    return tuple(observation_space.shape), int(action_space.n)
 
 
 def build_expert(cfg: DictConfig, env: gym.Env) -> Any:
     """The env's scripted expert, or None."""
     if cfg.env.get("expert") is None:
         return None
-    values = getattr(env.unwrapped, "action_values", None)
+    single = env.envs[0] if hasattr(env, "envs") else env
+    values = getattr(single.unwrapped, "action_values", None)
     return instantiate(cfg.env.expert, **({"action_values": list(values)} if values is not None else {}))
 
 

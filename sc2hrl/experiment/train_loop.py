@@ -27,15 +27,37 @@ from sc2hrl.experiment.interrupt import StopRequest
 from sc2hrl.experiment.results import EPISODE_FIELDS, TRAIN_EVAL_FIELDS, CsvLog, plot_training
 
 
-def _env_rng(env: gym.Env):
-    return env.unwrapped.np_random.bit_generator
+def _env_rng_states(envs: gym.vector.VectorEnv) -> list | None:
+    """The rng state of each sub-env (None for vector envs that do not expose their envs)."""
+    subs = getattr(envs, "envs", None)
+    return None if subs is None else [e.unwrapped.np_random.bit_generator.state for e in subs]
+
+
+def _set_env_rng_states(envs: gym.vector.VectorEnv, states: list | None) -> None:
+    for env, state in zip(getattr(envs, "envs", []), states or []):
+        env.unwrapped.np_random.bit_generator.state = state
+
+
+def split_infos(infos: dict, n: int) -> list[dict]:
+    """A vector env's info dict of arrays as one dict per env (masked keys only where set)."""
+    out: list[dict] = [{} for _ in range(n)]
+    for key, values in infos.items():
+        if key.startswith("_"):
+            continue
+        mask = infos.get("_" + key)
+        for i in range(n):
+            if mask is None or mask[i]:
+                out[i][key] = values[i]
+    return out
 
 
 class Trainer:
-    """Trains ``agent`` on ``env``; ``make_eval_env`` builds fresh envs for greedy evaluations."""
+    """Trains ``agent`` on the vector env ``env`` (autoreset disabled: the loop resets each
+    finished env itself, after its bookkeeping); ``make_eval_env`` builds fresh single envs
+    for greedy evaluations."""
 
-    def __init__(self, agent: DQNAgent, env: gym.Env, make_eval_env: Callable[[], gym.Env], cfg: DictConfig,
-                 run_dir: Path):
+    def __init__(self, agent: DQNAgent, env: gym.vector.VectorEnv, make_eval_env: Callable[[], gym.Env],
+                 cfg: DictConfig, run_dir: Path):
         self.agent, self.env, self.make_eval_env = agent, env, make_eval_env
         self.cfg, self.run_dir = cfg, Path(run_dir)
         self.ckpt_dir = self.run_dir / "checkpoints"
@@ -48,7 +70,7 @@ class Trainer:
     def state(self) -> dict:
         t = self.cfg.train
         return {"agent": self.agent.get_state(with_replay=t.save_replay), "rng": ckpt.rng_state(),
-                "env_rng": _env_rng(self.env).state, "best_eval": self.best_eval, "last_eval": self.last_eval,
+                "env_rng": _env_rng_states(self.env), "best_eval": self.best_eval, "last_eval": self.last_eval,
                 "wall_time": self.wall_time, "recent": list(self.recent)}
 
     def restore(self, state: dict) -> None:
@@ -69,56 +91,23 @@ class Trainer:
     # -- the loop ------------------------------------------------------------------------
     def run(self) -> float:
         """Train until ``train.episodes`` or ``train.max_steps``; returns the sweep objective."""
-        t, e = self.cfg.train, self.cfg.eval
+        t = self.cfg.train
         agent, env = self.agent.train(), self.env
         episodes_csv = CsvLog(self.run_dir / "results" / "episodes.csv", EPISODE_FIELDS)
         evals_csv = CsvLog(self.run_dir / "results" / "train_evaluations.csv", TRAIN_EVAL_FIELDS)
         tb = SummaryWriter(str(self.run_dir / "tb"))
         max_steps = t.max_steps or sys.maxsize
-        seeded = agent.episodes == 0
-        if not seeded and getattr(self, "_env_rng_state", None) is not None:
-            _env_rng(env).state = self._env_rng_state
+        fresh = agent.episodes == 0 and agent.steps == 0
+        if not fresh:
+            _set_env_rng_states(env, getattr(self, "_env_rng_state", None))
         bar = tqdm(total=t.episodes, initial=agent.episodes, desc="train", unit="ep", dynamic_ncols=True,
                    disable=(not sys.stderr.isatty()) if t.progress is None else not t.progress)
-        pruned = False
-        t0, steps0 = time.perf_counter(), agent.steps
+        self.pruned = False
+        self._t0, self._steps0 = time.perf_counter(), agent.steps
         try:
             with StopRequest() as stop:
-                while agent.episodes < t.episodes and agent.steps < max_steps and not stop.requested:
-                    ret, score, length, finished = self._episode(seed=self.cfg.seed if seeded else None,
-                                                                 stop=stop, max_steps=max_steps)
-                    seeded = False
-                    if not finished:
-                        break
-                    agent.end_episode()
-                    now = time.perf_counter()
-                    self.wall_time += now - t0
-                    sps = (agent.steps - steps0) / max(now - t0, 1e-9)
-                    t0, steps0 = now, agent.steps
-                    self.recent.append(ret)
-                    loss, q = agent.pop_stats()
-                    if not math.isnan(loss) and not math.isfinite(loss):
-                        raise FloatingPointError(f"loss became {loss} at step {agent.steps}; "
-                                                 "lower optim.lr or use agent.loss=huber")
-                    n, eps = agent.episodes, agent.epsilon(agent.steps)
-                    if n % t.log_every_episodes == 0:
-                        episodes_csv.write(episode=n, step=agent.steps, **{"return": ret}, length=length,
-                                           epsilon=eps, loss=loss, mean_q=q, wall_time=round(self.wall_time, 3),
-                                           score=score)
-                        for key, value in (("episode/return", ret), ("episode/score", score),
-                                           ("episode/length", length), ("train/epsilon", eps),
-                                           ("train/loss", loss), ("train/mean_q", q), ("train/steps_per_s", sps)):
-                            if not math.isnan(value):
-                                tb.add_scalar(key, value, agent.steps)
-                    bar.update(1)
-                    bar.set_postfix(steps=agent.steps, sps=f"{sps:.0f}", ret=f"{np.mean(self.recent):.1f}",
-                                    eps=f"{eps:.3f}", refresh=False)
-                    if e.every_episodes and n % e.every_episodes == 0:
-                        pruned = self._evaluate(evals_csv, tb)
-                    if n % t.model_save_period == 0:
-                        self.save(periodic=True)
-                    if pruned:
-                        break
+                self._collect(stop, max_steps, seed=self.cfg.seed if fresh else None, bar=bar,
+                              episodes_csv=episodes_csv, evals_csv=evals_csv, tb=tb)
             if stop.requested:
                 tqdm.write(f"{stop.signal_name}: stopping after {agent.episodes} episodes, "
                            f"{agent.steps} steps; checkpoint saved", file=sys.stderr)
@@ -130,36 +119,81 @@ class Trainer:
             tb.flush()
             tb.close()
             plot_training(self.run_dir)
-        if pruned:
+        if self.pruned:
             import optuna
 
             raise optuna.TrialPruned(f"pruned at episode {agent.episodes} (eval {self.last_eval:.3f})")
         return self.objective()
+
+    def _collect(self, stop: StopRequest, max_steps: int, seed, bar, episodes_csv, evals_csv, tb) -> None:
+        """Step all envs together until a budget is spent, a stop is requested or the trial is pruned."""
+        agent, env, t = self.agent, self.env, self.cfg.train
+        n = env.num_envs
+        obs, infos = env.reset(seed=seed)
+        ep_ret, ep_score, ep_len = np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
+
+        def done() -> bool:
+            return agent.episodes >= t.episodes or agent.steps >= max_steps or stop.requested or self.pruned
+
+        while not done():
+            actions = agent.act_batch(obs, split_infos(infos, n) if agent.supervised else None)
+            next_obs, rewards, terminated, truncated, infos = env.step(actions)
+            agent.observe_batch(obs, actions, rewards, next_obs, terminated)
+            scores = infos.get("score", rewards)
+            if "_score" in infos:
+                scores = np.where(infos["_score"], scores, rewards)
+            ep_ret += rewards
+            ep_score += scores
+            ep_len += 1
+            finished = np.logical_or(terminated, truncated)
+            for i in np.flatnonzero(finished):
+                if agent.episodes >= t.episodes or self.pruned:
+                    break
+                self._finish_episode(float(ep_ret[i]), float(ep_score[i]), int(ep_len[i]), bar,
+                                     episodes_csv, evals_csv, tb)
+            if finished.any():
+                ep_ret[finished], ep_score[finished], ep_len[finished] = 0.0, 0.0, 0
+                if done():
+                    break
+                obs, infos = env.reset(options={"reset_mask": finished})
+            else:
+                obs = next_obs
+
+    def _finish_episode(self, ret: float, score: float, length: int, bar, episodes_csv, evals_csv, tb) -> None:
+        """Count, log, evaluate and checkpoint after one finished learning episode."""
+        agent, t, e = self.agent, self.cfg.train, self.cfg.eval
+        agent.end_episode()
+        now = time.perf_counter()
+        self.wall_time += now - self._t0
+        sps = (agent.steps - self._steps0) / max(now - self._t0, 1e-9)
+        self._t0, self._steps0 = now, agent.steps
+        self.recent.append(ret)
+        loss, q = agent.pop_stats()
+        if not math.isnan(loss) and not math.isfinite(loss):
+            raise FloatingPointError(f"loss became {loss} at step {agent.steps}; "
+                                     "lower optim.lr or use agent.loss=huber")
+        n, eps = agent.episodes, agent.epsilon(agent.steps)
+        if n % t.log_every_episodes == 0:
+            episodes_csv.write(episode=n, step=agent.steps, **{"return": ret}, length=length, epsilon=eps,
+                               loss=loss, mean_q=q, wall_time=round(self.wall_time, 3), score=score)
+            for key, value in (("episode/return", ret), ("episode/score", score), ("episode/length", length),
+                               ("train/epsilon", eps), ("train/loss", loss), ("train/mean_q", q),
+                               ("train/steps_per_s", sps)):
+                if not math.isnan(value):
+                    tb.add_scalar(key, value, agent.steps)
+        bar.update(1)
+        bar.set_postfix(steps=agent.steps, sps=f"{sps:.0f}", ret=f"{np.mean(self.recent):.1f}", eps=f"{eps:.3f}",
+                        refresh=False)
+        if e.every_episodes and n % e.every_episodes == 0:
+            self.pruned = self._evaluate(evals_csv, tb)
+        if n % t.model_save_period == 0:
+            self.save(periodic=True)
 
     def objective(self) -> float:
         """Last periodic evaluation's mean return, else the mean of the last 20 episode returns."""
         if self.last_eval is not None:
             return float(self.last_eval)
         return float(np.mean(self.recent)) if self.recent else float("nan")
-
-    def _episode(self, seed, stop: StopRequest, max_steps: int) -> tuple[float, float, int, bool]:
-        """One learning episode; returns (return, score, length, finished)."""
-        agent, env = self.agent, self.env
-        obs, info = env.reset(seed=seed)
-        ret = score = 0.0
-        length = 0
-        while True:
-            action = agent.act(obs, info)
-            next_obs, reward, terminated, truncated, info = env.step(action)
-            agent.observe(obs, action, reward, next_obs, terminated)
-            ret += float(reward)
-            score += float(info.get("score", reward))
-            length += 1
-            obs = next_obs
-            if terminated or truncated:
-                return ret, score, length, True
-            if stop.requested or agent.steps >= max_steps:
-                return ret, score, length, False
 
     def _evaluate(self, evals_csv: CsvLog, tb: SummaryWriter) -> bool:
         """Greedy evaluation; saves best.pt on improvement; reports to a sweep trial. True: prune."""

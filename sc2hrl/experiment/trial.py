@@ -161,7 +161,7 @@ def report(value: float, step: int) -> bool:
         handle.report(float(value), int(step))
     except optuna.exceptions.UpdateFinishedTrialError:
         # another sweep process failed this trial as stale (ours lost its heartbeat): train on
-        warnings.warn(f"Optuna trial {handle.number} was already finished by another process")
+        warnings.warn(f"Optuna trial {handle.number} was already finished by another process", stacklevel=2)
         return False
     return bool(handle.should_prune())
 

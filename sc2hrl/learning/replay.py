@@ -81,6 +81,22 @@ class ReplayBuffer:
         self.pos = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
+    def add_batch(self, obs, action, reward, next_obs, terminated, k=None) -> None:
+        """Store ``n`` transitions at once (one indexed write per field, wrapping around)."""
+        obs = torch.as_tensor(np.asarray(obs), device=self.device)
+        n = obs.shape[0]
+        if n > self.capacity:
+            raise ValueError(f"cannot add {n} transitions to a replay of capacity {self.capacity}")
+        idx = (torch.arange(n, device=self.device) + self.pos) % self.capacity
+        self.obs[idx] = obs.to(self.obs.dtype)
+        self.next_obs[idx] = torch.as_tensor(np.asarray(next_obs), device=self.device).to(self.obs.dtype)
+        self.action[idx] = torch.as_tensor(np.asarray(action), device=self.device).long()
+        self.reward[idx] = torch.as_tensor(np.asarray(reward, dtype=np.float32), device=self.device)
+        self.terminated[idx] = torch.as_tensor(np.asarray(terminated, dtype=np.float32), device=self.device)
+        self.k[idx] = 1.0 if k is None else torch.as_tensor(np.asarray(k, dtype=np.float32), device=self.device)
+        self.pos = (self.pos + n) % self.capacity
+        self.size = min(self.size + n, self.capacity)
+
     def sample(self, batch_size: int) -> Batch:
         """A uniform mini-batch (with replacement), observations as float32."""
         if self.size == 0:

@@ -250,3 +250,29 @@ def test_fast_forward_matches_single_loops(map_name):
         np.testing.assert_array_equal(a1, a2)
         np.testing.assert_allclose(p1[a1], p2[a2], atol=1e-9)
         np.testing.assert_allclose(h1[a1], h2[a2])
+
+
+def test_patrol_turns_round_and_stop_clears_the_queue():
+    from sc2hrl.engine.core import IDLE, PATROL
+
+    w = empty_world()
+    m = w.add_unit(0, units.MARINE, units.SELF, 25.0, 25.0)
+    mask = np.arange(w.map.max_units) == m
+    w.issue(0, mask, PATROL, (30.0, 25.0))
+    w.advance(36)
+    assert w.pos[0, m] == pytest.approx([30.0, 25.0])
+    w.advance(36)
+    assert w.pos[0, m] == pytest.approx([25.0, 25.0])  # back at the start, still patrolling
+    assert w.okind[0, m, 0] == PATROL
+    w.issue(0, mask, MOVE, (40.0, 25.0), queued=True)
+    w.issue(0, mask, IDLE)
+    assert (w.okind[0, m] == IDLE).all()
+
+
+def test_hold_position_fires_in_range_but_does_not_chase():
+    w = empty_world()
+    m = w.add_unit(0, units.MARINE, units.SELF, 30.0, 28.0)
+    w.add_unit(0, units.ROACH, units.ENEMY, 38.0, 28.0)  # edge 7.125: out of reach
+    w.issue(0, np.arange(w.map.max_units) == m, HOLD)
+    w.advance(50)
+    assert w.pos[0, m] == pytest.approx([30.0, 28.0]) and (w.hp[0, :2] == [45, 145]).all()

@@ -6,10 +6,9 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-import sc2hrl  # noqa: F401 - pysc2 workarounds first
 from pysc2.lib import actions
 
+import sc2hrl  # noqa: F401 - pysc2 workarounds first
 from sc2hrl.engine import camera, make_env, units
 
 pytestmark = pytest.mark.sc2

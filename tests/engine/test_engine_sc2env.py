@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-import sc2hrl  # noqa: F401 - pysc2 workarounds first
 from pysc2.agents import random_agent, scripted_agent
 from pysc2.env import environment, run_loop, sc2_env
 from pysc2.lib import actions, features
 from pysc2.tests import dummy_observation
 
+import sc2hrl  # noqa: F401 - pysc2 workarounds first
 from sc2hrl.engine import EmbeddedSC2Env, make_env, units
 
 pytestmark = pytest.mark.sc2

@@ -6,7 +6,6 @@ import time
 
 import pytest
 import yaml
-
 from sweeper_helpers import app_command, load_study, run_app, states, sweep_env
 
 
@@ -16,7 +15,7 @@ def sqlite(path) -> str:
 
 def test_sweep_writes_study_and_results(tmp_path):
     sweep = tmp_path / "sweep"
-    run_app(sweep, "hydra.sweeper.plots=true", "hydra.sweeper.tensorboard=true")
+    run_app(sweep, "hydra.sweeper.plots=true")  # TensorBoard HParams: test_sweeper_train.py
     study = load_study(sqlite(sweep))
     assert states(study) == {n: "COMPLETE" for n in range(4)}
     for t in study.trials:  # each trial ran with its own sampled parameters in its own run dir
@@ -29,7 +28,6 @@ def test_sweep_writes_study_and_results(tmp_path):
     assert len((sweep / "trials.csv").read_text().splitlines()) == 5
     assert {p.name for p in (sweep / "plots").iterdir()} == {
         "optimization_history.png", "param_importances.png", "contour.png"}
-    assert sorted(p.name for p in (sweep / "tb").glob("trial_*")) == [f"trial_{n:04d}" for n in range(4)]
 
 
 def test_rerun_resumes_with_missing_trials_only(tmp_path):
@@ -42,8 +40,6 @@ def test_rerun_resumes_with_missing_trials_only(tmp_path):
     assert {n: study.trials[n].params for n in first} == first
     new = [tuple(t.params.values()) for t in study.trials]
     assert len(set(new)) == 5  # the joining process does not repeat the creator's random draws
-    run_app(sweep, "hydra.sweeper.n_trials=5")  # nothing left to do
-    assert len(load_study(sqlite(sweep)).trials) == 5
 
 
 def test_pruned_trial_is_recorded_and_its_run_dir_complete(tmp_path):

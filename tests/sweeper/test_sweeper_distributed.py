@@ -6,7 +6,6 @@ import uuid
 
 import optuna
 import pytest
-
 from sweeper_helpers import app_command, load_study, run_app, states, sweep_env
 
 POSTGRES = os.environ.get("SC2HRL_TEST_POSTGRES_URL")

@@ -1,14 +1,18 @@
 """The real entry point under the Optuna sweeper: conf/sweep/lr_eps_decay.yaml, a tiny budget."""
 
+import signal
 import subprocess
 import sys
+import time
 
 import optuna
 import pytest
 import yaml
+from sweeper_helpers import REPO, sweep_env
 
 from sc2hrl.experiment import aggregate
-from sweeper_helpers import REPO, sweep_env
+
+LOOP = REPO / "sc2hrl" / "experiment" / "train_loop.py"
 
 
 def test_the_installed_package_provides_the_plugin(tmp_path):
@@ -38,6 +42,29 @@ def test_lr_eps_decay_sweep_of_train_py(tmp_path):
         assert t.intermediate_values.keys() == {1, 2, 3}  # every evaluation reached the trial
         assert (run / "results" / "episodes.csv").exists() and any((run / "checkpoints").iterdir())
     assert yaml.safe_load((sweep / "optimization_results.yaml").read_text())["best_value"] == study.best_value
-    assert (sweep / "plots" / "contour.png").exists() and (sweep / "tb" / "trial_0001").is_dir()
+    assert (sweep / "plots" / "contour.png").exists()
+    assert sorted(p.name for p in (sweep / "tb").glob("trial_*")) == ["trial_0000", "trial_0001"]
     assert aggregate.main([str(sweep)]) == 0
     assert (sweep / "aggregate" / "learning_curve.png").exists()
+
+
+@pytest.mark.slow
+@pytest.mark.skipif("stop_requested" not in LOOP.read_text(),
+                    reason="the training loop does not call trial.stop_requested after a polite stop yet")
+def test_ctrl_c_stops_a_train_py_sweep_and_keeps_the_interrupted_run_resumable(tmp_path):
+    sweep = tmp_path / "sweep"
+    cmd = [sys.executable, str(REPO / "train.py"), "-m", "+sweep=lr_eps_decay", f"hydra.sweep.dir={sweep}",
+           "hydra.sweeper.n_trials=3", "hydra.sweeper.plots=false", "train.episodes=100000"]
+    proc = subprocess.Popen(cmd, cwd=tmp_path, env=sweep_env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 120
+    while not (sweep / "0" / "results" / "episodes.csv").exists() and time.time() < deadline:
+        time.sleep(0.1)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 130, out
+    study = optuna.load_study(study_name="lr_eps_decay-cartpole-dqn", storage=f"sqlite:///{sweep / 'optuna.db'}")
+    assert [t.state.name for t in study.trials] == ["FAIL"]
+    assert study.trials[0].user_attrs["discarded"].startswith("interrupted")
+    assert (sweep / "0" / "checkpoints" / "latest.pt").exists()  # the run ended politely

@@ -4,11 +4,11 @@ import time
 
 import optuna
 import pytest
+from optuna.distributions import CategoricalDistribution, FloatDistribution, IntDistribution
+
 from hydra_plugins.sc2hrl_optuna_sweeper import budget, search_space
 from hydra_plugins.sc2hrl_optuna_sweeper._impl import storage_url
 from hydra_plugins.sc2hrl_optuna_sweeper.reports import _redact
-from optuna.distributions import CategoricalDistribution, FloatDistribution, IntDistribution
-
 from sc2hrl.experiment import trial
 
 pytestmark = [pytest.mark.filterwarnings("ignore::optuna.exceptions.ExperimentalWarning"),

@@ -1,0 +1,6 @@
+# The report's compass agent: 4 moves (up, right, down, left) of `length` screen pixels from the
+# army's centre, clamped to the playable area. select_army is issued first when needed.
+_target_: sc2hrl.envs.action_spaces.compass
+_partial_: true
+length: 8              # pixels (8 px = 3 world units at screen 64)
+function: Move_screen

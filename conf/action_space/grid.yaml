@@ -1,0 +1,7 @@
+# The report's full grid agent: Move_screen to the centre of one of 84 x 64 cells over the
+# playable area (pair with an 84 x 64 observation and network.grid=[64,84]).
+_target_: sc2hrl.envs.action_spaces.grid
+_partial_: true
+rows: 64
+cols: 84
+function: Move_screen   # Attack_screen on DefeatRoaches

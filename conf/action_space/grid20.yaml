@@ -1,0 +1,6 @@
+# The report's coarse grid: 20 x 20 cells over the playable area (CollectMineralShards, DefeatRoaches).
+_target_: sc2hrl.envs.action_spaces.grid
+_partial_: true
+rows: 20
+cols: 20
+function: Move_screen   # Attack_screen on DefeatRoaches

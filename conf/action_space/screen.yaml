@@ -1,0 +1,4 @@
+# Every playable pixel is one action (42 x 58 = 2436 at screen 64; network.grid=[42,58]).
+_target_: sc2hrl.envs.action_spaces.screen
+_partial_: true
+function: Move_screen

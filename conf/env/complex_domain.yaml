@@ -1,0 +1,14 @@
+# The report's complex domain (embedded engine only): beacon, shards and roaches in three of four
+# areas; the target is the nearest objective. Multi-channel observation (self/ally/neutral/enemy,
+# selected, HP).
+defaults:
+  - base_minigame
+map_name: ComplexDomain
+backend: embedded
+screen_size: 64
+step_mul: 8
+observation:
+  _target_: sc2hrl.envs.observations.UnitChannels
+  height: 64
+  width: 64
+  hp_levels: 4

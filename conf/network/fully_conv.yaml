@@ -1,0 +1,8 @@
+# SC2LE FullyConv: resolution-keeping convs, a 1x1 conv gives one Q value per grid cell.
+# in_shape and n_actions come from the env; grid must be the action space's [rows, cols]
+# (null: the observation's H x W).
+_target_: sc2hrl.networks.fully_conv.FullyConv
+grid: null
+channels: [16, 32]
+kernels: [5, 3]
+input_scale: 1.0

@@ -1,0 +1,155 @@
+"""Discrete action spaces of :class:`~sc2hrl.envs.minigame.MinigameEnv`.
+
+An action space maps a discrete index to one screen target ``(x, y)`` of a pysc2 function
+(``Move_screen`` by default, ``Attack_screen`` on DefeatRoaches); every target is a playable
+pixel (:class:`~sc2hrl.envs.observations.ScreenGeometry`). Selection is the env's job: it
+issues ``select_army`` first whenever the function is not available, so every index is valid.
+
+- :class:`CompassActions`: 4 moves (up, right, down, left) of ``length`` pixels from the
+  army's centre, clamped to the playable area (the report's compass agent).
+- :class:`GridActions`: ``rows x cols`` cells over the playable area, the target is the cell's
+  centre (the report's grid agent: 84 x 64 and 20 x 20). Index ``r * cols + c``, row 0 on top.
+- :class:`ScreenActions`: every playable pixel (a grid of the playable pixel rectangle).
+
+The ``compass``, ``grid`` and ``screen`` functions below are the ``action_space`` config
+options: ``_partial_`` callables ``env -> env`` that install the part into a MinigameEnv.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from sc2hrl.envs.observations import ScreenGeometry
+
+FUNCTION_IDS = {"Move_screen": 331, "Attack_screen": 12}  # pysc2 4.0.0 function ids
+DIRECTIONS = ((0, -1), (1, 0), (0, 1), (-1, 0))  # up, right, down, left (screen y grows down)
+
+
+class ActionSpace:
+    """Base: ``bind(geometry)``, then ``n`` actions and ``target(index, army_xy) -> (x, y) | None``."""
+
+    def __init__(self, function: str = "Move_screen"):
+        if function not in FUNCTION_IDS:
+            raise ValueError(f"action_space.function: unknown {function!r}, choose one of {sorted(FUNCTION_IDS)}")
+        self.function = function
+        self.function_id = FUNCTION_IDS[function]
+        self.geometry = ScreenGeometry()
+
+    def bind(self, geometry: ScreenGeometry) -> ActionSpace:
+        """Use the playable area of this screen geometry."""
+        self.geometry = geometry
+        return self
+
+    @property
+    def n(self) -> int:
+        raise NotImplementedError
+
+    def target(self, index: int, army_xy) -> tuple[int, int] | None:
+        """The playable pixel the action aims at, or None (no-op: no army on screen)."""
+        raise NotImplementedError
+
+    def action_for(self, army_xy, goal_xy) -> int:
+        """The index that best moves the army from ``army_xy`` towards ``goal_xy`` (for experts)."""
+        raise NotImplementedError
+
+
+class CompassActions(ActionSpace):
+    """4 moves of ``length`` screen pixels from the army's centre: up, right, down, left."""
+
+    def __init__(self, length: float = 8.0, function: str = "Move_screen"):
+        super().__init__(function)
+        if length <= 0:
+            raise ValueError(f"action_space.length must be > 0, got {length}")
+        self.length = float(length)
+
+    @property
+    def n(self) -> int:
+        return 4
+
+    def target(self, index, army_xy):
+        if army_xy is None:
+            return None
+        dx, dy = DIRECTIONS[int(index)]
+        return self.geometry.clamp(army_xy[0] + dx * self.length, army_xy[1] + dy * self.length)
+
+    def action_for(self, army_xy, goal_xy):
+        if army_xy is None or goal_xy is None:
+            return 0
+        d = np.asarray(goal_xy, float) - np.asarray(army_xy, float)
+        return int(np.argmax([dx * d[0] + dy * d[1] for dx, dy in DIRECTIONS]))
+
+
+class GridActions(ActionSpace):
+    """``rows x cols`` Move_screen (or Attack_screen) targets, the centres of grid cells."""
+
+    def __init__(self, rows: int = 20, cols: int = 20, function: str = "Move_screen"):
+        super().__init__(function)
+        if rows < 1 or cols < 1:
+            raise ValueError(f"action_space: rows and cols must be >= 1, got {rows}x{cols}")
+        self.rows, self.cols = int(rows), int(cols)
+
+    @property
+    def n(self) -> int:
+        return self.rows * self.cols
+
+    def cell_center(self, index: int) -> tuple[float, float]:
+        """Continuous screen point at the centre of cell ``index`` (row-major, row 0 on top)."""
+        r, c = divmod(int(index), self.cols)
+        x0, y0, x1, y1 = self._area()
+        return x0 + (c + 0.5) * (x1 - x0) / self.cols, y0 + (r + 0.5) * (y1 - y0) / self.rows
+
+    def _area(self):
+        """The pixel rectangle the grid covers (the playable pixels, as continuous edges)."""
+        x_min, y_min, x_max, y_max = self.geometry.pixel_box
+        return x_min, y_min, x_max + 1, y_max + 1
+
+    def target(self, index, army_xy):
+        return self.geometry.clamp(*self.cell_center(index))
+
+    def action_for(self, army_xy, goal_xy):
+        if goal_xy is None:
+            return self.n // 2
+        x0, y0, x1, y1 = self._area()
+        c = min(self.cols - 1, max(0, math.floor((goal_xy[0] - x0) * self.cols / (x1 - x0))))
+        r = min(self.rows - 1, max(0, math.floor((goal_xy[1] - y0) * self.rows / (y1 - y0))))
+        return r * self.cols + c
+
+
+class ScreenActions(GridActions):
+    """Every playable pixel is one action (a grid of the playable pixel rectangle)."""
+
+    def __init__(self, function: str = "Move_screen"):
+        super().__init__(1, 1, function)
+
+    def bind(self, geometry):
+        super().bind(geometry)
+        self.rows, self.cols = geometry.shape
+        return self
+
+
+# -- config options: env -> env ---------------------------------------------------------------
+def install(env, part: ActionSpace):
+    """Install an action space into the MinigameEnv under ``env`` (wrappers included)."""
+    base = env.unwrapped
+    if not hasattr(base, "set_action_space"):
+        raise ValueError(f"action_space={type(part).__name__} needs a minigame env (env=move2beacon, ...), "
+                         f"got {type(base).__name__}")
+    base.set_action_space(part)
+    return env
+
+
+def compass(env, length: float = 8.0, function: str = "Move_screen"):
+    """``action_space=compass``: :class:`CompassActions`."""
+    return install(env, CompassActions(length, function))
+
+
+def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen"):
+    """``action_space=grid`` / ``grid20``: :class:`GridActions`."""
+    return install(env, GridActions(rows, cols, function))
+
+
+def screen(env, function: str = "Move_screen"):
+    """``action_space=screen``: :class:`ScreenActions`."""
+    return install(env, ScreenActions(function))

@@ -1,0 +1,216 @@
+"""``MinigameEnv``: a gymnasium env over any pysc2-style env (the embedded engine, the real game).
+
+It composes three swappable parts: an observation reduction (``sc2hrl.envs.observations``), a
+discrete action space (``sc2hrl.envs.action_spaces``) and a reward (``sc2hrl.envs.rewards``).
+Only pysc2's interface is used (``reset()/step()`` returning tuples of ``TimeStep``s,
+``FunctionCall`` actions), so pysc2's own ``SC2Env``, its ``mock_sc2_env.SC2TestEnv`` and
+``sc2hrl.engine``'s ``EmbeddedSC2Env`` all work. See docs/minigames.md.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
+from sc2hrl.envs import observations as ob
+from sc2hrl.envs.action_spaces import ActionSpace, CompassActions
+from sc2hrl.envs.rewards import Reward, Sparse
+from sc2hrl.envs.sc2_backend import BACKENDS
+
+NO_OP, SELECT_ARMY = 0, 7
+DEFAULT_TARGETS = {"MoveToBeacon": "centroid_neutral", "CollectMineralShards": "nearest_neutral",
+                   "DefeatRoaches": "weakest_enemy", "ComplexDomain": "nearest_other"}
+MAP_IDS = {"MoveToBeacon": "sc2hrl/MoveToBeacon-v0", "CollectMineralShards": "sc2hrl/CollectMineralShards-v0",
+           "DefeatRoaches": "sc2hrl/DefeatRoaches-v0", "ComplexDomain": "sc2hrl/ComplexDomain-v0"}
+PALETTE = np.array([[15, 15, 20], [80, 200, 80], [80, 80, 200], [230, 200, 60], [220, 60, 60]], np.uint8)
+
+
+def _call(function_id: int, *args):
+    from pysc2.lib import actions
+
+    return actions.FunctionCall(function_id, list(args))
+
+
+class MinigameEnv(gym.Env):
+    """A pysc2 minigame as a gymnasium env with a Discrete action space and uint8 screens.
+
+    Args:
+        sc2_env: a pysc2-style env, or a factory ``random_seed -> env`` (built lazily at the
+            first reset; rebuilt with the new seed on ``reset(seed=...)`` if ``rebuild_on_seed``).
+        screen_size: the feature screen's size S (checked against the env's spec).
+        observation, action_space, reward: the parts (defaults: :class:`UnitLayer` 64 x 64,
+            :class:`CompassActions`, :class:`Sparse`); ``set_*`` swaps them later.
+        target: how ``info["target_xy"]`` is found (a key of ``observations.TARGETS``).
+        select_step_mul: game loops spent on the ``select_army`` that precedes an action whose
+            function is not available (the selection is part of the same agent step).
+
+    ``info`` of every step: ``score`` (the game's reward this step), ``army_xy`` and
+    ``target_xy`` (continuous screen pixels or None), ``distance`` (pixels, NaN when unknown),
+    ``target_pixel`` (the pixel the action aimed at), ``selected_first`` (a ``select_army`` was
+    issued), ``game_loop`` and ``action_space`` (the part, for experts: ``action_for``).
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
+
+    def __init__(self, sc2_env: Any, screen_size: int = 64, observation: ob.Observation | None = None,
+                 action_space: ActionSpace | None = None, reward: Reward | None = None,
+                 target: str = "nearest_other", rebuild_on_seed: bool = True, select_step_mul: int = 1,
+                 render_mode: str | None = None):
+        if target not in ob.TARGETS:
+            raise ValueError(f"env.target: unknown {target!r}, choose one of {sorted(ob.TARGETS)}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}, got {render_mode!r}")
+        is_env = hasattr(sc2_env, "step") and hasattr(sc2_env, "observation_spec")
+        self._factory: Callable | None = None if is_env else sc2_env
+        self._env = sc2_env if is_env else None
+        if is_env:
+            screen_size = int(sc2_env.observation_spec()[0]["feature_screen"][-1])
+        self.geometry = ob.ScreenGeometry(int(screen_size))
+        self.target_rule = ob.TARGETS[target]
+        self.rebuild_on_seed = bool(rebuild_on_seed)
+        self.select_step_mul = int(select_step_mul)
+        self.render_mode = render_mode
+        self.set_observation(observation or ob.UnitLayer())
+        self.set_action_space(action_space or CompassActions())
+        self.set_reward(reward or Sparse())
+        self._timestep = None
+        self._scene = {"army_xy": None, "target_xy": None}
+        self._had_army = False
+
+    # -- parts ---------------------------------------------------------------------------
+    def set_observation(self, part: ob.Observation) -> None:
+        """Use this observation reduction."""
+        self.observation = part.bind(self.geometry)
+        self.observation_space = part.space
+
+    def set_action_space(self, part: ActionSpace) -> None:
+        """Use this action space (``self.action_space`` becomes ``Discrete(part.n)``)."""
+        self.actions = part.bind(self.geometry)
+        self.action_space = gym.spaces.Discrete(part.n)
+
+    def set_reward(self, part: Reward) -> None:
+        """Use this reward."""
+        self.reward = part
+
+    @property
+    def sc2_env(self):
+        """The wrapped pysc2-style env (None before the first reset of a lazily built one)."""
+        return self._env
+
+    # -- gymnasium API -------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if self._factory is not None and (self._env is None or (seed is not None and self.rebuild_on_seed)):
+            if self._env is not None:
+                self._env.close()
+            self._env = self._factory(seed)
+            spec_size = int(self._env.observation_spec()[0]["feature_screen"][-1])
+            if spec_size != self.geometry.size:
+                raise ValueError(f"env.screen_size is {self.geometry.size} but the env renders {spec_size}")
+        self._timestep = self._env.reset()[0]
+        self._scene = self._read_scene(self._timestep)
+        self._had_army = self._scene["army_xy"] is not None
+        return self.observation(self._timestep.observation), self._info(0.0, None, False)
+
+    def step(self, action):
+        from pysc2.env.environment import StepType
+
+        if self._timestep is None:
+            raise RuntimeError("MinigameEnv.step() before reset()")
+        before, score, selected = self._scene, 0.0, False
+        target = self.actions.target(int(action), before["army_xy"])
+        ts = self._timestep
+        if target is not None and self.actions.function_id not in ts.observation["available_actions"]:
+            if SELECT_ARMY in ts.observation["available_actions"]:
+                ts = self._env.step([_call(SELECT_ARMY, [0])], step_mul=self.select_step_mul)[0]
+                score += float(ts.reward)
+                selected = True
+        if ts.step_type != StepType.LAST:
+            ok = target is not None and self.actions.function_id in ts.observation["available_actions"]
+            call = _call(self.actions.function_id, [0], list(target)) if ok else _call(NO_OP)
+            ts = self._env.step([call])[0]
+            score += float(ts.reward)
+        self._timestep = ts
+        self._scene = self._read_scene(ts)
+        army = self._scene["army_xy"] is not None
+        self._had_army |= army
+        reward = self.reward(score, before, self._scene, self.geometry.diagonal)
+        last = ts.step_type == StepType.LAST
+        terminated = bool(last and self._had_army and not army)  # all units died
+        truncated = bool(last and not terminated)  # out of time (game loop limit)
+        return self.observation(ts.observation), float(reward), terminated, truncated, \
+            self._info(score, target, selected)
+
+    def render(self):
+        """An RGB frame: the engine's renderer when it has one, else the player_relative layer."""
+        if self.render_mode != "rgb_array" or self._timestep is None:
+            return None
+        if hasattr(self._env, "render_rgb"):
+            return self._env.render_rgb()
+        pr = np.clip(np.asarray(self._timestep.observation["feature_screen"][ob.PLAYER_RELATIVE]), 0, 4)
+        return np.repeat(np.repeat(PALETTE[pr], 4, axis=0), 4, axis=1)
+
+    def close(self):
+        if self._env is not None:
+            self._env.close()
+            if self._factory is not None:
+                self._env = None
+
+    # -- helpers -------------------------------------------------------------------------
+    def _read_scene(self, ts) -> dict:
+        screen = np.asarray(ts.observation["feature_screen"])
+        army = ob.army_position(screen)
+        target = self.target_rule(screen, army)
+        return {"army_xy": None if army is None else tuple(map(float, army)),
+                "target_xy": None if target is None else tuple(map(float, target))}
+
+    def _info(self, score: float, target_pixel, selected: bool) -> dict:
+        a, t = self._scene["army_xy"], self._scene["target_xy"]
+        dist = float(np.hypot(a[0] - t[0], a[1] - t[1])) if a is not None and t is not None else float("nan")
+        return {"score": float(score), "army_xy": a, "target_xy": t, "distance": dist,
+                "target_pixel": target_pixel, "selected_first": selected,
+                "game_loop": int(np.asarray(self._timestep.observation["game_loop"]).reshape(-1)[0]),
+                "action_space": self.actions}
+
+
+def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 64, minimap_size: int = 64,
+                  step_mul: int = 8, game_steps_per_episode: int | None = None, use_feature_units: bool = False,
+                  sc2_env_class: str | None = None, observation: ob.Observation | None = None,
+                  action_space: ActionSpace | None = None, reward: Reward | None = None,
+                  target: str | None = None, select_step_mul: int = 1,
+                  render_mode: str | None = None) -> MinigameEnv:
+    """A :class:`MinigameEnv` on ``backend`` (``embedded`` or ``sc2``); the env config's ``_target_``.
+
+    ``target`` defaults to the map's own (``DEFAULT_TARGETS``); ``sc2_env_class`` replaces pysc2's
+    ``SC2Env`` on the sc2 backend (``pysc2.env.mock_sc2_env.SC2TestEnv`` for tests). The real game
+    is launched once and not relaunched per seed.
+    """
+    backend, target = getattr(backend, "value", backend), getattr(target, "value", target)  # config enums
+    if backend not in BACKENDS:
+        raise ValueError(f"env.backend: unknown {backend!r}, choose one of {sorted(BACKENDS)}")
+    settings = dict(map_name=map_name, screen_size=screen_size, minimap_size=minimap_size, step_mul=step_mul,
+                    game_steps_per_episode=game_steps_per_episode, use_feature_units=use_feature_units)
+    if backend == "sc2":
+        settings["env_class"] = sc2_env_class
+    elif sc2_env_class is not None:
+        raise ValueError("env.sc2_env_class is used only with env.backend=sc2")
+    factory = BACKENDS[backend](**settings)
+    return MinigameEnv(factory, screen_size, observation=observation, action_space=action_space, reward=reward,
+                       target=target or DEFAULT_TARGETS.get(map_name, "nearest_other"),
+                       rebuild_on_seed=backend == "embedded", select_step_mul=select_step_mul,
+                       render_mode=render_mode)
+
+
+def register_minigames() -> None:
+    """Register ``sc2hrl/<Map>-v0`` (compass actions, sparse reward, embedded engine); idempotent."""
+    for map_name, env_id in MAP_IDS.items():
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point="sc2hrl.envs.minigame:make_minigame",
+                         kwargs={"map_name": map_name})
+
+
+register_minigames()

@@ -1,0 +1,236 @@
+"""Screen geometry of the minigames and the observation reductions of :class:`MinigameEnv`.
+
+Every minigame locks the camera at (33, 25), 24 world units wide, and plays in the region
+(22, 20)-(44, 36) (FACTS section 2). A world point maps to the screen pixel
+``px = floor((x - cam_x) * S / 24 + S / 2)``, ``py = floor((cam_y - y) * S / 24 + S / 2)``.
+A pixel belongs to the playable area when its centre lies inside the region: at S = 64 these are
+x 3..60 and y 3..44 (58 x 42 pixels). Observations crop the feature screen to that rectangle and
+resize it to the network input; actions never target a pixel outside it.
+
+Observation parts turn one pysc2 observation into a ``uint8`` array ``(C, H, W)``:
+
+- :class:`UnitLayer`: the report's single layer of unit positions, ``player_relative``
+  (0 none, 1 self, 2 ally, 3 neutral, 4 enemy).
+- :class:`UnitChannels`: one-hot ``player_relative`` (self, ally, neutral, enemy), ``selected``
+  and the HP ratio quantised to ``0..hp_levels``; all values stay small so that no channel
+  dominates the raw float input of the networks.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from gymnasium import spaces
+
+PLAYABLE = (22.0, 20.0, 44.0, 36.0)  # x0, y0, x1, y1 in world units
+CAMERA_CENTER = (33.0, 25.0)
+CAMERA_WIDTH = 24.0
+
+# feature_screen layer indices (pysc2 4.0.0, FACTS section 3)
+PLAYER_RELATIVE, SELECTED, HP_RATIO = 5, 7, 9
+SELF, ALLY, NEUTRAL, ENEMY = 1, 2, 3, 4
+
+
+@dataclass(frozen=True)
+class ScreenGeometry:
+    """Pixels of the playable area on an ``size`` x ``size`` feature screen.
+
+    ``x_min..x_max`` and ``y_min..y_max`` (inclusive) are the pixels whose centres lie inside
+    the playable region; ``x0, x1, y0, y1`` its continuous edges in screen pixels.
+    """
+
+    size: int = 64
+    playable: tuple[float, float, float, float] = PLAYABLE
+    camera: tuple[float, float] = CAMERA_CENTER
+    width: float = CAMERA_WIDTH
+
+    def to_screen(self, x, y):
+        """Continuous screen coordinates of world points (not floored)."""
+        s = self.size / self.width
+        return ((np.asarray(x, float) - self.camera[0]) * s + self.size / 2,
+                (self.camera[1] - np.asarray(y, float)) * s + self.size / 2)
+
+    def to_pixel(self, x, y):
+        """The integer pixel of world points (FACTS section 3's formula)."""
+        sx, sy = self.to_screen(x, y)
+        return np.floor(sx).astype(np.int64), np.floor(sy).astype(np.int64)
+
+    @property
+    def edges(self) -> tuple[float, float, float, float]:
+        """(x0, y0, x1, y1): the playable region's edges in continuous screen pixels."""
+        wx0, wy0, wx1, wy1 = self.playable
+        x0, y1 = self.to_screen(wx0, wy0)
+        x1, y0 = self.to_screen(wx1, wy1)
+        return float(x0), float(y0), float(x1), float(y1)
+
+    @property
+    def pixel_box(self) -> tuple[int, int, int, int]:
+        """(x_min, y_min, x_max, y_max): inclusive range of pixels whose centre is playable."""
+        x0, y0, x1, y1 = self.edges
+        return (math.ceil(x0 - 0.5), math.ceil(y0 - 0.5), math.floor(x1 - 0.5), math.floor(y1 - 0.5))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(height, width) of the playable pixel rectangle."""
+        x_min, y_min, x_max, y_max = self.pixel_box
+        return y_max - y_min + 1, x_max - x_min + 1
+
+    @property
+    def diagonal(self) -> float:
+        """Length of the playable rectangle's diagonal in pixels (the distance normaliser)."""
+        h, w = self.shape
+        return math.hypot(h, w)
+
+    def clamp(self, x, y) -> tuple[int, int]:
+        """Round a continuous screen point to the nearest playable pixel."""
+        x_min, y_min, x_max, y_max = self.pixel_box
+        return (int(np.clip(math.floor(x), x_min, x_max)), int(np.clip(math.floor(y), y_min, y_max)))
+
+    def contains(self, x, y) -> bool:
+        """True when pixel (x, y) is a playable pixel."""
+        x_min, y_min, x_max, y_max = self.pixel_box
+        return x_min <= x <= x_max and y_min <= y <= y_max
+
+    def crop(self, layer: np.ndarray) -> np.ndarray:
+        """The playable rectangle of a (..., S, S) array indexed (y, x)."""
+        x_min, y_min, x_max, y_max = self.pixel_box
+        return layer[..., y_min:y_max + 1, x_min:x_max + 1]
+
+
+def resize_max(a: np.ndarray, height: int, width: int) -> np.ndarray:
+    """Resize the last two axes of ``a``: block maximum when shrinking, nearest when growing.
+
+    The maximum keeps a one-pixel unit visible on a coarse input (a shard must not vanish at
+    20 x 20); for ``player_relative`` it shows the highest code of a block (enemy > neutral > self).
+    """
+    h, w = a.shape[-2:]
+    rows = (np.arange(height) * h) // height
+    cols = (np.arange(width) * w) // width
+    out = np.maximum.reduceat(a, rows, axis=-2) if height < h else a[..., rows, :]
+    return np.maximum.reduceat(out, cols, axis=-1) if width < w else out[..., cols]
+
+
+class Observation:
+    """Base of the observation parts: ``bind`` to a screen, then ``__call__(obs) -> uint8 array``."""
+
+    channels = 1
+
+    def __init__(self, height: int = 64, width: int = 64):
+        if height < 1 or width < 1:
+            raise ValueError(f"observation: height and width must be >= 1, got {height}x{width}")
+        self.height, self.width = int(height), int(width)
+        self.geometry = ScreenGeometry()
+
+    def bind(self, geometry: ScreenGeometry) -> Observation:
+        """Use the playable area of this screen geometry."""
+        self.geometry = geometry
+        return self
+
+    @property
+    def space(self) -> spaces.Box:
+        """Box uint8 (C, H, W); values are bounded by :attr:`high`."""
+        return spaces.Box(0, self.high, (self.channels, self.height, self.width), np.uint8)
+
+    high = 4
+
+    def layers(self, screen: np.ndarray) -> np.ndarray:
+        """(C, S, S) uint8 layers from the (27, S, S) feature screen."""
+        raise NotImplementedError
+
+    def __call__(self, obs) -> np.ndarray:
+        screen = np.asarray(obs["feature_screen"])
+        layers = self.geometry.crop(self.layers(screen))
+        return np.ascontiguousarray(resize_max(layers, self.height, self.width), dtype=np.uint8)
+
+
+class UnitLayer(Observation):
+    """The report's observation: one layer of unit positions (``player_relative``, 0..4)."""
+
+    channels = 1
+
+    def layers(self, screen):
+        return np.clip(screen[PLAYER_RELATIVE], 0, 4).astype(np.uint8)[None]
+
+
+class UnitChannels(Observation):
+    """Six 0/1-ish channels: self, ally, neutral, enemy, selected, HP ratio in ``0..hp_levels``."""
+
+    channels = 6
+
+    def __init__(self, height: int = 64, width: int = 64, hp_levels: int = 4):
+        super().__init__(height, width)
+        if hp_levels < 1:
+            raise ValueError(f"observation.hp_levels must be >= 1, got {hp_levels}")
+        self.hp_levels = int(hp_levels)
+
+    @property
+    def high(self) -> int:
+        return max(1, self.hp_levels)
+
+    def layers(self, screen):
+        pr = screen[PLAYER_RELATIVE]
+        hot = [(pr == k) for k in (SELF, ALLY, NEUTRAL, ENEMY)]
+        hp = np.rint(np.clip(screen[HP_RATIO], 0, 255) * self.hp_levels / 255.0)
+        return np.stack([*hot, screen[SELECTED] > 0, hp]).astype(np.uint8)
+
+
+# -- positions read from the feature screen (for rewards, experts and compass moves) ------------
+def _pixels(mask: np.ndarray) -> np.ndarray:
+    """(n, 2) pixel centres (x + 0.5, y + 0.5) of a boolean (S, S) mask."""
+    ys, xs = np.nonzero(mask)
+    return np.stack([xs + 0.5, ys + 0.5], axis=1) if len(xs) else np.zeros((0, 2))
+
+
+def _centroid(mask):
+    pts = _pixels(mask)
+    return pts.mean(axis=0) if len(pts) else None
+
+
+def _nearest(mask, origin):
+    pts = _pixels(mask)
+    if not len(pts):
+        return None
+    if origin is None:
+        return pts.mean(axis=0)
+    return pts[np.argmin(np.linalg.norm(pts - origin, axis=1))]
+
+
+def _weakest(screen, origin):
+    """Pixel of the enemy with the fewest hit points (ties: nearest): focus fire's target."""
+    mask = screen[PLAYER_RELATIVE] == ENEMY
+    if not mask.any():
+        return None
+    hp = np.where(mask, screen[8], np.iinfo(np.int64).max)  # layer 8: unit_hit_points
+    return _nearest(hp == hp.min(), origin)
+
+
+def target_centroid_neutral(screen, origin):
+    """Centre of all neutral pixels (the beacon)."""
+    return _centroid(screen[PLAYER_RELATIVE] == NEUTRAL)
+
+
+def target_nearest_neutral(screen, origin):
+    """The neutral pixel nearest to the army (the nearest mineral shard)."""
+    return _nearest(screen[PLAYER_RELATIVE] == NEUTRAL, origin)
+
+
+def target_weakest_enemy(screen, origin):
+    """The weakest enemy (lowest ``unit_hit_points``), nearest among equals."""
+    return _weakest(screen, origin)
+
+
+def target_nearest_other(screen, origin):
+    """The nearest neutral or enemy pixel (the complex domain's nearest objective)."""
+    pr = screen[PLAYER_RELATIVE]
+    return _nearest((pr == NEUTRAL) | (pr == ENEMY), origin)
+
+
+TARGETS = {"centroid_neutral": target_centroid_neutral, "nearest_neutral": target_nearest_neutral,
+           "weakest_enemy": target_weakest_enemy, "nearest_other": target_nearest_other}
+
+
+def army_position(screen: np.ndarray) -> np.ndarray | None:
+    """Centre (continuous screen pixels) of the own units' pixels, None when none is visible."""
+    return _centroid(screen[PLAYER_RELATIVE] == SELF)

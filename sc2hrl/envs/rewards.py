@@ -1,0 +1,98 @@
+"""Rewards of :class:`~sc2hrl.envs.minigame.MinigameEnv` (the ``reward`` config group).
+
+All distances are in screen pixels between the army's centre ``m`` and the current target ``t``
+(beacon, nearest shard, weakest roach; see ``info``), normalised by the diagonal ``D`` of the
+playable pixel rectangle (71.6 px at screen 64), so a normalised distance lies in [0, 1].
+``score`` is the game's own reward this step (the change of ``score_cumulative[0]``).
+
+- :class:`Sparse`: ``r = score``.
+- :class:`Distance`: ``r = score - weight * |m' - t'| / D`` (the report's grid-agent reward:
+  the normalised negative distance added each step).
+- :class:`Diff`: ``r = score + weight * (|m - t'| - |m' - t'|) / D``: the distance travelled
+  towards the target this step (the report's compass-agent reward). Both distances are to the
+  *current* target ``t'``, so a respawned beacon causes no jump. With ``weight = 1`` it is (up to
+  gamma) potential-based shaping with potential ``-|m - t| / D`` and leaves the optimal policy
+  unchanged; :class:`Distance` is not and can pay for hovering next to a beacon.
+
+When the army or the target is not on screen the shaping term is 0. The ``sparse``,
+``distance`` and ``diff`` functions are the config options (``env -> env``).
+"""
+
+from __future__ import annotations
+
+import math
+
+
+def _dist(a, b) -> float | None:
+    if a is None or b is None:
+        return None
+    return math.hypot(a[0] - b[0], a[1] - b[1])
+
+
+class Reward:
+    """Base: ``__call__(score, before, after, diagonal) -> float``.
+
+    ``before`` and ``after`` are the env's scene dicts (``army_xy``, ``target_xy``) of the
+    previous and the new observation.
+    """
+
+    def __call__(self, score: float, before: dict, after: dict, diagonal: float) -> float:
+        raise NotImplementedError
+
+
+class Sparse(Reward):
+    """The game's score change."""
+
+    def __call__(self, score, before, after, diagonal):
+        return float(score)
+
+
+class Distance(Reward):
+    """Score minus ``weight`` times the normalised army-target distance after the step."""
+
+    def __init__(self, weight: float = 1.0):
+        self.weight = float(weight)
+
+    def __call__(self, score, before, after, diagonal):
+        d = _dist(after["army_xy"], after["target_xy"])
+        return float(score) - (self.weight * d / diagonal if d is not None else 0.0)
+
+
+class Diff(Reward):
+    """Score plus ``weight`` times the normalised distance travelled towards the current target."""
+
+    def __init__(self, weight: float = 1.0):
+        self.weight = float(weight)
+
+    def __call__(self, score, before, after, diagonal):
+        d0 = _dist(before["army_xy"], after["target_xy"])
+        d1 = _dist(after["army_xy"], after["target_xy"])
+        if d0 is None or d1 is None:
+            return float(score)
+        return float(score) + self.weight * (d0 - d1) / diagonal
+
+
+# -- config options: env -> env ---------------------------------------------------------------
+def install(env, part: Reward):
+    """Install a reward into the MinigameEnv under ``env``."""
+    base = env.unwrapped
+    if not hasattr(base, "set_reward"):
+        raise ValueError(f"reward={type(part).__name__} needs a minigame env (env=move2beacon, ...), "
+                         f"got {type(base).__name__}")
+    base.set_reward(part)
+    return env
+
+
+def sparse(env):
+    """``reward=sparse``: :class:`Sparse`."""
+    return install(env, Sparse())
+
+
+def distance(env, weight: float = 1.0):
+    """``reward=distance``: :class:`Distance`."""
+    return install(env, Distance(weight))
+
+
+def diff(env, weight: float = 1.0):
+    """``reward=diff``: :class:`Diff`."""
+    return install(env, Diff(weight))

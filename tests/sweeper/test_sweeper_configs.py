@@ -1,0 +1,32 @@
+"""Every conf/sweep/*.yaml composes with train.yaml and selects the Optuna sweeper."""
+
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
+
+from sc2hrl.experiment.schemas import register_configs
+from sc2hrl.experiment.trial import build_pruner
+
+CONF = Path(__file__).resolve().parents[2] / "conf"
+SWEEPS = sorted(p.stem for p in (CONF / "sweep").glob("*.yaml"))
+NEEDS = {"lr_eps_decay_compass": ["env/move2beacon.yaml", "agent/compass.yaml"]}
+
+
+@pytest.mark.parametrize("name", SWEEPS)
+def test_sweep_file_composes(name):
+    missing = [p for p in NEEDS.get(name, []) if not (CONF / p).exists()]
+    if missing:
+        pytest.skip(f"conf/{', conf/'.join(missing)} not there yet")
+    register_configs()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("train", overrides=[f"+sweep={name}"], return_hydra_config=True)
+    sweeper = cfg.hydra.sweeper
+    assert sweeper._target_.endswith("sc2hrl_optuna_sweeper.optuna_sweeper.OptunaSweeper")
+    assert set(sweeper.params) == {"optim.lr", "agent.eps_decay"}
+    assert OmegaConf.select(cfg, "optim.lr") is not None and OmegaConf.select(cfg, "agent.eps_decay") is not None
+    assert cfg.eval.every_episodes > 0  # the pruner needs periodic evaluations
+    instantiate(sweeper.sampler)
+    build_pruner(OmegaConf.to_container(sweeper.pruner))

@@ -39,7 +39,7 @@ def main(cfg: DictConfig) -> float:
         trainer = Trainer(agent, env, make_eval_env=lambda: build_env(cfg), cfg=cfg, run_dir=run_dir)
         if cfg.resume:
             trainer.restore(ckpt.load(run_dir / "checkpoints" / ckpt.LATEST, map_location=device))
-    except (ConfigError, FileNotFoundError) as e:
+    except (ConfigError, FileNotFoundError, MemoryError) as e:
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)
     return trainer.run()

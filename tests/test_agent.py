@@ -118,3 +118,17 @@ def test_act_batch_explores_per_env():
     agent = make_agent()
     actions = agent.act_batch(np.zeros((500, 3)))
     assert actions.shape == (500,) and 180 < actions.sum() < 320
+
+
+def test_n_step_agent_stores_k_step_transitions():
+    agent = make_agent(n_step=3, learning_starts=1000)
+    agent.policy.gamma = 0.5
+    agent.nstep.gamma = 0.5
+    for t in range(4):
+        agent.observe_batch(np.full((1, 3), t), [0], [1.0], np.full((1, 3), t + 1), [False], [t == 3])
+    replay = agent.policy.replay
+    assert len(replay) == 4  # two full 3-step transitions, then the truncated tail of two
+    assert replay.k[:4].tolist() == [3.0, 3.0, 2.0, 1.0]
+    assert replay.reward[:4].tolist() == [1.75, 1.75, 1.5, 1.0]
+    assert replay.next_obs[:4, 0].tolist() == [3.0, 4.0, 4.0, 4.0]
+    assert replay.terminated[:4].tolist() == [0.0] * 4

@@ -121,3 +121,29 @@ def test_mlp_shapes():
     assert MLP([6], 3, hidden=[32, 32], activation="tanh")(torch.zeros(5, 6)).shape == (5, 3)
     with pytest.raises(ValueError, match="network.activation"):
         MLP([6], 3, activation="swish")
+
+
+def test_nstep_returns_exact_and_tails_flushed():
+    from sc2hrl.learning.nstep import NStepAccumulator
+
+    acc = NStepAccumulator(n=3, gamma=0.5)
+    out = []
+    for t, r in enumerate([1.0, 2.0, 4.0, 8.0]):
+        out += acc.push(0, obs=t, action=t, reward=r, next_obs=t + 1, terminated=False, truncated=False)
+    # two complete 3-step transitions so far: from s0 and s1
+    assert [(o.obs, o.reward, o.next_obs, o.k) for o in out] == [(0, 1 + 1 + 1, 3, 3), (1, 2 + 2 + 2, 4, 3)]
+    tail = acc.push(0, obs=4, action=0, reward=16.0, next_obs=5, terminated=True, truncated=False)
+    # terminal: the rest flushed with k = 3, 2, 1 and no bootstrap
+    assert [(o.obs, o.reward, o.k, o.terminated) for o in tail] == [
+        (2, 4 + 4 + 4, 3, True), (3, 8 + 8, 2, True), (4, 16, 1, True)]
+    trunc = acc.push(0, obs=0, action=0, reward=1.0, next_obs=1, terminated=False, truncated=True)
+    assert [(o.reward, o.k, o.terminated, o.next_obs) for o in trunc] == [(1.0, 1, False, 1)]
+
+
+def test_replay_refuses_what_does_not_fit_before_allocating():
+    from sc2hrl.learning.replay import check_fits, transition_bytes
+
+    assert transition_bytes((84, 64), "uint8") == 2 * 84 * 64 + 20
+    with pytest.raises(MemoryError, match="agent.replay_capacity=1000000000000"):
+        ReplayBuffer(10**12, (84, 64), obs_dtype="float32")
+    assert check_fits(1000, (4,), "float32") == 1000 * (2 * 16 + 20)

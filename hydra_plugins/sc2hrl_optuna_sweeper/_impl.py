@@ -122,7 +122,7 @@ class OptunaSweeperImpl(Sweeper):
             study.tell(trial, state=TrialState.PRUNED)
             log.info("Trial %d pruned", trial.number)
         elif error is not None:
-            self._fail(study, trial, f"{type(error).__name__}: {error}")
+            self._fail(study, trial, f"{type(error).__name__}: {error}", error)
         else:
             try:
                 value = float(ret.return_value)
@@ -136,8 +136,9 @@ class OptunaSweeperImpl(Sweeper):
         reports.hparams(writer, study, trial.number)
 
     @staticmethod
-    def _fail(study: optuna.Study, trial: optuna.trial.Trial, reason: str) -> None:
-        log.warning("Trial %d failed: %s", trial.number, reason)
+    def _fail(study: optuna.Study, trial: optuna.trial.Trial, reason: str, error: BaseException | None = None) -> None:
+        exc_info = (type(error), error, error.__traceback__) if error is not None else None
+        log.warning("Trial %d failed: %s", trial.number, reason, exc_info=exc_info)
         trial.set_user_attr(budget.FAIL_REASON, reason)
         study.tell(trial, state=TrialState.FAIL)
 

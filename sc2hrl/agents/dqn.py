@@ -9,6 +9,7 @@ import numpy as np
 import torch
 
 from sc2hrl.learning.dqn import DQNPolicy
+from sc2hrl.learning.nstep import NStepAccumulator
 from sc2hrl.learning.schedules import ExponentialEpsilon
 
 Expert = Callable[[Any, dict], int]
@@ -31,13 +32,15 @@ class DQNAgent:
         train_frequency: env steps between updates; ``gradient_steps`` per update.
         target_update_period: copy the target every this many ``target_update_unit``
             (``episodes`` as in the report, or ``steps``).
+        n_step: store n-step transitions (``gamma**k`` targets); 1 is plain DQN.
+        num_envs: env streams the n-step accumulator keeps apart.
     """
 
     def __init__(self, policy: DQNPolicy, n_actions: int, epsilon: ExponentialEpsilon, batch_size: int = 32,
                  learning_starts: int = 1000, train_frequency: int = 1, gradient_steps: int = 1,
                  target_update_period: int = 5, target_update_unit: str = "episodes",
                  device: str | torch.device = "cpu", seed: int = 0, expert: Expert | None = None,
-                 supervised_episodes: int = 0):
+                 supervised_episodes: int = 0, n_step: int = 1, num_envs: int = 1):
         if target_update_unit not in ("episodes", "steps"):
             raise ValueError(f"agent.target_update_unit must be 'episodes' or 'steps', got {target_update_unit!r}")
         if supervised_episodes > 0 and expert is None:
@@ -54,6 +57,7 @@ class DQNAgent:
         self.device = torch.device(device)
         self.expert = expert
         self.supervised_episodes = int(supervised_episodes)
+        self.nstep = NStepAccumulator(n_step, policy.gamma, num_envs) if n_step > 1 else None
         self.rng = np.random.default_rng(seed)
         self.learning = True
         self.steps = 0
@@ -119,15 +123,23 @@ class DQNAgent:
         """Store one transition (see :meth:`observe_batch`)."""
         self.observe_batch(np.asarray(obs)[None], [action], [reward], np.asarray(next_obs)[None], [terminated])
 
-    def observe_batch(self, obs, actions, rewards, next_obs, terminated) -> None:
+    def observe_batch(self, obs, actions, rewards, next_obs, terminated, truncated=None) -> None:
         """Store one transition per env, count the steps and optimise on schedule.
 
         ``train_frequency`` and the step-unit target period count env steps over all envs: with
         ``n`` envs one call covers ``n`` steps and runs the updates of every multiple it crosses.
+        With ``n_step > 1`` the transitions go through the n-step accumulator first (it needs
+        ``truncated`` to flush episode tails).
         """
         if not self.learning:
             return
-        self.policy.replay.add_batch(obs, actions, rewards, next_obs, terminated)
+        if self.nstep is None:
+            self.policy.replay.add_batch(obs, actions, rewards, next_obs, terminated)
+        else:
+            truncated = np.zeros(len(actions), bool) if truncated is None else truncated
+            for i in range(len(actions)):
+                for tr in self.nstep.push(i, obs[i], actions[i], rewards[i], next_obs[i], terminated[i], truncated[i]):
+                    self.policy.store(tr.obs, tr.action, tr.reward, tr.next_obs, tr.terminated, tr.k)
         before = self.steps
         self.steps += len(actions)
         if self.steps >= self.learning_starts:

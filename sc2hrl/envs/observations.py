@@ -202,8 +202,8 @@ def _weakest(screen, origin):
     mask = screen[PLAYER_RELATIVE] == ENEMY
     if not mask.any():
         return None
-    hp = np.where(mask, screen[8], np.iinfo(np.int64).max)  # layer 8: unit_hit_points
-    return _nearest(hp == hp.min(), origin)
+    hp = screen[8]  # unit_hit_points
+    return _nearest(mask & (hp == hp[mask].min()), origin)
 
 
 def target_centroid_neutral(screen, origin):

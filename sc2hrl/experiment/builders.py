@@ -95,4 +95,5 @@ def build_agent(cfg: DictConfig, env: gym.Env, device: torch.device) -> DQNAgent
                     target_update_period=a.target_update_period,
                     target_update_unit=_value(a.target_update_unit),
                     device=device, seed=cfg.seed, expert=build_expert(cfg, env),
-                    supervised_episodes=a.supervised_episodes)
+                    supervised_episodes=a.supervised_episodes, n_step=a.n_step,
+                    num_envs=int(getattr(env, "num_envs", 1)))

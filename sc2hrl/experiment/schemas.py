@@ -58,6 +58,7 @@ class DQNAgentConfig:
     double_dqn: bool = True  # Double DQN target
     grad_clip: float = 10.0  # max grad norm, 0 disables
     supervised_episodes: int = 0  # first N episodes acted by env.expert
+    n_step: int = 1  # n-step returns (1: plain one-step DQN)
 
 
 @dataclass

@@ -138,7 +138,7 @@ class Trainer:
         while not done():
             actions = agent.act_batch(obs, split_infos(infos, n) if agent.supervised else None)
             next_obs, rewards, terminated, truncated, infos = env.step(actions)
-            agent.observe_batch(obs, actions, rewards, next_obs, terminated)
+            agent.observe_batch(obs, actions, rewards, next_obs, terminated, truncated)
             scores = infos.get("score", rewards)
             if "_score" in infos:
                 scores = np.where(infos["_score"], scores, rewards)

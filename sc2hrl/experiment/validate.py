@@ -35,6 +35,7 @@ def validate_train(cfg: DictConfig) -> None:
     _check(a.gradient_steps > 0, f"agent.gradient_steps must be > 0, got {a.gradient_steps}")
     _check(a.target_update_period > 0, f"agent.target_update_period must be > 0, got {a.target_update_period}")
     _check(a.grad_clip >= 0, f"agent.grad_clip must be >= 0, got {a.grad_clip}")
+    _check(a.n_step >= 1, f"agent.n_step must be >= 1, got {a.n_step}")
     _check(a.supervised_episodes >= 0, f"agent.supervised_episodes must be >= 0, got {a.supervised_episodes}")
     _check(a.supervised_episodes == 0 or cfg.env.get("expert") is not None,
            "agent.supervised_episodes > 0 needs env.expert (a scripted expert for this env)")

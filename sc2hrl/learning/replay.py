@@ -35,6 +35,41 @@ def storage_dtype(name: str) -> torch.dtype:
     return DTYPES[name]
 
 
+def transition_bytes(obs_shape: Sequence[int], obs_dtype: str) -> int:
+    """Bytes one stored transition costs: two observations plus action, reward, done and k."""
+    frame = int(np.prod(obs_shape)) * torch.empty((), dtype=storage_dtype(obs_dtype)).element_size()
+    return 2 * frame + 8 + 4 + 4 + 4
+
+
+def available_memory(device: str | torch.device = "cpu") -> int | None:
+    """Free memory in bytes on ``device`` (None where it cannot be read)."""
+    device = torch.device(device)
+    if device.type == "cuda":
+        return int(torch.cuda.mem_get_info(device)[0])
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None
+
+
+def check_fits(capacity: int, obs_shape: Sequence[int], obs_dtype: str, device: str | torch.device = "cpu",
+               fraction: float = 0.9) -> int:
+    """Refuse, before allocating, a replay that would not fit in ``fraction`` of free memory.
+
+    Returns the replay's size in bytes."""
+    need = int(capacity) * transition_bytes(obs_shape, obs_dtype)
+    free = available_memory(device)
+    if free is not None and need > fraction * free:
+        raise MemoryError(f"agent.replay_capacity={capacity} needs {need / 2**30:.1f} GiB for {obs_dtype} "
+                          f"observations of shape {tuple(obs_shape)}, but only {free / 2**30:.1f} GiB is free "
+                          "on " + str(device) + ": lower the capacity or use agent.replay_dtype=uint8")
+    return need
+
+
 class ReplayBuffer:
     """Uniform replay of ``(s, a, R, s', terminated, k)`` in preallocated tensors.
 
@@ -50,6 +85,7 @@ class ReplayBuffer:
         self.obs_shape = tuple(obs_shape)
         self.device = torch.device(device)
         dt = storage_dtype(obs_dtype)
+        check_fits(self.capacity, self.obs_shape, obs_dtype, self.device)
         self.obs = torch.zeros((self.capacity, *self.obs_shape), dtype=dt, device=self.device)
         self.next_obs = torch.zeros_like(self.obs)
         self.action = torch.zeros(self.capacity, dtype=torch.int64, device=self.device)

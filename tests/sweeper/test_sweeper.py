@@ -70,9 +70,8 @@ def test_ctrl_c_keeps_finished_trials_and_rerun_redoes_the_interrupted(tmp_path)
     proc = subprocess.Popen(cmd, cwd=tmp_path, env=sweep_env(), stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
     deadline = time.time() + 60
-    while not (sweep / "1").exists() and time.time() < deadline:  # trial 1 has started
-        time.sleep(0.05)
-    time.sleep(0.3)
+    while not (sweep / "1" / "results" / "started").exists() and time.time() < deadline:
+        time.sleep(0.05)  # until trial 1 is inside its polite-stop handler
     proc.send_signal(signal.SIGINT)
     out, _ = proc.communicate(timeout=60)
     assert proc.returncode == 130, out
@@ -87,6 +86,8 @@ def test_ctrl_c_keeps_finished_trials_and_rerun_redoes_the_interrupted(tmp_path)
 
 @pytest.mark.parametrize("sampler,pruner", [("cmaes", "hyperband"), ("random", "successive_halving")])
 def test_every_sampler_and_pruner_option_runs(tmp_path, sampler, pruner):
+    if sampler == "cmaes":
+        pytest.importorskip("cmaes", reason="Optuna's CMA-ES sampler needs pip install cmaes")
     sweep = tmp_path / "sweep"
     run_app(sweep, f"hydra/sweeper/sampler={sampler}", f"hydra/sweeper/pruner={pruner}", "hydra.sweeper.n_trials=3")
     study = load_study(sqlite(sweep))

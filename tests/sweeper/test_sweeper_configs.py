@@ -30,3 +30,17 @@ def test_sweep_file_composes(name):
     assert cfg.eval.every_episodes > 0  # the pruner needs periodic evaluations
     instantiate(sweeper.sampler)
     build_pruner(OmegaConf.to_container(sweeper.pruner))
+
+
+@pytest.mark.parametrize("sampler", ["tpe", "random", "cmaes"])
+@pytest.mark.parametrize("pruner", ["none", "median", "successive_halving", "hyperband"])
+def test_every_sampler_and_pruner_config_builds(sampler, pruner):
+    register_configs()
+    overrides = ["hydra/sweeper=optuna", f"hydra/sweeper/sampler={sampler}", f"hydra/sweeper/pruner={pruner}",
+                 "hydra.sweeper.direction=minimize", "hydra.sweeper.sampler.seed=3"]
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("train", overrides=overrides, return_hydra_config=True)
+    assert cfg.hydra.sweeper.direction.name == "minimize"
+    assert instantiate(cfg.hydra.sweeper.sampler)._rng is not None
+    assert type(build_pruner(OmegaConf.to_container(cfg.hydra.sweeper.pruner))).__name__.lower().startswith(
+        pruner.replace("_", "") if pruner != "none" else "nop")

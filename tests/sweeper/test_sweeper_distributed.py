@@ -12,6 +12,7 @@ POSTGRES = os.environ.get("SC2HRL_TEST_POSTGRES_URL")
 
 
 def test_joblib_launcher_runs_a_batch_in_worker_processes_with_pruning(tmp_path):
+    pytest.importorskip("hydra_plugins.hydra_joblib_launcher", reason="pip install hydra-joblib-launcher")
     sweep = tmp_path / "sweep"
     run_app(sweep, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "hydra.sweeper.n_jobs=2",
             "hydra/sweeper/pruner=median", "hydra.sweeper.pruner.n_startup_trials=1", "bad_on=[2,3]")

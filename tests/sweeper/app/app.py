@@ -29,6 +29,7 @@ def main(cfg: DictConfig) -> float:
     out.mkdir(parents=True, exist_ok=True)
     value, pruned = 0.0, False
     with StopRequest() as stop:  # like the training loop: Ctrl-C ends the run politely
+        (out / "started").touch()
         for step in range(1, cfg.steps + 1):
             if stop.requested:
                 break

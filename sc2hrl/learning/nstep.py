@@ -1,0 +1,60 @@
+"""n-step transition accumulator (one stream per env), in the manner of Dopamine's replay.
+
+From one-step transitions it emits ``(s_t, a_t, R, s_{t+k}, terminated, k)`` with
+``R = sum_{i<k} gamma**i r_{t+i}`` and ``k = n``; at an episode end the remaining shorter tails
+are flushed (``k < n``). A time-limit truncation is not terminal: its tails still bootstrap from
+the last observation, with ``gamma**k``.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from typing import NamedTuple
+
+import numpy as np
+
+
+class Transition(NamedTuple):
+    obs: np.ndarray
+    action: int
+    reward: float
+    next_obs: np.ndarray
+    terminated: bool
+    k: int
+
+
+class NStepAccumulator:
+    """Turns each env's stream of one-step transitions into n-step ones."""
+
+    def __init__(self, n: int, gamma: float, num_envs: int = 1):
+        if n < 1:
+            raise ValueError(f"agent.n_step must be >= 1, got {n}")
+        self.n, self.gamma = int(n), float(gamma)
+        self.queues: list[deque] = [deque() for _ in range(num_envs)]
+
+    def _emit(self, queue: deque, next_obs, terminated: bool) -> Transition:
+        ret, discount = 0.0, 1.0
+        for _, _, r in queue:
+            ret += discount * r
+            discount *= self.gamma
+        obs, action, _ = queue[0]
+        return Transition(obs, action, ret, next_obs, terminated, len(queue))
+
+    def push(self, env: int, obs, action: int, reward: float, next_obs, terminated: bool,
+             truncated: bool) -> list[Transition]:
+        """Add one step of env ``env``; returns the transitions that became complete."""
+        queue = self.queues[env]
+        queue.append((obs, int(action), float(reward)))
+        out = []
+        if terminated or truncated:
+            while queue:
+                out.append(self._emit(queue, next_obs, terminated))
+                queue.popleft()
+        elif len(queue) == self.n:
+            out.append(self._emit(queue, next_obs, False))
+            queue.popleft()
+        return out
+
+    def clear(self) -> None:
+        for queue in self.queues:
+            queue.clear()

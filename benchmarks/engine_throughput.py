@@ -88,10 +88,13 @@ def main():
     dec = {s: decode_time(s) for s in (64, 84)}
     rows = []
     for m in AGENTS:
+        # The yardstick again beside each map's runs, so that the ratio compares like with like
+        # on a machine whose load changes.
+        d64 = decode_time(64)
         f64 = best_of(facade_rate, m, 64, args.steps)
         f84 = best_of(facade_rate, m, 84, args.steps)
         b = best_of(batched_rate, m, args.worlds, args.batched_steps)
-        rows.append((m, f64, f84, b))
+        rows.append((m, f64, f84, b, min(d64, decode_time(64))))
         print(f"{m:22s} facade64 {f64:8.0f}/s  facade84 {f84:8.0f}/s  batched{args.worlds} {b:9.0f}/s",
               flush=True)
     lines = [
@@ -106,11 +109,11 @@ def main():
         f"screen 84: {dec[84] * 1e3:.3f} ms = {1 / dec[84]:.0f}/s.",
         "",
         f"| Map | facade 64 (steps/s) | facade 84 (steps/s) | batched core, {args.worlds} worlds "
-        "(agent steps/s) | facade 64 step vs one decode |",
-        "|---|---|---|---|---|",
+        "(agent steps/s) | decode 64 beside it (ms) | facade 64 step / one decode |",
+        "|---|---|---|---|---|---|",
     ]
-    for m, f64, f84, b in rows:
-        lines.append(f"| {m} | {f64:.0f} | {f84:.0f} | {b:.0f} | {(1 / f64) / dec[64]:.2f}x |")
+    for m, f64, f84, b, d in rows:
+        lines.append(f"| {m} | {f64:.0f} | {f84:.0f} | {b:.0f} | {d * 1e3:.3f} | {(1 / f64) / d:.2f}x |")
     lines += ["", "Best of 3 runs each (the machine is shared). Facade: one env, step_mul 8, the map's pysc2 scripted agent (DefeatRoaches' on "
               "ComplexDomain), env.step timed only. Batched: random move/attack commands, "
               "player_relative screens (64x64) rendered every step. Targets: a facade step no "

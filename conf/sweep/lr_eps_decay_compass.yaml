@@ -1,11 +1,12 @@
 # @package _global_
 # lr x eps_decay for the compass agent on MoveToBeacon (the report: lr 2e-4, eps decay 80000,
-# ~21-22 beacons at best after 2000 episodes). Same sweeper settings as lr_eps_decay.yaml,
-# ranges centred on the report's values and a MoveToBeacon budget.
+# ~21-22 beacons at best after 2000 episodes). Same sweeper settings as lr_eps_decay.yaml, ranges
+# centred on the report's values and a MoveToBeacon budget.
 #
 #   python train.py -m +sweep=lr_eps_decay_compass
-#   (equivalent: python train.py -m +sweep=lr_eps_decay env=move2beacon agent=compass, with the
-#    toy budget of lr_eps_decay.yaml unless you override train.episodes/eval.*)
+#   (the same as: python train.py -m env=move2beacon agent=compass +sweep=lr_eps_decay_compass)
+#
+# Results: multirun/sweeps/lr_eps_decay-move2beacon-compass/.
 defaults:
   - lr_eps_decay
   - override /env: move2beacon

@@ -3,7 +3,7 @@
 Per loop, in this order (all worlds at once):
 
 1. orders: a finished attack order (its target is gone) is popped;
-2. combat (maps with enemies): auto-targets are dropped when dead or beyond the leash, idle /
+2. combat (maps with enemies, or wherever a unit has an attack order): auto-targets are dropped when dead or beyond the leash, idle /
    attack-moving / holding / patrolling units acquire the nearest hostile unit within weapon
    range + ``units.SCAN_MARGIN``; units whose target is within weapon range (edge to edge)
    fire when their cooldown is over (damage - armour, at least 0.5); an attacked idle unit and

@@ -33,7 +33,7 @@ def _named(values, names):
     pysc2's constructor re-validates the names on every call; here they are worked out once per
     (shape, names) and the resulting index tables are shared (they are never mutated).
     """
-    key = (values.shape, str(names))
+    key = (values.shape, tuple(names) if isinstance(names, list) else names)
     if key not in _INDEX_NAMES:
         _INDEX_NAMES[key] = NamedNumpyArray(np.zeros(values.shape, values.dtype), names=names)._index_names
     out = values.view(NamedNumpyArray)

@@ -86,6 +86,11 @@ def static_layers(size, minimap):
     return height, vis, inside.astype(np.int32)
 
 
+@functools.lru_cache(maxsize=8)
+def _layer_index(names):
+    return {n: i for i, n in enumerate(names)}
+
+
 def unit_layers(world, w, size, layers, names, minimap=False):
     """Fill the unit layers of world ``w`` into ``layers`` (n_layers, size, size) int32.
 
@@ -94,7 +99,7 @@ def unit_layers(world, w, size, layers, names, minimap=False):
     mask = np.zeros(world.n_worlds, dtype=bool)
     mask[w] = True
     _, u, py, px = rasterize(world, size, mask, minimap)
-    idx = {n: i for i, n in enumerate(names)}
+    idx = _layer_index(names)
     h, v, p = static_layers(size, minimap)
     layers[idx["height_map"]] = h
     layers[idx["visibility_map"]] = v
@@ -113,7 +118,6 @@ def unit_layers(world, w, size, layers, names, minimap=False):
     hmax = units.HP_MAX[kind]
     layers[idx["unit_hit_points"], py, px] = hp.astype(np.int32)
     layers[idx["unit_hit_points_ratio"], py, px] = np.where(hmax > 0, hp / np.maximum(hmax, 1) * 255, 0)
-    dens = np.zeros((size, size), dtype=np.int32)
-    np.add.at(dens, (py, px), 1)
+    dens = np.bincount(py * size + px, minlength=size * size).reshape(size, size)
     layers[idx["unit_density"]] = dens
     layers[idx["unit_density_aa"]] = np.minimum(dens * 255, 255)

@@ -49,7 +49,7 @@ class MinigameEnv(gym.Env):
             function is not available (the selection is part of the same agent step).
 
     ``info`` of every step: ``score`` (the game's reward this step), ``army_xy`` and
-    ``target_xy`` (continuous screen pixels or None), ``distance`` (pixels, NaN when unknown),
+    ``target_xy`` (continuous screen pixels or None), ``distance`` (pixels, None when unknown),
     ``target_pixel`` (the pixel the action aimed at), ``selected_first`` (a ``select_army`` was
     issued), ``game_loop`` and ``action_space`` (the part, for experts: ``action_for``).
     """
@@ -170,7 +170,7 @@ class MinigameEnv(gym.Env):
 
     def _info(self, score: float, target_pixel, selected: bool) -> dict:
         a, t = self._scene["army_xy"], self._scene["target_xy"]
-        dist = float(np.hypot(a[0] - t[0], a[1] - t[1])) if a is not None and t is not None else float("nan")
+        dist = float(np.hypot(a[0] - t[0], a[1] - t[1])) if a is not None and t is not None else None
         return {"score": float(score), "army_xy": a, "target_xy": t, "distance": dist,
                 "target_pixel": target_pixel, "selected_first": selected,
                 "game_loop": int(np.asarray(self._timestep.observation["game_loop"]).reshape(-1)[0]),

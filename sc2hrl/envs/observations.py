@@ -197,13 +197,22 @@ def _nearest(mask, origin):
     return pts[np.argmin(np.linalg.norm(pts - origin, axis=1))]
 
 
+def _nearest_blob(mask, origin, radius: float = 2.0):
+    """Centre of the pixels within ``radius`` of the nearest pixel: the nearest unit's centre."""
+    pts = _pixels(mask)
+    if not len(pts):
+        return None
+    near = _nearest(mask, origin)
+    return pts[np.linalg.norm(pts - near, axis=1) <= radius].mean(axis=0)
+
+
 def _weakest(screen, origin):
     """Pixel of the enemy with the fewest hit points (ties: nearest): focus fire's target."""
     mask = screen[PLAYER_RELATIVE] == ENEMY
     if not mask.any():
         return None
     hp = screen[8]  # unit_hit_points
-    return _nearest(mask & (hp == hp[mask].min()), origin)
+    return _nearest_blob(mask & (hp == hp[mask].min()), origin)
 
 
 def target_centroid_neutral(screen, origin):
@@ -212,8 +221,8 @@ def target_centroid_neutral(screen, origin):
 
 
 def target_nearest_neutral(screen, origin):
-    """The neutral pixel nearest to the army (the nearest mineral shard)."""
-    return _nearest(screen[PLAYER_RELATIVE] == NEUTRAL, origin)
+    """Centre of the neutral unit nearest to the army (the nearest mineral shard)."""
+    return _nearest_blob(screen[PLAYER_RELATIVE] == NEUTRAL, origin)
 
 
 def target_weakest_enemy(screen, origin):
@@ -222,9 +231,9 @@ def target_weakest_enemy(screen, origin):
 
 
 def target_nearest_other(screen, origin):
-    """The nearest neutral or enemy pixel (the complex domain's nearest objective)."""
+    """Centre of the nearest neutral or enemy unit (the complex domain's nearest objective)."""
     pr = screen[PLAYER_RELATIVE]
-    return _nearest((pr == NEUTRAL) | (pr == ENEMY), origin)
+    return _nearest_blob((pr == NEUTRAL) | (pr == ENEMY), origin)
 
 
 TARGETS = {"centroid_neutral": target_centroid_neutral, "nearest_neutral": target_nearest_neutral,

@@ -18,9 +18,22 @@ def load_run_config(run: str | Path) -> tuple[Path, DictConfig]:
     path = run_dir / ".hydra" / "config.yaml"
     if not path.is_file():
         raise ConfigError(f"run: {run_dir} is not a run directory (no .hydra/config.yaml)")
-    cfg = OmegaConf.load(path)
+    cfg = upgrade(OmegaConf.load(path))
     OmegaConf.set_struct(cfg, True)
     return run_dir, cfg
+
+
+def upgrade(cfg: DictConfig) -> DictConfig:
+    """Fill keys added to the schemas since the run was made with their defaults, so older run
+    directories still evaluate and resume (their own values always win)."""
+    from sc2hrl.experiment.schemas import DQNAgentConfig, EvalSection, TrainSection
+
+    for key, schema in (("train", TrainSection), ("eval", EvalSection)):
+        if key in cfg:
+            cfg[key] = OmegaConf.merge(OmegaConf.structured(schema), cfg[key])
+    if "agent" in cfg and "_target_" not in cfg.agent and set(cfg.agent) <= set(DQNAgentConfig.__dataclass_fields__):
+        cfg.agent = OmegaConf.merge(OmegaConf.structured(DQNAgentConfig), cfg.agent)
+    return cfg
 
 
 def resume_config(cfg: DictConfig) -> tuple[Path, DictConfig]:

@@ -128,12 +128,12 @@ class Trainer:
     def _collect(self, stop: StopRequest, max_steps: int, seed, bar, episodes_csv, evals_csv, tb) -> None:
         """Step all envs together until a budget is spent, a stop is requested or the trial is pruned."""
         agent, env, t = self.agent, self.env, self.cfg.train
-        n = env.num_envs
+        n, episodes = env.num_envs, int(t.episodes)  # plain ints: OmegaConf lookups are slow in a hot loop
         obs, infos = env.reset(seed=seed)
         ep_ret, ep_score, ep_len = np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
 
         def done() -> bool:
-            return agent.episodes >= t.episodes or agent.steps >= max_steps or stop.requested or self.pruned
+            return agent.episodes >= episodes or agent.steps >= max_steps or stop.requested or self.pruned
 
         while not done():
             actions = agent.act_batch(obs, split_infos(infos, n) if agent.supervised else None)
@@ -147,7 +147,7 @@ class Trainer:
             ep_len += 1
             finished = np.logical_or(terminated, truncated)
             for i in np.flatnonzero(finished):
-                if agent.episodes >= t.episodes or self.pruned:
+                if agent.episodes >= episodes or self.pruned:
                     break
                 self._finish_episode(float(ep_ret[i]), float(ep_score[i]), int(ep_len[i]), bar,
                                      episodes_csv, evals_csv, tb)

@@ -86,7 +86,7 @@ class DQNPolicy(nn.Module):
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()
         if self.grad_clip > 0:
-            nn.utils.clip_grad_norm_(self.network.parameters(), self.grad_clip)
+            nn.utils.clip_grad_norm_(self.network.parameters(), self.grad_clip, foreach=True)
         self.optimizer.step()
         self.updates += 1
         return loss.detach(), q.detach().mean()

@@ -11,6 +11,7 @@ apply them locally (and do nothing once they are in place):
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
@@ -82,10 +83,10 @@ SHIM = (
 def run_train(conf_dir):
     """``run_train(*overrides)``: ``python train.py`` with the wiring above, checked for exit 0."""
 
-    def _run(*overrides: str, check: bool = True, timeout: int = 120) -> subprocess.CompletedProcess:
+    def _run(*overrides: str, check: bool = True, timeout: int = 120, env: dict | None = None):
         args = [sys.executable, "-c", SHIM, str(ROOT / "train.py"), f"--config-path={conf_dir}", *overrides]
         proc = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, timeout=timeout,
-                              env={**__import__("os").environ, "HYDRA_FULL_ERROR": "0"})
+                              env={**os.environ, "HYDRA_FULL_ERROR": "0", **(env or {})})
         if check and proc.returncode != 0:
             pytest.fail(f"train.py {' '.join(overrides)} exited {proc.returncode}\n{proc.stdout}\n{proc.stderr}")
         return proc

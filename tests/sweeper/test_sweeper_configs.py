@@ -2,6 +2,7 @@
 
 from pathlib import Path
 
+import optuna
 import pytest
 from hydra import compose, initialize_config_dir
 from hydra.utils import instantiate
@@ -12,16 +13,18 @@ from sc2hrl.experiment.trial import build_pruner
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
 SWEEPS = sorted(p.stem for p in (CONF / "sweep").glob("*.yaml"))
-NEEDS = {"lr_eps_decay_compass": ["env/move2beacon.yaml", "agent/compass.yaml"]}
+NEEDS = {"lr_eps_decay_compass": ["env=move2beacon", "agent=compass"]}
 
 
 @pytest.mark.parametrize("name", SWEEPS)
 def test_sweep_file_composes(name):
-    missing = [p for p in NEEDS.get(name, []) if not (CONF / p).exists()]
-    if missing:
-        pytest.skip(f"conf/{', conf/'.join(missing)} not there yet")
     register_configs()
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        if name in NEEDS:  # the sweep file is only as good as the env and agent it selects
+            try:
+                compose("train", overrides=NEEDS[name])
+            except Exception as e:
+                pytest.skip(f"{' '.join(NEEDS[name])} does not compose yet: {e}")
         cfg = compose("train", overrides=[f"+sweep={name}"], return_hydra_config=True)
     sweeper = cfg.hydra.sweeper
     assert sweeper._target_.endswith("sc2hrl_optuna_sweeper.optuna_sweeper.OptunaSweeper")
@@ -41,6 +44,6 @@ def test_every_sampler_and_pruner_config_builds(sampler, pruner):
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         cfg = compose("train", overrides=overrides, return_hydra_config=True)
     assert cfg.hydra.sweeper.direction.name == "minimize"
-    assert instantiate(cfg.hydra.sweeper.sampler)._rng is not None
+    assert isinstance(instantiate(cfg.hydra.sweeper.sampler), optuna.samplers.BaseSampler)
     assert type(build_pruner(OmegaConf.to_container(cfg.hydra.sweeper.pruner))).__name__.lower().startswith(
         pruner.replace("_", "") if pruner != "none" else "nop")

@@ -1,0 +1,85 @@
+"""Screen geometry, observation reductions and action spaces (no env needed)."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from sc2hrl.envs import observations as ob
+from sc2hrl.envs.action_spaces import CompassActions, GridActions, ScreenActions
+
+
+def test_playable_pixels_follow_the_world_to_screen_formula():
+    g = ob.ScreenGeometry(64)
+    assert g.to_pixel(33.0, 25.0) == (32, 32)  # camera centre -> screen centre
+    assert g.to_pixel(22.0, 36.0) == (2, 2)  # floor(2.67)
+    assert g.pixel_box == (3, 3, 60, 44)  # pixels whose centres are inside (22,20)-(44,36)
+    assert g.shape == (42, 58)
+    g84 = ob.ScreenGeometry(84)
+    assert g84.pixel_box == (3, 3, 80, 59) and g84.shape == (57, 78)
+
+
+def test_crop_and_resize_keep_one_pixel_units():
+    g = ob.ScreenGeometry(64)
+    screen = np.zeros((27, 64, 64), np.int32)
+    screen[ob.PLAYER_RELATIVE, 10, 20] = ob.NEUTRAL  # one shard pixel (y=10, x=20)
+    screen[ob.PLAYER_RELATIVE, 0, 0] = ob.SELF  # outside the playable area: cropped away
+    for h, w in ((64, 64), (64, 84), (20, 20)):
+        o = ob.UnitLayer(h, w).bind(g)({"feature_screen": screen})
+        assert o.shape == (1, h, w) and o.dtype == np.uint8
+        assert (o == ob.NEUTRAL).sum() >= 1 and (o == ob.SELF).sum() == 0
+    ch = ob.UnitChannels(20, 20).bind(g)({"feature_screen": screen})
+    assert ch.shape == (6, 20, 20) and ch[2].sum() == 1 and ch[0].sum() == 0
+
+
+def test_resize_max_shrinks_by_block_maximum_and_grows_by_nearest():
+    a = np.arange(16, dtype=np.uint8).reshape(4, 4)
+    assert ob.resize_max(a, 2, 2).tolist() == [[5, 7], [13, 15]]
+    assert ob.resize_max(a[:2, :2], 4, 4)[::2, ::2].tolist() == [[0, 1], [4, 5]]
+
+
+@pytest.mark.parametrize("size", [64, 84])
+def test_no_action_targets_outside_the_playable_area(size):
+    g = ob.ScreenGeometry(size)
+    x_min, y_min, x_max, y_max = g.pixel_box
+    rng = np.random.default_rng(0)
+    armies = [None, (0.0, 0.0), (size + 5.0, size + 5.0)] + [tuple(rng.uniform(-5, size + 5, 2)) for _ in range(200)]
+    for space in (CompassActions(8.0), CompassActions(40.0), GridActions(20, 20), GridActions(64, 84), ScreenActions()):
+        space.bind(g)
+        for a, army in itertools.product(range(space.n), armies if isinstance(space, CompassActions) else [None]):
+            t = space.target(a, army)
+            if t is None:
+                assert army is None and isinstance(space, CompassActions)
+                continue
+            assert x_min <= t[0] <= x_max and y_min <= t[1] <= y_max, (type(space).__name__, a, army, t)
+
+
+def test_grid_cells_map_to_the_right_pixels():
+    g = ob.ScreenGeometry(64)  # playable pixels x 3..60 (58), y 3..44 (42)
+    grid = GridActions(20, 20).bind(g)
+    assert grid.target(0, None) == (4, 4)  # 3 + floor(0.5 * 58 / 20), 3 + floor(0.5 * 42 / 20)
+    assert grid.target(19, None) == (59, 4)  # top right: 3 + floor(19.5 * 2.9)
+    assert grid.target(380, None) == (4, 43)  # bottom left
+    assert grid.target(399, None) == (59, 43)
+    screen = ScreenActions().bind(g)
+    assert (screen.rows, screen.cols, screen.n) == (42, 58, 2436)
+    for i in (0, 57, 58, 1000, 2435):
+        assert screen.target(i, None) == (3 + i % 58, 3 + i // 58)
+    full = GridActions(64, 84).bind(g)
+    for i in range(full.n):  # the expert's inverse finds the cell of each cell's centre
+        assert full.action_for(None, full.cell_center(i)) == i
+
+
+def test_compass_moves_from_the_army_and_is_clamped():
+    c = CompassActions(8.0).bind(ob.ScreenGeometry(64))
+    assert [c.target(a, (30.5, 20.5)) for a in range(4)] == [(30, 12), (38, 20), (30, 28), (22, 20)]
+    assert c.target(0, (30.5, 5.5)) == (30, 3)  # up, clamped to the top playable row
+    assert c.target(3, (4.5, 20.5)) == (3, 20)
+    assert [c.action_for((30, 20), goal) for goal in ((30, 0), (50, 21), (31, 40), (0, 19))] == [0, 1, 2, 3]
+
+
+def test_unknown_function_is_refused():
+    with pytest.raises(ValueError, match="action_space.function"):
+        GridActions(2, 2, function="Move_minimap")

@@ -1,0 +1,83 @@
+"""Compose every minigame option and the agent presets; run train.py end to end."""
+
+from __future__ import annotations
+
+import csv
+
+import pytest
+import torch
+from omegaconf import OmegaConf
+
+from sc2hrl.experiment.builders import build_agent, build_env
+
+from .conftest import TINY
+
+ENVS = ["move2beacon", "collect_mineral_shards", "defeat_roaches", "complex_domain"]
+
+
+@pytest.mark.parametrize("env", ENVS)
+@pytest.mark.parametrize("overrides", [
+    ["agent=compass"],
+    ["agent=grid"],
+    ["agent=grid", "action_space=grid20", "action_space.function=Attack_screen", "reward=sparse"],
+    ["agent=grid", "action_space=screen", "network.grid=[42,58]", "env.observation.height=42",
+     "env.observation.width=58"],
+    ["agent=dqn", "network=report_conv", "action_space=compass", "reward=distance", "agent.replay_dtype=uint8"],
+])
+def test_every_minigame_option_composes_and_builds(compose_train, env, overrides):
+    cfg = compose_train(f"env={env}", *overrides, "agent.replay_capacity=64")
+    built = build_env(cfg)
+    agent = build_agent(cfg, built, torch.device("cpu"))
+    obs, info = built.reset(seed=0)
+    assert built.observation_space.contains(obs)
+    assert 0 <= agent.act(obs, info) < built.action_space.n
+    if cfg.env.expert is not None:
+        assert 0 <= agent.expert(obs, info) < built.action_space.n
+    built.close()
+
+
+def test_agent_presets_carry_the_reports_hyperparameters(compose_train):
+    c = compose_train("agent=compass", "env=move2beacon")
+    assert (c.agent.batch_size, c.optim.lr, c.agent.eps_end, c.agent.eps_decay) == (32, 2e-4, 0.05, 80000)
+    assert (c.action_space._target_.rsplit(".", 1)[1], c.reward._target_.rsplit(".", 1)[1]) == ("compass", "diff")
+    assert c.agent.replay_dtype == "uint8"
+    g = compose_train("agent=grid", "env=move2beacon", "action_space=grid20")
+    assert OmegaConf.to_container(g.network, resolve=True)["grid"] == [20, 20]
+    assert (g.optim.lr, g.reward._target_.rsplit(".", 1)[1]) == (1e-4, "distance")
+    # the command line still wins over a preset
+    assert compose_train("agent=compass", "env=move2beacon", "optim.lr=0.01", "reward=sparse").optim.lr == 0.01
+
+
+def test_misspelt_env_key_fails_at_composition(compose_train):
+    with pytest.raises(Exception, match="screen_sise"):
+        compose_train("env=move2beacon", "env.screen_sise=32")
+
+
+@pytest.mark.slow
+def test_train_compass_on_move_to_beacon_smoke(run_train, tmp_path):
+    run = tmp_path / "run"
+    run_train("agent=compass", "env=move2beacon", *TINY, "eval.every_episodes=1", f"hydra.run.dir={run}")
+    assert (run / "checkpoints" / "latest.pt").exists() and (run / "checkpoints" / "best.pt").exists()
+    rows = list(csv.DictReader(open(run / "results" / "episodes.csv")))
+    assert len(rows) == 2 and int(rows[-1]["step"]) == 480 and rows[-1]["loss"] not in ("", "nan")
+    assert float(rows[0]["return"]) != float(rows[0]["score"]) or float(rows[0]["score"]) == 0.0
+    state = torch.load(run / "checkpoints" / "latest.pt", weights_only=False)
+    assert state["agent"]["steps"] == 480
+
+
+@pytest.mark.slow
+def test_train_grid_supervised_on_collect_mineral_shards_smoke(run_train, tmp_path):
+    run = tmp_path / "run"
+    run_train("agent=grid", "env=collect_mineral_shards", "action_space=grid20", "agent.supervised_episodes=1",
+              *TINY, f"hydra.run.dir={run}")
+    rows = list(csv.DictReader(open(run / "results" / "episodes.csv")))
+    assert float(rows[0]["score"]) >= 30  # the nearest-shard expert acted in the first episode
+
+
+def test_train_without_the_game_fails_with_one_line(run_train, tmp_path):
+    proc = run_train("env=move2beacon", "env.backend=sc2", f"hydra.run.dir={tmp_path / 'run'}", check=False,
+                     env={"SC2PATH": str(tmp_path / "nowhere")})
+    assert proc.returncode == 2
+    errors = [line for line in proc.stderr.splitlines() if line.startswith("error:")]
+    assert len(errors) == 1 and "SC2PATH" in errors[0] and "env.backend=embedded" in errors[0]
+    assert "Traceback" not in proc.stderr

@@ -1,0 +1,63 @@
+"""Reward formulas on hand-made positions; network shapes."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from sc2hrl.envs.rewards import Diff, Distance, Sparse
+from sc2hrl.networks.fully_conv import FullyConv
+from sc2hrl.networks.small_conv import SmallConv
+
+
+def scene(army, target):
+    return {"army_xy": army, "target_xy": target}
+
+
+def test_sparse_is_the_score():
+    assert Sparse()(2.0, scene((0, 0), (1, 1)), scene((0, 0), (1, 1)), 10.0) == 2.0
+
+
+def test_distance_is_score_minus_normalised_distance_after_the_step():
+    r = Distance(weight=1.0)(1.0, scene((9, 9), (0, 0)), scene((0, 0), (3, 4)), 10.0)
+    assert r == pytest.approx(1.0 - 5 / 10)
+    assert Distance(weight=2.0)(0.0, scene(None, None), scene((0, 0), (3, 4)), 10.0) == pytest.approx(-1.0)
+    assert Distance()(1.0, scene(None, None), scene(None, (3, 4)), 10.0) == 1.0  # no army: no shaping
+
+
+def test_diff_is_distance_travelled_towards_the_current_target():
+    # moved from (0, 0) to (0, 3) towards (0, 10): 10 -> 7 pixels
+    assert Diff()(0.0, scene((0, 0), (0, 10)), scene((0, 3), (0, 10)), 10.0) == pytest.approx(0.3)
+    assert Diff(weight=2.0)(0.0, scene((0, 3), (0, 10)), scene((0, 0), (0, 10)), 10.0) == pytest.approx(-0.6)
+    # the beacon respawned: both distances are to the new target, so no jump
+    r = Diff()(1.0, scene((5, 5), (5, 6)), scene((5, 6), (40, 6)), 10.0)
+    assert r == pytest.approx(1.0 + (35.014 - 35.0) / 10, abs=1e-3)
+    assert Diff()(1.0, scene(None, None), scene((5, 6), None), 10.0) == 1.0
+
+
+@pytest.mark.parametrize("in_shape,grid,n", [((1, 64, 84), None, 64 * 84), ((1, 64, 64), (20, 20), 400),
+                                             ((6, 64, 64), (42, 58), 42 * 58)])
+def test_fully_conv_gives_one_q_value_per_cell(in_shape, grid, n):
+    net = FullyConv(in_shape, n, grid=grid)
+    assert net(torch.zeros(3, *in_shape)).shape == (3, n)
+
+
+def test_fully_conv_q_index_is_row_major_over_the_grid():
+    net = FullyConv((1, 4, 6), 24, channels=(), kernels=())
+    with torch.no_grad():
+        net.q.weight.fill_(1.0)
+        net.q.bias.zero_()
+    x = torch.zeros(1, 1, 4, 6)
+    x[0, 0, 2, 5] = 1.0  # row 2, column 5
+    assert int(net(x).argmax()) == 2 * 6 + 5
+
+
+def test_fully_conv_rejects_a_wrong_grid():
+    with pytest.raises(ValueError, match="network.grid"):
+        FullyConv((1, 64, 64), 400)
+
+
+def test_small_conv_shapes():
+    assert SmallConv((1, 64, 64), 4)(torch.zeros(2, 1, 64, 64)).shape == (2, 4)
+    with pytest.raises(ValueError, match="too small"):
+        SmallConv((1, 4, 4), 4)

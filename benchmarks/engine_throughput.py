@@ -10,7 +10,8 @@ Measures, on one core:
   * the yardstick: the time pysc2's ``features.Features.transform_obs`` needs to decode one
     observation of the same size (built by ``pysc2.tests.dummy_observation``); the real game
     does this for every observation, on top of simulating and rendering.
-Writes benchmarks/results/engine_throughput.md.
+All times are CPU time of this process (``time.process_time``), best of 3 runs, so that other
+jobs on a shared machine do not count. Writes benchmarks/results/engine_throughput.md.
 """
 
 from __future__ import annotations  # noqa: I001 - sc2hrl (pysc2 workarounds) before pysc2
@@ -32,6 +33,8 @@ from pysc2.tests import dummy_observation
 from sc2hrl.engine import BatchedWorld, make_env
 
 OUT = Path(__file__).resolve().parent / "results" / "engine_throughput.md"
+# CPU time of this process: on a shared machine, wall time also counts other jobs' time slices.
+CLOCK = time.process_time
 AGENTS = {"MoveToBeacon": scripted_agent.MoveToBeacon,
           "CollectMineralShards": scripted_agent.CollectMineralShards,
           "DefeatRoaches": scripted_agent.DefeatRoaches,
@@ -43,7 +46,8 @@ def decode_time(size, repeat=5, number=100):
     aif = features.AgentInterfaceFormat(feature_dimensions=features.Dimensions(screen=size, minimap=64))
     feats = features.Features(aif, map_size=point.Point(64, 64))
     obs = dummy_observation.Builder(feats.observation_spec()).build()
-    return min(timeit.repeat(lambda: feats.transform_obs(obs), number=number, repeat=repeat)) / number
+    return min(timeit.repeat(lambda: feats.transform_obs(obs), number=number, repeat=repeat,
+                             timer=CLOCK)) / number
 
 
 def best_of(fn, *args, repeat=3):
@@ -60,9 +64,9 @@ def facade_rate(map_name, size, steps):
     spent = 0.0
     for _ in range(steps):
         act = agent.step(ts)
-        t = time.perf_counter()
+        t = CLOCK()
         ts = env.step([act])[0]
-        spent += time.perf_counter() - t
+        spent += CLOCK() - t
     return steps / spent
 
 
@@ -72,11 +76,11 @@ def batched_rate(map_name, n_worlds, steps):
     rng = np.random.default_rng(0)
     cmds = [np.stack([rng.choice([1, 2], n_worlds), rng.integers(0, 64, n_worlds),
                       rng.integers(0, 64, n_worlds)], axis=1) for _ in range(steps)]
-    t = time.perf_counter()
+    t = CLOCK()
     for c in cmds:
         w.step(c)
         w.screens()
-    return n_worlds * steps / (time.perf_counter() - t)
+    return n_worlds * steps / (CLOCK() - t)
 
 
 def main():
@@ -114,7 +118,7 @@ def main():
     ]
     for m, f64, f84, b, d in rows:
         lines.append(f"| {m} | {f64:.0f} | {f84:.0f} | {b:.0f} | {d * 1e3:.3f} | {(1 / f64) / d:.2f}x |")
-    lines += ["", "Best of 3 runs each (the machine is shared). Facade: one env, step_mul 8, the map's pysc2 scripted agent (DefeatRoaches' on "
+    lines += ["", "Times are CPU time of the benchmark process (the machine is shared; wall time would count other jobs), best of 3 runs each. Facade: one env, step_mul 8, the map's pysc2 scripted agent (DefeatRoaches' on "
               "ComplexDomain), env.step timed only. Batched: random move/attack commands, "
               "player_relative screens (64x64) rendered every step. Targets: a facade step no "
               "slower than one decode (ratio <= 1.00x); batched >= 50,000/s on MoveToBeacon.", ""]

@@ -78,7 +78,7 @@ def validate(func_call, available, aif):
 
 
 def apply(world, w, func_id, args, screen_size, minimap_size):
-    """Carry out a validated call on world ``w``."""
+    """Carry out a validated call on world ``w`` (sizes: int or (width, height))."""
     s, m = screen_size, minimap_size
     if func_id in (0, 1):
         return
@@ -118,7 +118,7 @@ def _command(world, w, func_id, args, s, m):
 
 def _tolerance(s):
     """Half a pixel's diagonal in world units: a click on a unit's centre pixel finds it."""
-    return 0.75 * camera.CAMERA_WIDTH / s
+    return 0.75 * camera.CAMERA_WIDTH / min(camera.wh(s))
 
 
 def _select_point(world, w, act, point, s):

@@ -1,8 +1,9 @@
 """World <-> feature-layer coordinates, with the minigames' fixed camera.
 
 The map scripts pan the camera to the playable region's centre moved 3 units down, (33, 25), and
-lock it; pysc2's camera is 24 world units wide. Screens are square (S x S pixels), so the view is
-24 x 24 world units. Feature arrays are indexed (y, x); action points are (x, y).
+lock it; pysc2's camera is 24 world units wide. The view is 24 x 24 world units (pysc2 scales each screen axis by its own
+size / 24). Sizes are an int (square) or (width, height); feature arrays are indexed (y, x),
+action points are (x, y).
 """
 
 from __future__ import annotations
@@ -15,10 +16,21 @@ CAMERA_CENTER = (33.0, 25.0)
 CAMERA_WIDTH = 24.0
 
 
+def wh(size):
+    """(width, height) of a layer size given as an int (square) or a (width, height) pair."""
+    if isinstance(size, (tuple, list)):
+        return int(size[0]), int(size[1])
+    return int(size), int(size)
+
+
 def world_to_screen(x, y, size, cam=CAMERA_CENTER, width=CAMERA_WIDTH):
-    """Continuous screen coordinates (pixel units, not floored) of world points."""
-    s = size / width
-    return (np.asarray(x) - cam[0]) * s + size / 2, (cam[1] - np.asarray(y)) * s + size / 2
+    """Continuous screen coordinates (pixel units, not floored) of world points.
+
+    As in pysc2, each axis is scaled by its own size / 24, so a non-square screen stretches.
+    """
+    w, h = wh(size)
+    return ((np.asarray(x) - cam[0]) * (w / width) + w / 2,
+            (cam[1] - np.asarray(y)) * (h / width) + h / 2)
 
 
 def world_to_screen_px(x, y, size, cam=CAMERA_CENTER, width=CAMERA_WIDTH):
@@ -29,20 +41,21 @@ def world_to_screen_px(x, y, size, cam=CAMERA_CENTER, width=CAMERA_WIDTH):
 
 def screen_to_world(px, py, size, cam=CAMERA_CENTER, width=CAMERA_WIDTH):
     """World point at the centre of screen pixel (px, py)."""
-    s = width / size
-    return cam[0] + (np.asarray(px) + 0.5 - size / 2) * s, cam[1] - (np.asarray(py) + 0.5 - size / 2) * s
+    w, h = wh(size)
+    return (cam[0] + (np.asarray(px) + 0.5 - w / 2) * (width / w),
+            cam[1] - (np.asarray(py) + 0.5 - h / 2) * (width / h))
 
 
 def world_to_minimap(x, y, size):
     """Continuous minimap coordinates: the minimap shows the whole 64 x 64 map."""
-    s = size / MAP_SIZE
-    return np.asarray(x) * s, (MAP_SIZE - np.asarray(y)) * s
+    w, h = wh(size)
+    return np.asarray(x) * (w / MAP_SIZE), (MAP_SIZE - np.asarray(y)) * (h / MAP_SIZE)
 
 
 def minimap_to_world(px, py, size):
     """World point at the centre of minimap pixel (px, py)."""
-    s = MAP_SIZE / size
-    return (np.asarray(px) + 0.5) * s, MAP_SIZE - (np.asarray(py) + 0.5) * s
+    w, h = wh(size)
+    return (np.asarray(px) + 0.5) * (MAP_SIZE / w), MAP_SIZE - (np.asarray(py) + 0.5) * (MAP_SIZE / h)
 
 
 def clamp_to_playable(pos, radius):

@@ -67,7 +67,7 @@ def feature_units(world, w, size):
     out[:, FU.display_type] = 1
     out[:, FU.owner] = [units.OWNER[a] for a in world.alliance[w, slots]]
     out[:, FU.x], out[:, FU.y] = px, py
-    out[:, FU.radius] = units.RADIUS[k] * size / camera.CAMERA_WIDTH
+    out[:, FU.radius] = units.RADIUS[k] * camera.wh(size)[0] / camera.CAMERA_WIDTH  # pysc2: x scale
     out[:, FU.cloak] = 3
     out[:, FU.is_selected] = world.selected[w, slots]
     own = world.alliance[w, slots] == units.SELF
@@ -120,11 +120,11 @@ def build(world, w, aif, map_name, last_actions=()):
     })
     dims = aif.feature_dimensions
     if dims:
-        s, m = int(dims.screen.x), int(dims.minimap.x)
-        screen = np.zeros((N_SCREEN, s, s), dtype=np.int32)
+        s, m = (int(dims.screen.x), int(dims.screen.y)), (int(dims.minimap.x), int(dims.minimap.y))
+        screen = np.zeros((N_SCREEN, s[1], s[0]), dtype=np.int32)
         unit_layers(world, w, s, screen, features.ScreenFeatures._fields)
         out["feature_screen"] = _named(screen, [features.ScreenFeatures, None, None])
-        mini = np.zeros((N_MINIMAP, m, m), dtype=np.int32)
+        mini = np.zeros((N_MINIMAP, m[1], m[0]), dtype=np.int32)
         unit_layers(world, w, m, mini, features.MinimapFeatures._fields, minimap=True)
         mini[features.MinimapFeatures._fields.index("camera")] = _camera_layer(m)
         out["feature_minimap"] = _named(mini, [features.MinimapFeatures, None, None])
@@ -133,7 +133,7 @@ def build(world, w, aif, map_name, last_actions=()):
         out["rgb_screen"] = np.zeros((rs.y, rs.x, 3), dtype=np.int32)
         out["rgb_minimap"] = np.zeros((rm.y, rm.x, 3), dtype=np.int32)
     if aif.use_feature_units:
-        out["feature_units"] = feature_units(world, w, int(dims.screen.x))
+        out["feature_units"] = feature_units(world, w, (int(dims.screen.x), int(dims.screen.y)))
         out["feature_effects"] = np.zeros((0, len(features.EffectPos)), dtype=np.int32)
     if aif.use_raw_units:
         out["raw_units"] = np.zeros((0, N_FU), dtype=np.int64)
@@ -155,7 +155,8 @@ _CAMERA = {}
 
 def _camera_layer(m):
     if m not in _CAMERA:
-        x, y = camera.minimap_to_world(np.arange(m), np.arange(m), m)
+        mw, mh = camera.wh(m)
+        x, y = camera.minimap_to_world(np.arange(mw), np.arange(mh), m)
         h = camera.CAMERA_WIDTH / 2
         cx, cy = camera.CAMERA_CENTER
         _CAMERA[m] = ((np.abs(y[:, None] - cy) <= h) & (np.abs(x[None, :] - cx) <= h)).astype(np.int32)

@@ -33,13 +33,14 @@ def rasterize(world, size, worlds=None, minimap=False):
     Screen layers use pysc2's camera; ``minimap=True`` maps the whole 64 x 64 map instead.
     ``worlds`` (bool (n_worlds,)) restricts the worlds drawn.
     """
+    sw, sh = camera.wh(size)
     if minimap:
-        scale = size / camera.MAP_SIZE
+        scale = np.array([sw, sh]) / camera.MAP_SIZE
 
         def to_px(x, y):
             return camera.world_to_minimap(x, y, size)
     else:
-        scale = size / camera.CAMERA_WIDTH
+        scale = np.array([sw, sh]) / camera.CAMERA_WIDTH
 
         def to_px(x, y):
             return camera.world_to_screen(x, y, size)
@@ -52,14 +53,15 @@ def rasterize(world, size, worlds=None, minimap=False):
     order = np.argsort(_RANK[kind], kind="stable")
     wi, ui, kind = wi[order], ui[order], kind[order]
     cx, cy = to_px(world.pos[wi, ui, 0], world.pos[wi, ui, 1])
-    r = units.RADIUS[kind] * scale
-    dx, dy = _offsets(round(float(r.max()), 6))  # one stencil, big enough for every unit
+    rx, ry = units.RADIUS[kind] * scale[0], units.RADIUS[kind] * scale[1]  # an ellipse if stretched
+    dx, dy = _offsets(round(float(max(rx.max(), ry.max())), 6))  # one stencil for every unit
     bx, by = np.floor(cx).astype(np.int64), np.floor(cy).astype(np.int64)
     px = bx[:, None] + dx[None, :]
     py = by[:, None] + dy[None, :]
-    inside = (px + 0.5 - cx[:, None]) ** 2 + (py + 0.5 - cy[:, None]) ** 2 <= (r * r)[:, None]
+    inside = (((px + 0.5 - cx[:, None]) / rx[:, None]) ** 2
+              + ((py + 0.5 - cy[:, None]) / ry[:, None]) ** 2 <= 1.0)
     inside |= ((dx == 0) & (dy == 0))[None, :]
-    inside &= (px >= 0) & (px < size) & (py >= 0) & (py < size)
+    inside &= (px >= 0) & (px < sw) & (py >= 0) & (py < sh)
     n = inside.sum(axis=1)
     return np.repeat(wi, n), np.repeat(ui, n), py[inside], px[inside]
 
@@ -75,10 +77,11 @@ def player_relative_screens(world, size):
 @functools.lru_cache(maxsize=16)
 def static_layers(size, minimap):
     """(height_map, visibility_map, pathable) of the playable region at ``size`` pixels."""
+    sw, sh = camera.wh(size)
     if minimap:
-        x, y = camera.minimap_to_world(np.arange(size), np.arange(size), size)
+        x, y = camera.minimap_to_world(np.arange(sw), np.arange(sh), size)
     else:
-        x, y = camera.screen_to_world(np.arange(size), np.arange(size), size)
+        x, y = camera.screen_to_world(np.arange(sw), np.arange(sh), size)
     x0, y0, x1, y1 = camera.PLAYABLE
     inside = ((y[:, None] >= y0) & (y[:, None] <= y1)) & ((x[None, :] >= x0) & (x[None, :] <= x1))
     height = np.where(inside, 127, 0).astype(np.int32)  # the minigames are flat
@@ -92,7 +95,7 @@ def _layer_index(names):
 
 
 def unit_layers(world, w, size, layers, names, minimap=False):
-    """Fill the unit layers of world ``w`` into ``layers`` (n_layers, size, size) int32.
+    """Fill the unit layers of world ``w`` into ``layers`` (n_layers, height, width) int32.
 
     ``names`` is pysc2's ScreenFeatures or MinimapFeatures field tuple (layer order).
     """
@@ -106,18 +109,21 @@ def unit_layers(world, w, size, layers, names, minimap=False):
     layers[idx["pathable"]] = p
     if u.size == 0:
         return
+    sw, sh = camera.wh(size)
+    flat = layers.reshape(len(names), sw * sh)  # a view: 1-D scatters are the cheapest
+    pix = py * sw + px
     kind = world.kind[w, u]
     ally = world.alliance[w, u]
-    layers[idx["player_id"], py, px] = _OWNER[ally]
-    layers[idx["player_relative"], py, px] = ally
-    layers[idx["unit_type"], py, px] = units.GAME_TYPE[kind]
-    layers[idx["selected"], py, px] = world.selected[w, u]
+    flat[idx["player_id"]][pix] = _OWNER[ally]
+    flat[idx["player_relative"]][pix] = ally
+    flat[idx["unit_type"]][pix] = units.GAME_TYPE[kind]
+    flat[idx["selected"]][pix] = world.selected[w, u]
     if minimap:
         return
     hp = world.hp[w, u]
     hmax = units.HP_MAX[kind]
-    layers[idx["unit_hit_points"], py, px] = hp.astype(np.int32)
-    layers[idx["unit_hit_points_ratio"], py, px] = np.where(hmax > 0, hp / np.maximum(hmax, 1) * 255, 0)
-    dens = np.bincount(py * size + px, minlength=size * size).reshape(size, size)
-    layers[idx["unit_density"]] = dens
-    layers[idx["unit_density_aa"]] = np.minimum(dens * 255, 255)
+    flat[idx["unit_hit_points"]][pix] = hp
+    flat[idx["unit_hit_points_ratio"]][pix] = np.where(hmax > 0, hp / np.maximum(hmax, 1) * 255, 0)
+    dens = np.bincount(pix, minlength=sw * sh)
+    flat[idx["unit_density"]] = dens
+    flat[idx["unit_density_aa"]] = np.minimum(dens * 255, 255)

@@ -58,9 +58,10 @@ class EmbeddedSC2Env(environment.Base):
         self._features = features.Features(aif, map_size=MAP_SIZE, map_name=name)
         self._step_mul = int(step_mul or 8)
         self._discount = discount
-        self._screen = int(aif.feature_dimensions.screen.x)
-        self._minimap = int(aif.feature_dimensions.minimap.x)
-        self._world = BatchedWorld(name, 1, seed=random_seed, screen_size=self._screen,
+        dims = aif.feature_dimensions
+        self._screen = (int(dims.screen.x), int(dims.screen.y))
+        self._minimap = (int(dims.minimap.x), int(dims.minimap.y))
+        self._world = BatchedWorld(name, 1, seed=random_seed, screen_size=self._screen[0],
                                    step_mul=self._step_mul, episode_loops=game_steps_per_episode or None,
                                    auto_reset=False)
         self._map_name = name

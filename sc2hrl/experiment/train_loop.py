@@ -102,13 +102,14 @@ class Trainer:
             _set_env_rng_states(env, getattr(self, "_env_rng_state", None))
         bar = tqdm(total=t.episodes, initial=agent.episodes, desc="train", unit="ep", dynamic_ncols=True,
                    disable=(not sys.stderr.isatty()) if t.progress is None else not t.progress)
-        self.pruned = False
+        self.pruned, self.stop_signal = False, ""
         self._t0, self._steps0 = time.perf_counter(), agent.steps
         try:
             with StopRequest() as stop:
                 self._collect(stop, max_steps, seed=self.cfg.seed if fresh else None, bar=bar,
                               episodes_csv=episodes_csv, evals_csv=evals_csv, tb=tb)
             if stop.requested:
+                self.stop_signal = stop.signal_name
                 tqdm.write(f"{stop.signal_name}: stopping after {agent.episodes} episodes, "
                            f"{agent.steps} steps; checkpoint saved", file=sys.stderr)
         finally:
@@ -119,6 +120,10 @@ class Trainer:
             tb.flush()
             tb.close()
             plot_training(self.run_dir)
+        if self.stop_signal:
+            from sc2hrl.experiment import trial
+
+            trial.stop_requested(self.stop_signal)  # in a sweep: stop the whole sweep cleanly
         if self.pruned:
             import optuna
 

@@ -186,3 +186,20 @@ def test_render_rgb_and_gif(tmp_path):
     assert frames[0].shape == (96, 96, 3) and frames[0].dtype == np.uint8
     path = save_gif(frames, tmp_path / "ep.gif")
     assert path.stat().st_size > 0
+
+
+def test_non_square_screen_84x64():
+    aif = sc2_env.AgentInterfaceFormat(feature_dimensions=sc2_env.Dimensions(screen=(84, 64), minimap=64),
+                                       use_feature_units=True)
+    env = EmbeddedSC2Env(map_name="MoveToBeacon", agent_interface_format=aif, random_seed=1)
+    obs = env.reset()[0].observation
+    assert obs.feature_screen.shape == (27, 64, 84)
+    x, y = env.world.pos[0, 0]
+    px, py = int(np.floor((x - 33) * 84 / 24 + 42)), int(np.floor((25 - y) * 64 / 24 + 32))
+    assert obs.feature_screen.player_relative[py, px] == 1
+    marine = [u for u in obs.feature_units if u.alliance == 1][0]
+    assert (marine.x, marine.y) == (px, py)
+    env.step([F.select_army("select")])
+    env.step([F.Move_screen("now", (83, 0))])
+    with pytest.raises(ValueError):
+        env.step([F.Move_screen("now", (84, 0))])

@@ -147,3 +147,10 @@ def test_replay_refuses_what_does_not_fit_before_allocating():
     with pytest.raises(MemoryError, match="agent.replay_capacity=1000000000000"):
         ReplayBuffer(10**12, (84, 64), obs_dtype="float32")
     assert check_fits(1000, (4,), "float32") == 1000 * (2 * 16 + 20)
+
+
+def test_linear_epsilon():
+    from sc2hrl.learning import LinearEpsilon
+
+    eps = LinearEpsilon(start=1.0, end=0.04, decay=1000)
+    assert eps(0) == 1.0 and eps(500) == pytest.approx(0.52) and eps(1000) == eps(5000) == pytest.approx(0.04)

@@ -6,6 +6,7 @@ batch_size: 128
 eps_start: 0.95
 eps_end: 0.01
 eps_decay: 40000
+eps_schedule: exponential   # or linear (over eps_decay steps, as SB3/CleanRL)
 target_update_period: 5
 target_update_unit: episodes
 replay_capacity: 100000

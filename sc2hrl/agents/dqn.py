@@ -10,7 +10,6 @@ import torch
 
 from sc2hrl.learning.dqn import DQNPolicy
 from sc2hrl.learning.nstep import NStepAccumulator
-from sc2hrl.learning.schedules import ExponentialEpsilon
 
 Expert = Callable[[Any, dict], int]
 
@@ -36,7 +35,7 @@ class DQNAgent:
         num_envs: env streams the n-step accumulator keeps apart.
     """
 
-    def __init__(self, policy: DQNPolicy, n_actions: int, epsilon: ExponentialEpsilon, batch_size: int = 32,
+    def __init__(self, policy: DQNPolicy, n_actions: int, epsilon: Callable[[int], float], batch_size: int = 32,
                  learning_starts: int = 1000, train_frequency: int = 1, gradient_steps: int = 1,
                  target_update_period: int = 5, target_update_unit: str = "episodes",
                  device: str | torch.device = "cpu", seed: int = 0, expert: Expert | None = None,

@@ -13,7 +13,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from sc2hrl.agents.dqn import DQNAgent
 from sc2hrl.envs.factory import make_env
-from sc2hrl.learning import DQNPolicy, ExponentialEpsilon, ReplayBuffer
+from sc2hrl.learning import SCHEDULES, DQNPolicy, ReplayBuffer
 
 
 def _value(option: Any) -> str:
@@ -89,7 +89,7 @@ def build_agent(cfg: DictConfig, env: gym.Env, device: torch.device) -> DQNAgent
     replay = ReplayBuffer(a.replay_capacity, obs_shape, a.replay_dtype, device=device, seed=cfg.seed)
     policy = DQNPolicy(network, instantiate(cfg.optim), replay, gamma=a.gamma, loss=_value(a.loss),
                        double_dqn=a.double_dqn, grad_clip=a.grad_clip)
-    epsilon = ExponentialEpsilon(a.eps_start, a.eps_end, a.eps_decay)
+    epsilon = SCHEDULES[_value(a.get("eps_schedule", "exponential"))](a.eps_start, a.eps_end, a.eps_decay)
     return DQNAgent(policy, n_actions, epsilon, batch_size=a.batch_size, learning_starts=a.learning_starts,
                     train_frequency=a.train_frequency, gradient_steps=a.gradient_steps,
                     target_update_period=a.target_update_period,

@@ -22,6 +22,11 @@ class Loss(str, Enum):
     mse = "mse"
 
 
+class EpsSchedule(str, Enum):
+    exponential = "exponential"
+    linear = "linear"
+
+
 class TargetUnit(str, Enum):
     episodes = "episodes"
     steps = "steps"
@@ -46,7 +51,8 @@ class DQNAgentConfig:
     batch_size: int = 128  # mini-batch size of each gradient step
     eps_start: float = 0.95  # eps = end + (start - end) * exp(-steps / decay)
     eps_end: float = 0.01
-    eps_decay: float = 40000.0  # in env steps
+    eps_decay: float = 40000.0  # in env steps: the e-folding time (exponential) or the duration (linear)
+    eps_schedule: EpsSchedule = EpsSchedule.exponential  # the report's exp decay, or linear (SB3, CleanRL)
     target_update_period: int = 5  # copy the target every N units
     target_update_unit: TargetUnit = TargetUnit.episodes  # the report used episodes
     replay_capacity: int = 100000  # transitions, preallocated

@@ -2,6 +2,6 @@
 
 from sc2hrl.learning.dqn import DQNPolicy
 from sc2hrl.learning.replay import Batch, ReplayBuffer
-from sc2hrl.learning.schedules import ExponentialEpsilon
+from sc2hrl.learning.schedules import SCHEDULES, ExponentialEpsilon, LinearEpsilon
 
-__all__ = ["Batch", "DQNPolicy", "ExponentialEpsilon", "ReplayBuffer"]
+__all__ = ["Batch", "DQNPolicy", "ExponentialEpsilon", "LinearEpsilon", "ReplayBuffer", "SCHEDULES"]

@@ -22,3 +22,22 @@ class ExponentialEpsilon:
 
     def __call__(self, step: int) -> float:
         return self.end + (self.start - self.end) * math.exp(-step / self.decay)
+
+
+@dataclass(frozen=True)
+class LinearEpsilon:
+    """Linear decay from ``start`` to ``end`` over ``decay`` steps, then constant (SB3's and
+    CleanRL's schedule: their ``exploration_fraction * total_timesteps`` is ``decay`` here)."""
+
+    start: float = 1.0
+    end: float = 0.05
+    decay: float = 10000.0
+
+    def __post_init__(self):
+        ExponentialEpsilon(self.start, self.end, self.decay)  # same checks
+
+    def __call__(self, step: int) -> float:
+        return self.end + (self.start - self.end) * max(0.0, 1.0 - step / self.decay)
+
+
+SCHEDULES = {"exponential": ExponentialEpsilon, "linear": LinearEpsilon}

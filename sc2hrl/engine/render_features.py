@@ -21,10 +21,40 @@ for _rel, _owner in units.OWNER.items():
 
 
 @functools.lru_cache(maxsize=64)
-def _offsets(r_px):
+def _stencil(r_px):
+    """Pixel offsets (dx, dy) of a square stencil around a unit, their centres, the centre pixel."""
     k = int(np.ceil(r_px)) + 1
     dy, dx = np.mgrid[-k:k + 1, -k:k + 1]
-    return dx.ravel(), dy.ravel()
+    dx, dy = dx.ravel(), dy.ravel()
+    return dx, dy, dx + 0.5, dy + 0.5, (dx == 0) & (dy == 0), k
+
+
+def _cover(x, y, kind, size, minimap):
+    """Pixels covered by units at world (x, y) of ``kind`` (1-D arrays, already in draw order).
+
+    Returns (index into the units, py, px) of every covered pixel.
+    """
+    sw, sh = camera.wh(size)
+    if minimap:
+        cx, cy = camera.world_to_minimap(x, y, size)
+        sx, sy = sw / camera.MAP_SIZE, sh / camera.MAP_SIZE
+    else:
+        cx, cy = camera.world_to_screen(x, y, size)
+        sx, sy = sw / camera.CAMERA_WIDTH, sh / camera.CAMERA_WIDTH
+    r = units.RADIUS[kind]
+    rx, ry = r * sx, r * sy  # an ellipse if the layer is stretched
+    dx, dy, hx, hy, centre, k = _stencil(round(float(r.max() * max(sx, sy)), 6))
+    bx, by = np.floor(cx), np.floor(cy)
+    fx = ((bx - cx)[:, None] + hx[None, :]) / rx[:, None]
+    fy = ((by - cy)[:, None] + hy[None, :]) / ry[:, None]
+    inside = fx * fx + fy * fy <= 1.0
+    inside |= centre[None, :]
+    px = bx.astype(np.int64)[:, None] + dx[None, :]
+    py = by.astype(np.int64)[:, None] + dy[None, :]
+    if bx.min() < k or by.min() < k or bx.max() + k >= sw or by.max() + k >= sh:
+        inside &= (px >= 0) & (px < sw) & (py >= 0) & (py < sh)
+    n = inside.sum(axis=1)
+    return np.repeat(np.arange(len(kind)), n), py[inside], px[inside]
 
 
 def rasterize(world, size, worlds=None, minimap=False):
@@ -33,17 +63,6 @@ def rasterize(world, size, worlds=None, minimap=False):
     Screen layers use pysc2's camera; ``minimap=True`` maps the whole 64 x 64 map instead.
     ``worlds`` (bool (n_worlds,)) restricts the worlds drawn.
     """
-    sw, sh = camera.wh(size)
-    if minimap:
-        scale = np.array([sw, sh]) / camera.MAP_SIZE
-
-        def to_px(x, y):
-            return camera.world_to_minimap(x, y, size)
-    else:
-        scale = np.array([sw, sh]) / camera.CAMERA_WIDTH
-
-        def to_px(x, y):
-            return camera.world_to_screen(x, y, size)
     alive = world.alive if worlds is None else world.alive & worlds[:, None]
     wi, ui = np.nonzero(alive)
     if wi.size == 0:
@@ -52,18 +71,21 @@ def rasterize(world, size, worlds=None, minimap=False):
     kind = world.kind[wi, ui]
     order = np.argsort(_RANK[kind], kind="stable")
     wi, ui, kind = wi[order], ui[order], kind[order]
-    cx, cy = to_px(world.pos[wi, ui, 0], world.pos[wi, ui, 1])
-    rx, ry = units.RADIUS[kind] * scale[0], units.RADIUS[kind] * scale[1]  # an ellipse if stretched
-    dx, dy = _offsets(round(float(max(rx.max(), ry.max())), 6))  # one stencil for every unit
-    bx, by = np.floor(cx).astype(np.int64), np.floor(cy).astype(np.int64)
-    px = bx[:, None] + dx[None, :]
-    py = by[:, None] + dy[None, :]
-    inside = (((px + 0.5 - cx[:, None]) / rx[:, None]) ** 2
-              + ((py + 0.5 - cy[:, None]) / ry[:, None]) ** 2 <= 1.0)
-    inside |= ((dx == 0) & (dy == 0))[None, :]
-    inside &= (px >= 0) & (px < sw) & (py >= 0) & (py < sh)
-    n = inside.sum(axis=1)
-    return np.repeat(wi, n), np.repeat(ui, n), py[inside], px[inside]
+    j, py, px = _cover(world.pos[wi, ui, 0], world.pos[wi, ui, 1], kind, size, minimap)
+    return wi[j], ui[j], py, px
+
+
+def rasterize_world(world, w, size, minimap=False):
+    """Like :func:`rasterize` for the one world ``w``: arrays (u, py, px)."""
+    ui = np.nonzero(world.alive[w])[0]
+    if ui.size == 0:
+        e = np.zeros(0, dtype=np.int64)
+        return e, e, e
+    kind = world.kind[w, ui]
+    order = np.argsort(_RANK[kind], kind="stable")
+    ui, kind = ui[order], kind[order]
+    j, py, px = _cover(world.pos[w, ui, 0], world.pos[w, ui, 1], kind, size, minimap)
+    return ui[j], py, px
 
 
 def player_relative_screens(world, size):
@@ -99,9 +121,7 @@ def unit_layers(world, w, size, layers, names, minimap=False):
 
     ``names`` is pysc2's ScreenFeatures or MinimapFeatures field tuple (layer order).
     """
-    mask = np.zeros(world.n_worlds, dtype=bool)
-    mask[w] = True
-    _, u, py, px = rasterize(world, size, mask, minimap)
+    u, py, px = rasterize_world(world, w, size, minimap)
     idx = _layer_index(names)
     h, v, p = static_layers(size, minimap)
     layers[idx["height_map"]] = h

@@ -27,6 +27,7 @@ eval:
   every_episodes: 0        # greedy evaluation every N training episodes (0: off)
   episodes: 10
   num_envs: 8
+  stop_above: null         # stop training once an evaluation's mean return reaches this
 
 hydra:
   run:

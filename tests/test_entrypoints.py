@@ -123,3 +123,11 @@ def test_evaluate_accepts_run_made_before_a_schema_key_was_added(tiny_run, tmp_p
     config.write_text(config.read_text().replace("  n_step: 1\n", ""))  # as written by an older version
     assert "n_step" not in config.read_text()
     run_entry("evaluate.py", f"run={tiny_run}", "episodes=1", f"hydra.run.dir={tmp_path / 'e'}")
+
+
+def test_eval_stop_above_ends_training_early(tmp_path):
+    run = tmp_path / "run"
+    proc = run_entry("train.py", *TINY, "eval.every_episodes=2", "eval.episodes=1", "eval.stop_above=0",
+                     f"hydra.run.dir={run}")
+    assert ckpt.load(run / "checkpoints" / "latest.pt")["agent"]["episodes"] == 2
+    assert "eval.stop_above=0" in proc.stderr

@@ -1,5 +1,6 @@
 # @package _global_
-# Our best Acrobot settings (benchmarks/toy_learning.py): 3-step returns, best.pt by greedy evaluation.
+# Our best Acrobot settings (benchmarks/toy_learning.py); best.pt by greedy evaluation.
+# (Tried and worse here: 3-step returns (~-83), batch 128 + 256-wide net (greedy policy stalls).)
 defaults:
   - override /env: acrobot
   - override /agent: dqn
@@ -14,7 +15,6 @@ agent:
   target_update_unit: steps
   replay_capacity: 100000
   learning_starts: 1000
-  n_step: 3
 optim:
   lr: 5.0e-4
 network:

@@ -1,7 +1,8 @@
 # @package _global_
 # Our best CartPole settings (benchmarks/toy_learning.py): faster learning than the report's
-# (lr 5e-4, target copied every 500 steps, eps decay 5000 steps), greedy evaluation every
-# 20 episodes to pick best.pt, which is then tested on 1000 episodes.
+# (lr 5e-4, target copied every 500 steps, eps decay 5000 steps). DQN on CartPole passes through
+# near-perfect policies and out again, so a greedy evaluation every 5 episodes (20 test episodes)
+# picks best.pt, which is then tested on 1000 episodes.
 defaults:
   - override /env: cartpole
   - override /agent: dqn
@@ -24,8 +25,9 @@ network:
   hidden: [128, 128]
 train:
   episodes: 1000
-  max_steps: 60000
+  max_steps: 100000
   model_save_period: 50
 eval:
-  every_episodes: 20
-  episodes: 10
+  every_episodes: 5
+  episodes: 20
+  stop_above: 1500       # the maximum: stop once 20 greedy episodes all last 1500 steps

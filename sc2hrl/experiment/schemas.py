@@ -84,6 +84,7 @@ class EvalSection:
     episodes: int = 10  # test episodes per evaluation
     num_envs: int = 8  # envs stepped together during evaluation
     reset_options: dict[str, Any] = field(default_factory=dict)  # e.g. {start: down} for pendulum
+    stop_above: float | None = None  # early stop once an evaluation's mean return reaches this
 
 
 @dataclass

@@ -102,7 +102,7 @@ class Trainer:
             _set_env_rng_states(env, getattr(self, "_env_rng_state", None))
         bar = tqdm(total=t.episodes, initial=agent.episodes, desc="train", unit="ep", dynamic_ncols=True,
                    disable=(not sys.stderr.isatty()) if t.progress is None else not t.progress)
-        self.pruned, self.stop_signal = False, ""
+        self.pruned, self.stop_signal, self.solved = False, "", False
         self._t0, self._steps0 = time.perf_counter(), agent.steps
         try:
             with StopRequest() as stop:
@@ -138,7 +138,8 @@ class Trainer:
         ep_ret, ep_score, ep_len = np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
 
         def done() -> bool:
-            return agent.episodes >= episodes or agent.steps >= max_steps or stop.requested or self.pruned
+            return (agent.episodes >= episodes or agent.steps >= max_steps or stop.requested or self.pruned
+                    or self.solved)
 
         while not done():
             actions = agent.act_batch(obs, split_infos(infos, n) if agent.supervised else None)
@@ -152,7 +153,7 @@ class Trainer:
             ep_len += 1
             finished = np.logical_or(terminated, truncated)
             for i in np.flatnonzero(finished):
-                if agent.episodes >= episodes or self.pruned:
+                if agent.episodes >= episodes or self.pruned or self.solved:
                     break
                 self._finish_episode(float(ep_ret[i]), float(ep_score[i]), int(ep_len[i]), bar,
                                      episodes_csv, evals_csv, tb)
@@ -215,4 +216,7 @@ class Trainer:
         if res.mean > self.best_eval:
             self.best_eval = res.mean
             ckpt.save_atomic(self.state(), self.ckpt_dir / ckpt.BEST)
+        if e.stop_above is not None and res.mean >= e.stop_above:
+            self.solved = True
+            tqdm.write(f"evaluation mean {res.mean:.2f} >= eval.stop_above={e.stop_above}: stopping", file=sys.stderr)
         return trial.report(res.mean, agent.episodes)

@@ -1,0 +1,178 @@
+"""Our DQN against Stable-Baselines3's DQN, same hyperparameters, side by side.
+
+    pip install -e ".[bench]"
+    python benchmarks/dqn_speed.py [--seeds 3] [--envs CartPole-v1,Acrobot-v1] [--scale 1.0]
+
+For each env and seed it runs SB3 and us alternately, each in a fresh subprocess, with the
+rl-zoo hyperparameters of that env (network, batch, learning rate, buffer, train frequency,
+gradient steps, target period, linear exploration), then our own best settings. It reports env
+steps/s of training, wall seconds and env steps until the rolling mean of 20 episode returns first
+reaches the threshold (475 CartPole, -100 Acrobot), and a final greedy evaluation (20 episodes),
+and writes ``benchmarks/results/dqn_speed.md`` with ratios ours / SB3 from the same run.
+``--scale`` shrinks every budget (0.1 for a quick look; the table says which scale ran).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "benchmarks" / "results"
+
+# rl-baselines3-zoo's hyperparameters (hyperparams/dqn.yml) for both peers.
+ZOO = {
+    "CartPole-v1": dict(steps=50_000, lr=2.3e-3, batch=64, buffer=100_000, learning_starts=1000, gamma=0.99,
+                        target=10, train_freq=256, gradient_steps=128, expl_fraction=0.16, final_eps=0.04,
+                        net=[256, 256], threshold=475.0),
+    "Acrobot-v1": dict(steps=100_000, lr=6.3e-4, batch=128, buffer=50_000, learning_starts=0, gamma=0.99,
+                       target=250, train_freq=4, gradient_steps=4, expl_fraction=0.12, final_eps=0.1,
+                       net=[256, 256], threshold=-100.0),
+}
+# Our best settings: the same budget, more envs per batched forward pass and fewer, larger updates.
+OURS_BEST = {
+    "CartPole-v1": ["env.num_envs=8"],
+    "Acrobot-v1": ["env.num_envs=8"],
+}
+
+
+def ours_overrides(env_id: str, hp: dict, steps: int, seed: int) -> list[str]:
+    return [
+        "env=gym", f"env.id={env_id}", f"seed={seed}", f"train.max_steps={steps}", "train.episodes=100000000",
+        "train.model_save_period=100000000", "train.progress=false", "agent.eps_schedule=linear",
+        "agent.eps_start=1.0", f"agent.eps_end={hp['final_eps']}", f"agent.eps_decay={hp['expl_fraction'] * steps}",
+        f"agent.batch_size={hp['batch']}", f"agent.replay_capacity={hp['buffer']}",
+        f"agent.learning_starts={max(hp['learning_starts'], hp['batch'])}", f"agent.gamma={hp['gamma']}",
+        "agent.target_update_unit=steps", f"agent.target_update_period={hp['target']}",
+        f"agent.train_frequency={hp['train_freq']}", f"agent.gradient_steps={hp['gradient_steps']}",
+        "agent.double_dqn=false", "agent.loss=huber", "agent.grad_clip=10", f"optim.lr={hp['lr']}",
+        "optim.eps=1e-8", f"network.hidden=[{','.join(map(str, hp['net']))}]",
+    ]
+
+
+def run_ours(env_id: str, hp: dict, steps: int, seed: int, extra: list[str], work: Path) -> dict:
+    run = work / f"ours-{env_id}-{seed}-{len(extra)}"
+    subprocess.run([sys.executable, str(ROOT / "train.py"), *ours_overrides(env_id, hp, steps, seed), *extra,
+                    f"hydra.run.dir={run}"], cwd=ROOT, check=True, capture_output=True)
+    with open(run / "results" / "episodes.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    subprocess.run([sys.executable, str(ROOT / "evaluate.py"), f"run={run}", "episodes=20", "progress=false",
+                    f"hydra.run.dir={run}/eval"], cwd=ROOT, check=True, capture_output=True)
+    with open(run / "results" / "evaluations.csv", newline="") as f:
+        final = float(np.mean([float(r["return"]) for r in csv.DictReader(f)]))
+    return {"steps": [int(r["step"]) for r in rows], "returns": [float(r["return"]) for r in rows],
+            "wall": [float(r["wall_time"]) for r in rows], "final": final}
+
+
+def sb3_worker(env_id: str, steps: int, seed: int, out: Path) -> None:
+    """Runs in its own process: SB3 DQN with the zoo hyperparameters; writes a JSON result."""
+    import gymnasium as gym
+    import torch
+    from stable_baselines3 import DQN
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.evaluation import evaluate_policy
+
+    torch.set_num_threads(1)  # the same thread setting as ours
+    hp = ZOO[env_id]
+
+    class Record(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.rows, self.t0 = [], time.perf_counter()
+
+        def _on_step(self) -> bool:
+            for info in self.locals["infos"]:
+                if "episode" in info:
+                    self.rows.append((self.num_timesteps, info["episode"]["r"], time.perf_counter() - self.t0))
+            return True
+
+    model = DQN("MlpPolicy", gym.make(env_id), learning_rate=hp["lr"], batch_size=hp["batch"],
+                buffer_size=hp["buffer"], learning_starts=hp["learning_starts"], gamma=hp["gamma"],
+                target_update_interval=hp["target"], train_freq=hp["train_freq"],
+                gradient_steps=hp["gradient_steps"], exploration_fraction=hp["expl_fraction"],
+                exploration_final_eps=hp["final_eps"], policy_kwargs={"net_arch": hp["net"]}, seed=seed,
+                device="cpu", verbose=0)
+    rec = Record()
+    model.learn(total_timesteps=steps, callback=rec)
+    final, _ = evaluate_policy(model, gym.make(env_id), n_eval_episodes=20, deterministic=True)
+    out.write_text(json.dumps({"steps": [r[0] for r in rec.rows], "returns": [float(r[1]) for r in rec.rows],
+                               "wall": [r[2] for r in rec.rows], "final": float(final)}))
+
+
+def run_sb3(env_id: str, steps: int, seed: int, work: Path) -> dict:
+    out = work / f"sb3-{env_id}-{seed}.json"
+    subprocess.run([sys.executable, __file__, "--worker", env_id, str(steps), str(seed), str(out)], cwd=ROOT,
+                   check=True)
+    return json.loads(out.read_text())
+
+
+def summarise(result: dict, threshold: float) -> dict:
+    steps, returns, wall = (np.asarray(result[k], float) for k in ("steps", "returns", "wall"))
+    reached_steps = reached_s = float("nan")
+    for i in range(19, len(returns)):
+        if returns[i - 19:i + 1].mean() >= threshold:
+            reached_steps, reached_s = steps[i], wall[i]
+            break
+    return {"sps": steps[-1] / wall[-1], "wall": wall[-1], "to_steps": reached_steps, "to_s": reached_s,
+            "final": result["final"]}
+
+
+def fmt(values: list[float], digits: int = 0) -> str:
+    v = np.asarray(values, float)
+    ok = v[~np.isnan(v)]
+    if len(ok) == 0:
+        return "not reached"
+    text = f"{ok.mean():.{digits}f} +- {ok.std():.{digits}f}"
+    return text + (f" ({len(ok)}/{len(v)} reached)" if len(ok) < len(v) else "")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--envs", default=",".join(ZOO))
+    parser.add_argument("--scale", type=float, default=1.0, help="budget multiplier")
+    parser.add_argument("--worker", nargs=4, help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.worker:
+        env_id, steps, seed, out = args.worker
+        sb3_worker(env_id, int(steps), int(seed), Path(out))
+        return
+    lines = ["| env | peer | env steps/s | wall s | steps to threshold | seconds to threshold | final greedy "
+             "| steps/s ratio vs SB3 |", "|" + "---|" * 8]
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        for env_id in args.envs.split(","):
+            hp = ZOO[env_id]
+            steps = int(hp["steps"] * args.scale)
+            res = {"SB3 DQN": [], "ours (same hp)": [], "ours (best)": []}
+            for seed in range(args.seeds):  # alternate peers so machine noise hits both alike
+                res["SB3 DQN"].append(summarise(run_sb3(env_id, steps, seed, work), hp["threshold"]))
+                res["ours (same hp)"].append(summarise(run_ours(env_id, hp, steps, seed, [], work), hp["threshold"]))
+                res["ours (best)"].append(summarise(run_ours(env_id, hp, steps, seed, OURS_BEST[env_id], work),
+                                                    hp["threshold"]))
+            base = np.mean([r["sps"] for r in res["SB3 DQN"]])
+            for peer, rows in res.items():
+                sps = [r["sps"] for r in rows]
+                lines.append(f"| {env_id} | {peer} | {fmt(sps)} | {fmt([r['wall'] for r in rows], 1)} | "
+                             f"{fmt([r['to_steps'] for r in rows])} | {fmt([r['to_s'] for r in rows], 1)} | "
+                             f"{fmt([r['final'] for r in rows], 1)} | {np.mean(sps) / base:.2f}x |")
+    table = "\n".join(lines)
+    print(table)
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / "dqn_speed.md").write_text(
+        "# DQN speed: ours vs Stable-Baselines3 (same hyperparameters, rl-zoo's)\n\n"
+        f"Command: `python benchmarks/dqn_speed.py --seeds {args.seeds} --envs {args.envs} --scale {args.scale}`; "
+        "2-core CPU, one torch thread each, runs alternated. Threshold: rolling mean of 20 episodes "
+        "(475 CartPole, -100 Acrobot). Final greedy: 20 deterministic episodes after training.\n\n" + table + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -3,11 +3,11 @@ defaults:
   - train_schema
   - _self_
   - env: cartpole
-  - agent: dqn
   - network: mlp
   - optim: adam
   - action_space: native
   - reward: native
+  - agent: dqn          # after the groups an agent preset may override (agent=compass sets its net)
   - optional experiment: null   # last: an experiment file overrides everything above
 
 seed: 0            # seeds python, numpy, torch, the envs and the replay sampler

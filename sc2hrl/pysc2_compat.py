@@ -22,6 +22,7 @@ import random
 import sys
 
 os.environ.setdefault("PROTOCOL_BUFFERS_PYTHON_IMPLEMENTATION", "python")
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # pysc2 imports pygame, which prints a banner
 
 _ORIG_SHUFFLE = random.Random.shuffle
 

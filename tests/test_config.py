@@ -3,7 +3,6 @@
 import pytest
 import torch
 from hydra import compose, initialize_config_dir
-from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from sc2hrl.experiment.builders import build_agent, build_env
@@ -30,22 +29,26 @@ def test_every_group_has_options():
         assert options(group), group
 
 
-def _compatible(group, option):
-    """Screen networks need screen envs: pair each network with an env it accepts."""
-    if group == "network" and option in ("report_conv",):
-        return False
-    return True
+MINIGAME = ["env=move2beacon", "action_space=compass", "reward=diff", "network=small_conv"]
+# options that only make sense beside others: each is composed with the partners it needs
+PARTNERS = {
+    "env": {o: ["action_space=compass", "reward=diff", "network=small_conv"]
+            for o in ("move2beacon", "collect_mineral_shards", "defeat_roaches", "complex_domain")},
+    "agent": {"compass": ["env=move2beacon"], "grid": ["env=move2beacon"]},
+    "action_space": {o: MINIGAME[:1] + MINIGAME[2:] for o in ("compass", "grid", "grid20", "screen")},
+    "reward": {o: MINIGAME[:2] + MINIGAME[3:] for o in ("sparse", "distance", "diff")},
+    "network": {"small_conv": MINIGAME[:3], "fully_conv": ["env=move2beacon", "action_space=grid20", "reward=diff",
+                                                           "network.grid=[20,20]"],
+                "report_conv": ["env=move2beacon", "action_space=compass", "reward=diff"]},
+}
 
 
 @pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in options(g)])
 def test_compose_and_instantiate_each_option(group, option):
-    cfg = compose_train(f"{group}={option}")
+    partners = PARTNERS.get(group, {}).get(option, [])
+    cfg = compose_train(*partners, f"{group}={option}", "agent.replay_capacity=1000")
     assert OmegaConf.is_struct(cfg)
     validate_train(cfg)
-    if group == "network" and not _compatible(group, option):
-        net = instantiate(cfg.network, in_shape=[1, 64, 64], n_actions=4)
-        assert net(torch.zeros(1, 1, 64, 64)).shape == (1, 4)
-        return
     env = build_env(cfg)
     agent = build_agent(cfg, env, torch.device("cpu"))
     obs, _ = env.reset(seed=0)
@@ -54,7 +57,7 @@ def test_compose_and_instantiate_each_option(group, option):
 
 @pytest.mark.parametrize("name", sorted(p.stem for p in (CONF / "experiment").glob("*.yaml")))
 def test_experiment_files_compose_and_build(name):
-    cfg = compose_train(f"experiment={name}")
+    cfg = compose_train(f"experiment={name}", "agent.replay_capacity=1000")  # report replays need GBs
     validate_train(cfg)
     env = build_env(cfg)
     build_agent(cfg, env, torch.device("cpu"))

@@ -1,6 +1,6 @@
 # The report's complex domain (embedded engine only): beacon, shards and roaches in three of four
 # areas; the target is the nearest objective. Multi-channel observation (self/ally/neutral/enemy,
-# selected, HP).
+# selected, HP). Pair with action_space.function=Attack_screen so that the army fights on the way.
 defaults:
   - base_minigame
 map_name: ComplexDomain
@@ -12,3 +12,5 @@ observation:
   height: 64
   width: 64
   hp_levels: 4
+expert:
+  _target_: sc2hrl.agents.minigame_experts.NearestObjectiveExpert

@@ -35,3 +35,11 @@ class FocusFireExpert(_MinigameExpert):
 
     def goal(self, info):
         return info.get("target_xy") or info.get("army_xy")
+
+
+class NearestObjectiveExpert(_MinigameExpert):
+    """ComplexDomain: to the nearest beacon, shard or roach (``target: nearest_other``); use
+    ``Attack_screen`` so that the army fights on the way."""
+
+    def goal(self, info):
+        return info.get("target_xy") or info.get("army_xy")

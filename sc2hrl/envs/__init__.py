@@ -16,6 +16,9 @@ def register_envs() -> None:
                 entry_point=f"{cls.__module__}:{cls.__name__}",
                 max_episode_steps=MAX_EPISODE_STEPS,
             )
+    from sc2hrl.envs.minigame import register_minigames
+
+    register_minigames()
 
 
 register_envs()

@@ -188,31 +188,15 @@ def _centroid(mask):
     return pts.mean(axis=0) if len(pts) else None
 
 
-def _nearest(mask, origin):
-    pts = _pixels(mask)
-    if not len(pts):
-        return None
-    if origin is None:
-        return pts.mean(axis=0)
-    return pts[np.argmin(np.linalg.norm(pts - origin, axis=1))]
-
-
 def _nearest_blob(mask, origin, radius: float = 2.0):
-    """Centre of the pixels within ``radius`` of the nearest pixel: the nearest unit's centre."""
+    """Centre of the pixels within ``radius`` of the pixel nearest to ``origin`` (None: to the
+    centroid): about the nearest unit's centre (a shard is 5-6 pixels at screen 64)."""
     pts = _pixels(mask)
     if not len(pts):
         return None
-    near = _nearest(mask, origin)
+    origin = pts.mean(axis=0) if origin is None else np.asarray(origin, float)
+    near = pts[np.argmin(np.linalg.norm(pts - origin, axis=1))]
     return pts[np.linalg.norm(pts - near, axis=1) <= radius].mean(axis=0)
-
-
-def _weakest(screen, origin):
-    """Pixel of the enemy with the fewest hit points (ties: nearest): focus fire's target."""
-    mask = screen[PLAYER_RELATIVE] == ENEMY
-    if not mask.any():
-        return None
-    hp = screen[8]  # unit_hit_points
-    return _nearest_blob(mask & (hp == hp[mask].min()), origin)
 
 
 def target_centroid_neutral(screen, origin):
@@ -226,8 +210,12 @@ def target_nearest_neutral(screen, origin):
 
 
 def target_weakest_enemy(screen, origin):
-    """The weakest enemy (lowest ``unit_hit_points``), nearest among equals."""
-    return _weakest(screen, origin)
+    """The enemy with the fewest hit points, nearest among equals: focus fire's target."""
+    mask = screen[PLAYER_RELATIVE] == ENEMY
+    if not mask.any():
+        return None
+    hp = screen[8]  # unit_hit_points
+    return _nearest_blob(mask & (hp == hp[mask].min()), origin)
 
 
 def target_nearest_other(screen, origin):

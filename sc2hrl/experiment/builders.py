@@ -8,6 +8,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import torch
+from hydra.errors import InstantiationException
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
@@ -46,7 +47,12 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> gym.Env:
     env_cfg = cfg.env
     if "_target_" in env_cfg:  # `expert` and `num_envs` are the loop's business, not the constructor's
         node = OmegaConf.masked_copy(env_cfg, [k for k in env_cfg if k not in ("expert", "num_envs")])
-        env = instantiate(node, **({"render_mode": render_mode} if render_mode else {}))
+        try:
+            env = instantiate(node, **({"render_mode": render_mode} if render_mode else {}))
+        except InstantiationException as e:  # surface "the game is not installed" as our one line
+            if isinstance(e.__cause__, FileNotFoundError):
+                raise e.__cause__ from None
+            raise
     else:
         env = make_env(env_cfg.id, OmegaConf.to_container(env_cfg.kwargs), env_cfg.max_episode_steps, render_mode)
     env = instantiate(cfg.action_space)(env)

@@ -70,7 +70,7 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     finally:
         bar.close()
         log.close()
-    title = f"{train_cfg.env.get('id', '')} ({cfg.episodes} test episodes)"
+    title = f"{train_cfg.env.get('id') or train_cfg.env.get('map_name', '')} ({cfg.episodes} test episodes)"
     periodic_rows = sorted(summaries, key=lambda s: s["train_episode"])
     plot_progression([s["train_episode"] for s in periodic_rows], [s["mean"] for s in periodic_rows],
                      [s["std"] for s in periodic_rows], out_dir / "progression.png", title)

@@ -123,3 +123,6 @@ def register_configs() -> None:
     cs.store(name="evaluate_schema", node=EvaluateConfig)
     cs.store(group="env", name="base_env", node=EnvConfig)
     cs.store(group="agent", name="base_dqn", node=DQNAgentConfig)
+    from sc2hrl.envs.minigame_schema import register_minigame_configs
+
+    register_minigame_configs(cs)

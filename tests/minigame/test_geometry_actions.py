@@ -83,3 +83,22 @@ def test_compass_moves_from_the_army_and_is_clamped():
 def test_unknown_function_is_refused():
     with pytest.raises(ValueError, match="action_space.function"):
         GridActions(2, 2, function="Move_minimap")
+
+
+def test_targets_on_a_hand_made_screen():
+    screen = np.zeros((27, 64, 64), np.int32)
+    pr, hp = screen[ob.PLAYER_RELATIVE], screen[8]
+    pr[20, 10:12] = ob.SELF  # army centre (11, 20.5)
+    pr[20:22, 30:32] = ob.NEUTRAL  # a 2x2 shard centred at (31, 21)
+    pr[40, 50] = ob.NEUTRAL  # a far one
+    pr[10:12, 40] = ob.ENEMY  # roach A, 145 HP
+    hp[10:12, 40] = 145
+    pr[30, 5] = ob.ENEMY  # roach B, wounded: the focus-fire target
+    hp[30, 5] = 60
+    army = ob.army_position(screen)
+    assert tuple(army) == (11.0, 20.5)
+    assert tuple(ob.target_nearest_neutral(screen, army)) == (31.0, 21.0)
+    assert tuple(ob.target_weakest_enemy(screen, army)) == (5.5, 30.5)
+    assert tuple(ob.target_nearest_other(screen, army)) == (5.5, 30.5)
+    assert ob.target_nearest_neutral(np.zeros_like(screen), None) is None
+    assert ob.target_nearest_other(screen, None) is not None  # no army: nearest to the centroid

@@ -76,6 +76,17 @@ def test_train_grid_supervised_on_collect_mineral_shards_smoke(run_train, tmp_pa
     assert rows[-1]["loss"] not in ("", "nan")
 
 
+@pytest.mark.sc2
+def test_train_on_the_sc2_backend_with_the_mock_env(run_train, tmp_path):
+    run = tmp_path / "run"
+    run_train("agent=compass", "env=move2beacon", "env.backend=sc2",
+              "env.sc2_env_class=pysc2.env.mock_sc2_env.SC2TestEnv", *TINY, "train.episodes=3",
+              "agent.learning_starts=5", "agent.batch_size=4", f"hydra.run.dir={run}")
+    rows = list(csv.DictReader(open(run / "results" / "episodes.csv")))
+    assert [int(r["length"]) for r in rows] == [10, 10, 10]  # the mock's 10-step episodes
+    assert rows[-1]["loss"] not in ("", "nan")
+
+
 def test_train_without_the_game_fails_with_one_line(run_train, tmp_path):
     proc = run_train("env=move2beacon", "env.backend=sc2", f"hydra.run.dir={tmp_path / 'run'}", check=False,
                      env={"SC2PATH": str(tmp_path / "nowhere")})
@@ -85,3 +96,17 @@ def test_train_without_the_game_fails_with_one_line(run_train, tmp_path):
     lines = [line for line in proc.stderr.splitlines() if "StarCraft II not found" in line]
     assert len(lines) == 1 and "SC2PATH" in lines[0] and "env.backend=embedded" in lines[0]
     assert "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize("name", ["report_compass_m2b", "report_grid_m2b", "report_grid_cms", "report_grid_dr",
+                                  "best_compass_m2b", "best_grid_m2b"])
+def test_minigame_experiment_files_compose_and_build(compose_train, name):
+    from sc2hrl.experiment.validate import validate_train
+
+    cfg = compose_train(f"experiment={name}")
+    validate_train(cfg)
+    small = compose_train(f"experiment={name}", "agent.replay_capacity=256")  # the report's replays are GBs
+    env = build_env(small)
+    build_agent(small, env, torch.device("cpu"))
+    assert env.action_space.n == {"compass": 4}.get(small.action_space._target_.rsplit(".", 1)[1],
+                                                    small.action_space.get("rows", 0) * small.action_space.get("cols", 0))

@@ -60,10 +60,10 @@ def test_compass_moves_the_marine_the_expected_distance(length, expected):
 def test_episode_runs_out_of_time_as_truncation():
     env = make_minigame("MoveToBeacon")
     env.reset(seed=0)
-    for n in range(1, 1000):
+    n, terminated, truncated = 0, False, False
+    while not (terminated or truncated):
         _, _, terminated, truncated, info = env.step(env.action_space.sample())
-        if terminated or truncated:
-            break
+        n += 1
     assert truncated and not terminated and n == 240 and info["game_loop"] >= 1920
 
 
@@ -86,6 +86,7 @@ def test_score_is_reported_apart_from_the_shaped_reward():
     ("MoveToBeacon", GridActions(20, 20), experts.MoveToBeaconExpert(), 20),
     ("CollectMineralShards", GridActions(20, 20), experts.NearestShardExpert(), 50),
     ("DefeatRoaches", GridActions(20, 20, "Attack_screen"), experts.FocusFireExpert(), 20),
+    ("ComplexDomain", GridActions(20, 20, "Attack_screen"), experts.NearestObjectiveExpert(), 10),
 ])
 def test_scripted_experts_score_well_through_the_action_spaces(map_name, space, expert, minimum):
     env = make_minigame(map_name, action_space=space)

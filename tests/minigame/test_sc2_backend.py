@@ -1,12 +1,12 @@
 """The real-SC2 path on pysc2's mock SC2TestEnv, a tiny fake for termination, and the missing-game error."""
 
-from __future__ import annotations
+from __future__ import annotations  # noqa: I001 - sc2hrl (the pysc2 workarounds) goes before pysc2
 
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import sc2hrl  # noqa: F401 - before pysc2
+import sc2hrl  # noqa: F401
 from pysc2.env import environment, mock_sc2_env
 
 from sc2hrl.envs.action_spaces import GridActions
@@ -40,7 +40,7 @@ def test_minigame_env_on_the_mock_sc2_env():
     check_env(env, skip_render_check=True)
     obs, info = env.reset(seed=0)
     assert obs.shape == (1, 64, 64) and info["army_xy"] is None  # the mock shows no units
-    for n in range(1, 20):
+    for _ in range(20):
         obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
         assert reward == 0.0 and info["score"] == 0.0
         if terminated or truncated:

@@ -30,6 +30,9 @@ def main(cfg: DictConfig) -> float:
         run_dir = Path(HydraConfig.get().runtime.output_dir)
         if cfg.resume:
             run_dir, cfg = resume_config(cfg)
+        elif (run_dir / "checkpoints" / ckpt.LATEST).exists():
+            raise ConfigError(f"hydra.run.dir: {run_dir} already holds a run; continue it with resume={run_dir} "
+                              "or choose a new directory")
         validate_train(cfg)
         device = resolve_device(cfg.device)
         set_threads(cfg.num_threads)

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
+import shutil
 import subprocess
 import sys
 import time
@@ -47,6 +49,7 @@ def read(path: Path) -> list[dict]:
 def bench(name: str, episodes: int) -> dict:
     experiment, failed, target, report = PROBLEMS[name]
     run_dir = OUT / "runs" / name
+    shutil.rmtree(run_dir, ignore_errors=True)  # a fresh run every time
     train_s = run("train.py", f"experiment={experiment}", f"hydra.run.dir={run_dir}", "train.progress=false")
     last = read(run_dir / "results" / "episodes.csv")[-1]
     run("evaluate.py", f"run={run_dir}", "checkpoint=best", f"episodes={episodes}", "progress=false",
@@ -73,7 +76,16 @@ def main() -> None:
     parser.add_argument("--only", default=",".join(PROBLEMS), help="comma-separated problems")
     parser.add_argument("--episodes", type=int, default=1000, help="greedy test episodes")
     args = parser.parse_args()
-    rows = [bench(name, args.episodes) for name in args.only.split(",")]
+    # results of problems not re-run this time are kept from the last run (each row says its command)
+    store = OUT / "toy_learning.json"
+    saved = json.loads(store.read_text()) if store.exists() else {}
+    for name in args.only.split(","):
+        row = bench(name, args.episodes)
+        row["command"] = f"python benchmarks/toy_learning.py --only {name} --episodes {args.episodes}"
+        saved[name] = {k: (float(v) if isinstance(v, np.floating | np.integer) else v) for k, v in row.items()}
+        OUT.mkdir(parents=True, exist_ok=True)
+        store.write_text(json.dumps(saved, indent=1))
+    rows = [saved[name] for name in PROBLEMS if name in saved]
     head = ("| problem | test mean | std | min | failures / episodes | down start | train env steps "
             "| train episodes | train wall s | best.pt at episode | target | report |")
     lines = [head, "|" + "---|" * 12]
@@ -84,11 +96,14 @@ def main() -> None:
     table = "\n".join(lines)
     print(table)
     OUT.mkdir(parents=True, exist_ok=True)
+    commands = "\n".join(f"- {r['problem']}: `{r['command']}`" for r in rows)
     (OUT / "toy_learning.md").write_text(
-        "# Toy problems: DQN, best settings, 1000 greedy test episodes of best.pt\n\n"
-        f"Command: `python benchmarks/toy_learning.py --episodes {args.episodes}`"
-        f" (problems: {args.only}); 2-core CPU machine, torch {__import__('torch').__version__}.\n"
-        "Failures: CartPole below 1500; Acrobot at the 1500-step limit; Pendulum a zero-reward episode.\n\n"
+        "# Toy problems: DQN, best settings, greedy test episodes of best.pt\n\n"
+        f"`python benchmarks/toy_learning.py` runs all three; each row came from:\n{commands}\n\n"
+        f"2-core CPU machine, torch {__import__('torch').__version__}, experiment files "
+        "`conf/experiment/best_<problem>.yaml`.\n"
+        "Failures: CartPole below 1500; Acrobot at the 1500-step limit; Pendulum a zero-reward episode "
+        "(the straight-down start is deterministic, so one episode stands for all of them).\n\n"
         + table + "\n")
 
 

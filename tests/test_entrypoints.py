@@ -131,3 +131,8 @@ def test_eval_stop_above_ends_training_early(tmp_path):
                      f"hydra.run.dir={run}")
     assert ckpt.load(run / "checkpoints" / "latest.pt")["agent"]["episodes"] == 2
     assert "eval.stop_above=0" in proc.stderr
+
+
+def test_fresh_run_refuses_a_directory_holding_a_run(tiny_run):
+    proc = run_entry("train.py", *TINY, f"hydra.run.dir={tiny_run}", check=False)
+    assert proc.returncode == 2 and "already holds a run" in proc.stderr and "resume=" in proc.stderr

@@ -45,6 +45,7 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     paths = select_checkpoints(run_dir, cfg.checkpoint)
     results = run_dir / "results"
     out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "evaluations.csv").unlink(missing_ok=True)  # one evaluation per file, never appended
     log = CsvLog(out_dir / "evaluations.csv", EVAL_FIELDS)
     summaries, last = [], None
     bar = tqdm(total=len(paths) * cfg.episodes, desc="evaluate", unit="ep", dynamic_ncols=True,

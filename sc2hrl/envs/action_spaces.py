@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from sc2hrl.envs.observations import ScreenGeometry
+from sc2hrl.envs.wrappers import install_part
 
 FUNCTION_IDS = {"Move_screen": 331, "Attack_screen": 12}  # pysc2 4.0.0 function ids
 DIRECTIONS = ((0, -1), (1, 0), (0, 1), (-1, 0))  # up, right, down, left (screen y grows down)
@@ -132,12 +133,7 @@ class ScreenActions(GridActions):
 # -- config options: env -> env ---------------------------------------------------------------
 def install(env, part: ActionSpace):
     """Install an action space into the MinigameEnv under ``env`` (wrappers included)."""
-    base = env.unwrapped
-    if not hasattr(base, "set_action_space"):
-        raise ValueError(f"action_space={type(part).__name__} needs a minigame env (env=move2beacon, ...), "
-                         f"got {type(base).__name__}")
-    base.set_action_space(part)
-    return env
+    return install_part(env, "set_action_space", "action_space", part)
 
 
 def compass(env, length: float = 8.0, function: str = "Move_screen"):

@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import math
 
+from sc2hrl.envs.wrappers import install_part
+
 
 def _dist(a, b) -> float | None:
     if a is None or b is None:
@@ -75,12 +77,7 @@ class Diff(Reward):
 # -- config options: env -> env ---------------------------------------------------------------
 def install(env, part: Reward):
     """Install a reward into the MinigameEnv under ``env``."""
-    base = env.unwrapped
-    if not hasattr(base, "set_reward"):
-        raise ValueError(f"reward={type(part).__name__} needs a minigame env (env=move2beacon, ...), "
-                         f"got {type(base).__name__}")
-    base.set_reward(part)
-    return env
+    return install_part(env, "set_reward", "reward", part)
 
 
 def sparse(env):

@@ -8,6 +8,7 @@ episodes: 100      # test episodes per checkpoint
 checkpoint: latest # latest | best | all | a file name in <run>/checkpoints
 num_envs: 16       # envs stepped together (one batched forward pass per step)
 seed: 12345        # test episode i is reset with seed + i
+gif: 0             # save the first N test episodes (of the last checkpoint) as results/episode_000.gif ...
 device: auto
 num_threads: 1     # torch CPU threads (0: torch default)
 

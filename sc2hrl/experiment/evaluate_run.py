@@ -76,7 +76,28 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     plot_progression([s["train_episode"] for s in periodic_rows], [s["mean"] for s in periodic_rows],
                      [s["std"] for s in periodic_rows], out_dir / "progression.png", title)
     plot_histogram(last.returns, out_dir / "reward_histogram.png", f"{title}, {paths[-1].name}")
+    names = ["evaluations.csv", "progression.png", "reward_histogram.png"]
+    names += [save_episode_gif(agent, train_cfg, cfg.seed + i, dict(cfg.reset_options), out_dir / f"episode_{i:03d}.gif").name
+              for i in range(cfg.gif)]
     results.mkdir(exist_ok=True)
-    for name in ("evaluations.csv", "progression.png", "reward_histogram.png"):
+    for name in names:
         (results / name).write_bytes((out_dir / name).read_bytes())
     return summaries
+
+
+def save_episode_gif(agent, train_cfg: DictConfig, seed: int, reset_options: dict, path: Path,
+                     max_frames: int = 600) -> Path:
+    """One greedy test episode (the same seed as test episode ``seed``) as an animated GIF."""
+    from sc2hrl.engine.render import save_gif
+
+    env = build_env(train_cfg, render_mode="rgb_array")
+    try:
+        obs, _ = env.reset(seed=seed, options=reset_options or None)
+        frames, done = [env.render()], False
+        while not done and len(frames) < max_frames:
+            obs, _, terminated, truncated, _ = env.step(int(agent.greedy(obs[None])[0]))
+            frames.append(env.render())
+            done = terminated or truncated
+    finally:
+        env.close()
+    return save_gif([f for f in frames if f is not None], path, fps=8)

@@ -114,6 +114,7 @@ class EvaluateConfig:
     num_threads: int = 1  # torch CPU threads; 0 = torch default
     reset_options: dict[str, Any] = field(default_factory=dict)
     progress: bool | None = None
+    gif: int = 0  # also save the first N test episodes of the last checkpoint as animated GIFs
 
 
 def register_configs() -> None:

@@ -19,11 +19,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-
-from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
 from pysc2.agents import base_agent  # noqa: E402
 from pysc2.lib import actions  # noqa: E402
 
+from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
 from sc2hrl.envs import observations as ob  # noqa: E402
 from sc2hrl.experiment import checkpoint as ckpt  # noqa: E402
 from sc2hrl.experiment.builders import build_agent, build_env  # noqa: E402

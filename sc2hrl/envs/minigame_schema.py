@@ -2,7 +2,8 @@
 
 ``register_minigame_configs(cs)`` stores it as ``env/base_minigame``; each minigame env option
 lists ``base_minigame`` first in its defaults, so a misspelt key or a wrong type fails at
-composition. Every field but ``expert`` goes to :func:`sc2hrl.envs.minigame.make_minigame`.
+composition. Every field but ``expert``, ``num_envs`` and ``batched`` goes to
+:func:`sc2hrl.envs.minigame.make_minigame`.
 """
 
 from __future__ import annotations
@@ -47,6 +48,8 @@ class MinigameEnvConfig:
     target: Target | None = None  # what info["target_xy"] is; null: the map's own
     select_step_mul: int = 1  # game loops of the select_army issued before an unavailable action
     expert: Any = None  # _target_ node of a scripted expert (sc2hrl.agents.minigame_experts)
+    num_envs: int = 1  # worlds stepped together by the training loop
+    batched: bool = False  # num_envs worlds in one batched engine core instead of num_envs facades (embedded)
 
 
 def register_minigame_configs(cs) -> None:

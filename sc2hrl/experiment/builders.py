@@ -46,7 +46,7 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> gym.Env:
     """
     env_cfg = cfg.env
     if "_target_" in env_cfg:  # `expert` and `num_envs` are the loop's business, not the constructor's
-        node = OmegaConf.masked_copy(env_cfg, [k for k in env_cfg if k not in ("expert", "num_envs")])
+        node = OmegaConf.masked_copy(env_cfg, [k for k in env_cfg if k not in ("expert", "num_envs", "batched")])
         try:
             env = instantiate(node, **({"render_mode": render_mode} if render_mode else {}))
         except InstantiationException as e:  # surface "the game is not installed" as our one line
@@ -64,8 +64,25 @@ def build_vector_env(cfg: DictConfig) -> gym.vector.VectorEnv:
     """``env.num_envs`` copies of :func:`build_env` stepped together, autoreset disabled (the
     training loop resets each finished env itself, so checkpoints see the state before a reset)."""
     n = int(cfg.env.get("num_envs", 1))
+    if cfg.env.get("batched", False):
+        return build_batched_env(cfg, n)
     return gym.vector.SyncVectorEnv([lambda: build_env(cfg) for _ in range(n)],
                                     autoreset_mode=gym.vector.AutoresetMode.DISABLED)
+
+
+BATCHED_KEYS = ("map_name", "screen_size", "step_mul", "game_steps_per_episode", "observation", "target")
+
+
+def build_batched_env(cfg: DictConfig, n: int) -> gym.vector.VectorEnv:
+    """``env.batched=true``: all worlds in one batched engine core (embedded minigames only)."""
+    from sc2hrl.envs.batched import BatchedMinigameEnv
+
+    if _value(cfg.env.get("backend", "embedded")) != "embedded":
+        raise ValueError("env.batched=true needs env.backend=embedded (the batched core is the engine's)")
+    kwargs = {k: instantiate(cfg.env[k]) if k == "observation" else cfg.env[k] for k in BATCHED_KEYS}
+    envs = BatchedMinigameEnv(num_envs=n, seed=cfg.seed, **kwargs)
+    envs = instantiate(cfg.action_space)(envs)
+    return instantiate(cfg.reward)(envs)
 
 
 def spaces_of(env: gym.Env) -> tuple[tuple[int, ...], int]:

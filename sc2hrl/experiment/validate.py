@@ -47,6 +47,8 @@ def validate_train(cfg: DictConfig) -> None:
     _check(e.episodes > 0, f"eval.episodes must be > 0, got {e.episodes}")
     _check(e.num_envs > 0, f"eval.num_envs must be > 0, got {e.num_envs}")
     _check(cfg.env.get("num_envs", 1) >= 1, f"env.num_envs must be >= 1, got {cfg.env.get('num_envs')}")
+    _check(not (cfg.env.get("batched", False) and a.supervised_episodes > 0),
+           "agent.supervised_episodes needs env.batched=false (the experts read the facade's info)")
     _check(cfg.num_threads >= 0, f"num_threads must be >= 0, got {cfg.num_threads}")
     resolve_device(cfg.device)
 

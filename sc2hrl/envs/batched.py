@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
-
-from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
 from pysc2.lib import features  # noqa: E402
 
-from sc2hrl.engine import BatchedWorld  # noqa: E402
-from sc2hrl.engine import core  # noqa: E402
+from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
+from sc2hrl.engine import (
+    BatchedWorld,  # noqa: E402
+    core,  # noqa: E402
+)
 from sc2hrl.engine.render_features import unit_layers  # noqa: E402
 from sc2hrl.envs import observations as ob  # noqa: E402
 from sc2hrl.envs.action_spaces import ActionSpace, CompassActions  # noqa: E402

@@ -9,8 +9,9 @@ from sc2hrl.envs import TOY_IDS
 from sc2hrl.envs.factory import make_env
 
 
+@pytest.mark.filterwarnings("ignore:.*Box observation space (minimum|maximum) value is:UserWarning")
 @pytest.mark.parametrize("env_id", sorted(TOY_IDS))
-def test_check_env_and_limits(env_id):
+def test_check_env_and_limits(env_id):  # CartPole's unbounded velocities are gymnasium's own
     env = gym.make(env_id)
     check_env(env.unwrapped, skip_render_check=True)
     assert env.spec.max_episode_steps == 1500

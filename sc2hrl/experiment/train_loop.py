@@ -65,6 +65,8 @@ class Trainer:
         self.last_eval: float | None = None
         self.wall_time = 0.0
         self.recent = deque(maxlen=20)
+        self.env_rng_state: list | None = None  # restored sub-env rng states, applied when the run starts
+        self.pruned, self.stop_signal, self.solved = False, "", False
 
     # -- checkpoints ---------------------------------------------------------------------
     def state(self) -> dict:
@@ -79,7 +81,7 @@ class Trainer:
         self.best_eval, self.last_eval = state["best_eval"], state["last_eval"]
         self.wall_time = state["wall_time"]
         self.recent.extend(state["recent"])
-        self._env_rng_state = state["env_rng"]
+        self.env_rng_state = state["env_rng"]
 
     def save(self, periodic: bool) -> None:
         state = self.state()
@@ -99,7 +101,7 @@ class Trainer:
         max_steps = t.max_steps or sys.maxsize
         fresh = agent.episodes == 0 and agent.steps == 0
         if not fresh:
-            _set_env_rng_states(env, getattr(self, "_env_rng_state", None))
+            _set_env_rng_states(env, self.env_rng_state)
         bar = tqdm(total=t.episodes, initial=agent.episodes, desc="train", unit="ep", dynamic_ncols=True,
                    disable=(not sys.stderr.isatty()) if t.progress is None else not t.progress)
         self.pruned, self.stop_signal, self.solved = False, "", False

@@ -30,7 +30,7 @@ import numpy as np
 from sc2hrl.engine import units
 from sc2hrl.engine.maps.base import MinigameMap, reach_margin, uniform
 from sc2hrl.engine.maps.collect_mineral_shards import PICKUP, pick_up, spawn_shards
-from sc2hrl.engine.maps.defeat_roaches import count_deaths, line_up, spawn_roaches
+from sc2hrl.engine.maps.defeat_roaches import count_deaths, line_up, renew_marines, spawn_roaches
 
 AREAS = ((23.0, 29.0, 31.0, 35.0), (35.0, 29.0, 43.0, 35.0),
          (23.0, 21.0, 31.0, 27.0), (35.0, 21.0, 43.0, 27.0))
@@ -106,11 +106,9 @@ class ComplexDomain(MinigameMap):
             self._next_cycle(world, w)
 
     def _next_cycle(self, world, w):
-        marines = list(np.nonzero(world.alive[w] & (world.alliance[w] == units.SELF))[0])
+        marines = renew_marines(world, w)
         if not marines:
             return
-        for s in marines:
-            world.renew_unit(w, s)
         while len(marines) < N_MARINES:
             marines.append(world.add_unit(w, units.MARINE, units.SELF, *CENTER))
         self._new_cycle(world, w, marines)

@@ -56,6 +56,15 @@ def count_deaths(world, running):
     return roaches, marines
 
 
+def renew_marines(world, w) -> list:
+    """Re-create world ``w``'s living own units for the next wave / cycle (they keep their HP);
+    returns their slots (empty when all died)."""
+    marines = list(np.nonzero(world.alive[w] & (world.alliance[w] == units.SELF))[0])
+    for s in marines:
+        world.renew_unit(w, s)
+    return marines
+
+
 class DefeatRoaches(MinigameMap):
     """The DefeatRoaches minigame."""
 
@@ -83,11 +92,9 @@ class DefeatRoaches(MinigameMap):
 
     def next_wave(self, world, w):
         """Wave cleared: re-create and re-line the marines, add 5, spawn 4 roaches."""
-        marines = list(np.nonzero(world.alive[w] & (world.alliance[w] == units.SELF))[0])
+        marines = renew_marines(world, w)
         if not marines:
             return
-        for s in marines:
-            world.renew_unit(w, s)
         room = MAX_MARINES - len(marines)
         for _ in range(min(N_REINFORCE, room)):
             marines.append(world.add_unit(w, units.MARINE, units.SELF, *REGION_CENTER))

@@ -136,3 +136,9 @@ def test_eval_stop_above_ends_training_early(tmp_path):
 def test_fresh_run_refuses_a_directory_holding_a_run(tiny_run):
     proc = run_entry("train.py", *TINY, f"hydra.run.dir={tiny_run}", check=False)
     assert proc.returncode == 2 and "already holds a run" in proc.stderr and "resume=" in proc.stderr
+
+
+def test_resume_refuses_to_switch_a_config_group(tiny_run, tmp_path):
+    proc = run_entry("train.py", f"resume={tiny_run}", "env=acrobot", f"hydra.run.dir={tmp_path / 'r'}", check=False)
+    assert proc.returncode == 2 and "cannot switch config group 'env'" in proc.stderr
+    assert "ToyCartPole" in (tiny_run / ".hydra" / "config.yaml").read_text()  # the run is left as it was

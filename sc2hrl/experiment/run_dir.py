@@ -43,12 +43,14 @@ def resume_config(cfg: DictConfig) -> tuple[Path, DictConfig]:
     the same run and is refused.
     """
     run_dir, saved = load_run_config(cfg.resume)
-    for override in HydraConfig.get().overrides.task:
+    hydra_cfg = HydraConfig.get()
+    groups = set(hydra_cfg.runtime.choices)  # env, agent, experiment, hydra/sweeper, ...
+    for override in hydra_cfg.overrides.task:
         key, _, value = override.partition("=")
         key = key.lstrip("+~")
         if key == "resume":
             continue
-        if OmegaConf.select(saved, key, default=None) is None and "." not in key:
+        if key in groups:
             raise ConfigError(f"resume: cannot switch config group {key!r} of an existing run")
         OmegaConf.update(saved, key, OmegaConf.select(cfg, key), merge=False)
     saved.resume = str(run_dir)

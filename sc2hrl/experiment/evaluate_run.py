@@ -17,7 +17,7 @@ EVAL_FIELDS = ("checkpoint", "train_episode", "train_step", "test_episode", "ret
 
 
 def select_checkpoints(run_dir: Path, which: str) -> list[Path]:
-    """The checkpoint files ``latest``, ``best``, ``all`` (periodic + latest) or one file name name."""
+    """The checkpoint files ``latest``, ``best``, ``all`` (periodic + latest) or one file name."""
     directory = run_dir / "checkpoints"
     if which == "all":
         paths = [p for _, p in ckpt.periodic(directory)]

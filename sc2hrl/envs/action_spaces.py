@@ -6,7 +6,8 @@ pixel (:class:`~sc2hrl.envs.observations.ScreenGeometry`). Selection is the env'
 issues ``select_army`` first whenever the function is not available, so every index is valid.
 
 - :class:`CompassActions`: 4 moves (up, right, down, left) of ``length`` pixels from the
-  army's centre, clamped to the playable area (the report's compass agent).
+  army's centre, clamped to the playable area (the report's compass agent); ``directions=8``
+  adds the diagonals (up-right, down-right, down-left, up-left), of the same length.
 - :class:`GridActions`: ``rows x cols`` cells over the playable area, the target is the cell's
   centre (the report's grid agent: 84 x 64 and 20 x 20). Index ``r * cols + c``, row 0 on top.
 - :class:`ScreenActions`: every playable pixel (a grid of the playable pixel rectangle).
@@ -26,6 +27,8 @@ from sc2hrl.envs.wrappers import install_part
 
 FUNCTION_IDS = {"Move_screen": 331, "Attack_screen": 12}  # pysc2 4.0.0 function ids
 DIRECTIONS = ((0, -1), (1, 0), (0, 1), (-1, 0))  # up, right, down, left (screen y grows down)
+_D = math.sqrt(0.5)
+DIAGONALS = ((_D, -_D), (_D, _D), (-_D, _D), (-_D, -_D))  # up-right, down-right, down-left, up-left
 
 
 class ActionSpace:
@@ -51,35 +54,49 @@ class ActionSpace:
         """The playable pixel the action aims at, or None (no-op: no army on screen)."""
         raise NotImplementedError
 
+    def function_of(self, index: int) -> int:
+        """The pysc2 function id action ``index`` calls (one function for the whole space here;
+        :class:`~sc2hrl.envs.target_actions.TargetActions` varies it per index)."""
+        return self.function_id
+
     def action_for(self, army_xy, goal_xy) -> int:
         """The index that best moves the army from ``army_xy`` towards ``goal_xy`` (for experts)."""
         raise NotImplementedError
 
 
 class CompassActions(ActionSpace):
-    """4 moves of ``length`` screen pixels from the army's centre: up, right, down, left."""
+    """Moves of ``length`` screen pixels from the army's centre: up, right, down, left and, with
+    ``directions=8``, up-right, down-right, down-left, up-left (unit vectors times ``length``).
 
-    def __init__(self, length: float = 8.0, function: str = "Move_screen"):
+    With 4 moves the army walks a Manhattan path, on average ``E[1 / (|cos| + |sin|)]`` = 0.79
+    of the straight line's speed towards a uniformly placed target; the diagonals lift that to
+    about 0.95.
+    """
+
+    def __init__(self, length: float = 8.0, function: str = "Move_screen", directions: int = 4):
         super().__init__(function)
         if length <= 0:
             raise ValueError(f"action_space.length must be > 0, got {length}")
+        if directions not in (4, 8):
+            raise ValueError(f"action_space.directions must be 4 or 8, got {directions}")
         self.length = float(length)
+        self.directions = DIRECTIONS + (DIAGONALS if directions == 8 else ())
 
     @property
     def n(self) -> int:
-        return 4
+        return len(self.directions)
 
     def target(self, index, army_xy):
         if army_xy is None:
             return None
-        dx, dy = DIRECTIONS[int(index)]
+        dx, dy = self.directions[int(index)]
         return self.geometry.clamp(army_xy[0] + dx * self.length, army_xy[1] + dy * self.length)
 
     def action_for(self, army_xy, goal_xy):
         if army_xy is None or goal_xy is None:
             return 0
         d = np.asarray(goal_xy, float) - np.asarray(army_xy, float)
-        return int(np.argmax([dx * d[0] + dy * d[1] for dx, dy in DIRECTIONS]))
+        return int(np.argmax([dx * d[0] + dy * d[1] for dx, dy in self.directions]))
 
 
 class GridActions(ActionSpace):
@@ -136,9 +153,9 @@ def install(env, part: ActionSpace):
     return install_part(env, "set_action_space", "action_space", part)
 
 
-def compass(env, length: float = 8.0, function: str = "Move_screen"):
-    """``action_space=compass``: :class:`CompassActions`."""
-    return install(env, CompassActions(length, function))
+def compass(env, length: float = 8.0, function: str = "Move_screen", directions: int = 4):
+    """``action_space=compass``: :class:`CompassActions` (``directions`` 4 or 8)."""
+    return install(env, CompassActions(length, function, directions))
 
 
 def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen"):

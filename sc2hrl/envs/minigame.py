@@ -51,7 +51,8 @@ class MinigameEnv(gym.Env):
     ``info`` of every step: ``score`` (the game's reward this step), ``army_xy`` and
     ``target_xy`` (continuous screen pixels or None), ``distance`` (pixels, None when unknown),
     ``target_pixel`` (the pixel the action aimed at), ``selected_first`` (a ``select_army`` was
-    issued), ``game_loop`` and ``action_space`` (the part, for experts: ``action_for``).
+    issued), ``game_loop``, ``action_space`` (the part, for experts: ``action_for``) and ``screen``
+    (the raw ``(27, S, S)`` feature screen, from which skills compute their own observations).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
@@ -123,15 +124,16 @@ class MinigameEnv(gym.Env):
             raise RuntimeError("MinigameEnv.step() before reset()")
         before, score, selected = self._scene, 0.0, False
         target = self.actions.target(int(action), before["army_xy"])
+        function_id = self.actions.function_of(int(action))
         ts = self._timestep
-        if target is not None and self.actions.function_id not in ts.observation["available_actions"]:
+        if target is not None and function_id not in ts.observation["available_actions"]:
             if SELECT_ARMY in ts.observation["available_actions"]:
                 ts = self._env.step([_call(SELECT_ARMY, [0])], step_mul=self.select_step_mul)[0]
                 score += float(ts.reward)
                 selected = True
         if ts.step_type != StepType.LAST:
-            ok = target is not None and self.actions.function_id in ts.observation["available_actions"]
-            call = _call(self.actions.function_id, [0], list(target)) if ok else _call(NO_OP)
+            ok = target is not None and function_id in ts.observation["available_actions"]
+            call = _call(function_id, [0], list(target)) if ok else _call(NO_OP)
             ts = self._env.step([call])[0]
             score += float(ts.reward)
         self._timestep = ts
@@ -174,7 +176,7 @@ class MinigameEnv(gym.Env):
         return {"score": float(score), "army_xy": a, "target_xy": t, "distance": dist,
                 "target_pixel": target_pixel, "selected_first": selected,
                 "game_loop": int(np.asarray(self._timestep.observation["game_loop"]).reshape(-1)[0]),
-                "action_space": self.actions}
+                "action_space": self.actions, "screen": np.asarray(self._timestep.observation["feature_screen"])}
 
 
 def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 64, minimap_size: int = 64,

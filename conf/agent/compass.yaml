@@ -22,6 +22,7 @@ agent:
   target_update_unit: episodes
   replay_capacity: 100000
   replay_dtype: uint8       # screens are small integers: 4x less memory than float32
+  replay_frames: true       # each screen stored once: ~1 frame per transition instead of 2
   learning_starts: 1000
 optim:
   lr: 2.0e-4

@@ -2,7 +2,8 @@
 # The report's grid agent: DQN over Move_screen to the cells of an 84 x 64 grid with the
 # `distance` reward and FullyConv (one Q value per cell) on an 84 x 64 observation, uint8
 # replay; hyperparameters of its MoveToBeacon run (FACTS section 1: batch 32, lr 1e-4,
-# eps 0.95 -> 0.05 over 80000 steps). Replay 5e4 here (the report's 1.5e6 needs 16 GB).
+# eps 0.95 -> 0.05 over 80000 steps). Replay 5e4 here (the report's 1.5e6 needs 7.7 GiB with
+# replay_frames, 15 GiB without).
 #   python train.py agent=grid env=move2beacon            (action_space=grid20 for the coarse grid)
 # Needs train.yaml to list `agent` after network/optim/action_space/reward.
 defaults:
@@ -21,6 +22,7 @@ agent:
   target_update_unit: episodes
   replay_capacity: 50000
   replay_dtype: uint8
+  replay_frames: true       # each screen stored once: ~1 frame per transition instead of 2
   learning_starts: 1000
 optim:
   lr: 1.0e-4

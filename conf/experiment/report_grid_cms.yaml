@@ -2,7 +2,7 @@
 # The report's grid agent on CollectMineralShards: a 20 x 20 grid, batch 128, lr 1e-4,
 # eps 1 -> 0.1 over 1e6 steps, models saved every 500 episodes. It reached ~8 shards per episode,
 # below random (17). Episode count and replay are not in the report: 30000 and 1e6 here
-# (the replay preallocates 2 x 1e6 x 64 x 84 bytes = 10.8 GB).
+# (the replay, one frame per transition, preallocates about 1.02 x 1e6 x 64 x 84 bytes = 5.1 GiB).
 defaults:
   - override /env: collect_mineral_shards
   - override /agent: grid

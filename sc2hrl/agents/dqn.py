@@ -138,7 +138,7 @@ class DQNAgent:
             truncated = np.zeros(len(actions), bool) if truncated is None else truncated
             for i in range(len(actions)):
                 for tr in self.nstep.push(i, obs[i], actions[i], rewards[i], next_obs[i], terminated[i], truncated[i]):
-                    self.policy.store(tr.obs, tr.action, tr.reward, tr.next_obs, tr.terminated, tr.k)
+                    self.policy.store(tr.obs, tr.action, tr.reward, tr.next_obs, tr.terminated, tr.k, stream=i)
         before = self.steps
         self.steps += len(actions)
         if self.steps >= self.learning_starts:

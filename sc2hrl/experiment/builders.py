@@ -14,7 +14,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from sc2hrl.agents.dqn import DQNAgent
 from sc2hrl.envs.factory import make_env
-from sc2hrl.learning import SCHEDULES, DQNPolicy, ReplayBuffer
+from sc2hrl.learning import SCHEDULES, DQNPolicy, FrameReplayBuffer, ReplayBuffer
 
 
 def _value(option: Any) -> str:
@@ -109,7 +109,11 @@ def build_agent(cfg: DictConfig, env: gym.Env, device: torch.device) -> DQNAgent
     a = cfg.agent
     obs_shape, n_actions = spaces_of(env)
     network = instantiate(cfg.network, in_shape=list(obs_shape), n_actions=n_actions).to(device)
-    replay = ReplayBuffer(a.replay_capacity, obs_shape, a.replay_dtype, device=device, seed=cfg.seed)
+    if a.get("replay_frames", False):  # one frame per transition; n-step s shares the s' n back
+        replay = FrameReplayBuffer(a.replay_capacity, obs_shape, a.replay_dtype, device=device, seed=cfg.seed,
+                                   streams=int(getattr(env, "num_envs", 1)), lookback=a.n_step)
+    else:
+        replay = ReplayBuffer(a.replay_capacity, obs_shape, a.replay_dtype, device=device, seed=cfg.seed)
     policy = DQNPolicy(network, instantiate(cfg.optim), replay, gamma=a.gamma, loss=_value(a.loss),
                        double_dqn=a.double_dqn, grad_clip=a.grad_clip)
     epsilon = SCHEDULES[_value(a.get("eps_schedule", "exponential"))](a.eps_start, a.eps_end, a.eps_decay)

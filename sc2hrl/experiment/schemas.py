@@ -57,6 +57,7 @@ class DQNAgentConfig:
     target_update_unit: TargetUnit = TargetUnit.episodes  # the report used episodes
     replay_capacity: int = 100000  # transitions, preallocated
     replay_dtype: str = "float32"  # storage dtype of observations (uint8 for screens)
+    replay_frames: bool = False  # store each frame once (s' shares the next s): ~half the memory, for screens
     learning_starts: int = 1000  # env steps before the first update
     train_frequency: int = 1  # env steps between updates
     gradient_steps: int = 1  # gradient steps per update

@@ -54,9 +54,10 @@ class DQNPolicy(nn.Module):
         """Q values of the online network."""
         return self.network(obs)
 
-    def store(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1) -> None:
-        """Store one (possibly k-step) transition in the replay."""
-        self.replay.add(obs, action, reward, next_obs, terminated, k)
+    def store(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1,
+              stream: int = 0) -> None:
+        """Store one (possibly k-step) transition of env ``stream`` in the replay."""
+        self.replay.add(obs, action, reward, next_obs, terminated, k, stream=stream)
 
     def sample(self, batch_size: int) -> Batch:
         """A uniform mini-batch from the replay."""

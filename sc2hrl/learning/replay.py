@@ -57,11 +57,11 @@ def available_memory(device: str | torch.device = "cpu") -> int | None:
 
 
 def check_fits(capacity: int, obs_shape: Sequence[int], obs_dtype: str, device: str | torch.device = "cpu",
-               fraction: float = 0.9) -> int:
+               fraction: float = 0.9, need: int | None = None) -> int:
     """Refuse, before allocating, a replay that would not fit in ``fraction`` of free memory.
 
-    Returns the replay's size in bytes."""
-    need = int(capacity) * transition_bytes(obs_shape, obs_dtype)
+    ``need`` is the replay's size in bytes (default: ``capacity`` plain transitions); returns it."""
+    need = int(capacity) * transition_bytes(obs_shape, obs_dtype) if need is None else int(need)
     free = available_memory(device)
     if free is not None and need > fraction * free:
         raise MemoryError(f"agent.replay_capacity={capacity} needs {need / 2**30:.1f} GiB for {obs_dtype} "
@@ -105,8 +105,9 @@ class ReplayBuffer:
         return sum(t.element_size() * t.nelement() for t in
                    (self.obs, self.next_obs, self.action, self.reward, self.terminated, self.k))
 
-    def add(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1) -> None:
-        """Store one transition, overwriting the oldest once full."""
+    def add(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1,
+            stream: int = 0) -> None:
+        """Store one transition, overwriting the oldest once full (``stream`` is not needed here)."""
         i = self.pos
         self.obs[i] = torch.as_tensor(np.asarray(obs), device=self.device)
         self.next_obs[i] = torch.as_tensor(np.asarray(next_obs), device=self.device)
@@ -117,7 +118,7 @@ class ReplayBuffer:
         self.pos = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
-    def add_batch(self, obs, action, reward, next_obs, terminated, k=None) -> None:
+    def add_batch(self, obs, action, reward, next_obs, terminated, k=None, streams=None) -> None:
         """Store ``n`` transitions at once (one indexed write per field, wrapping around)."""
         obs = torch.as_tensor(np.asarray(obs), device=self.device)
         n = obs.shape[0]
@@ -132,6 +133,12 @@ class ReplayBuffer:
         self.k[idx] = 1.0 if k is None else torch.as_tensor(np.asarray(k, dtype=np.float32), device=self.device)
         self.pos = (self.pos + n) % self.capacity
         self.size = min(self.size + n, self.capacity)
+
+    def gather(self, idx: torch.Tensor) -> Batch:
+        """The transitions at positions ``idx`` (0 = the oldest stored one), observations as float32."""
+        i = (torch.as_tensor(idx, device=self.device) + self.pos - self.size) % self.capacity
+        return Batch(self.obs[i].float(), self.action[i], self.reward[i], self.next_obs[i].float(),
+                     self.terminated[i], self.k[i])
 
     def sample(self, batch_size: int) -> Batch:
         """A uniform mini-batch (with replacement), observations as float32."""

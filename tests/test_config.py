@@ -34,8 +34,9 @@ MINIGAME = ["env=move2beacon", "action_space=compass", "reward=diff", "network=s
 PARTNERS = {
     "env": {o: ["action_space=compass", "reward=diff", "network=small_conv"]
             for o in ("move2beacon", "collect_mineral_shards", "defeat_roaches", "complex_domain")},
-    "agent": {"compass": ["env=move2beacon"], "grid": ["env=move2beacon"]},
-    "action_space": {o: MINIGAME[:1] + MINIGAME[2:] for o in ("compass", "grid", "grid20", "screen")},
+    "agent": {"compass": ["env=move2beacon"], "grid": ["env=move2beacon"],
+              "hdrln": ["env=complex_domain", "agent.skills.kind=scripted"]},
+    "action_space": {o: MINIGAME[:1] + MINIGAME[2:] for o in ("compass", "grid", "grid20", "screen", "targets")},
     "reward": {o: MINIGAME[:2] + MINIGAME[3:] for o in ("sparse", "distance", "diff")},
     "network": {"small_conv": MINIGAME[:3], "fully_conv": ["env=move2beacon", "action_space=grid20", "reward=diff",
                                                            "network.grid=[20,20]"],
@@ -51,8 +52,8 @@ def test_compose_and_instantiate_each_option(group, option):
     validate_train(cfg)
     env = build_env(cfg)
     agent = build_agent(cfg, env, torch.device("cpu"))
-    obs, _ = env.reset(seed=0)
-    assert 0 <= agent.act(obs) < env.action_space.n
+    obs, info = env.reset(seed=0)
+    assert 0 <= agent.act(obs, info) < env.action_space.n
 
 
 @pytest.mark.parametrize("name", sorted(p.stem for p in (CONF / "experiment").glob("*.yaml")))

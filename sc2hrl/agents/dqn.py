@@ -102,9 +102,19 @@ class DQNAgent:
         """One action for one observation (see :meth:`act_batch`)."""
         return int(self.act_batch(np.asarray(obs)[None], [info or {}])[0])
 
-    def act_batch(self, obs, infos: list[dict] | None = None) -> np.ndarray:
+    needs_infos = False  # the loops pass step infos to act_batch only when asked (or supervised)
+
+    def reset_streams(self, streams) -> None:
+        """New episodes begin in these env streams (a flat agent keeps no per-stream state)."""
+
+    def pop_extra_stats(self) -> dict[str, float]:
+        """Agent-specific scalars to log per episode (none for the flat DQN)."""
+        return {}
+
+    def act_batch(self, obs, infos: list[dict] | None = None, streams=None) -> np.ndarray:
         """Actions for a batch of observations (one per env): the expert's during supervised
-        episodes, else epsilon-greedy with one batched forward pass."""
+        episodes, else epsilon-greedy with one batched forward pass. ``streams`` (which env each
+        row is) matters only to agents with per-env state."""
         n = len(obs)
         if self.supervised:
             infos = infos or [{}] * n
@@ -139,9 +149,13 @@ class DQNAgent:
             for i in range(len(actions)):
                 for tr in self.nstep.push(i, obs[i], actions[i], rewards[i], next_obs[i], terminated[i], truncated[i]):
                     self.policy.store(tr.obs, tr.action, tr.reward, tr.next_obs, tr.terminated, tr.k, stream=i)
+        self.advance(len(actions))
+
+    def advance(self, n: int) -> None:
+        """Count ``n`` env steps; run the gradient steps and step-unit target copies they cross."""
         before = self.steps
-        self.steps += len(actions)
-        if self.steps >= self.learning_starts:
+        self.steps += int(n)
+        if self.steps >= self.learning_starts and len(self.policy.replay) > 0:
             first = max(before, self.learning_starts - 1)
             n_updates = (self.steps // self.train_frequency - first // self.train_frequency) * self.gradient_steps
             for _ in range(n_updates):

@@ -104,14 +104,26 @@ def build_expert(cfg: DictConfig, env: gym.Env) -> Any:
     return instantiate(cfg.env.expert, **({"action_values": list(values)} if values is not None else {}))
 
 
-def build_agent(cfg: DictConfig, env: gym.Env, device: torch.device) -> DQNAgent:
+def build_agent(cfg: DictConfig, env: gym.Env, device: torch.device):
+    """The DQN agent of ``cfg.agent`` for ``env``; an agent config with ``skills`` (``agent=hdrln``)
+    is the hierarchical agent, whose controller is such a DQN agent over its options."""
+    if "skills" in cfg.agent:
+        from sc2hrl.experiment.hierarchy import build_hdrln_agent
+
+        return build_hdrln_agent(cfg, env, device)
+    obs_shape, n_actions = spaces_of(env)
+    return build_dqn_agent(cfg, obs_shape, n_actions, device, expert=build_expert(cfg, env),
+                           num_envs=int(getattr(env, "num_envs", 1)))
+
+
+def build_dqn_agent(cfg: DictConfig, obs_shape, n_actions: int, device: torch.device, expert=None,
+                    num_envs: int = 1) -> DQNAgent:
     """Network -> replay -> policy module -> agent, each handed to the next (constructor injection)."""
     a = cfg.agent
-    obs_shape, n_actions = spaces_of(env)
     network = instantiate(cfg.network, in_shape=list(obs_shape), n_actions=n_actions).to(device)
     if a.get("replay_frames", False):  # one frame per transition; n-step s shares the s' n back
         replay = FrameReplayBuffer(a.replay_capacity, obs_shape, a.replay_dtype, device=device, seed=cfg.seed,
-                                   streams=int(getattr(env, "num_envs", 1)), lookback=a.n_step)
+                                   streams=num_envs, lookback=a.n_step)
     else:
         replay = ReplayBuffer(a.replay_capacity, obs_shape, a.replay_dtype, device=device, seed=cfg.seed)
     policy = DQNPolicy(network, instantiate(cfg.optim), replay, gamma=a.gamma, loss=_value(a.loss),
@@ -121,6 +133,5 @@ def build_agent(cfg: DictConfig, env: gym.Env, device: torch.device) -> DQNAgent
                     train_frequency=a.train_frequency, gradient_steps=a.gradient_steps,
                     target_update_period=a.target_update_period,
                     target_update_unit=_value(a.target_update_unit),
-                    device=device, seed=cfg.seed, expert=build_expert(cfg, env),
-                    supervised_episodes=a.supervised_episodes, n_step=a.n_step,
-                    num_envs=int(getattr(env, "num_envs", 1)))
+                    device=device, seed=cfg.seed, expert=expert,
+                    supervised_episodes=a.supervised_episodes, n_step=a.n_step, num_envs=num_envs)

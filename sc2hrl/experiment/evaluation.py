@@ -8,8 +8,6 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 
-from sc2hrl.agents.dqn import DQNAgent
-
 
 @dataclass
 class EvalResult:
@@ -26,9 +24,10 @@ class EvalResult:
         return float(self.returns.std())
 
 
-def evaluate(agent: DQNAgent, make_env: Callable[[], gym.Env], episodes: int, num_envs: int = 8,
+def evaluate(agent, make_env: Callable[[], gym.Env], episodes: int, num_envs: int = 8,
              seed: int = 0, reset_options: dict | None = None, progress=None) -> EvalResult:
-    """Run ``episodes`` greedy episodes in testing mode (no updates, no replay writes).
+    """Run ``episodes`` greedy episodes of ``agent`` (a DQN or HDRLN agent) in testing mode (no
+    updates, no replay writes).
 
     Episode ``i`` is reset with seed ``seed + i``, so results do not depend on ``num_envs``.
     """
@@ -37,13 +36,14 @@ def evaluate(agent: DQNAgent, make_env: Callable[[], gym.Env], episodes: int, nu
     envs = [make_env() for _ in range(min(num_envs, episodes))]
     returns, lengths, scores = np.zeros(episodes), np.zeros(episodes, dtype=np.int64), np.zeros(episodes)
     slot_episode = [-1] * len(envs)
-    obs = [None] * len(envs)
+    obs, infos = [None] * len(envs), [{}] * len(envs)
     started = 0
 
     def start(j: int) -> None:
         nonlocal started
         slot_episode[j] = started
-        obs[j], _ = envs[j].reset(seed=seed + started, options=reset_options or None)
+        obs[j], infos[j] = envs[j].reset(seed=seed + started, options=reset_options or None)
+        agent.reset_streams([j])
         started += 1
 
     try:
@@ -51,9 +51,11 @@ def evaluate(agent: DQNAgent, make_env: Callable[[], gym.Env], episodes: int, nu
             start(j)
         while any(e >= 0 for e in slot_episode):
             active = [j for j, e in enumerate(slot_episode) if e >= 0]
-            actions = agent.greedy(np.stack([obs[j] for j in active]))
+            actions = agent.act_batch(np.stack([obs[j] for j in active]),
+                                      [infos[j] for j in active] if agent.needs_infos else None, streams=active)
             for j, a in zip(active, actions):
                 o, r, term, trunc, info = envs[j].step(int(a))
+                infos[j] = info
                 i = slot_episode[j]
                 returns[i] += r
                 scores[i] += info.get("score", r)

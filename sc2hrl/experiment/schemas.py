@@ -128,3 +128,6 @@ def register_configs() -> None:
     from sc2hrl.envs.minigame_schema import register_minigame_configs
 
     register_minigame_configs(cs)
+    from sc2hrl.experiment.hierarchy_schema import register_hierarchy_configs
+
+    register_hierarchy_configs(cs)

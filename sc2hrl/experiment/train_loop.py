@@ -137,6 +137,7 @@ class Trainer:
         agent, env, t = self.agent, self.env, self.cfg.train
         n, episodes = env.num_envs, int(t.episodes)  # plain ints: OmegaConf lookups are slow in a hot loop
         obs, infos = env.reset(seed=seed)
+        env_infos = split_infos(infos, n)  # per env: its latest step's (or reset's) info
         ep_ret, ep_score, ep_len = np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
 
         def done() -> bool:
@@ -144,8 +145,10 @@ class Trainer:
                     or self.solved)
 
         while not done():
-            actions = agent.act_batch(obs, split_infos(infos, n) if agent.supervised else None)
+            want = agent.needs_infos or agent.supervised  # split infos only for agents that read them
+            actions = agent.act_batch(obs, env_infos if want else None)
             next_obs, rewards, terminated, truncated, infos = env.step(actions)
+            env_infos = split_infos(infos, n) if want else None
             agent.observe_batch(obs, actions, rewards, next_obs, terminated, truncated)
             scores = infos.get("score", rewards)
             if "_score" in infos:
@@ -164,6 +167,10 @@ class Trainer:
                 if done():
                     break
                 obs, infos = env.reset(options={"reset_mask": finished})
+                if env_infos is not None:  # a masked reset reports only the envs it reset
+                    for i, info in enumerate(split_infos(infos, n)):
+                        if finished[i]:
+                            env_infos[i] = info
             else:
                 obs = next_obs
 
@@ -189,6 +196,8 @@ class Trainer:
                                ("train/steps_per_s", sps)):
                 if not math.isnan(value):
                     tb.add_scalar(key, value, agent.steps)
+            for key, value in agent.pop_extra_stats().items():  # e.g. HDRLN option choices and lengths
+                tb.add_scalar(key, value, agent.steps)
         bar.update(1)
         bar.set_postfix(steps=agent.steps, sps=f"{sps:.0f}", ret=f"{np.mean(self.recent):.1f}", eps=f"{eps:.3f}",
                         refresh=False)

@@ -1,0 +1,36 @@
+# @package _global_
+# A skill for the hierarchical agent: DefeatRoaches with the skill observation (own units and the
+# enemies only, 20 x 20), FullyConv Q map over a 20 x 20 grid of Attack_screen, the game's reward
+# (+10 per roach, -1 per marine).
+#   python train.py experiment=skill_roaches
+defaults:
+  - override /env: defeat_roaches
+  - override /agent: grid
+  - override /action_space: grid20
+  - override /reward: sparse
+env:
+  observation:
+    _target_: sc2hrl.envs.objectives.ObjectiveChannels
+    objective: enemies
+    height: 20
+    width: 20
+action_space:
+  function: Attack_screen
+agent:
+  gamma: 0.9
+  batch_size: 64
+  eps_decay: 2000
+  learning_starts: 500
+  train_frequency: 2
+  target_update_period: 250
+  target_update_unit: steps
+  replay_capacity: 20000
+optim:
+  lr: 1.0e-3
+train:
+  episodes: 40
+  model_save_period: 10
+eval:
+  every_episodes: 10
+  episodes: 10
+  num_envs: 4

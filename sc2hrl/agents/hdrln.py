@@ -1,0 +1,199 @@
+"""The HDRLN agent (Tessler et al. 2016): a DQN controller over primitive actions and skills.
+
+The controller is a plain :class:`~sc2hrl.agents.dqn.DQNAgent` whose actions are *options*
+(:mod:`sc2hrl.agents.skills`): primitive actions last one step, a skill keeps control of its env
+until it terminates. For every finished option the controller stores one skill transition
+``(s_t, o, R = sum_{i<k} gamma^i r_{t+i}, s_{t+k}, k, done)`` in its replay (the Skill Experience
+Replay) and learns with the SMDP target ``R + gamma^k max_o' Q_target(s_{t+k}, o')``
+(``DQNPolicy.td_target`` with the stored ``k``); a primitive action is the case ``k = 1``.
+
+Options act through the env's :class:`~sc2hrl.envs.target_actions.TargetActions`: each
+returns "function at pixel", which becomes an index of that space. Per env stream the agent
+remembers the running option, its start observation, its discounted return and its length;
+training and evaluation keep separate stream states, so a periodic evaluation never cuts into
+the options running in the training envs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from sc2hrl.agents.dqn import DQNAgent
+from sc2hrl.agents.skills import Skill
+from sc2hrl.envs.target_actions import TargetActions
+
+
+@dataclass
+class _Running:
+    """The option running in one env stream."""
+
+    option: int
+    start_obs: np.ndarray
+    ret: float = 0.0  # sum_i gamma^i r_i so far
+    k: int = 0  # env steps observed (training)
+    acted: int = 0  # env steps acted (training and testing)
+
+
+class HDRLNAgent:
+    """A controller choosing among ``options``; skills run until they terminate.
+
+    Args:
+        controller: a DQN agent over ``len(options)`` actions (its replay holds skill
+            transitions; its ``n_step`` must be 1: the options already span k steps).
+        options: primitive actions and skills, in the controller's action order.
+        env_actions: the env's action space part, which every option's command is mapped into.
+        num_envs: the training env streams.
+    """
+
+    needs_infos = True  # options act from the env's info (raw screen, army position)
+
+    def __init__(self, controller: DQNAgent, options: Sequence[Skill], env_actions: TargetActions, num_envs: int = 1):
+        if controller.nstep is not None:
+            raise ValueError("agent.n_step must be 1 for agent=hdrln: skill transitions already span k steps")
+        if controller.n_actions != len(options):
+            raise ValueError(f"the controller has {controller.n_actions} actions for {len(options)} options")
+        if not isinstance(env_actions, TargetActions):
+            raise ValueError("agent=hdrln needs action_space=targets (its options act at any pixel), got "
+                             f"{type(env_actions).__name__}")
+        self.controller = controller
+        self.options = list(options)
+        self.env_actions = env_actions
+        self.gamma = controller.policy.gamma
+        self.num_envs = int(num_envs)
+        self._streams: dict[bool, dict[int, _Running]] = {True: {}, False: {}}  # by learning mode
+        self._chosen = np.zeros(len(self.options), dtype=np.int64)
+        self._length_sum = np.zeros(len(self.options))
+        self._finished = np.zeros(len(self.options), dtype=np.int64)
+
+    # -- the controller's counters, modes and state ---------------------------------------
+    policy = property(lambda self: self.controller.policy)
+    steps = property(lambda self: self.controller.steps)
+    episodes = property(lambda self: self.controller.episodes)
+    learning = property(lambda self: self.controller.learning)
+    epsilon = property(lambda self: self.controller.epsilon)
+    supervised = False
+
+    @property
+    def option_names(self) -> list[str]:
+        return [o.name for o in self.options]
+
+    def train(self) -> HDRLNAgent:
+        self.controller.train()
+        return self
+
+    def eval(self) -> HDRLNAgent:
+        self.controller.eval()
+        return self
+
+    def end_episode(self) -> None:
+        self.controller.end_episode()
+
+    def pop_stats(self) -> tuple[float, float]:
+        return self.controller.pop_stats()
+
+    def get_state(self, with_replay: bool = False) -> dict:
+        return {"controller": self.controller.get_state(with_replay), "options": self.option_names}
+
+    def set_state(self, state: dict) -> None:
+        if state.get("options", self.option_names) != self.option_names:
+            raise ValueError(f"checkpoint options {state['options']} differ from this agent's {self.option_names}")
+        self.controller.set_state(state["controller"])
+
+    def pop_extra_stats(self) -> dict[str, float]:
+        """Per option since the last call: the share of the controller's choices and the mean
+        length of its finished executions (``options/choice_<name>``, ``options/length_<name>``)."""
+        total = self._chosen.sum()
+        out: dict[str, float] = {}
+        for i, name in enumerate(self.option_names):
+            if total:
+                out[f"options/choice_{name}"] = float(self._chosen[i] / total)
+            if self._finished[i]:
+                out[f"options/length_{name}"] = float(self._length_sum[i] / self._finished[i])
+        self._chosen[:] = 0
+        self._length_sum[:] = 0.0
+        self._finished[:] = 0
+        return out
+
+    # -- acting ---------------------------------------------------------------------------
+    def reset_streams(self, streams) -> None:
+        """New episodes begin in these streams: forget their running options (test mode; in
+        training the finished episode's option was already stored by :meth:`observe_batch`)."""
+        table = self._streams[self.learning]
+        for s in streams:
+            table.pop(int(s), None)
+
+    def running(self, stream: int = 0) -> str | None:
+        """Name of the option running in ``stream`` (None: the controller chooses next)."""
+        run = self._streams[self.learning].get(int(stream))
+        return None if run is None else self.options[run.option].name
+
+    def act(self, obs, info: dict | None = None) -> int:
+        """One env action for one observation and its info (stream 0)."""
+        return int(self.act_batch(np.asarray(obs)[None], [info] if info is not None else None)[0])
+
+    def act_batch(self, obs, infos: list[dict] | None = None, streams=None) -> np.ndarray:
+        """One env action per row: the running option's, or a new option's after the
+        controller chose one (epsilon-greedily while learning, greedily in testing mode)."""
+        if infos is None:
+            raise ValueError("HDRLNAgent.act_batch needs the env infos (the options act from them)")
+        obs = np.asarray(obs)
+        streams = list(range(len(obs))) if streams is None else [int(s) for s in streams]
+        table = self._streams[self.learning]
+        for row, s in enumerate(streams):
+            run = table.get(s)
+            if run is not None and self.options[run.option].terminated(infos[row], run.acted):
+                self._finish(s, obs[row], terminated=False)
+        free = [row for row, s in enumerate(streams) if s not in table]
+        if free:
+            chosen = self.controller.act_batch(obs[free])
+            for row, option in zip(free, chosen):
+                table[streams[row]] = _Running(int(option), obs[row].copy())
+                if self.learning:
+                    self._chosen[int(option)] += 1
+        actions = np.zeros(len(obs), dtype=np.int64)
+        by_option: dict[int, list[int]] = {}
+        for row, s in enumerate(streams):
+            by_option.setdefault(table[s].option, []).append(row)
+        for option, rows in by_option.items():  # one batched forward pass per skill network
+            commands = self.options[option].act_batch([infos[r] for r in rows])
+            for r, command in zip(rows, commands):
+                actions[r] = self._index(command, infos[r])
+                table[streams[r]].acted += 1
+        return actions
+
+    def _index(self, command, info) -> int:
+        """The env action of a command; without one (no goal, no army): move to where the army is."""
+        if command is None:
+            army = info.get("army_xy")
+            return self.env_actions.index_of(self.env_actions.function_ids[0], army if army is not None else (0, 0))
+        function_id, pixel = command
+        return self.env_actions.index_of(function_id, pixel)
+
+    # -- learning -------------------------------------------------------------------------
+    def observe_batch(self, obs, actions, rewards, next_obs, terminated, truncated=None) -> None:
+        """Add each env's reward to its running option; store the options that ended with the
+        episode; count the env steps (the controller optimises on its schedule)."""
+        if not self.learning:
+            return
+        truncated = np.zeros(len(actions), bool) if truncated is None else np.asarray(truncated)
+        table = self._streams[True]
+        for s in range(len(actions)):
+            run = table[s]
+            run.ret += self.gamma ** run.k * float(rewards[s])
+            run.k += 1
+            if terminated[s] or truncated[s]:
+                self._finish(s, next_obs[s], terminated=bool(terminated[s]))
+        self.controller.advance(len(actions))
+
+    def _finish(self, stream: int, obs_now, terminated: bool) -> None:
+        """End the option running in ``stream`` at observation ``obs_now``; store its transition
+        ``(s, o, R, s', k, terminated)`` when learning (a truncation bootstraps: not terminated)."""
+        run = self._streams[self.learning].pop(stream)
+        if self.learning and run.k > 0:
+            self.controller.policy.store(run.start_obs, run.option, run.ret, obs_now, terminated, run.k,
+                                         stream=stream)
+            self._length_sum[run.option] += run.k
+            self._finished[run.option] += 1

@@ -1,0 +1,137 @@
+"""Skills: the options an HDRLN controller chooses besides (or instead of) primitive actions.
+
+One interface for all of them. A skill acts from the env's step ``info`` (the raw feature screen
+``info["screen"]`` and the army's position ``info["army_xy"]``) and answers "function F at
+pixel (x, y)"; the hierarchical agent turns that into an index of the env's
+:class:`~sc2hrl.envs.target_actions.TargetActions`. A skill terminates when its objective is no
+longer on screen (beacon taken, no shards left in view, no enemies left) or after ``max_steps``
+steps, whichever comes first.
+
+- :class:`PolicySkill`: a frozen Q network with its own observation reduction and action space
+  (a DQN trained on a minigame, loaded from its run directory; or one head of a distilled
+  multi-skill network): the DSN array and the distilled network of Tessler et al. (2016).
+- :class:`ScriptedSkill`: straight to the objective's goal (the beacon, the nearest shard, the
+  weakest enemy).
+- :class:`PrimitiveSkill`: one primitive action of an action space, for exactly one step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import torch
+
+from sc2hrl.envs import objectives
+from sc2hrl.envs.action_spaces import FUNCTION_IDS, ActionSpace
+from sc2hrl.envs.observations import Observation
+
+Command = tuple[int, tuple[int, int]]  # (pysc2 function id, screen pixel)
+
+
+class Skill:
+    """Base: ``act_batch(infos) -> [Command | None]`` and ``terminated(info, steps) -> bool``.
+
+    Args:
+        name: shown in logs (``options/choice_<name>``).
+        objective: ``beacon``, ``shards``, ``enemies`` or None (never ends on its own).
+        max_steps: the most env steps one execution lasts (k of the skill transition).
+    """
+
+    def __init__(self, name: str, objective: str | None = None, max_steps: int = 40):
+        if max_steps < 1:
+            raise ValueError(f"agent.skills.max_steps must be >= 1, got {max_steps}")
+        self.name = str(name)
+        self.objective = None if objective is None else objectives.check(objective)
+        self.max_steps = int(max_steps)
+
+    def terminated(self, info: dict, steps: int) -> bool:
+        """True once the skill has run ``max_steps`` steps or its objective left the screen."""
+        if steps >= self.max_steps:
+            return True
+        return self.objective is not None and not objectives.present(info["screen"], self.objective)
+
+    def available(self, info: dict) -> bool:
+        """Whether starting the skill here makes sense (its objective is on screen)."""
+        return self.objective is None or objectives.present(info["screen"], self.objective)
+
+    def act(self, info: dict) -> Command | None:
+        """One command for one env's info (None: stay where the army is)."""
+        return self.act_batch([info])[0]
+
+    def act_batch(self, infos: Sequence[dict]) -> list[Command | None]:
+        raise NotImplementedError
+
+
+class PolicySkill(Skill):
+    """A frozen Q function acting greedily (or epsilon-greedily) on its own observation.
+
+    Args:
+        observation: the observation part the network was trained on (bound to the screen).
+        actions: the action space part it was trained with (bound to the screen).
+        q_values: ``obs batch (float tensor) -> Q (batch, actions.n)``, already frozen.
+        epsilon: probability of a uniformly random action of ``actions``.
+    """
+
+    def __init__(self, name: str, observation: Observation, actions: ActionSpace,
+                 q_values: Callable[[torch.Tensor], torch.Tensor], objective: str | None = None,
+                 max_steps: int = 40, epsilon: float = 0.0, device: str | torch.device = "cpu", seed: int = 0):
+        super().__init__(name, objective, max_steps)
+        self.observation, self.actions, self.q_values = observation, actions, q_values
+        self.epsilon = float(epsilon)
+        self.device = torch.device(device)
+        self.rng = np.random.default_rng(seed)
+
+    @torch.no_grad()
+    def choose(self, obs: np.ndarray) -> np.ndarray:
+        """Indices of ``actions`` for a batch of this skill's observations."""
+        x = torch.as_tensor(obs, device=self.device).float()
+        best = self.q_values(x).argmax(dim=1).cpu().numpy()
+        if self.epsilon > 0:
+            explore = self.rng.random(len(best)) < self.epsilon
+            best = np.where(explore, self.rng.integers(self.actions.n, size=len(best)), best)
+        return best
+
+    def act_batch(self, infos):
+        obs = np.stack([self.observation({"feature_screen": info["screen"]}) for info in infos])
+        out: list[Command | None] = []
+        for info, index in zip(infos, self.choose(obs)):
+            target = self.actions.target(int(index), info.get("army_xy"))
+            out.append(None if target is None else (self.actions.function_of(int(index)), target))
+        return out
+
+
+class ScriptedSkill(Skill):
+    """Straight to :func:`sc2hrl.envs.objectives.goal` with ``function`` (default: Attack_screen
+    against enemies, Move_screen otherwise)."""
+
+    def __init__(self, objective: str, max_steps: int = 40, function: str | None = None, geometry=None):
+        objective = objectives.check(objective)
+        super().__init__(f"scripted_{objective}", objective, max_steps)
+        function = function or ("Attack_screen" if objective == "enemies" else "Move_screen")
+        if function not in FUNCTION_IDS:
+            raise ValueError(f"agent.skills.function: unknown {function!r}, choose one of {sorted(FUNCTION_IDS)}")
+        self.function_id = FUNCTION_IDS[function]
+        self.geometry = geometry
+
+    def act_batch(self, infos):
+        out: list[Command | None] = []
+        for info in infos:
+            goal = objectives.goal(info["screen"], self.objective, info.get("army_xy"))
+            out.append(None if goal is None else (self.function_id, self.geometry.clamp(*goal)))
+        return out
+
+
+class PrimitiveSkill(Skill):
+    """Action ``index`` of ``actions`` (a compass move, say) for exactly one step."""
+
+    def __init__(self, actions: ActionSpace, index: int, name: str | None = None):
+        super().__init__(name or f"primitive_{index}", None, 1)
+        self.actions, self.index = actions, int(index)
+
+    def act_batch(self, infos):
+        out: list[Command | None] = []
+        for info in infos:
+            target = self.actions.target(self.index, info.get("army_xy"))
+            out.append(None if target is None else (self.actions.function_of(self.index), target))
+        return out

@@ -1,0 +1,93 @@
+"""The minigames' objectives as seen on the feature screen: beacon, mineral shards, enemies.
+
+A skill of the hierarchical agent pursues one objective. This module says, from the raw
+``(27, S, S)`` feature screen alone (so the same code reads the embedded engine and the real
+game):
+
+- whether the objective is still on screen (:func:`present`: a skill's termination test),
+- where to go for it (:func:`goal`: the scripted skills' target),
+- and it gives :class:`ObjectiveChannels`, an observation that shows the army and one
+  objective only. A skill trained on MoveToBeacon with ``objective: beacon`` then sees exactly
+  the same kind of input on the complex domain, where shards and roaches are also on screen.
+
+Unit types are SC2's ids (FACTS section 2): Beacon_Terran 317, the shards' NaturalMinerals 1680.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sc2hrl.envs import observations as ob
+
+UNIT_TYPE = 6  # feature_screen layer index (pysc2 4.0.0)
+BEACON_TYPE, SHARD_TYPE = 317, 1680
+OBJECTIVES = ("beacon", "shards", "enemies")
+MAP_OBJECTIVES = {"MoveToBeacon": "beacon", "CollectMineralShards": "shards", "DefeatRoaches": "enemies"}
+
+
+def mask(screen: np.ndarray, objective: str) -> np.ndarray:
+    """Boolean (S, S) mask of the objective's pixels."""
+    if objective == "beacon":
+        return screen[UNIT_TYPE] == BEACON_TYPE
+    if objective == "shards":
+        return screen[UNIT_TYPE] == SHARD_TYPE
+    if objective == "enemies":
+        return screen[ob.PLAYER_RELATIVE] == ob.ENEMY
+    raise ValueError(f"unknown objective {objective!r}, choose one of {list(OBJECTIVES)}")
+
+
+def check(objective: str) -> str:
+    """``objective`` itself, or a one-line error naming the valid ones."""
+    objective = str(getattr(objective, "value", objective))
+    if objective not in OBJECTIVES:
+        raise ValueError(f"unknown objective {objective!r}, choose one of {list(OBJECTIVES)}")
+    return objective
+
+
+def present(screen: np.ndarray, objective: str) -> bool:
+    """True while any pixel of the objective is on screen."""
+    return bool(mask(screen, objective).any())
+
+
+def goal(screen: np.ndarray, objective: str, army_xy) -> tuple[float, float] | None:
+    """Where a scripted skill goes: the beacon's centre, the shard nearest to the army, the
+    weakest enemy (nearest among equals); None when the objective is not on screen."""
+    m = mask(screen, objective)
+    if not m.any():
+        return None
+    if objective == "beacon":
+        return tuple(ob._centroid(m))
+    if objective == "enemies":
+        hp = screen[8]  # unit_hit_points
+        m = m & (hp == hp[m].min())
+    return tuple(ob._nearest_blob(m, army_xy))
+
+
+class ObjectiveChannels(ob.Observation):
+    """Two channels: the own units and one objective's units (0/1), optionally a third with
+    the objective's HP ratio quantised to ``0..hp_levels`` (useful against roaches).
+
+    Every skill observation has the same shape whatever its objective, so the skills of a DSN
+    array share one input format and a distilled student can share one trunk across them.
+    """
+
+    def __init__(self, objective: str = "beacon", height: int = 20, width: int = 20, hp_levels: int = 0):
+        super().__init__(height, width)
+        self.objective = check(objective)
+        if hp_levels < 0:
+            raise ValueError(f"observation.hp_levels must be >= 0, got {hp_levels}")
+        self.hp_levels = int(hp_levels)
+        self.channels = 3 if self.hp_levels else 2
+
+    @property
+    def high(self) -> int:
+        return max(1, self.hp_levels)
+
+    def layers(self, screen):
+        own = screen[ob.PLAYER_RELATIVE] == ob.SELF
+        target = mask(screen, self.objective)
+        out = [own, target]
+        if self.hp_levels:
+            hp = np.rint(np.clip(screen[ob.HP_RATIO], 0, 255) * self.hp_levels / 255.0)
+            out.append(np.where(target, hp, 0))
+        return np.stack(out).astype(np.uint8)

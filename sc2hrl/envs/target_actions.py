@@ -1,0 +1,64 @@
+"""``TargetActions``: any of a few pysc2 functions at any playable pixel, as one Discrete space.
+
+The hierarchical agent's env uses it: every option (a skill trained with its own compass or grid
+actions, a scripted skill, a primitive compass move) ends as "function F at pixel (x, y)", and
+this space can express all of them. Index ``f * P + (y - y_min) * W + (x - x_min)`` where ``P =
+H * W`` is the number of playable pixels and ``f`` the position of F in ``functions``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from sc2hrl.envs.action_spaces import FUNCTION_IDS, ActionSpace, install
+
+
+class TargetActions(ActionSpace):
+    """Every ``(function, playable pixel)`` pair (default functions: Move_screen, Attack_screen)."""
+
+    def __init__(self, functions: Sequence[str] = ("Move_screen", "Attack_screen")):
+        functions = [str(f) for f in functions]
+        if not functions:
+            raise ValueError("action_space.functions must name at least one function")
+        super().__init__(functions[0])
+        for f in functions:
+            if f not in FUNCTION_IDS:
+                raise ValueError(f"action_space.functions: unknown {f!r}, choose from {sorted(FUNCTION_IDS)}")
+        self.functions = functions
+        self.function_ids = [FUNCTION_IDS[f] for f in functions]
+
+    @property
+    def pixels(self) -> int:
+        h, w = self.geometry.shape
+        return h * w
+
+    @property
+    def n(self) -> int:
+        return len(self.functions) * self.pixels
+
+    def function_of(self, index):
+        return self.function_ids[int(index) // self.pixels]
+
+    def target(self, index, army_xy):
+        x_min, y_min, _, _ = self.geometry.pixel_box
+        r, c = divmod(int(index) % self.pixels, self.geometry.shape[1])
+        return x_min + c, y_min + r
+
+    def index_of(self, function_id: int, pixel) -> int:
+        """The index of ``function_id`` at ``pixel`` (clamped into the playable area)."""
+        if function_id not in self.function_ids:
+            names = {v: k for k, v in FUNCTION_IDS.items()}
+            raise ValueError(f"function {names.get(function_id, function_id)} is not among action_space.functions "
+                             f"{self.functions}")
+        x, y = self.geometry.clamp(*pixel)
+        x_min, y_min, _, _ = self.geometry.pixel_box
+        local = (y - y_min) * self.geometry.shape[1] + (x - x_min)
+        return self.function_ids.index(function_id) * self.pixels + local
+
+    def action_for(self, army_xy, goal_xy):
+        return self.index_of(self.function_ids[0], goal_xy if goal_xy is not None else (army_xy or (0, 0)))
+
+
+def targets(env, functions: Sequence[str] = ("Move_screen", "Attack_screen")):
+    """``action_space=targets``: :class:`TargetActions`."""
+    return install(env, TargetActions(functions))

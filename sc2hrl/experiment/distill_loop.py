@@ -1,0 +1,210 @@
+"""Policy distillation of trained skills into one multi-head student (``distill.py``).
+
+1. Each teacher (a trained minigame run) plays its own env epsilon-greedily (``distill.
+   collect_epsilon``); its observations and Q values are kept: the teacher's dataset.
+2. One student (:class:`~sc2hrl.networks.multihead.MultiHeadNet`: shared trunk, one head per
+   teacher) is trained on minibatches drawn per teacher in turn, with the NLL, MSE or KL loss.
+3. Each head is tested: greedy-action agreement with its teacher on held-out states, and the
+   game score of greedy test episodes in the teacher's env, beside the teacher's own score.
+
+Growing a student (``student=<distill run>``) adds one head per new skill; with
+``distill.freeze_trunk`` only the new heads train and the old heads' outputs stay exactly as they
+were, otherwise the trunk adapts too and the old heads drift (measured on the old teachers' states).
+Outputs: ``checkpoints/student.pt``, ``tb/``, ``results/distill.csv`` and ``results/distill.md``.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from omegaconf import DictConfig, OmegaConf
+from torch.utils.tensorboard import SummaryWriter
+from tqdm.auto import tqdm
+
+from sc2hrl.agents.greedy import GreedyAgent
+from sc2hrl.experiment import checkpoint as ckpt
+from sc2hrl.experiment.builders import build_env
+from sc2hrl.experiment.evaluation import evaluate
+from sc2hrl.experiment.hierarchy import STUDENT, load_q_network, load_student
+from sc2hrl.experiment.results import CsvLog
+from sc2hrl.learning.distill import agreement, distillation_loss
+from sc2hrl.networks.multihead import MultiHeadNet, count_parameters
+
+FIELDS = ("head", "teacher", "map", "teacher_params", "teacher_score", "student_score", "score_ratio",
+          "agreement", "agreement_before", "student_score_before", "new")
+
+
+@dataclass
+class Teacher:
+    """A trained run as a teacher: its config, frozen network, and collected states."""
+
+    run: str
+    cfg: DictConfig
+    network: torch.nn.Module
+    obs: torch.Tensor  # (N, C, H, W) float32 states, training part first
+    q: torch.Tensor  # (N, n_actions) the teacher's Q values on them
+    n_train: int
+
+    @property
+    def map_name(self) -> str:
+        return str(self.cfg.env.map_name)
+
+    def grid(self) -> list[int] | None:
+        g = self.cfg.network.get("grid")
+        return None if g is None else [int(v) for v in g]
+
+
+@torch.no_grad()
+def collect(network, cfg: DictConfig, n_states: int, epsilon: float, seed: int, device, progress) -> np.ndarray:
+    """``n_states`` observations of the teacher playing its own env epsilon-greedily."""
+    env = build_env(cfg)
+    rng = np.random.default_rng(seed)
+    states, episode = [], 0
+    obs, _ = env.reset(seed=seed)
+    try:
+        while len(states) < n_states:
+            states.append(obs)
+            if rng.random() < epsilon:
+                action = int(rng.integers(env.action_space.n))
+            else:
+                action = int(network(torch.as_tensor(obs[None], device=device).float()).argmax(1)[0])
+            obs, _, term, trunc, _ = env.step(action)
+            progress.update(1)
+            if term or trunc:
+                episode += 1
+                obs, _ = env.reset(seed=seed + episode)
+    finally:
+        env.close()
+    return np.stack(states)
+
+
+def load_teacher(run: str, cfg: DictConfig, device, progress, index: int) -> Teacher:
+    d = cfg.distill
+    run_cfg, _, network = load_q_network(run, cfg.checkpoint, device)
+    states = collect(network, run_cfg, d.states_per_teacher + d.agreement_states, d.collect_epsilon,
+                     cfg.seed + 1000 * index, device, progress)
+    obs = torch.as_tensor(states, device=device).float()
+    with torch.no_grad():
+        q = torch.cat([network(chunk) for chunk in obs.split(1024)])
+    return Teacher(str(run), run_cfg, network, obs, q, d.states_per_teacher)
+
+
+def teacher_score(teacher: Teacher, q_values, cfg: DictConfig, device) -> float:
+    """Mean game score of greedy test episodes of ``q_values`` in the teacher's env."""
+    res = evaluate(GreedyAgent(q_values, device), lambda: build_env(teacher.cfg), cfg.distill.test_episodes,
+                   num_envs=min(8, cfg.distill.test_episodes), seed=cfg.seed + 20_000)
+    return float(res.scores.mean())
+
+
+def train_student(student: MultiHeadNet, teachers: list[Teacher], heads: list[int], cfg: DictConfig,
+                  tb: SummaryWriter, params, progress) -> None:
+    """``distill.steps`` gradient steps, minibatches drawn per teacher (head) in turn."""
+    d = cfg.distill
+    opt = torch.optim.Adam(params, lr=d.lr)
+    gen = torch.Generator(device=teachers[0].obs.device).manual_seed(cfg.seed)
+    student.train()
+    for step in range(d.steps):
+        j = step % len(heads)
+        t = teachers[j]
+        idx = torch.randint(0, t.n_train, (d.batch_size,), generator=gen, device=t.obs.device)
+        loss = distillation_loss(student(t.obs[idx], heads[j]), t.q[idx], d.loss, d.tau)
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        if step % 50 == 0:
+            tb.add_scalar(f"distill/loss_head{heads[j]}", float(loss), step)
+        progress.update(1)
+    student.eval()
+
+
+def held_out_agreement(student: MultiHeadNet, teacher: Teacher, head: int) -> float:
+    with torch.no_grad():
+        obs = teacher.obs[teacher.n_train:]
+        return agreement(student(obs, head), teacher.q[teacher.n_train:])
+
+
+def run_distill(cfg: DictConfig, run_dir: Path, device) -> list[dict]:
+    """Distil ``cfg.skills`` into a new student (or into ``cfg.student``, grown); returns the table rows."""
+    d = cfg.distill
+    if not cfg.skills:
+        raise ValueError("skills=[<run dir>,...] must name at least one trained run")
+    show = (not sys.stderr.isatty()) if cfg.progress is None else not cfg.progress
+    old_runs, old_configs, student = [], [], None
+    if cfg.student:
+        student, state = load_student(cfg.student, device)
+        old_runs = [h["run"] for h in state["heads"]]
+        old_configs = [h["config"] for h in state["heads"]]
+    runs = old_runs + [str(r) for r in cfg.skills]
+    n_old = len(old_runs)
+    with tqdm(total=len(runs) * (d.states_per_teacher + d.agreement_states), desc="collect", unit="state",
+              disable=show, dynamic_ncols=True) as bar:
+        teachers = [load_teacher(r, cfg, device, bar, i) for i, r in enumerate(runs)]
+    shapes = {tuple(t.obs.shape[1:]) for t in teachers}
+    if len(shapes) != 1:
+        raise ValueError(f"the teachers' observations differ in shape {sorted(shapes)}: a shared trunk needs "
+                         "one input format (train the skills with the same env.observation, e.g. ObjectiveChannels)")
+    if student is None:
+        n = cfg.network
+        student = MultiHeadNet(teachers[0].obs.shape[1:], [], n.kind, n.channels, n.kernels, n.hidden,
+                               n.input_scale).to(device)
+    elif tuple(student.in_shape) != shapes.pop():
+        raise ValueError(f"student {cfg.student} takes {student.in_shape}, the new skills give {teachers[-1].obs.shape[1:]}")
+    before = {j: (held_out_agreement(student, teachers[j], j), teacher_score(teachers[j], lambda x, h=j: student(x, h),
+                                                                                cfg, device)) for j in range(n_old)}
+    new_heads = [student.add_head(t.q.shape[1], t.grid()) for t in teachers[n_old:]]
+    if n_old and d.freeze_trunk:
+        params = [p for h in new_heads for p in student.heads[h].parameters()]
+        train_on, heads = teachers[n_old:], new_heads
+    elif n_old:  # the trunk adapts to the new teachers only: the old heads drift (measured)
+        params = list(student.trunk.parameters()) + [p for h in new_heads for p in student.heads[h].parameters()]
+        train_on, heads = teachers[n_old:], new_heads
+    else:
+        params, train_on, heads = list(student.parameters()), teachers, list(range(len(teachers)))
+    tb = SummaryWriter(str(run_dir / "tb"))
+    with tqdm(total=d.steps, desc="distill", unit="step", disable=show, dynamic_ncols=True) as bar:
+        train_student(student, train_on, heads, cfg, tb, params, bar)
+    tb.close()
+    heads_state = [{"run": r, "config": c} for r, c in zip(old_runs, old_configs)]
+    heads_state += [{"run": t.run, "config": OmegaConf.to_container(t.cfg, resolve=True)} for t in teachers[n_old:]]
+    ckpt.save_atomic({"spec": student.spec(), "network": student.state_dict(), "heads": heads_state},
+                     run_dir / "checkpoints" / STUDENT)
+    rows = []
+    for j, t in enumerate(teachers):
+        t_score = teacher_score(t, t.network, cfg, device)
+        s_score = teacher_score(t, lambda x, h=j: student(x, h), cfg, device)
+        ag_before, sc_before = before.get(j, (float("nan"), float("nan")))
+        rows.append({"head": j, "teacher": t.run, "map": t.map_name, "teacher_params": count_parameters(t.network),
+                     "teacher_score": t_score, "student_score": s_score,
+                     "score_ratio": s_score / t_score if t_score else float("nan"),
+                     "agreement": held_out_agreement(student, t, j), "agreement_before": ag_before,
+                     "student_score_before": sc_before, "new": j >= n_old})
+    write_table(rows, count_parameters(student), run_dir / "results", cfg)
+    return rows
+
+
+def write_table(rows: list[dict], student_params: int, out: Path, cfg: DictConfig) -> None:
+    """``results/distill.csv`` and a Markdown table ``results/distill.md``."""
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "distill.csv").unlink(missing_ok=True)
+    log = CsvLog(out / "distill.csv", FIELDS)
+    for r in rows:
+        log.write(**r)
+    log.close()
+    total = sum(r["teacher_params"] for r in rows)
+    d = cfg.distill
+    lines = [f"# Distillation: {len(rows)} heads, loss {getattr(d.loss, 'value', d.loss)} (tau {d.tau}), "
+             f"{d.steps} steps, {d.states_per_teacher} states per teacher",
+             "", f"Student parameters: {student_params} ({student_params / total:.2f} of the teachers' {total}). "
+             f"Scores: mean of {d.test_episodes} greedy test episodes; agreement on {d.agreement_states} "
+             "held-out teacher states.", "",
+             "| head | map | teacher score | student score | student / teacher | greedy agreement | before growing |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        grown = "" if r["new"] else f"agreement {r['agreement_before']:.3f}, score {r['student_score_before']:.2f}"
+        lines.append(f"| {r['head']} | {r['map']} | {r['teacher_score']:.2f} | {r['student_score']:.2f} | "
+                     f"{r['score_ratio']:.2f} | {r['agreement']:.3f} | {grown or 'new head'} |")
+    (out / "distill.md").write_text("\n".join(lines) + "\n")

@@ -1,0 +1,262 @@
+"""Skills, the HDRLN agent's skill transitions, the multi-head student and distillation."""
+
+import numpy as np
+import pytest
+import torch
+
+from sc2hrl.agents.dqn import DQNAgent
+from sc2hrl.agents.hdrln import HDRLNAgent
+from sc2hrl.agents.skills import PrimitiveSkill, ScriptedSkill, Skill
+from sc2hrl.envs import objectives
+from sc2hrl.envs.action_spaces import FUNCTION_IDS, CompassActions
+from sc2hrl.envs.observations import PLAYER_RELATIVE, ScreenGeometry
+from sc2hrl.envs.target_actions import TargetActions
+from sc2hrl.learning import DQNPolicy, ReplayBuffer
+from sc2hrl.learning.distill import agreement, distillation_loss
+from sc2hrl.networks import MLP
+from sc2hrl.networks.multihead import MultiHeadNet, count_parameters
+
+GEOMETRY = ScreenGeometry(64)
+MOVE, ATTACK = FUNCTION_IDS["Move_screen"], FUNCTION_IDS["Attack_screen"]
+
+
+def screen(beacon=None, shards=(), enemies=(), army=(20, 20)):
+    s = np.zeros((27, 64, 64), np.int32)
+    s[PLAYER_RELATIVE][army[1], army[0]] = 1
+    if beacon:
+        s[objectives.UNIT_TYPE][beacon[1], beacon[0]] = objectives.BEACON_TYPE
+        s[PLAYER_RELATIVE][beacon[1], beacon[0]] = 3
+    for x, y in shards:
+        s[objectives.UNIT_TYPE][y, x] = objectives.SHARD_TYPE
+        s[PLAYER_RELATIVE][y, x] = 3
+    for x, y in enemies:
+        s[PLAYER_RELATIVE][y, x] = 4
+        s[8][y, x] = 100
+    return s
+
+
+def info(**kw):
+    return {"screen": screen(**kw), "army_xy": (20.5, 20.5)}
+
+
+# -- env parts ---------------------------------------------------------------------------------
+def test_target_actions_round_trip_and_functions():
+    space = TargetActions(["Move_screen", "Attack_screen"]).bind(GEOMETRY)
+    h, w = GEOMETRY.shape
+    assert space.n == 2 * h * w
+    for function_id in (MOVE, ATTACK):
+        for pixel in [(3, 3), (60, 44), (30, 20)]:
+            i = space.index_of(function_id, pixel)
+            assert space.function_of(i) == function_id and space.target(i, None) == pixel
+    assert space.index_of(MOVE, (0, 100)) == space.index_of(MOVE, GEOMETRY.clamp(0, 100))  # clamped
+    for i in range(0, space.n, 97):
+        assert GEOMETRY.contains(*space.target(i, None))
+    with pytest.raises(ValueError, match="not among"):
+        TargetActions(["Move_screen"]).bind(GEOMETRY).index_of(ATTACK, (10, 10))
+
+
+def test_objectives_on_hand_made_screens():
+    s = screen(beacon=(30, 30), shards=[(10, 10), (40, 40)], enemies=[(50, 12)])
+    assert all(objectives.present(s, o) for o in objectives.OBJECTIVES)
+    assert objectives.goal(s, "beacon", None) == (30.5, 30.5)
+    assert objectives.goal(s, "shards", (38, 38)) == (40.5, 40.5)  # the nearest shard
+    assert objectives.goal(s, "enemies", None) == (50.5, 12.5)
+    empty = screen()
+    assert not any(objectives.present(empty, o) for o in objectives.OBJECTIVES)
+    assert objectives.goal(empty, "beacon", None) is None
+    with pytest.raises(ValueError, match="unknown objective"):
+        objectives.check("gas")
+
+
+def test_objective_channels_show_one_objective():
+    part = objectives.ObjectiveChannels("beacon", 64, 64).bind(GEOMETRY)
+    obs = part({"feature_screen": screen(beacon=(30, 30), shards=[(10, 10)])})
+    assert obs.shape == (2, 42, 58)[:1] + (64, 64) and obs.dtype == np.uint8
+    assert obs[1].sum() > 0 and obs[0].sum() > 0
+    no_beacon = part({"feature_screen": screen(shards=[(10, 10)])})
+    assert no_beacon[1].sum() == 0  # shards are invisible to the beacon skill
+    assert objectives.ObjectiveChannels("enemies", hp_levels=4).channels == 3
+
+
+def test_skill_termination_and_scripted_commands():
+    skill = ScriptedSkill("beacon", max_steps=5, geometry=GEOMETRY)
+    assert skill.act(info(beacon=(30, 30))) == (MOVE, (30, 30))
+    assert skill.act(info()) is None
+    assert not skill.terminated(info(beacon=(30, 30)), 4)
+    assert skill.terminated(info(beacon=(30, 30)), 5)  # k limit
+    assert skill.terminated(info(), 1)  # objective gone
+    assert ScriptedSkill("enemies", geometry=GEOMETRY).act(info(enemies=[(50, 12)]))[0] == ATTACK
+    compass = CompassActions(8, "Attack_screen").bind(GEOMETRY)
+    up = PrimitiveSkill(compass, 0)
+    assert up.act(info()) == (ATTACK, (20, 12)) and up.terminated(info(), 1)
+
+
+# -- the HDRLN agent -------------------------------------------------------------------------
+class FixedSkill(Skill):
+    """Moves to one pixel for exactly ``length`` steps."""
+
+    def __init__(self, name, length, pixel=(30, 30)):
+        super().__init__(name, None, length)
+        self.pixel = pixel
+
+    def act_batch(self, infos):
+        return [(MOVE, self.pixel)] * len(infos)
+
+
+class TapeController(DQNAgent):
+    """A DQN controller whose choices come from a script; every call is recorded."""
+
+    def __init__(self, choices, tape, **kw):
+        net = MLP((2,), 2, hidden=(4,))
+        policy = DQNPolicy(net, lambda p: torch.optim.SGD(p, lr=0.0), ReplayBuffer(100, (2,)), gamma=0.9)
+        super().__init__(policy, 2, lambda n: 0.0, learning_starts=10_000, **kw)
+        self.choices, self.tape = list(choices), tape
+
+    def act_batch(self, obs, infos=None, streams=None):
+        self.tape.append(("controller", len(obs)))
+        return np.array([self.choices.pop(0) for _ in range(len(obs))])
+
+
+def make_agent(choices, tape, lengths=(1, 3), num_envs=1):
+    controller = TapeController(choices, tape, num_envs=num_envs)
+    options = [FixedSkill(f"opt{i}", n, (10 + i, 10)) for i, n in enumerate(lengths)]
+    return HDRLNAgent(controller, options, TargetActions().bind(GEOMETRY), num_envs=num_envs)
+
+
+def run_steps(agent, rewards, tape, ends=None, truncs=None):
+    """Drive the agent for len(rewards) steps of one env; observations are [t, t]."""
+    ends = ends or {}
+    truncs = truncs or {}
+    env_actions = agent.env_actions
+    t_obs = 0
+    for t, r in enumerate(rewards):
+        obs = np.array([[t_obs, t_obs]], np.float32)
+        action = agent.act_batch(obs, [info()])[0]
+        tape.append(("env", env_actions.target(action, None)))
+        next_obs = np.array([[t_obs + 1, t_obs + 1]], np.float32)
+        agent.observe_batch(obs, [action], [r], next_obs, [t in ends], [t in truncs])
+        t_obs = 0 if (t in ends or t in truncs) else t_obs + 1
+
+
+def test_a_chosen_skill_keeps_control_until_it_terminates():
+    tape = []
+    agent = make_agent([1, 0, 1], tape)
+    run_steps(agent, [0.0] * 5, tape)
+    assert tape == [("controller", 1), ("env", (11, 10)), ("env", (11, 10)), ("env", (11, 10)),
+                    ("controller", 1), ("env", (10, 10)),
+                    ("controller", 1), ("env", (11, 10))]
+    assert agent.running(0) == "opt1"
+    stats = agent.pop_extra_stats()
+    assert stats["options/choice_opt1"] == pytest.approx(2 / 3) and stats["options/length_opt1"] == 3
+
+
+def test_skill_transition_return_and_k_exact():
+    tape = []
+    agent = make_agent([1, 0, 1], tape)
+    run_steps(agent, [1.0, 2.0, 3.0, 5.0, 7.0], tape)
+    rb = agent.policy.replay
+    assert len(rb) == 2
+    assert rb.reward[0].item() == pytest.approx(1 + 0.9 * 2 + 0.81 * 3) and rb.k[0].item() == 3
+    assert rb.obs[0].tolist() == [0, 0] and rb.next_obs[0].tolist() == [3, 3] and rb.terminated[0].item() == 0
+    assert rb.reward[1].item() == 5.0 and rb.k[1].item() == 1 and rb.next_obs[1].tolist() == [4, 4]
+
+
+@pytest.mark.parametrize("kind", ["terminated", "truncated"])
+def test_skill_cut_by_the_episode_end(kind):
+    tape = []
+    agent = make_agent([1, 1], tape)
+    ends = {1} if kind == "terminated" else {}
+    truncs = {1} if kind == "truncated" else {}
+    run_steps(agent, [1.0, 2.0, 4.0], tape, ends=ends, truncs=truncs)
+    rb = agent.policy.replay
+    assert rb.k[0].item() == 2 and rb.reward[0].item() == pytest.approx(1 + 0.9 * 2)
+    assert rb.next_obs[0].tolist() == [2, 2]
+    assert rb.terminated[0].item() == (1.0 if kind == "terminated" else 0.0)  # truncation bootstraps
+    assert [e for e in tape if e[0] == "controller"] == [("controller", 1)] * 2  # a fresh choice after reset
+    assert agent.running(0) == "opt1"
+
+
+def test_smdp_target_uses_gamma_power_k():
+    net = MLP((2,), 2, hidden=(4,))
+    policy = DQNPolicy(net, lambda p: torch.optim.SGD(p, lr=0.1), ReplayBuffer(10, (2,)), gamma=0.9, double_dqn=False)
+    s2 = torch.tensor([[1.0, 2.0]])
+    best = policy.target(s2).max(dim=1).values
+    k = torch.tensor([3.0])
+    y = policy.td_target(torch.tensor([2.71]), s2, torch.tensor([0.0]), k)
+    assert torch.allclose(y, 2.71 + 0.9 ** 3 * best)
+    assert torch.allclose(policy.td_target(torch.tensor([2.71]), s2, torch.tensor([1.0]), k), torch.tensor([2.71]))
+
+
+def test_evaluation_streams_are_apart_from_training_streams():
+    tape = []
+    agent = make_agent([1, 1, 1], tape)
+    run_steps(agent, [0.0], tape)  # training: opt1 runs in stream 0
+    agent.eval()
+    agent.act_batch(np.zeros((1, 2), np.float32), [info()], streams=[0])
+    assert agent.running(0) == "opt1"
+    agent.reset_streams([0])
+    assert agent.running(0) is None
+    agent.train()
+    assert agent.running(0) == "opt1"  # the training option was not cut
+
+
+# -- multi-head student and distillation ------------------------------------------------------
+def test_added_head_leaves_old_heads_unchanged_with_a_frozen_trunk():
+    torch.manual_seed(0)
+    net = MultiHeadNet((2, 6, 6), [{"n_actions": 36}, {"n_actions": 9, "grid": [3, 3]}])
+    x = torch.rand(32, 2, 6, 6)
+    before = [net(x, h).detach().clone() for h in range(2)]
+    new = net.add_head(36)
+    opt = torch.optim.Adam(net.heads[new].parameters(), lr=1e-2)
+    for _ in range(20):
+        loss = net(x, new).pow(2).mean()
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    assert all(torch.equal(net(x, h), b) for h, b in enumerate(before))
+    opt = torch.optim.Adam(list(net.trunk.parameters()) + list(net.heads[new].parameters()), lr=1e-2)
+    for _ in range(20):
+        loss = net(x, new).pow(2).mean()
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    drift = (net(x, 0) - before[0]).abs().mean().item()
+    assert drift > 1e-4  # an unfrozen trunk moves the old heads (distill.py measures by how much)
+
+
+def test_multihead_spec_rebuilds_and_counts():
+    net = MultiHeadNet((2, 20, 20), [{"n_actions": 400, "grid": [20, 20]}] * 3, channels=[16, 32])
+    clone = MultiHeadNet(**net.spec())
+    clone.load_state_dict(net.state_dict())
+    x = torch.rand(4, 2, 20, 20)
+    assert torch.equal(clone(x, 2), net(x, 2))
+    assert count_parameters(net) == count_parameters(clone)
+    with pytest.raises(ValueError, match="cells"):
+        net.add_head(10, [3, 3])
+
+
+@pytest.mark.parametrize("loss", ["kl", "nll", "mse"])
+def test_student_reaches_the_teachers_greedy_actions(loss):
+    torch.manual_seed(0)
+    teachers = [torch.nn.Linear(16, 4), torch.nn.Linear(16, 6)]
+    states = [torch.rand(3000, 1, 4, 4), torch.rand(3000, 1, 4, 4)]
+    targets = [t(s.flatten(1)).detach() * 10 for t, s in zip(teachers, states)]
+    student = MultiHeadNet((1, 4, 4), [{"n_actions": 4}, {"n_actions": 6}], kind="mlp", hidden=[64])
+    opt = torch.optim.Adam(student.parameters(), lr=3e-3)
+    for step in range(3000):
+        j = step % 2
+        idx = torch.randint(0, 2500, (128,))
+        loss_value = distillation_loss(student(states[j][idx], j), targets[j][idx], loss, 0.01)
+        opt.zero_grad()
+        loss_value.backward()
+        opt.step()
+    for j in range(2):
+        assert agreement(student(states[j][2500:], j), targets[j][2500:]) >= 0.95
+
+
+def test_distillation_losses_are_zero_at_the_teacher():
+    q = torch.tensor([[1.0, 3.0, 2.0]])
+    assert distillation_loss(q, q, "mse").item() == 0
+    assert distillation_loss(q * 100, q, "kl", tau=0.01).item() == pytest.approx(0, abs=1e-5)
+    with pytest.raises(ValueError, match="distill.loss"):
+        distillation_loss(q, q, "l1")

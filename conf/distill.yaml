@@ -15,7 +15,7 @@ progress: null       # null: a progress bar only when stderr is a terminal
 
 network:
   kind: fully_conv   # fully_conv: a 1x1 conv head per skill (grid teachers) | mlp: a linear head
-  channels: [16, 32]
+  channels: [16, 30]  # with three heads: 0.32 of three FullyConv [16, 32] teachers' parameters
   kernels: [5, 3]
   hidden: [256]
   input_scale: 1.0

@@ -35,3 +35,27 @@ def tiny_run(tmp_path) -> Path:
     run = tmp_path / "run"
     run_entry("train.py", *TINY, "eval.every_episodes=4", "eval.episodes=2", f"hydra.run.dir={run}")
     return run
+
+
+# Tiny skill runs for the hierarchical agent: 2 short episodes each (50 agent steps), so that
+# learning starts and a checkpoint exists; they are loaded as skills, not judged.
+SKILL_TINY = ["train.episodes=2", "env.game_steps_per_episode=400", "agent.learning_starts=40",
+              "agent.batch_size=16", "agent.replay_capacity=500", "train.progress=false", "eval.every_episodes=0"]
+
+
+@pytest.fixture(scope="session")
+def skill_runs(tmp_path_factory) -> dict[str, Path]:
+    """Tiny ``experiment=skill_beacon`` and ``skill_roaches`` runs and a student distilled from them."""
+    root = tmp_path_factory.mktemp("skills")
+    runs = {}
+    for name in ("beacon", "roaches"):
+        runs[name] = root / name
+        run_entry("train.py", f"experiment=skill_{name}", *SKILL_TINY, f"hydra.run.dir={runs[name]}")
+    runs["student"] = root / "student"
+    run_entry("distill.py", f"skills=[{runs['beacon']},{runs['roaches']}]", *DISTILL_TINY,
+              f"hydra.run.dir={runs['student']}")
+    return runs
+
+
+DISTILL_TINY = ["distill.states_per_teacher=200", "distill.agreement_states=100", "distill.steps=40",
+                "distill.test_episodes=1", "progress=false"]

@@ -34,7 +34,7 @@ MINIGAME = ["env=move2beacon", "action_space=compass", "reward=diff", "network=s
 PARTNERS = {
     "env": {o: ["action_space=compass", "reward=diff", "network=small_conv"]
             for o in ("move2beacon", "collect_mineral_shards", "defeat_roaches", "complex_domain")},
-    "agent": {"compass": ["env=move2beacon"], "grid": ["env=move2beacon"],
+    "agent": {"compass": ["env=move2beacon"], "report_compass": ["env=move2beacon"], "grid": ["env=move2beacon"],
               "hdrln": ["env=complex_domain", "agent.skills.kind=scripted"]},
     "action_space": {o: MINIGAME[:1] + MINIGAME[2:] for o in ("compass", "grid", "grid20", "screen", "targets")},
     "reward": {o: MINIGAME[:2] + MINIGAME[3:] for o in ("sparse", "distance", "diff")},
@@ -57,8 +57,12 @@ def test_compose_and_instantiate_each_option(group, option):
 
 
 @pytest.mark.parametrize("name", sorted(p.stem for p in (CONF / "experiment").glob("*.yaml")))
-def test_experiment_files_compose_and_build(name):
-    cfg = compose_train(f"experiment={name}", "agent.replay_capacity=1000")  # report replays need GBs
+def test_experiment_files_compose_and_build(name, request):
+    extra = []
+    if name in ("hdrln_array", "hdrln_distilled"):  # their skill runs come from benchmarks/hierarchy.py
+        runs = request.getfixturevalue("skill_runs")
+        extra = [f"agent.skills.runs=[{runs['beacon']},{runs['roaches']}]", f"agent.skills.student={runs['student']}"]
+    cfg = compose_train(f"experiment={name}", "agent.replay_capacity=1000", *extra)  # report replays need GBs
     validate_train(cfg)
     env = build_env(cfg)
     build_agent(cfg, env, torch.device("cpu"))

@@ -95,7 +95,8 @@ class HDRLNAgent:
         return self.controller.pop_stats()
 
     def get_state(self, with_replay: bool = False) -> dict:
-        return {"controller": self.controller.get_state(with_replay), "options": self.option_names}
+        return {"steps": self.steps, "episodes": self.episodes, "options": self.option_names,
+                "controller": self.controller.get_state(with_replay)}
 
     def set_state(self, state: dict) -> None:
         if state.get("options", self.option_names) != self.option_names:

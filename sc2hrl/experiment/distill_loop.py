@@ -116,7 +116,7 @@ def train_student(student: MultiHeadNet, teachers: list[Teacher], heads: list[in
         loss.backward()
         opt.step()
         if step % 50 == 0:
-            tb.add_scalar(f"distill/loss_head{heads[j]}", float(loss), step)
+            tb.add_scalar(f"distill/loss_head{heads[j]}", loss.item(), step)
         progress.update(1)
     student.eval()
 

@@ -1,0 +1,66 @@
+"""Smoke tests of the hierarchical path: train.py agent=hdrln (DSN array, distilled) and distill.py."""
+
+import csv
+
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+from sc2hrl.experiment import checkpoint as ckpt
+from tests.conftest import DISTILL_TINY, run_entry
+
+HDRLN_TINY = ["agent=hdrln", "env=complex_domain", "env.observation.height=32", "env.observation.width=32",
+              "env.game_steps_per_episode=480", "train.episodes=3", "agent.learning_starts=30",
+              "agent.batch_size=16", "agent.replay_capacity=500", "train.progress=false"]
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_train_hdrln_with_a_dsn_array_then_evaluate(skill_runs, tmp_path):
+    run = tmp_path / "hdrln"
+    run_entry("train.py", *HDRLN_TINY, f"agent.skills.runs=[{skill_runs['beacon']},{skill_runs['roaches']}]",
+              f"hydra.run.dir={run}")
+    state = ckpt.load(run / "checkpoints" / "latest.pt")["agent"]
+    assert state["options"] == ["move_up", "move_right", "move_down", "move_left", "beacon", "enemies"]
+    assert state["controller"]["policy"]["updates"] > 0 and state["controller"]["episodes"] == 3
+    events = EventAccumulator(str(run / "tb"))
+    events.Reload()
+    tags = set(events.Tags()["scalars"])
+    assert {"options/choice_beacon", "options/choice_move_up", "episode/score"} <= tags
+    assert any(t.startswith("options/length_") for t in tags)
+    proc = run_entry("evaluate.py", f"run={run}", "episodes=2", "num_envs=2", f"hydra.run.dir={tmp_path / 'eval'}")
+    assert len(rows(run / "results" / "evaluations.csv")) == 2 and "latest.pt" in proc.stdout
+
+
+def test_train_hdrln_with_the_distilled_network(skill_runs, tmp_path):
+    run = tmp_path / "distilled"
+    run_entry("train.py", *HDRLN_TINY, "agent.skills.kind=distilled", f"agent.skills.student={skill_runs['student']}",
+              "agent.primitives.directions=0", f"hydra.run.dir={run}")
+    state = ckpt.load(run / "checkpoints" / "latest.pt")["agent"]
+    assert state["options"] == ["beacon_head0", "enemies_head1"]
+    assert state["controller"]["policy"]["updates"] > 0
+
+
+def test_distill_writes_a_student_and_grows_it(skill_runs, tmp_path):
+    student = skill_runs["student"]
+    assert (student / "checkpoints" / "student.pt").is_file() and (student / ".hydra" / "config.yaml").is_file()
+    table = rows(student / "results" / "distill.csv")
+    assert [r["map"] for r in table] == ["MoveToBeacon", "DefeatRoaches"]
+    assert list((student / "tb").glob("events.out.tfevents.*"))
+    assert "| 1 | DefeatRoaches |" in (student / "results" / "distill.md").read_text()
+    grown = tmp_path / "grown"
+    run_entry("distill.py", f"student={student}", f"skills=[{skill_runs['beacon']}]", "distill.freeze_trunk=true",
+              *DISTILL_TINY, f"hydra.run.dir={grown}")
+    after = rows(grown / "results" / "distill.csv")
+    assert [r["new"] for r in after] == ["False", "False", "True"]
+    for r in after[:2]:  # a frozen trunk and untouched heads: exactly the same greedy actions as before
+        assert r["agreement"] == r["agreement_before"]
+
+
+def test_hdrln_errors_are_one_line(tmp_path):
+    proc = run_entry("train.py", *HDRLN_TINY, "agent.skills.runs=[does/not/exist]", f"hydra.run.dir={tmp_path / 'r'}",
+                     check=False)
+    assert proc.returncode == 2 and proc.stderr.strip().startswith("error: run:")
+    proc = run_entry("distill.py", "skills=[does/not/exist]", f"hydra.run.dir={tmp_path / 'd'}", check=False)
+    assert proc.returncode == 2 and proc.stderr.strip().startswith("error: run:")

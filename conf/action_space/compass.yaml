@@ -4,3 +4,4 @@ _target_: sc2hrl.envs.action_spaces.compass
 _partial_: true
 length: 8              # pixels (8 px = 3 world units at screen 64)
 function: Move_screen
+directions: 4          # 4 (the report's) or 8 (adds the diagonals, same length)

@@ -1,28 +1,54 @@
 # @package _global_
-# The report's compass agent: DQN over 4 compass moves with the `diff` reward and a small conv
-# net, uint8 replay; hyperparameters of its MoveToBeacon run (FACTS section 1 appendix: batch 32,
-# lr 2e-4, eps 0.95 -> 0.05 over 80000 steps). Its replay of 1e6 screens needs 8 GB, so the
-# preset keeps 1e5 (experiment=report_compass_m2b restores 1e6).
+# A compass agent that learns MoveToBeacon in a few minutes on 2 CPU cores (docs/minigames.md,
+# "Learning check"). `agent=report_compass` is the 2019 report's preset (single player_relative
+# layer, SmallConv, weight-1 `diff`, eps decay 80000), which barely learns in that budget.
 #   python train.py agent=compass env=move2beacon
+# What makes it learn:
+# - an egocentric observation (sc2hrl.envs.observations.Egocentric): the army is always the
+#   centre cell, so a unit's cell IS its offset from the army and Q(s, a) is almost linear in it;
+# - 8 compass directions (diagonals of the same length): the straight path instead of a
+#   Manhattan one (scripted expert 21-22 beacons with 4, 24-27 with 8);
+# - `diff` shaping weight 20 (at weight 1 it is at most 0.042 per step) with gamma 0.5 (the
+#   shaped reward is almost immediate), a fast epsilon decay, an MLP.
 # Needs train.yaml to list `agent` after network/optim/action_space/reward (Hydra applies a
 # group file's `override` only to groups listed before it).
 defaults:
   - dqn@agent
   - override /action_space: compass
   - override /reward: diff
-  - override /network: small_conv
+  - override /network: mlp
   - _self_
 
+env:
+  observation:
+    _target_: sc2hrl.envs.observations.Egocentric
+    height: 21              # 21 x 29 cells of 4 x 4 px over twice the playable area
+    width: 29
+    channels: [self, neutral, enemy]
+    span: 2.0
+action_space:
+  directions: 8
+reward:
+  weight: 20.0
+network:
+  hidden: [256, 256]
 agent:
-  batch_size: 32
+  gamma: 0.5
+  batch_size: 64
   eps_start: 0.95
   eps_end: 0.05
-  eps_decay: 80000
-  target_update_period: 5
-  target_update_unit: episodes
-  replay_capacity: 100000
-  replay_dtype: uint8       # screens are small integers: 4x less memory than float32
+  eps_decay: 2000
+  learning_starts: 500
+  train_frequency: 2
+  target_update_period: 250
+  target_update_unit: steps
+  replay_capacity: 50000
+  replay_dtype: uint8
   replay_frames: true       # each screen stored once: ~1 frame per transition instead of 2
-  learning_starts: 1000
 optim:
-  lr: 2.0e-4
+  lr: 1.0e-3
+train:
+  episodes: 60              # 14400 steps, about 2 min on 2 cores; ~24 beacons per episode from the 30th
+eval:
+  every_episodes: 20        # greedy test episodes on schedule (results/train_evaluations.csv, best.pt)
+  episodes: 10

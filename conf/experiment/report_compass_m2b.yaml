@@ -6,7 +6,7 @@
 #   python train.py experiment=report_compass_m2b
 defaults:
   - override /env: move2beacon
-  - override /agent: compass
+  - override /agent: report_compass   # the report's preset (agent=compass is our learning one)
 agent:
   batch_size: 32
   eps_start: 0.95

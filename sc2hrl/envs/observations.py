@@ -14,6 +14,9 @@ Observation parts turn one pysc2 observation into a ``uint8`` array ``(C, H, W)`
 - :class:`UnitChannels`: one-hot ``player_relative`` (self, ally, neutral, enemy), ``selected``
   and the HP ratio quantised to ``0..hp_levels``; all values stay small so that no channel
   dominates the raw float input of the networks.
+- :class:`Egocentric`: 0/1 channels (self, neutral, enemy, ... ) in a window centred on the army,
+  ``span`` times the playable area, so that the army is always at the centre pixel and a unit's
+  pixel encodes its offset from the army (what a compass move has to act on).
 """
 
 from __future__ import annotations
@@ -174,6 +177,78 @@ class UnitChannels(Observation):
         hot = [(pr == k) for k in (SELF, ALLY, NEUTRAL, ENEMY)]
         hp = np.rint(np.clip(screen[HP_RATIO], 0, 255) * self.hp_levels / 255.0)
         return np.stack([*hot, screen[SELECTED] > 0, hp]).astype(np.uint8)
+
+
+class Egocentric(Observation):
+    """0/1 channels of the units around the army, in a window centred on the army's centre.
+
+    The window is ``span`` times the playable rectangle (2: every playable pixel stays inside it
+    wherever the army stands), divided into ``height x width`` cells; a screen pixel whose centre
+    is ``(dx, dy)`` pixels from the army's centre lands in cell
+    ``(floor(dy / cell_h + height / 2), floor(dx / cell_w + width / 2))``, so with odd sizes the
+    army's centre is always the centre cell and offsets are kept up to the cell size
+    (``cell_h = span * 42 / height`` px at S 64; the defaults 21 x 29 give 4 x 4 px cells). A cell
+    is 1 when any pixel of its kind falls in it. Channels, in the given order: ``self``, ``ally``,
+    ``neutral``, ``enemy``, ``selected``, ``playable`` (the playable pixels: where the walls
+    are) and ``hp`` (the highest HP ratio in the cell as ``round(ratio * hp_levels)``, as in
+    :class:`UnitChannels`). Without an own unit on screen the window is centred on the playable
+    area's centre.
+
+    Q(s, a) of a compass move is then almost a linear function of where the target's pixel is in
+    this frame, whereas on the absolute screen a net must learn "beacon minus marine".
+    """
+
+    CHANNELS = ("self", "ally", "neutral", "enemy", "selected", "playable", "hp")
+
+    def __init__(self, height: int = 21, width: int = 29, channels=("self", "neutral", "enemy"),
+                 span: float = 2.0, hp_levels: int = 4):
+        super().__init__(height, width)
+        channels = tuple(str(c) for c in channels)
+        unknown = [c for c in channels if c not in self.CHANNELS]
+        if unknown or not channels:
+            raise ValueError(f"observation.channels: unknown {unknown or channels}, choose from {self.CHANNELS}")
+        if span <= 0:
+            raise ValueError(f"observation.span must be > 0, got {span}")
+        if hp_levels < 1:
+            raise ValueError(f"observation.hp_levels must be >= 1, got {hp_levels}")
+        self.kinds, self.span, self.hp_levels = channels, float(span), int(hp_levels)
+        self.channels = len(channels)
+
+    @property
+    def high(self) -> int:
+        return self.hp_levels if "hp" in self.kinds else 1
+
+    def _layer(self, screen: np.ndarray, kind: str) -> np.ndarray:
+        """(S, S) uint8 values of one channel (0/1, or the HP level)."""
+        pr = screen[PLAYER_RELATIVE]
+        if kind == "selected":
+            return (screen[SELECTED] > 0).astype(np.uint8)
+        if kind == "playable":
+            layer = np.zeros(pr.shape, np.uint8)
+            self.geometry.crop(layer)[...] = 1
+            return layer
+        if kind == "hp":
+            return np.rint(np.clip(screen[HP_RATIO], 0, 255) * self.hp_levels / 255.0).astype(np.uint8)
+        return (pr == {"self": SELF, "ally": ALLY, "neutral": NEUTRAL, "enemy": ENEMY}[kind]).astype(np.uint8)
+
+    def __call__(self, obs) -> np.ndarray:
+        screen = np.asarray(obs["feature_screen"])
+        h, w = self.geometry.shape
+        x_min, y_min, _, _ = self.geometry.pixel_box
+        centre = army_position(screen)
+        cx, cy = (x_min + w / 2, y_min + h / 2) if centre is None else centre
+        cell_w, cell_h = self.span * w / self.width, self.span * h / self.height
+        out = np.zeros((self.channels, self.height, self.width), np.uint8)
+        for c, kind in enumerate(self.kinds):
+            layer = self.geometry.crop(self._layer(screen, kind))
+            ys, xs = np.nonzero(layer)
+            if not len(xs):
+                continue
+            cols = np.floor((xs + 0.5 + x_min - cx) / cell_w + self.width / 2).astype(np.int64)
+            rows = np.floor((ys + 0.5 + y_min - cy) / cell_h + self.height / 2).astype(np.int64)
+            keep = (rows >= 0) & (rows < self.height) & (cols >= 0) & (cols < self.width)
+            np.maximum.at(out[c], (rows[keep], cols[keep]), layer[ys[keep], xs[keep]])
+        return out
 
 
 # -- positions read from the feature screen (for rewards, experts and compass moves) ------------

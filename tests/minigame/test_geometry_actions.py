@@ -102,3 +102,75 @@ def test_targets_on_a_hand_made_screen():
     assert tuple(ob.target_nearest_other(screen, army)) == (5.5, 30.5)
     assert ob.target_nearest_neutral(np.zeros_like(screen), None) is None
     assert ob.target_nearest_other(screen, None) is not None  # no army: nearest to the centroid
+
+
+def test_compass_with_8_directions_adds_diagonals_of_the_same_length():
+    c = CompassActions(8.0, directions=8).bind(ob.ScreenGeometry(64))
+    assert c.n == 8
+    four = CompassActions(8.0).bind(ob.ScreenGeometry(64))
+    assert [c.target(a, (30.5, 20.5)) for a in range(4)] == [four.target(a, (30.5, 20.5)) for a in range(4)]
+    # diagonals: 8 / sqrt(2) = 5.66 px along each axis
+    assert [c.target(a, (30.5, 20.5)) for a in range(4, 8)] == [(36, 14), (36, 26), (24, 26), (24, 14)]
+    for dx, dy in c.directions:
+        assert np.hypot(dx, dy) == pytest.approx(1.0)
+    goals = [(30, 0), (50, 20), (30, 40), (0, 20), (50, 0), (50, 40), (10, 40), (10, 0)]
+    assert [c.action_for((30, 20), g) for g in goals] == list(range(8))
+    assert [c.action_for((30, 20), g) for g in ((35, 1), (40, 1), (31, 40))] == [0, 4, 2]  # within 22.5 degrees
+    assert [four.action_for((30, 20), g) for g in goals[4:]] == [0, 1, 2, 0]  # ties: the first
+    with pytest.raises(ValueError, match="directions"):
+        CompassActions(8.0, directions=6)
+
+
+def _screen_with(self_xy, neutral_xy=None):
+    screen = np.zeros((27, 64, 64), np.int32)
+    x, y = self_xy
+    screen[ob.PLAYER_RELATIVE, y:y + 2, x:x + 2] = ob.SELF  # a 2 x 2 marine: centre (x + 1, y + 1)
+    if neutral_xy is not None:
+        screen[ob.PLAYER_RELATIVE, neutral_xy[1], neutral_xy[0]] = ob.NEUTRAL
+    return screen
+
+
+@pytest.mark.parametrize("self_xy", [(3, 3), (59, 43), (30, 20), (4, 40)])
+def test_egocentric_puts_the_army_at_the_centre_cell(self_xy):
+    ego = ob.Egocentric(21, 29).bind(ob.ScreenGeometry(64))
+    obs = ego({"feature_screen": _screen_with(self_xy)})
+    assert obs.shape == (3, 21, 29) and obs.dtype == np.uint8 and ego.space.contains(obs)
+    assert obs[0, 10, 14] == 1 and obs[0].sum() <= 4  # self, centred; 2 x 2 px within 4 x 4 px cells
+    assert obs[1:].sum() == 0
+
+
+@pytest.mark.parametrize("offset", [(0, 0), (8, 0), (-8, 4), (20, -12), (-40, 30), (56, -40)])
+def test_egocentric_keeps_the_targets_offset_up_to_the_cell(offset):
+    ego = ob.Egocentric(21, 29, channels=["neutral", "self"]).bind(ob.ScreenGeometry(64))
+    cell_w, cell_h = 2 * 58 / 29, 2 * 42 / 21  # 4 x 4 px
+    for army in ((30, 20), (10, 30), (50, 8)):
+        beacon = (army[0] + 1 + offset[0], army[1] + 1 + offset[1])  # pixel at that offset from the centre
+        if not ob.ScreenGeometry(64).contains(*beacon):
+            continue
+        obs = ego({"feature_screen": _screen_with(army, beacon)})
+        (row,), (col,) = np.nonzero(obs[0])
+        assert (col, row) == (int(np.floor((offset[0] + 0.5) / cell_w + 14.5)),
+                              int(np.floor((offset[1] + 0.5) / cell_h + 10.5)))
+
+
+def test_egocentric_window_holds_every_playable_pixel_and_marks_walls():
+    g = ob.ScreenGeometry(64)
+    ego = ob.Egocentric(21, 29, channels=["playable"]).bind(g)
+    for army in ((3, 3), (59, 43), (3, 43), (59, 3)):
+        obs = ego({"feature_screen": _screen_with(army)})
+        assert obs[0].sum() >= (42 // 4) * (58 // 4)  # the whole playable area stays in the window
+    centre = ego({"feature_screen": _screen_with((30, 22))})[0]
+    assert not centre[10].all() and centre[10, 14] == 1  # walls left and right of the centre
+    with pytest.raises(ValueError, match="channels"):
+        ob.Egocentric(channels=["walls"])
+    empty = ob.Egocentric().bind(g)({"feature_screen": np.zeros((27, 64, 64), np.int32)})
+    assert empty.sum() == 0  # no army: centred on the playable area, nothing to show
+
+
+def test_egocentric_hp_channel_keeps_the_highest_level():
+    screen = _screen_with((30, 20), (40, 20))
+    screen[ob.HP_RATIO, 20, 40] = 255
+    screen[ob.HP_RATIO, 20, 41] = 128  # same 4 x 4 px cell
+    ego = ob.Egocentric(channels=["neutral", "hp"], hp_levels=4).bind(ob.ScreenGeometry(64))
+    obs = ego({"feature_screen": screen})
+    assert obs[1].max() == 4 and ego.space.high.max() == 4 and ego.space.contains(obs)

@@ -18,6 +18,7 @@ ENVS = ["move2beacon", "collect_mineral_shards", "defeat_roaches", "complex_doma
 @pytest.mark.parametrize("env", ENVS)
 @pytest.mark.parametrize("overrides", [
     ["agent=compass"],
+    ["agent=report_compass"],
     ["agent=grid"],
     ["agent=grid", "action_space=grid20", "action_space.function=Attack_screen", "reward=sparse"],
     ["agent=grid", "action_space=screen", "network.grid=[42,58]", "env.observation.height=42",
@@ -37,10 +38,16 @@ def test_every_minigame_option_composes_and_builds(compose_train, env, overrides
 
 
 def test_agent_presets_carry_the_reports_hyperparameters(compose_train):
-    c = compose_train("agent=compass", "env=move2beacon")
+    c = compose_train("agent=report_compass", "env=move2beacon")
     assert (c.agent.batch_size, c.optim.lr, c.agent.eps_end, c.agent.eps_decay) == (32, 2e-4, 0.05, 80000)
     assert (c.action_space._target_.rsplit(".", 1)[1], c.reward._target_.rsplit(".", 1)[1]) == ("compass", "diff")
-    assert c.agent.replay_dtype == "uint8"
+    assert (c.action_space.directions, c.reward.weight, c.network._target_) == (4, 1.0, "sc2hrl.networks.small_conv.SmallConv")
+    assert c.env.observation._target_.endswith("UnitLayer") and c.agent.replay_dtype == "uint8"
+    r = compose_train("experiment=report_compass_m2b")
+    assert (r.agent.replay_capacity, r.agent.gamma, r.action_space.directions) == (1000000, 0.99, 4)
+    assert r.env.observation._target_.endswith("UnitLayer") and r.network._target_.endswith("SmallConv")
+    n = compose_train("agent=compass", "env=move2beacon")  # ours: egocentric, 8 directions, MLP
+    assert n.env.observation._target_.endswith("Egocentric") and n.action_space.directions == 8
     g = compose_train("agent=grid", "env=move2beacon", "action_space=grid20")
     assert OmegaConf.to_container(g.network, resolve=True)["grid"] == [20, 20]
     assert (g.optim.lr, g.reward._target_.rsplit(".", 1)[1]) == (1e-4, "distance")
@@ -108,5 +115,7 @@ def test_minigame_experiment_files_compose_and_build(compose_train, name):
     small = compose_train(f"experiment={name}", "agent.replay_capacity=256")  # the report's replays are GBs
     env = build_env(small)
     build_agent(small, env, torch.device("cpu"))
-    assert env.action_space.n == {"compass": 4}.get(small.action_space._target_.rsplit(".", 1)[1],
-                                                    small.action_space.get("rows", 0) * small.action_space.get("cols", 0))
+    kind = small.action_space._target_.rsplit(".", 1)[1]
+    n = small.action_space.get("directions", 4) if kind == "compass" else \
+        small.action_space.get("rows", 0) * small.action_space.get("cols", 0)
+    assert env.action_space.n == n

@@ -10,7 +10,7 @@ from gymnasium.utils.env_checker import check_env
 from sc2hrl.agents import minigame_experts as experts
 from sc2hrl.envs.action_spaces import CompassActions, GridActions, ScreenActions
 from sc2hrl.envs.minigame import MAP_IDS, make_minigame
-from sc2hrl.envs.observations import UnitChannels
+from sc2hrl.envs.observations import Egocentric, UnitChannels
 
 SPEED_PX = 2.25 / 16 * 8 * 64 / 24  # marine speed per agent step at step_mul 8, screen 64: 3 px
 
@@ -25,6 +25,19 @@ def test_registered_ids_pass_check_env(env_id):
 
 def test_multi_channel_observation_passes_check_env():
     check_env(make_minigame("ComplexDomain", observation=UnitChannels(32, 32)), skip_render_check=True)
+
+
+def test_egocentric_observation_passes_check_env_and_follows_the_marine():
+    env = make_minigame("MoveToBeacon", observation=Egocentric(21, 29), action_space=CompassActions(8.0, directions=8))
+    check_env(env, skip_render_check=True)
+    obs, info = env.reset(seed=4)
+    expert = experts.MoveToBeaconExpert()
+    for _ in range(30):
+        assert obs[0, 10, 14] == 1  # the marine: always the centre cell
+        (rows, cols) = np.nonzero(obs[1])  # the beacon, at its offset from the marine (4 x 4 px cells)
+        dx, dy = np.subtract(info["target_xy"], info["army_xy"])
+        assert abs(cols.mean() - 14.5 - dx / 4) <= 1.5 and abs(rows.mean() - 10.5 - dy / 4) <= 1.5
+        obs, _, _, _, info = env.step(expert(obs, info))
 
 
 def test_first_action_when_unselected_is_valid():
@@ -83,6 +96,7 @@ def test_score_is_reported_apart_from_the_shaped_reward():
 
 @pytest.mark.parametrize("map_name,space,expert,minimum", [
     ("MoveToBeacon", CompassActions(8.0), experts.MoveToBeaconExpert(), 15),
+    ("MoveToBeacon", CompassActions(8.0, directions=8), experts.MoveToBeaconExpert(), 22),  # measured 24
     ("MoveToBeacon", GridActions(20, 20), experts.MoveToBeaconExpert(), 20),
     ("CollectMineralShards", GridActions(20, 20), experts.NearestShardExpert(), 50),
     ("DefeatRoaches", GridActions(20, 20, "Attack_screen"), experts.FocusFireExpert(), 20),

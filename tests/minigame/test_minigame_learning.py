@@ -1,4 +1,9 @@
-"""Opt-in learning check (about 70-100 s on 2 cores): SC2HRL_LEARNING_TESTS=1 python -m pytest tests/minigame."""
+"""Learning checks of the compass agent on MoveToBeacon (seed 0, embedded engine).
+
+The short one (8 training episodes, about 20-40 s on 2 cores) always runs; the full one (30
+episodes and 20 greedy test episodes, about 80 s) is opt-in:
+SC2HRL_LEARNING_TESTS=1 python -m pytest tests/minigame/test_minigame_learning.py
+"""
 
 from __future__ import annotations
 
@@ -7,16 +12,26 @@ import os
 
 import pytest
 
-pytestmark = [pytest.mark.slow,
-              pytest.mark.skipif(os.environ.get("SC2HRL_LEARNING_TESTS") != "1",
-                                 reason="learning check: set SC2HRL_LEARNING_TESTS=1 (about 90 s)")]
-
-RANDOM_COMPASS_M2B = 0.15  # mean beacons of uniform random compass actions, 20 episodes, same seeds
+# mean beacons per episode of uniform random compass actions on seeds 20000-20099 (docs/minigames.md)
+RANDOM_COMPASS_M2B = 0.37
 
 
-def test_compass_agent_beats_random_on_move_to_beacon(run_train, tmp_path):
+@pytest.mark.slow
+def test_compass_preset_beats_random_within_8_episodes(run_train, tmp_path):
     run = tmp_path / "run"
-    run_train("experiment=best_compass_m2b", "train.progress=false", f"hydra.run.dir={run}", timeout=300)
+    run_train("agent=compass", "env=move2beacon", "train.episodes=8", "eval.every_episodes=0",
+              "train.progress=false", f"hydra.run.dir={run}", timeout=180)
+    scores = [float(r["score"]) for r in csv.DictReader(open(run / "results" / "episodes.csv"))]
+    # measured 8, 6, 15, 14 in episodes 5-8 (epsilon still 0.4-0.6); random: 0.37
+    assert sum(scores[-4:]) / 4 >= 10 * RANDOM_COMPASS_M2B, scores
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(os.environ.get("SC2HRL_LEARNING_TESTS") != "1",
+                    reason="learning check: set SC2HRL_LEARNING_TESTS=1 (about 80 s)")
+def test_compass_agent_nears_the_expert_on_move_to_beacon(run_train, tmp_path):
+    run = tmp_path / "run"
+    run_train("experiment=best_compass_m2b", "train.progress=false", f"hydra.run.dir={run}", timeout=400)
     rows = list(csv.DictReader(open(run / "results" / "train_evaluations.csv")))
     greedy = float(rows[-1]["mean_score"])  # 20 greedy test episodes after 30 training episodes
-    assert greedy >= 1.0 > 5 * RANDOM_COMPASS_M2B, greedy  # measured 3.2 with seed 0
+    assert greedy >= 18.0 > 40 * RANDOM_COMPASS_M2B, greedy  # the 8-direction expert: 24.9

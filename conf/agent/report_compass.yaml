@@ -1,0 +1,28 @@
+# @package _global_
+# The report's compass agent: DQN over 4 compass moves with the `diff` reward and a small conv
+# net, uint8 replay; hyperparameters of its MoveToBeacon run (FACTS section 1 appendix: batch 32,
+# lr 2e-4, eps 0.95 -> 0.05 over 80000 steps). Its replay of 1e6 screens needs 8 GB, so the
+# preset keeps 1e5 (experiment=report_compass_m2b restores 1e6).
+#   python train.py agent=report_compass env=move2beacon   (experiment=report_compass_m2b: the full run)
+# Needs train.yaml to list `agent` after network/optim/action_space/reward (Hydra applies a
+# group file's `override` only to groups listed before it).
+defaults:
+  - dqn@agent
+  - override /action_space: compass
+  - override /reward: diff
+  - override /network: small_conv
+  - _self_
+
+agent:
+  batch_size: 32
+  eps_start: 0.95
+  eps_end: 0.05
+  eps_decay: 80000
+  target_update_period: 5
+  target_update_unit: episodes
+  replay_capacity: 100000
+  replay_dtype: uint8       # screens are small integers: 4x less memory than float32
+  replay_frames: true       # each screen stored once: ~1 frame per transition instead of 2
+  learning_starts: 1000
+optim:
+  lr: 2.0e-4

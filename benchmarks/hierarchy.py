@@ -81,6 +81,28 @@ def distill(retrain: bool) -> str:
     return (student / "results" / "distill.md").read_text()
 
 
+def growth(retrain: bool) -> str:
+    """Distil beacon + shards, then add the roach skill with a frozen and with a free trunk;
+    returns the Markdown of ``distill_growth.md`` (old heads before and after)."""
+    base = RUNS / "student_2"
+    if retrain or not (base / "checkpoints" / "student.pt").exists():
+        shutil.rmtree(base, ignore_errors=True)
+        run("distill.py", f"skills=[{RUNS / SKILLS[0]},{RUNS / SKILLS[1]}]", "progress=false", f"hydra.run.dir={base}")
+    parts = ["# Growing a distilled student by one skill\n",
+             "`python benchmarks/hierarchy.py --growth`: `distill.py skills=[skill_beacon,skill_shards]`, then "
+             "`distill.py student=<it> skills=[skill_roaches]` with `distill.freeze_trunk=true` and `false`. "
+             "'before growing': the old heads measured in the same run before the new training, on the same "
+             "held-out states and test seeds.\n"]
+    for frozen in ("true", "false"):
+        grown = RUNS / f"student_grown_frozen_{frozen}"
+        shutil.rmtree(grown, ignore_errors=True)
+        run("distill.py", f"student={base}", f"skills=[{RUNS / SKILLS[2]}]", f"distill.freeze_trunk={frozen}",
+            "progress=false", f"hydra.run.dir={grown}")
+        table = (grown / "results" / "distill.md").read_text().split("\n", 1)[-1]
+        parts.append(f"## freeze_trunk={frozen}\n{table}")
+    return "\n".join(parts)
+
+
 def hierarchy(kinds: list[str], seeds: list[int], max_steps: int, episodes: int) -> dict:
     out: dict[str, list] = {kind: [] for kind in kinds}
     for seed in seeds:  # kinds alternate within each seed, so machine load drifts hit all alike
@@ -133,7 +155,14 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=50, help="greedy test episodes per run and per skill")
     parser.add_argument("--only", default="flat,array,distilled,scripted")
     parser.add_argument("--retrain-skills", action="store_true")
+    parser.add_argument("--growth", action="store_true",
+                        help="only the growth experiment (needs the skills): writes distill_growth.md")
     args = parser.parse_args()
+    if args.growth:
+        text = growth(args.retrain_skills)
+        (OUT / "distill_growth.md").write_text(text)
+        print(text)
+        return
     seeds, kinds = [int(s) for s in args.seeds.split(",")], args.only.split(",")
     t0 = time.perf_counter()
     skill_results = skills(args.episodes, args.retrain_skills)

@@ -35,3 +35,5 @@ agent:
     function: Attack_screen
 optim:
   lr: 5.0e-4
+env:
+  info_screen: true     # the skills read the raw feature screen from each step's info

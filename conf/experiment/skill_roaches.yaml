@@ -1,7 +1,8 @@
 # @package _global_
 # A skill for the hierarchical agent: DefeatRoaches with the skill observation (own units and the
 # enemies only, 20 x 20), FullyConv Q map over a 20 x 20 grid of Attack_screen, the game's reward
-# (+10 per roach, -1 per marine).
+# (+10 per roach, -1 per marine); 250 episodes: about 10k env steps like the other skills, since
+# the squad often dies within 50 steps.
 #   python train.py experiment=skill_roaches
 defaults:
   - override /env: defeat_roaches
@@ -28,9 +29,9 @@ agent:
 optim:
   lr: 1.0e-3
 train:
-  episodes: 40
-  model_save_period: 10
+  episodes: 250
+  model_save_period: 50
 eval:
-  every_episodes: 10
+  every_episodes: 50
   episodes: 10
   num_envs: 4

@@ -47,12 +47,14 @@ class MinigameEnv(gym.Env):
         target: how ``info["target_xy"]`` is found (a key of ``observations.TARGETS``).
         select_step_mul: game loops spent on the ``select_army`` that precedes an action whose
             function is not available (the selection is part of the same agent step).
+        info_screen: put a copy of the raw feature screen in every ``info["screen"]`` (the
+            hierarchical agent's skills compute their own observations from it).
 
     ``info`` of every step: ``score`` (the game's reward this step), ``army_xy`` and
     ``target_xy`` (continuous screen pixels or None), ``distance`` (pixels, None when unknown),
     ``target_pixel`` (the pixel the action aimed at), ``selected_first`` (a ``select_army`` was
-    issued), ``game_loop``, ``action_space`` (the part, for experts: ``action_for``) and ``screen``
-    (the raw ``(27, S, S)`` feature screen, from which skills compute their own observations).
+    issued), ``game_loop``, ``action_space`` (the part, for experts: ``action_for``) and, with
+    ``info_screen``, ``screen`` (a copy of the raw ``(27, S, S)`` feature screen).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
@@ -60,7 +62,7 @@ class MinigameEnv(gym.Env):
     def __init__(self, sc2_env: Any, screen_size: int = 64, observation: ob.Observation | None = None,
                  action_space: ActionSpace | None = None, reward: Reward | None = None,
                  target: str = "nearest_other", rebuild_on_seed: bool = True, select_step_mul: int = 1,
-                 render_mode: str | None = None):
+                 render_mode: str | None = None, info_screen: bool = False):
         if target not in ob.TARGETS:
             raise ValueError(f"env.target: unknown {target!r}, choose one of {sorted(ob.TARGETS)}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -74,6 +76,7 @@ class MinigameEnv(gym.Env):
         self.target_rule = ob.TARGETS[target]
         self.rebuild_on_seed = bool(rebuild_on_seed)
         self.select_step_mul = int(select_step_mul)
+        self.info_screen = bool(info_screen)
         self.render_mode = render_mode
         self.set_observation(observation or ob.UnitLayer())
         self.set_action_space(action_space or CompassActions())
@@ -173,10 +176,13 @@ class MinigameEnv(gym.Env):
     def _info(self, score: float, target_pixel, selected: bool) -> dict:
         a, t = self._scene["army_xy"], self._scene["target_xy"]
         dist = float(np.hypot(a[0] - t[0], a[1] - t[1])) if a is not None and t is not None else None
-        return {"score": float(score), "army_xy": a, "target_xy": t, "distance": dist,
+        info = {"score": float(score), "army_xy": a, "target_xy": t, "distance": dist,
                 "target_pixel": target_pixel, "selected_first": selected,
                 "game_loop": int(np.asarray(self._timestep.observation["game_loop"]).reshape(-1)[0]),
-                "action_space": self.actions, "screen": np.asarray(self._timestep.observation["feature_screen"])}
+                "action_space": self.actions}
+        if self.info_screen:  # a copy: pysc2 envs may reuse their observation arrays
+            info["screen"] = np.array(self._timestep.observation["feature_screen"])
+        return info
 
 
 def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 64, minimap_size: int = 64,
@@ -184,7 +190,7 @@ def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 6
                   sc2_env_class: str | None = None, observation: ob.Observation | None = None,
                   action_space: ActionSpace | None = None, reward: Reward | None = None,
                   target: str | None = None, select_step_mul: int = 1,
-                  render_mode: str | None = None) -> MinigameEnv:
+                  render_mode: str | None = None, info_screen: bool = False) -> MinigameEnv:
     """A :class:`MinigameEnv` on ``backend`` (``embedded`` or ``sc2``); the env config's ``_target_``.
 
     ``target`` defaults to the map's own (``DEFAULT_TARGETS``); ``sc2_env_class`` replaces pysc2's
@@ -204,6 +210,7 @@ def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 6
     return MinigameEnv(factory, screen_size, observation=observation, action_space=action_space, reward=reward,
                        target=target or DEFAULT_TARGETS.get(map_name, "nearest_other"),
                        rebuild_on_seed=backend == "embedded", select_step_mul=select_step_mul,
+                       info_screen=info_screen,
                        render_mode=render_mode)
 
 

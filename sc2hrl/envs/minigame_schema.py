@@ -47,6 +47,7 @@ class MinigameEnvConfig:
     observation: Any = field(default_factory=_unit_layer)  # _target_ node: UnitLayer or UnitChannels
     target: Target | None = None  # what info["target_xy"] is; null: the map's own
     select_step_mul: int = 1  # game loops of the select_army issued before an unavailable action
+    info_screen: bool = False  # a copy of the raw feature screen in info["screen"] (agent=hdrln's skills need it)
     expert: Any = None  # _target_ node of a scripted expert (sc2hrl.agents.minigame_experts)
     num_envs: int = 1  # worlds stepped together by the training loop
     batched: bool = False  # num_envs worlds in one batched engine core instead of num_envs facades (embedded)

@@ -153,6 +153,8 @@ def build_hdrln_agent(cfg: DictConfig, env: gym.Env, device: torch.device) -> HD
     base = single.unwrapped
     if not hasattr(base, "geometry"):
         raise ConfigError(f"agent=hdrln needs a minigame env (env=complex_domain, ...), got {type(base).__name__}")
+    if not getattr(base, "info_screen", False):
+        raise ConfigError("agent=hdrln needs env.info_screen=true (its skills read the raw screen from each info)")
     options = build_options(cfg, base.geometry, device)
     n = int(getattr(env, "num_envs", 1))
     obs_shape = tuple(getattr(env, "single_observation_space", env.observation_space).shape)

@@ -8,8 +8,13 @@ import sys
 from pathlib import Path
 
 import pytest
+import torch
 
 import sc2hrl  # noqa: F401 - pysc2 workarounds first
+
+# In-process tests use one torch thread, like the entry points' default (num_threads=1): on a
+# busy 2-core machine a second OpenMP thread makes small ops (softmax, log_softmax) 30x slower.
+torch.set_num_threads(1)
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -5,10 +5,11 @@
 
 For each env and seed it runs SB3 and us alternately, each in a fresh subprocess, with the
 rl-zoo hyperparameters of that env (network, batch, learning rate, buffer, train frequency,
-gradient steps, target period, linear exploration), then our own best settings. It reports env
+gradient steps, target period, linear exploration), then our own best settings (``OURS_BEST``:
+overrides and a budget of their own). It reports env
 steps/s of training, wall seconds and env steps until the rolling mean of 20 episode returns first
 reaches the threshold (475 CartPole, -100 Acrobot), and a final greedy evaluation (20 episodes),
-and writes ``benchmarks/results/dqn_speed.md`` with ratios ours / SB3 from the same run.
+and writes ``benchmarks/results/dqn_speed.md`` (or ``--out``) with ratios ours / SB3 from the same run.
 ``--scale`` shrinks every budget (0.1 for a quick look; the table says which scale ran).
 """
 
@@ -37,10 +38,13 @@ ZOO = {
                        target=250, train_freq=4, gradient_steps=4, expl_fraction=0.12, final_eps=0.1,
                        net=[256, 256], threshold=-100.0),
 }
-# Our best settings: the same budget, more envs per batched forward pass and fewer, larger updates.
+# Our best settings for wall time to the threshold: overrides on top of the zoo's and a budget as a
+# multiple of the zoo's (the linear exploration stretches with it). CartPole: 4 envs per batched
+# forward pass, a quarter of the gradient steps on twice the batch, a [128, 128] net, twice the steps.
 OURS_BEST = {
-    "CartPole-v1": ["env.num_envs=8"],
-    "Acrobot-v1": ["env.num_envs=8"],
+    "CartPole-v1": (["env.num_envs=4", "agent.batch_size=128", "agent.gradient_steps=64", "network.hidden=[128,128]"],
+                    2.0),
+    "Acrobot-v1": (["env.num_envs=8"], 1.0),
 }
 
 
@@ -139,6 +143,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--envs", default=",".join(ZOO))
     parser.add_argument("--scale", type=float, default=1.0, help="budget multiplier")
+    parser.add_argument("--out", type=Path, default=OUT / "dqn_speed.md", help="the results table's file")
     parser.add_argument("--worker", nargs=4, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
@@ -156,7 +161,8 @@ def main() -> None:
             for seed in range(args.seeds):  # alternate peers so machine noise hits both alike
                 res["SB3 DQN"].append(summarise(run_sb3(env_id, steps, seed, work), hp["threshold"]))
                 res["ours (same hp)"].append(summarise(run_ours(env_id, hp, steps, seed, [], work), hp["threshold"]))
-                res["ours (best)"].append(summarise(run_ours(env_id, hp, steps, seed, OURS_BEST[env_id], work),
+                best, mult = OURS_BEST[env_id]
+                res["ours (best)"].append(summarise(run_ours(env_id, hp, int(steps * mult), seed, best, work),
                                                     hp["threshold"]))
             base = np.mean([r["sps"] for r in res["SB3 DQN"]])
             for peer, rows in res.items():
@@ -166,12 +172,16 @@ def main() -> None:
                              f"{fmt([r['final'] for r in rows], 1)} | {np.mean(sps) / base:.2f}x |")
     table = "\n".join(lines)
     print(table)
-    OUT.mkdir(parents=True, exist_ok=True)
-    (OUT / "dqn_speed.md").write_text(
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(
         "# DQN speed: ours vs Stable-Baselines3 (same hyperparameters, rl-zoo's)\n\n"
-        f"Command: `python benchmarks/dqn_speed.py --seeds {args.seeds} --envs {args.envs} --scale {args.scale}`; "
+        f"Command: `python benchmarks/dqn_speed.py --seeds {args.seeds} --envs {args.envs} --scale {args.scale}"
+        + ("" if args.out == OUT / "dqn_speed.md" else f" --out {args.out}") + "`; "
         "2-core CPU, one torch thread each, runs alternated. Threshold: rolling mean of 20 episodes "
-        "(475 CartPole, -100 Acrobot). Final greedy: 20 deterministic episodes after training.\n\n" + table + "\n")
+        "(475 CartPole, -100 Acrobot). Final greedy: 20 deterministic episodes after training. "
+        "'ours (best)' is `OURS_BEST` in the script, with its own budget: "
+        + "; ".join(f"{e}: {' '.join(o)}, {m:g}x the steps" for e, (o, m) in OURS_BEST.items() if e in args.envs)
+        + ".\n\n" + table + "\n")
 
 
 if __name__ == "__main__":

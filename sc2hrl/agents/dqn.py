@@ -84,7 +84,7 @@ class DQNAgent:
         t = torch.as_tensor(np.asarray(obs), device=self.device).float()
         return t.unsqueeze(0) if t.dim() == len(self.policy.replay.obs_shape) else t
 
-    @torch.no_grad()
+    @torch.inference_mode()
     def greedy(self, obs) -> np.ndarray:
         """Greedy actions for a batch of observations."""
         return self.policy(self.to_tensor(obs)).argmax(dim=1).cpu().numpy()
@@ -158,11 +158,11 @@ class DQNAgent:
         if self.steps >= self.learning_starts and len(self.policy.replay) > 0:
             first = max(before, self.learning_starts - 1)
             n_updates = (self.steps // self.train_frequency - first // self.train_frequency) * self.gradient_steps
-            for _ in range(n_updates):
-                loss, q_mean = self.policy.optimise(self.policy.sample(self.batch_size))
-                self._loss_sum += loss
-                self._q_sum += q_mean
-                self._n_losses += 1
+            if n_updates > 0:  # no target copy falls between these steps: they go as one burst
+                loss_sum, q_sum = self.policy.optimise_many(n_updates, self.batch_size)
+                self._loss_sum += loss_sum
+                self._q_sum += q_sum
+                self._n_losses += n_updates
         period = self.target_update_period
         if self.target_update_unit == "steps" and self.steps // period > before // period:
             self.policy.update_target()

@@ -17,6 +17,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 from omegaconf import DictConfig
+from tensorboard.compat.proto.summary_pb2 import Summary
 from torch.utils.tensorboard import SummaryWriter
 from tqdm.auto import tqdm
 
@@ -49,6 +50,14 @@ def split_infos(infos: dict, n: int) -> list[dict]:
             if mask is None or mask[i]:
                 out[i][key] = values[i]
     return out
+
+
+def add_scalars(tb: SummaryWriter, scalars: dict[str, float], step: int) -> None:
+    """``tb.add_scalar`` of each value, as one event: one protobuf serialisation instead of one per
+    value (the pure-Python protobuf that pysc2 needs, see ``pysc2_compat``, makes each one slow)."""
+    if scalars:
+        summary = Summary(value=[Summary.Value(tag=k, simple_value=float(v)) for k, v in scalars.items()])
+        tb._get_file_writer().add_summary(summary, step)
 
 
 class Trainer:
@@ -191,13 +200,10 @@ class Trainer:
         if n % t.log_every_episodes == 0:
             episodes_csv.write(episode=n, step=agent.steps, **{"return": ret}, length=length, epsilon=eps,
                                loss=loss, mean_q=q, wall_time=round(self.wall_time, 3), score=score)
-            for key, value in (("episode/return", ret), ("episode/score", score), ("episode/length", length),
-                               ("train/epsilon", eps), ("train/loss", loss), ("train/mean_q", q),
-                               ("train/steps_per_s", sps)):
-                if not math.isnan(value):
-                    tb.add_scalar(key, value, agent.steps)
-            for key, value in agent.pop_extra_stats().items():  # e.g. HDRLN option choices and lengths
-                tb.add_scalar(key, value, agent.steps)
+            scalars = {"episode/return": ret, "episode/score": score, "episode/length": length,
+                       "train/epsilon": eps, "train/loss": loss, "train/mean_q": q, "train/steps_per_s": sps}
+            scalars.update(agent.pop_extra_stats())  # e.g. HDRLN option choices and lengths
+            add_scalars(tb, {k: v for k, v in scalars.items() if not math.isnan(v)}, agent.steps)
         bar.update(1)
         bar.set_postfix(steps=agent.steps, sps=f"{sps:.0f}", ret=f"{np.mean(self.recent):.1f}", eps=f"{eps:.3f}",
                         refresh=False)

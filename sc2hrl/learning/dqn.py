@@ -7,15 +7,20 @@ action values of a batch, TD target, optimise on a batch. It knows nothing of en
 from __future__ import annotations
 
 import copy
+import math
 from collections.abc import Callable
 
 import torch
 import torch.nn.functional as F
 from torch import nn
 
+from sc2hrl.learning.optim import OptimizerStep, clip_grad_norm, make_optimizer
 from sc2hrl.learning.replay import Batch, ReplayBuffer
 
 LOSSES = {"huber": F.smooth_l1_loss, "mse": F.mse_loss}
+# One sampled chunk of a burst: at most this many rows (the target forward's activations stay in
+# cache; measured in benchmarks/update_step.py) and observation elements (16 MiB of float32).
+CHUNK_ROWS, CHUNK_ELEMENTS = 1024, 1 << 22
 
 
 class DQNPolicy(nn.Module):
@@ -41,7 +46,12 @@ class DQNPolicy(nn.Module):
         self.target = copy.deepcopy(network)
         self.target.requires_grad_(False)
         self.target.eval()
-        self.optimizer = optimizer(self.network.parameters())
+        self.params = list(self.network.parameters())
+        self.optimizer = make_optimizer(optimizer, self.params)
+        self._optimizer_step = OptimizerStep(self.optimizer)
+        # online and target tensors in the same order, for a copy without building state dicts
+        self._online_tensors = self.params + list(self.network.buffers())
+        self._target_tensors = list(self.target.parameters()) + list(self.target.buffers())
         self.replay = replay
         self.gamma = float(gamma)
         self.loss_name = loss
@@ -64,9 +74,10 @@ class DQNPolicy(nn.Module):
         return self.replay.sample(batch_size)
 
     @torch.no_grad()
-    def best_values(self, next_obs: torch.Tensor) -> torch.Tensor:
-        """``max_a' Q_target(s', a')``, or with Double DQN ``Q_target(s', argmax_a' Q(s', a'))``."""
-        q_target = self.target(next_obs)
+    def best_values(self, next_obs: torch.Tensor, q_target: torch.Tensor | None = None) -> torch.Tensor:
+        """``max_a' Q_target(s', a')``, or with Double DQN ``Q_target(s', argmax_a' Q(s', a'))``
+        (``q_target``: ``Q_target(s')`` when already computed)."""
+        q_target = self.target(next_obs) if q_target is None else q_target
         if self.double_dqn:
             best = self.network(next_obs).argmax(dim=1, keepdim=True)
             return q_target.gather(1, best).squeeze(1)
@@ -74,27 +85,70 @@ class DQNPolicy(nn.Module):
 
     @torch.no_grad()
     def td_target(self, reward: torch.Tensor, next_obs: torch.Tensor, terminated: torch.Tensor,
-                  k: torch.Tensor | None = None) -> torch.Tensor:
+                  k: torch.Tensor | None = None, q_target: torch.Tensor | None = None) -> torch.Tensor:
         """``y = R + gamma**k * (1 - terminated) * best_values(s')`` (k = 1 for one-step)."""
         discount = self.gamma if k is None else torch.pow(self.gamma, k)
-        return reward + discount * (1.0 - terminated) * self.best_values(next_obs)
+        return reward + discount * (1.0 - terminated) * self.best_values(next_obs, q_target)
 
     def optimise(self, batch: Batch) -> tuple[torch.Tensor, torch.Tensor]:
         """One gradient step on a batch; returns detached (loss, mean Q) without a host sync."""
-        q = self.network(batch.obs).gather(1, batch.action.unsqueeze(1)).squeeze(1)
         y = self.td_target(batch.reward, batch.next_obs, batch.terminated, batch.k)
+        loss, q = self._step(batch.obs, batch.action, y)
+        return loss, q.mean()
+
+    def _step(self, obs: torch.Tensor, action: torch.Tensor, y: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """The gradient step towards TD targets ``y``; returns the detached loss and Q(s, a)."""
+        q = self.network(obs).gather(1, action.unsqueeze(1)).squeeze(1)
         loss = self.loss_fn(q, y)
-        self.optimizer.zero_grad(set_to_none=True)
+        for p in self.params:  # optimizer.zero_grad(set_to_none=True) without its per-call Python hooks
+            p.grad = None
         loss.backward()
         if self.grad_clip > 0:
-            nn.utils.clip_grad_norm_(self.network.parameters(), self.grad_clip, foreach=True)
-        self.optimizer.step()
+            grads = [p.grad for p in self.params if p.grad is not None]
+            if grads:
+                clip_grad_norm(grads, self.grad_clip)
+        if self._optimizer_step.optimizer is not self.optimizer:  # replaced from outside
+            self._optimizer_step = OptimizerStep(self.optimizer)
+        self._optimizer_step()
         self.updates += 1
-        return loss.detach(), q.detach().mean()
+        return loss.detach(), q.detach()
 
+    def optimise_many(self, n: int, batch_size: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """``n`` gradient steps, each on a fresh uniform mini-batch: the same steps as ``n`` times
+        ``optimise(sample(batch_size))``. The target network cannot change between them, so the
+        batches are drawn together (the replay's ``sample_many`` keeps the sampler's sequence) and
+        their target Q values come from one forward pass over a chunk of them (with Double DQN the
+        online argmax still follows each step's weights). Returns the detached (sum of losses, sum
+        of mean Qs)."""
+        sample_many = getattr(self.replay, "sample_many", None)
+        numel = max(1, math.prod(self.replay.obs_shape))
+        max_rows = min(CHUNK_ROWS, CHUNK_ELEMENTS // (2 * numel))
+        chunk = max(1, min(n, max_rows // batch_size)) if sample_many else 1
+        losses, qs = [], []
+        for start in range(0, n, chunk):
+            m = min(chunk, n - start)
+            big = sample_many(batch_size, m) if sample_many else self.sample(batch_size)
+            with torch.no_grad():
+                q_next = self.target(big.next_obs)
+            if not self.double_dqn:
+                y_all = self.td_target(big.reward, big.next_obs, big.terminated, big.k, q_next)
+            for j in range(m):
+                rows = slice(j * batch_size, (j + 1) * batch_size)
+                if self.double_dqn:
+                    y = self.td_target(big.reward[rows], big.next_obs[rows], big.terminated[rows], big.k[rows],
+                                       q_next[rows])
+                else:
+                    y = y_all[rows]
+                loss, q = self._step(big.obs[rows], big.action[rows], y)
+                losses.append(loss)
+                qs.append(q)
+        # the sum of the n batch means of Q(s, a): all n * batch_size values summed, / batch_size
+        return torch.stack(losses).sum(), torch.cat(qs).sum() / batch_size
+
+    @torch.no_grad()
     def update_target(self) -> None:
-        """Copy the online weights into the target network."""
-        self.target.load_state_dict(self.network.state_dict())
+        """Copy the online weights (and buffers) into the target network."""
+        torch._foreach_copy_(self._target_tensors, self._online_tensors)
 
     def get_state(self, with_replay: bool = False) -> dict:
         """Everything needed to resume learning (optionally the replay contents)."""

@@ -185,6 +185,10 @@ class FrameReplayBuffer:
             raise RuntimeError("cannot sample from an empty replay buffer")
         return self.gather(torch.randint(0, self.size, (batch_size,), generator=self.generator, device=self.device))
 
+    def sample_many(self, batch_size: int, n: int) -> Batch:
+        """``n`` mini-batches stacked along dim 0: the same as ``n`` successive :meth:`sample` calls."""
+        return self.sample(n * batch_size)
+
     # -- checkpoints -------------------------------------------------------------------------
     FIELDS = ("obs_slot", "next_slot", "action", "reward", "terminated", "k")
 

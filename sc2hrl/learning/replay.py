@@ -14,6 +14,7 @@ from typing import NamedTuple
 import numpy as np
 import torch
 
+FIELDS = ("obs", "next_obs", "action", "reward", "terminated", "k")
 DTYPES = {"float32": torch.float32, "float16": torch.float16, "uint8": torch.uint8, "int8": torch.int8}
 
 
@@ -96,6 +97,8 @@ class ReplayBuffer:
         self.size = 0
         self.generator = torch.Generator(device=self.device)
         self.generator.manual_seed(int(seed))
+        # numpy views of CPU storage (same memory): cheaper writes of a few rows than torch indexing
+        self._host = tuple(getattr(self, f).numpy() for f in FIELDS) if self.device.type == "cpu" else None
 
     def __len__(self) -> int:
         return self.size
@@ -109,29 +112,36 @@ class ReplayBuffer:
             stream: int = 0) -> None:
         """Store one transition, overwriting the oldest once full (``stream`` is not needed here)."""
         i = self.pos
-        self.obs[i] = torch.as_tensor(np.asarray(obs), device=self.device)
-        self.next_obs[i] = torch.as_tensor(np.asarray(next_obs), device=self.device)
-        self.action[i] = int(action)
-        self.reward[i] = float(reward)
-        self.terminated[i] = float(terminated)
-        self.k[i] = float(k)
+        if self._host is not None:
+            for view, value in zip(self._host, (obs, next_obs, action, reward, terminated, k)):
+                view[i] = value
+        else:
+            self.obs[i] = torch.as_tensor(np.asarray(obs), device=self.device)
+            self.next_obs[i] = torch.as_tensor(np.asarray(next_obs), device=self.device)
+            self.action[i] = int(action)
+            self.reward[i] = float(reward)
+            self.terminated[i] = float(terminated)
+            self.k[i] = float(k)
         self.pos = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
     def add_batch(self, obs, action, reward, next_obs, terminated, k=None, streams=None) -> None:
-        """Store ``n`` transitions at once (one indexed write per field, wrapping around)."""
-        obs = torch.as_tensor(np.asarray(obs), device=self.device)
-        n = obs.shape[0]
+        """Store ``n`` transitions at once (one write per field, wrapping around)."""
+        n = len(action)
         if n > self.capacity:
             raise ValueError(f"cannot add {n} transitions to a replay of capacity {self.capacity}")
-        idx = (torch.arange(n, device=self.device) + self.pos) % self.capacity
-        self.obs[idx] = obs.to(self.obs.dtype)
-        self.next_obs[idx] = torch.as_tensor(np.asarray(next_obs), device=self.device).to(self.obs.dtype)
-        self.action[idx] = torch.as_tensor(np.asarray(action), device=self.device).long()
-        self.reward[idx] = torch.as_tensor(np.asarray(reward, dtype=np.float32), device=self.device)
-        self.terminated[idx] = torch.as_tensor(np.asarray(terminated, dtype=np.float32), device=self.device)
-        self.k[idx] = 1.0 if k is None else torch.as_tensor(np.asarray(k, dtype=np.float32), device=self.device)
-        self.pos = (self.pos + n) % self.capacity
+        start = self.pos
+        slots = slice(start, start + n) if start + n <= self.capacity else np.arange(start, start + n) % self.capacity
+        values = (obs, next_obs, action, reward, terminated, 1.0 if k is None else k)
+        if self._host is not None:  # CPU storage: numpy writes into the tensors' memory, no torch dispatch
+            for view, value in zip(self._host, values):
+                view[slots] = value
+        else:
+            idx = torch.as_tensor(np.arange(start, start + n) % self.capacity, device=self.device)
+            for field, value in zip(FIELDS, values):
+                t = getattr(self, field)
+                t[idx] = torch.as_tensor(np.asarray(value), device=self.device).to(t.dtype)
+        self.pos = (start + n) % self.capacity
         self.size = min(self.size + n, self.capacity)
 
     def gather(self, idx: torch.Tensor) -> Batch:
@@ -147,6 +157,11 @@ class ReplayBuffer:
         idx = torch.randint(0, self.size, (batch_size,), generator=self.generator, device=self.device)
         return Batch(self.obs[idx].float(), self.action[idx], self.reward[idx],
                      self.next_obs[idx].float(), self.terminated[idx], self.k[idx])
+
+    def sample_many(self, batch_size: int, n: int) -> Batch:
+        """``n`` mini-batches stacked along dim 0 (rows ``j * batch_size ...`` are batch ``j``): the
+        same transitions and generator state as ``n`` successive :meth:`sample` calls."""
+        return self.sample(n * batch_size)
 
     def state_dict(self) -> dict:
         """The filled part of the buffer and its cursor (for resumable checkpoints)."""

@@ -1,0 +1,135 @@
+"""The fast paths of the DQN update, the replay writes and the TensorBoard logging do what the plain ones did."""
+
+import functools
+
+import numpy as np
+import pytest
+import torch
+from torch import nn
+
+from sc2hrl.learning import DQNPolicy, FrameReplayBuffer, ReplayBuffer
+from sc2hrl.learning.optim import OptimizerStep, clip_grad_norm, make_optimizer
+from sc2hrl.networks import MLP
+
+
+def filled(replay, n=300, seed=0):
+    rng = np.random.default_rng(seed)
+    for _ in range(n // 10):
+        obs = rng.integers(0, 5, size=(10, 3)).astype(np.float32)
+        replay.add_batch(obs, rng.integers(2, size=10), rng.normal(size=10), obs + 1, rng.random(10) < 0.1,
+                         k=rng.integers(1, 4, size=10), streams=np.arange(10))
+    return replay
+
+
+def policy(double, replay_cls=ReplayBuffer):
+    torch.manual_seed(0)
+    replay = filled(replay_cls(500, (3,), seed=3) if replay_cls is ReplayBuffer else
+                    replay_cls(500, (3,), "float32", seed=3, streams=10))
+    return DQNPolicy(MLP([3], 2, hidden=[16, 16]), functools.partial(torch.optim.Adam, lr=1e-2, foreach=True), replay,
+                     gamma=0.9, double_dqn=double, grad_clip=0.5)
+
+
+@pytest.mark.parametrize("replay_cls", [ReplayBuffer, FrameReplayBuffer])
+@pytest.mark.parametrize("double", [False, True])
+def test_optimise_many_matches_single_steps(double, replay_cls):
+    plain, burst = policy(double, replay_cls), policy(double, replay_cls)
+    losses = [plain.optimise(plain.sample(8))[0] for _ in range(40)]
+    loss_sum, _ = burst.optimise_many(40, 8)
+    assert burst.updates == plain.updates == 40
+    assert torch.allclose(loss_sum, torch.stack(losses).sum(), rtol=1e-4)
+    for a, b in zip(plain.network.parameters(), burst.network.parameters()):
+        assert torch.allclose(a, b, atol=1e-5)
+    assert torch.equal(plain.replay.generator.get_state(), burst.replay.generator.get_state())
+
+
+def test_lean_clip_equals_clip_grad_norm():
+    params = [nn.Parameter(torch.zeros(5, 4)), nn.Parameter(torch.zeros(4))]
+    for p in params:
+        p.grad = torch.randn_like(p)
+    grads = [p.grad.clone() for p in params]
+    nn.utils.clip_grad_norm_(params, 0.3, foreach=True)
+    clip_grad_norm(grads, 0.3)
+    assert all(torch.equal(g, p.grad) for g, p in zip(grads, params))
+    assert torch.linalg.vector_norm(torch.cat([g.flatten() for g in grads])).item() == pytest.approx(0.3, rel=1e-4)
+
+
+def test_fused_optimizer_falls_back_where_unsupported():
+    calls = []
+
+    def adam(params, **kw):
+        calls.append(kw)
+        if kw.get("fused"):
+            raise RuntimeError("`fused=True` requires all the params to be floating point Tensors of supported devices")
+        return torch.optim.Adam(params, **kw)
+
+    opt = make_optimizer(functools.partial(adam, lr=1e-3, fused=True), [nn.Parameter(torch.zeros(2))])
+    assert isinstance(opt, torch.optim.Adam) and calls[-1]["foreach"] and not calls[-1]["fused"]
+
+
+@pytest.mark.parametrize("kw", [dict(), dict(weight_decay=0.1, maximize=True)])
+def test_direct_fused_adam_step_is_bitwise_adam_step(kw):
+    def run(direct, hook=False):
+        torch.manual_seed(0)
+        net = MLP([3], 2, hidden=[8])
+        opt = torch.optim.Adam(net.parameters(), lr=1e-2, fused=True, **kw)
+        if hook:
+            calls = []
+            opt.register_step_post_hook(lambda *a: calls.append(1))
+        step = OptimizerStep(opt) if direct else opt.step
+        for i in range(5):
+            net.zero_grad(set_to_none=True)
+            net(torch.randn(4, 3)).square().sum().backward()
+            step()
+            if i == 2:  # a checkpoint reload swaps the state tensors
+                opt.load_state_dict(opt.state_dict())
+        if hook:
+            assert len(calls) == 5  # hooks make it take the plain path
+        elif direct:
+            assert step.direct and step._direct_args() is not None  # it did take the direct path
+        return [p.detach().clone() for p in net.parameters()], opt.state_dict()
+
+    (plain, plain_state), (direct, direct_state) = run(False), run(True)
+    assert all(torch.equal(a, b) for a, b in zip(plain, direct))
+    for a, b in zip(plain_state["state"].values(), direct_state["state"].values()):
+        assert all(torch.equal(a[k], b[k]) for k in ("step", "exp_avg", "exp_avg_sq"))
+    hooked, _ = run(True, hook=True)
+    assert all(torch.equal(a, b) for a, b in zip(plain, hooked))
+
+
+def test_add_batch_wraps_like_single_adds():
+    a, b = ReplayBuffer(7, (2,), obs_dtype="uint8"), ReplayBuffer(7, (2,), obs_dtype="uint8")
+    for start in range(0, 12, 4):
+        obs = np.arange(start, start + 4)[:, None].repeat(2, 1).astype(np.float64)
+        a.add_batch(obs, np.arange(4), obs[:, 0] / 2, obs + 1, obs[:, 0] > 9, k=[1, 2, 3, 4])
+        for i in range(4):
+            b.add(obs[i], i, obs[i, 0] / 2, obs[i] + 1, obs[i, 0] > 9, k=i + 1)
+    assert a.pos == b.pos and len(a) == len(b)
+    for name in ("obs", "next_obs", "action", "reward", "terminated", "k"):
+        assert torch.equal(getattr(a, name), getattr(b, name)), name
+
+
+def test_update_target_copies_parameters_and_buffers():
+    net = nn.Sequential(nn.Linear(3, 4), nn.BatchNorm1d(4))
+    p = DQNPolicy(net, lambda ps: torch.optim.SGD(ps, lr=0.1), ReplayBuffer(4, (3,)))
+    with torch.no_grad():
+        net[0].weight.add_(1.0)
+    net[1].running_mean.add_(2.0)
+    p.update_target()
+    for a, b in zip(p.network.state_dict().values(), p.target.state_dict().values()):
+        assert torch.equal(a, b)
+
+
+def test_add_scalars_writes_one_event_tensorboard_reads_as_scalars(tmp_path):
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+    from torch.utils.tensorboard import SummaryWriter
+
+    from sc2hrl.experiment.train_loop import add_scalars
+
+    tb = SummaryWriter(str(tmp_path))
+    add_scalars(tb, {"episode/return": 3.0, "train/loss": 0.5}, 7)
+    add_scalars(tb, {"episode/return": 4.0}, 9)
+    tb.close()
+    events = EventAccumulator(str(tmp_path))
+    events.Reload()
+    assert set(events.Tags()["scalars"]) == {"episode/return", "train/loss"}
+    assert [(e.step, e.value) for e in events.Scalars("episode/return")] == [(7, 3.0), (9, 4.0)]

@@ -69,7 +69,7 @@ def main() -> None:
     args = parser.parse_args()
     store = OUT / "minigame_learning.json"
     saved = json.loads(store.read_text()) if store.exists() else {}
-    for task in args.only.split(","):
+    for task in filter(None, args.only.split(",")):  # --only "" rewrites the tables from the JSON
         if TASKS[task][0] is None:
             print(f"{task}: no best settings yet, skipped", file=sys.stderr)
             continue

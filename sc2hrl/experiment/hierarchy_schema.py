@@ -69,7 +69,7 @@ class DistillSection:
 @dataclass
 class StudentConfig:
     kind: str = "fully_conv"  # fully_conv (a 1x1 conv head per skill) | mlp (a linear head per skill)
-    channels: list[int] = field(default_factory=lambda: [16, 32])  # fully_conv trunk
+    channels: list[int] = field(default_factory=lambda: [16, 30])  # fully_conv trunk (3 heads: 0.32 of 3 teachers)
     kernels: list[int] = field(default_factory=lambda: [5, 3])
     hidden: list[int] = field(default_factory=lambda: [256])  # mlp trunk
     input_scale: float = 1.0

@@ -98,7 +98,7 @@ def growth(retrain: bool) -> str:
         shutil.rmtree(grown, ignore_errors=True)
         run("distill.py", f"student={base}", f"skills=[{RUNS / SKILLS[2]}]", f"distill.freeze_trunk={frozen}",
             "progress=false", f"hydra.run.dir={grown}")
-        table = (grown / "results" / "distill.md").read_text().split("\n", 1)[-1]
+        table = (grown / "results" / "distill.md").read_text().lstrip("# ")
         parts.append(f"## freeze_trunk={frozen}\n{table}")
     return "\n".join(parts)
 
@@ -191,7 +191,7 @@ def main() -> None:
             f"steps, seeds {args.seeds}; test: the last checkpoint, {args.episodes} greedy episodes, seeds 20000+. "
             "Scores are the game's own (beacon +1, shard +1, roach +10, marine lost -1; at most 27 per cycle).\n\n"
             + "\n".join(lines) + "\n\n![learning curves](hierarchy.png)\n\n## The skills (on their own minigames)\n\n"
-            + "\n".join(skill_lines) + "\n\n## The distilled student\n\n" + distill_table.split("\n", 1)[-1])
+            + "\n".join(skill_lines) + "\n\n## The distilled student\n\n" + distill_table.lstrip("# "))
     (OUT / "hierarchy.md").write_text(text)
     print(text)
 

@@ -25,7 +25,7 @@ distill:
   tau: 0.01
   states_per_teacher: 20000
   collect_epsilon: 0.05
-  steps: 3000
+  steps: 10000      # 3000 left the shards head at 0.80 of its teacher, 10000 at 0.92 (benchmarks/results)
   batch_size: 128
   lr: 1.0e-3
   freeze_trunk: false

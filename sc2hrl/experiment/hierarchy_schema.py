@@ -58,7 +58,7 @@ class DistillSection:
     tau: float = 0.01  # KL temperature of the teacher's softmax
     states_per_teacher: int = 20000  # teacher states collected per skill (epsilon below)
     collect_epsilon: float = 0.05  # the teachers act epsilon-greedily while their states are collected
-    steps: int = 3000  # gradient steps (minibatches drawn per teacher in turn)
+    steps: int = 10000  # gradient steps (minibatches drawn per teacher in turn)
     batch_size: int = 128
     lr: float = 1.0e-3
     freeze_trunk: bool = False  # growing a student: train only the new heads (old heads stay exact)

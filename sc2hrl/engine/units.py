@@ -1,6 +1,6 @@
 """Unit game data for the embedded minigames (StarCraft II API values at Normal game speed).
 
-Every number comes from SC2 game data (see /work/shared/FACTS.md section 2), never from fitting
+Every number comes from SC2 game data (the project's calibration notes, FACTS section 2), never from fitting
 scores. Speeds and cooldowns are converted to game loops: 16 loops per game second, so a speed of
 2.25/s is 0.140625 world units per loop. (Liquipedia's Faster-speed values, 3.15/s and 0.61 s, are
 the same data multiplied by 1.4; mixing them with 16 loops/s would make units 1.4x too fast.)

@@ -18,15 +18,13 @@ score per training episode against env steps, mean over seeds) and ``hierarchy.j
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import shutil
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from _entry import read_rows, run_entry
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
@@ -37,22 +35,11 @@ KINDS = {"flat": "flat DQN (4 compass attack-moves)", "array": "HDRLN, DSN array
          "scripted": "HDRLN, scripted skills (reference)"}
 
 
-def run(script: str, *overrides: str) -> float:
-    t0 = time.perf_counter()
-    subprocess.run([sys.executable, str(ROOT / script), *overrides], cwd=ROOT, check=True)
-    return time.perf_counter() - t0
-
-
-def rows(path: Path) -> list[dict]:
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
 def test_score(run_dir: Path, episodes: int, checkpoint: str = "latest") -> tuple[float, float]:
     """Mean and std of the game score of greedy test episodes (seeds 20000+)."""
-    run("evaluate.py", f"run={run_dir}", f"checkpoint={checkpoint}", f"episodes={episodes}", "seed=20000",
+    run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={checkpoint}", f"episodes={episodes}", "seed=20000",
         "progress=false", "num_envs=8", f"hydra.run.dir={run_dir}/eval")
-    scores = np.array([float(r["score"]) for r in rows(run_dir / "results" / "evaluations.csv")])
+    scores = np.array([float(r["score"]) for r in read_rows(run_dir / "results" / "evaluations.csv")])
     return float(scores.mean()), float(scores.std())
 
 
@@ -63,10 +50,10 @@ def skills(episodes: int, retrain: bool) -> dict:
         wall = None
         if retrain or not (run_dir / "checkpoints" / "latest.pt").exists():
             shutil.rmtree(run_dir, ignore_errors=True)
-            wall = run("train.py", f"experiment={name}", "train.progress=false", f"hydra.run.dir={run_dir}")
+            wall = run_entry("train.py", f"experiment={name}", "train.progress=false", f"hydra.run.dir={run_dir}")
         which = "best" if (run_dir / "checkpoints" / "best.pt").exists() else "latest"
         mean, std = test_score(run_dir, episodes, which)
-        last = rows(run_dir / "results" / "episodes.csv")[-1]
+        last = read_rows(run_dir / "results" / "episodes.csv")[-1]
         out[name] = {"mean": mean, "std": std, "steps": int(last["step"]), "episodes": int(last["episode"]),
                      "wall_s": None if wall is None else round(wall), "checkpoint": which}
     return out
@@ -77,7 +64,7 @@ def distill(retrain: bool) -> str:
     if retrain or not (student / "checkpoints" / "student.pt").exists():
         shutil.rmtree(student, ignore_errors=True)
         runs = ",".join(str(RUNS / s) for s in SKILLS)
-        run("distill.py", f"skills=[{runs}]", "progress=false", f"hydra.run.dir={student}")
+        run_entry("distill.py", f"skills=[{runs}]", "progress=false", f"hydra.run.dir={student}")
     return (student / "results" / "distill.md").read_text()
 
 
@@ -87,7 +74,7 @@ def growth(retrain: bool) -> str:
     base = RUNS / "student_2"
     if retrain or not (base / "checkpoints" / "student.pt").exists():
         shutil.rmtree(base, ignore_errors=True)
-        run("distill.py", f"skills=[{RUNS / SKILLS[0]},{RUNS / SKILLS[1]}]", "progress=false", f"hydra.run.dir={base}")
+        run_entry("distill.py", f"skills=[{RUNS / SKILLS[0]},{RUNS / SKILLS[1]}]", "progress=false", f"hydra.run.dir={base}")
     parts = ["# Growing a distilled student by one skill\n",
              "`python benchmarks/hierarchy.py --growth`: `distill.py skills=[skill_beacon,skill_shards]`, then "
              "`distill.py student=<it> skills=[skill_roaches]` with `distill.freeze_trunk=true` and `false`. "
@@ -96,7 +83,7 @@ def growth(retrain: bool) -> str:
     for frozen in ("true", "false"):
         grown = RUNS / f"student_grown_frozen_{frozen}"
         shutil.rmtree(grown, ignore_errors=True)
-        run("distill.py", f"student={base}", f"skills=[{RUNS / SKILLS[2]}]", f"distill.freeze_trunk={frozen}",
+        run_entry("distill.py", f"student={base}", f"skills=[{RUNS / SKILLS[2]}]", f"distill.freeze_trunk={frozen}",
             "progress=false", f"hydra.run.dir={grown}")
         table = (grown / "results" / "distill.md").read_text().lstrip("# ")
         parts.append(f"## freeze_trunk={frozen}\n{table}")
@@ -109,10 +96,10 @@ def hierarchy(kinds: list[str], seeds: list[int], max_steps: int, episodes: int)
         for kind in kinds:
             run_dir = RUNS / f"hdrln_{kind}_seed{seed}"
             shutil.rmtree(run_dir, ignore_errors=True)
-            wall = run("train.py", f"experiment=hdrln_{kind}", f"seed={seed}", f"train.max_steps={max_steps}",
+            wall = run_entry("train.py", f"experiment=hdrln_{kind}", f"seed={seed}", f"train.max_steps={max_steps}",
                        "train.progress=false", f"hydra.run.dir={run_dir}")
             mean, std = test_score(run_dir, episodes)
-            ep = rows(run_dir / "results" / "episodes.csv")
+            ep = read_rows(run_dir / "results" / "episodes.csv")
             out[kind].append({"seed": seed, "mean": mean, "std": std, "wall_s": round(wall),
                               "steps": [int(r["step"]) for r in ep], "scores": [float(r["score"]) for r in ep]})
     return out

@@ -14,15 +14,13 @@ best settings yet are listed as such, not run.
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import shutil
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
+from _entry import read_rows, run_entry
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
@@ -36,23 +34,17 @@ TASKS = {
 }
 
 
-def run(script: str, *overrides: str) -> float:
-    t0 = time.perf_counter()
-    subprocess.run([sys.executable, str(ROOT / script), *overrides], cwd=ROOT, check=True)
-    return time.perf_counter() - t0
-
-
 def bench(task: str, episodes: int, train_episodes: int | None) -> dict:
     experiment, target, report, published = TASKS[task]
     run_dir = OUT / "runs" / task
     shutil.rmtree(run_dir, ignore_errors=True)
     budget = [f"train.episodes={train_episodes}"] if train_episodes else []
-    train_s = run("train.py", f"experiment={experiment}", *budget, "train.progress=false", f"hydra.run.dir={run_dir}")
-    last = list(csv.DictReader(open(run_dir / "results" / "episodes.csv", newline="")))[-1]
+    train_s = run_entry("train.py", f"experiment={experiment}", *budget, "train.progress=false", f"hydra.run.dir={run_dir}")
+    last = read_rows(run_dir / "results" / "episodes.csv")[-1]
     which = "best" if (run_dir / "checkpoints" / "best.pt").exists() else "latest"
-    run("evaluate.py", f"run={run_dir}", f"checkpoint={which}", f"episodes={episodes}", "seed=20000",
+    run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={which}", f"episodes={episodes}", "seed=20000",
         "progress=false", f"hydra.run.dir={run_dir}/eval")
-    scores = np.array([float(r["score"]) for r in csv.DictReader(open(run_dir / "results" / "evaluations.csv"))])
+    scores = np.array([float(r["score"]) for r in read_rows(run_dir / "results" / "evaluations.csv")])
     return {"task": task, "experiment": experiment, "checkpoint": which, "mean": float(scores.mean()),
             "std": float(scores.std()), "max": float(scores.max()), "episodes": len(scores),
             "train_steps": int(last["step"]), "train_episodes": int(last["episode"]), "train_s": round(train_s),

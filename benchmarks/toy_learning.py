@@ -12,15 +12,12 @@ Run directories go to ``benchmarks/results/runs/`` (git-ignored).
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import shutil
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
+from _entry import read_rows, run_entry
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
@@ -35,26 +32,15 @@ PROBLEMS = {
 }
 
 
-def run(script: str, *overrides: str) -> float:
-    t0 = time.perf_counter()
-    subprocess.run([sys.executable, str(ROOT / script), *overrides], cwd=ROOT, check=True)
-    return time.perf_counter() - t0
-
-
-def read(path: Path) -> list[dict]:
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
 def bench(name: str, episodes: int) -> dict:
     experiment, failed, target, report = PROBLEMS[name]
     run_dir = OUT / "runs" / name
     shutil.rmtree(run_dir, ignore_errors=True)  # a fresh run every time
-    train_s = run("train.py", f"experiment={experiment}", f"hydra.run.dir={run_dir}", "train.progress=false")
-    last = read(run_dir / "results" / "episodes.csv")[-1]
-    run("evaluate.py", f"run={run_dir}", "checkpoint=best", f"episodes={episodes}", "progress=false",
+    train_s = run_entry("train.py", f"experiment={experiment}", f"hydra.run.dir={run_dir}", "train.progress=false")
+    last = read_rows(run_dir / "results" / "episodes.csv")[-1]
+    run_entry("evaluate.py", f"run={run_dir}", "checkpoint=best", f"episodes={episodes}", "progress=false",
         f"hydra.run.dir={run_dir}/eval_random")
-    rows = read(run_dir / "results" / "evaluations.csv")
+    rows = read_rows(run_dir / "results" / "evaluations.csv")
     returns = np.array([float(r["return"]) for r in rows])
     lengths = np.array([int(r["length"]) for r in rows])
     fails = int(sum(failed(r, n) for r, n in zip(returns, lengths)))
@@ -63,9 +49,9 @@ def bench(name: str, episodes: int) -> dict:
            "train_episodes": int(last["episode"]), "train_s": train_s, "best_at": rows[0]["train_episode"],
            "target": target, "report": report, "down": ""}
     if name.startswith("pendulum"):
-        run("evaluate.py", f"run={run_dir}", "checkpoint=best", "episodes=1", "progress=false",
+        run_entry("evaluate.py", f"run={run_dir}", "checkpoint=best", "episodes=1", "progress=false",
             "+reset_options.start=down", f"hydra.run.dir={run_dir}/eval_down")
-        down = float(read(run_dir / "results" / "evaluations.csv")[0]["return"])
+        down = float(read_rows(run_dir / "results" / "evaluations.csv")[0]["return"])
         row["down"] = f"{down:.0f}"
         row["failures"] += int(down <= 0)
     return row

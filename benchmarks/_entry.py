@@ -1,0 +1,28 @@
+"""What the benchmark scripts share: run an entry point of the project, read a run's CSV.
+
+The scripts run as ``python benchmarks/<name>.py``, so this folder is on ``sys.path`` and they
+import it as ``_entry``.
+"""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run_entry(script: str, *overrides: str) -> float:
+    """``python <script> <overrides>`` from the repo root (fails on a non-zero exit); wall seconds."""
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, str(ROOT / script), *overrides], cwd=ROOT, check=True)
+    return time.perf_counter() - t0
+
+
+def read_rows(path: Path) -> list[dict]:
+    """The rows of a results CSV as dicts."""
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))

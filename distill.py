@@ -18,10 +18,10 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
-from sc2hrl.experiment.builders import seed_everything, set_threads
-from sc2hrl.experiment.distill_loop import run_distill
-from sc2hrl.experiment.schemas import register_configs
-from sc2hrl.experiment.validate import ConfigError, resolve_device
+from sc2hrl.build.runtime import seed_everything, set_threads
+from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.validate import ConfigError, resolve_device
+from sc2hrl.loops.distill import run_distill
 
 register_configs()
 

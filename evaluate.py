@@ -15,10 +15,10 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
-from sc2hrl.experiment.evaluate_run import evaluate_run
-from sc2hrl.experiment.run_dir import load_run_config
-from sc2hrl.experiment.schemas import register_configs
-from sc2hrl.experiment.validate import ConfigError
+from sc2hrl.config.run_config import load_run_config
+from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.validate import ConfigError
+from sc2hrl.loops.evaluation import evaluate_run
 
 register_configs()
 

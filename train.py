@@ -1,7 +1,9 @@
 """Train an agent: ``python train.py [env=cartpole] [agent=dqn] [key=value ...]``.
 
-Builds env, network, policy module and agent from the composed config, then runs the
-training loop into Hydra's run directory. Returns the sweep objective (mean evaluation return).
+Builds env and agent from the composed config (the agent's ``_target_`` tree: network, replay,
+schedule, policy module), then runs the training loop into Hydra's run directory. Returns the
+sweep objective (mean evaluation return); inside an Optuna sweep the loop's periodic
+evaluations go to the trial's pruner.
 """
 
 from __future__ import annotations
@@ -14,12 +16,15 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
-from sc2hrl.experiment import checkpoint as ckpt
-from sc2hrl.experiment.builders import build_agent, build_env, build_vector_env, seed_everything, set_threads
-from sc2hrl.experiment.run_dir import resume_config
-from sc2hrl.experiment.schemas import register_configs
-from sc2hrl.experiment.train_loop import Trainer
-from sc2hrl.experiment.validate import ConfigError, resolve_device, validate_train
+from sc2hrl.build.agents import build_agent
+from sc2hrl.build.envs import build_env, build_vector_env
+from sc2hrl.build.runtime import seed_everything, set_threads
+from sc2hrl.config.run_config import resume_config
+from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.validate import ConfigError, resolve_device, validate_train
+from sc2hrl.loops.train import Trainer
+from sc2hrl.runs import checkpoints as ckpt
+from sc2hrl.sweeps import trial
 
 register_configs()
 
@@ -39,13 +44,16 @@ def main(cfg: DictConfig) -> float:
         seed_everything(cfg.seed)
         env = build_vector_env(cfg)
         agent = build_agent(cfg, env, device)
-        trainer = Trainer(agent, env, make_eval_env=lambda: build_env(cfg), cfg=cfg, run_dir=run_dir)
+        trainer = Trainer(agent, env, make_eval_env=lambda: build_env(cfg), cfg=cfg, run_dir=run_dir,
+                          on_evaluation=trial.report)
         if cfg.resume:
             trainer.restore(ckpt.load(run_dir / "checkpoints" / ckpt.LATEST, map_location=device))
     except (ConfigError, FileNotFoundError, MemoryError) as e:
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)
-    return trainer.run()
+    value = trainer.run()
+    trial.conclude(trainer.pruned, trainer.stop_signal, agent.episodes, trainer.last_eval)
+    return value
 
 
 if __name__ == "__main__":

@@ -51,13 +51,13 @@ OURS_BEST = {
 def ours_overrides(env_id: str, hp: dict, steps: int, seed: int) -> list[str]:
     return [
         "env=gym", f"env.id={env_id}", f"seed={seed}", f"train.max_steps={steps}", "train.episodes=100000000",
-        "train.model_save_period=100000000", "train.progress=false", "agent.eps_schedule=linear",
-        "agent.eps_start=1.0", f"agent.eps_end={hp['final_eps']}", f"agent.eps_decay={hp['expl_fraction'] * steps}",
-        f"agent.batch_size={hp['batch']}", f"agent.replay_capacity={hp['buffer']}",
-        f"agent.learning_starts={max(hp['learning_starts'], hp['batch'])}", f"agent.gamma={hp['gamma']}",
+        "train.model_save_period=100000000", "train.progress=false", "schedule=linear",
+        "schedule.start=1.0", f"schedule.end={hp['final_eps']}", f"schedule.decay={hp['expl_fraction'] * steps}",
+        f"agent.batch_size={hp['batch']}", f"replay.capacity={hp['buffer']}",
+        f"agent.learning_starts={max(hp['learning_starts'], hp['batch'])}", f"agent.policy.gamma={hp['gamma']}",
         "agent.target_update_unit=steps", f"agent.target_update_period={hp['target']}",
         f"agent.train_frequency={hp['train_freq']}", f"agent.gradient_steps={hp['gradient_steps']}",
-        "agent.double_dqn=false", "agent.loss=huber", "agent.grad_clip=10", f"optim.lr={hp['lr']}",
+        "agent.policy.double_dqn=false", "agent.policy.loss=huber", "agent.policy.grad_clip=10", f"optim.lr={hp['lr']}",
         "optim.eps=1e-8", f"network.hidden=[{','.join(map(str, hp['net']))}]",
     ]
 

@@ -164,7 +164,7 @@ def env_variant(old: bool, num_envs: int = 1):
 def tb_variant(combined: bool, tmp: str, writers: list):
     from torch.utils.tensorboard import SummaryWriter
 
-    from sc2hrl.experiment.train_loop import add_scalars
+    from sc2hrl.loops.train import add_scalars
 
     tb = SummaryWriter(tempfile.mkdtemp(dir=tmp))
     writers.append(tb)

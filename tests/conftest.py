@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 # Tiny budgets that still optimise: learning starts after 50 steps, well inside 8 episodes.
 TINY = ["train.episodes=8", "agent.learning_starts=50", "agent.batch_size=16", "train.model_save_period=4",
-        "agent.replay_capacity=2000", "train.progress=false"]
+        "replay.capacity=2000", "train.progress=false"]
 
 
 def run_entry(script: str, *overrides: str, check: bool = True, timeout: int = 240,
@@ -45,7 +45,7 @@ def tiny_run(tmp_path) -> Path:
 # Tiny skill runs for the hierarchical agent: 2 short episodes each (50 agent steps), so that
 # learning starts and a checkpoint exists; they are loaded as skills, not judged.
 SKILL_TINY = ["train.episodes=2", "env.game_steps_per_episode=400", "agent.learning_starts=40",
-              "agent.batch_size=16", "agent.replay_capacity=500", "train.progress=false", "eval.every_episodes=0"]
+              "agent.batch_size=16", "replay.capacity=500", "train.progress=false", "eval.every_episodes=0"]
 
 
 @pytest.fixture(scope="session")

@@ -3,17 +3,19 @@ import pytest
 import torch
 
 from sc2hrl.agents.dqn import DQNAgent
-from sc2hrl.experiment import checkpoint as ckpt
 from sc2hrl.learning import DQNPolicy, ExponentialEpsilon, ReplayBuffer
+from sc2hrl.learning.nstep import NStepAccumulator
 from sc2hrl.networks import MLP
+from sc2hrl.runs import checkpoints as ckpt
 
 
-def make_agent(**kw):
+def make_agent(n_step=1, **kw):
     torch.manual_seed(0)
     policy = DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p, lr=1e-3),
                        ReplayBuffer(100, (3,), seed=0))
     defaults = dict(batch_size=4, learning_starts=5, target_update_period=2, seed=0)
-    return DQNAgent(policy, 2, ExponentialEpsilon(1.0, 0.0, 1e9), **{**defaults, **kw})
+    nstep = NStepAccumulator(n_step, policy.gamma, 1) if n_step > 1 else None
+    return DQNAgent(policy, 2, ExponentialEpsilon(1.0, 0.0, 1e9), nstep=nstep, **{**defaults, **kw})
 
 
 def feed(agent, n, terminated=False):
@@ -27,9 +29,10 @@ def test_updates_start_after_learning_starts_and_follow_frequency():
     assert agent.policy.updates == 0
     feed(agent, 6)  # steps 5..10: updates at 6, 8, 10, three gradient steps each
     assert agent.steps == 10 and agent.policy.updates == 9
-    loss, q = agent.pop_stats()
-    assert np.isfinite(loss) and np.isfinite(q)
-    assert np.isnan(agent.pop_stats()[0])  # stats were reset
+    stats = agent.pop_stats()
+    assert np.isfinite(stats["train/loss"]) and np.isfinite(stats["train/mean_q"])
+    assert stats["train/epsilon"] == pytest.approx(1.0)
+    assert np.isnan(agent.pop_stats()["train/loss"])  # stats were reset
 
 
 def test_target_update_every_n_episodes():

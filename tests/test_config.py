@@ -5,13 +5,14 @@ import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-from sc2hrl.experiment.builders import build_agent, build_env
-from sc2hrl.experiment.schemas import register_configs
-from sc2hrl.experiment.validate import ConfigError, validate_train
+from sc2hrl.build.agents import build_agent
+from sc2hrl.build.envs import build_env
+from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.validate import ConfigError, validate_train
 from tests.conftest import ROOT, run_entry
 
 CONF = ROOT / "conf"
-GROUPS = ["env", "agent", "network", "optim", "action_space", "reward"]
+GROUPS = ["env", "agent", "network", "optim", "action_space", "reward", "replay", "schedule"]
 register_configs()
 
 
@@ -47,7 +48,7 @@ PARTNERS = {
 @pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in options(g)])
 def test_compose_and_instantiate_each_option(group, option):
     partners = PARTNERS.get(group, {}).get(option, [])
-    cfg = compose_train(*partners, f"{group}={option}", "agent.replay_capacity=1000")
+    cfg = compose_train(*partners, f"{group}={option}", "replay.capacity=1000")
     assert OmegaConf.is_struct(cfg)
     validate_train(cfg)
     env = build_env(cfg)
@@ -62,7 +63,7 @@ def test_experiment_files_compose_and_build(name, request):
     if name in ("hdrln_array", "hdrln_distilled"):  # their skill runs come from benchmarks/hierarchy.py
         runs = request.getfixturevalue("skill_runs")
         extra = [f"agent.skills.runs=[{runs['beacon']},{runs['roaches']}]", f"agent.skills.student={runs['student']}"]
-    cfg = compose_train(f"experiment={name}", "agent.replay_capacity=1000", *extra)  # report replays need GBs
+    cfg = compose_train(f"experiment={name}", "replay.capacity=1000", *extra)  # report replays need GBs
     validate_train(cfg)
     env = build_env(cfg)
     build_agent(cfg, env, torch.device("cpu"))
@@ -74,7 +75,7 @@ def test_struct_mode_rejects_unknown_key():
     with pytest.raises(ConfigCompositionException):
         compose_train("optim.lrr=1")
     with pytest.raises(ConfigCompositionException):
-        compose_train("agent.eps_decayy=3")
+        compose_train("schedule.decayy=3")
 
 
 def test_schema_rejects_wrong_type():
@@ -83,18 +84,18 @@ def test_schema_rejects_wrong_type():
     with pytest.raises(ConfigCompositionException):
         compose_train("agent.batch_size=lots")
     with pytest.raises(ConfigCompositionException):
-        compose_train("agent.loss=l3")
+        compose_train("agent.policy.loss=l3")
 
 
 @pytest.mark.parametrize("override,key", [
     ("optim.lr=-1e-4", "optim.lr"),
-    ("agent.eps_end=0.99", "agent.eps_end"),
+    ("schedule.end=0.99", "schedule.end"),
     ("agent.batch_size=5000", "agent.batch_size"),
-    ("agent.gamma=1.5", "agent.gamma"),
+    ("agent.policy.gamma=1.5", "agent.policy.gamma"),
     ("train.episodes=0", "train.episodes"),
 ])
 def test_semantic_errors_name_the_key(override, key):
-    cfg = compose_train(override, "agent.replay_capacity=1000")
+    cfg = compose_train(override, "replay.capacity=1000")
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         validate_train(cfg)
 
@@ -103,7 +104,7 @@ def test_semantic_errors_name_the_key(override, key):
     (["optim.lrr=1"], "lrr"),
     (["env=nonsense"], "nonsense"),
     (["optim.lr=-1"], "error: optim.lr must be > 0"),
-    (["agent.batch_size=64", "agent.replay_capacity=32"], "error: agent.batch_size (64) must not exceed"),
+    (["agent.batch_size=64", "replay.capacity=32"], "error: agent.batch_size (64) must not exceed"),
 ])
 def test_cli_fails_before_any_work(tmp_path, overrides, expect):
     proc = run_entry("train.py", *overrides, f"hydra.run.dir={tmp_path / 'run'}", check=False, timeout=120)
@@ -117,5 +118,5 @@ def test_cli_fails_before_any_work(tmp_path, overrides, expect):
 def test_experiment_overrides_the_primary_config():
     cfg = compose_train("experiment=report_cartpole")
     assert cfg.eval.every_episodes == 300 and cfg.eval.episodes == 50
-    assert cfg.agent.replay_capacity == 2_000_000 and cfg.optim.lr == 1e-4
+    assert cfg.replay.capacity == 2_000_000 and cfg.optim.lr == 1e-4
     assert compose_train("experiment=report_cartpole", "eval.episodes=5").eval.episodes == 5

@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from sc2hrl.experiment import checkpoint as ckpt
+from sc2hrl.runs import checkpoints as ckpt
 from tests.conftest import ROOT, TINY, run_entry
 
 

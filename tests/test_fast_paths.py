@@ -123,7 +123,7 @@ def test_add_scalars_writes_one_event_tensorboard_reads_as_scalars(tmp_path):
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
     from torch.utils.tensorboard import SummaryWriter
 
-    from sc2hrl.experiment.train_loop import add_scalars
+    from sc2hrl.loops.train import add_scalars
 
     tb = SummaryWriter(str(tmp_path))
     add_scalars(tb, {"episode/return": 3.0, "train/loss": 0.5}, 7)

@@ -138,14 +138,15 @@ def test_report_replay_of_screens_fits_in_8_gib_and_too_big_is_refused():
     assert 1_500_000 * transition_bytes(shape, "uint8") > 15 * 2**30  # the plain buffer: two frames
     with pytest.raises(MemoryError) as err:
         FrameReplayBuffer(10**12, shape, "uint8")
-    assert "agent.replay_capacity=1000000000000" in str(err.value) and "\n" not in str(err.value)
+    assert "replay.capacity=1000000000000" in str(err.value) and "\n" not in str(err.value)
 
 
 def test_grid_preset_builds_the_frame_replay():
-    from sc2hrl.experiment.builders import build_agent, build_vector_env
+    from sc2hrl.build.agents import build_agent
+    from sc2hrl.build.envs import build_vector_env
     from tests.test_config import compose_train
 
-    cfg = compose_train("agent=grid", "env=move2beacon", "agent.replay_capacity=100", "env.num_envs=2")
+    cfg = compose_train("agent=grid", "env=move2beacon", "replay.capacity=100", "env.num_envs=2")
     env = build_vector_env(cfg)
     try:
         replay = build_agent(cfg, env, torch.device("cpu")).policy.replay
@@ -153,4 +154,4 @@ def test_grid_preset_builds_the_frame_replay():
         env.close()
     assert isinstance(replay, FrameReplayBuffer) and replay.capacity == 100
     assert replay.reuse_window == FrameReplayBuffer.default_window(streams=2, lookback=1)
-    assert not compose_train("agent=dqn").agent.replay_frames  # off by default
+    assert compose_train("agent=dqn").replay._target_.endswith(".ReplayBuffer")  # frames off by default

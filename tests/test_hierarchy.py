@@ -118,7 +118,7 @@ class TapeController(DQNAgent):
 
 
 def make_agent(choices, tape, lengths=(1, 3), num_envs=1):
-    controller = TapeController(choices, tape, num_envs=num_envs)
+    controller = TapeController(choices, tape)
     options = [FixedSkill(f"opt{i}", n, (10 + i, 10)) for i, n in enumerate(lengths)]
     return HDRLNAgent(controller, options, TargetActions().bind(GEOMETRY), num_envs=num_envs)
 
@@ -146,7 +146,7 @@ def test_a_chosen_skill_keeps_control_until_it_terminates():
                     ("controller", 1), ("env", (10, 10)),
                     ("controller", 1), ("env", (11, 10))]
     assert agent.running(0) == "opt1"
-    stats = agent.pop_extra_stats()
+    stats = agent.pop_stats()
     assert stats["options/choice_opt1"] == pytest.approx(2 / 3) and stats["options/length_opt1"] == 3
 
 
@@ -154,7 +154,7 @@ def test_skill_transition_return_and_k_exact():
     tape = []
     agent = make_agent([1, 0, 1], tape)
     run_steps(agent, [1.0, 2.0, 3.0, 5.0, 7.0], tape)
-    rb = agent.policy.replay
+    rb = agent.controller.policy.replay
     assert len(rb) == 2
     assert rb.reward[0].item() == pytest.approx(1 + 0.9 * 2 + 0.81 * 3) and rb.k[0].item() == 3
     assert rb.obs[0].tolist() == [0, 0] and rb.next_obs[0].tolist() == [3, 3] and rb.terminated[0].item() == 0
@@ -168,7 +168,7 @@ def test_skill_cut_by_the_episode_end(kind):
     ends = {1} if kind == "terminated" else {}
     truncs = {1} if kind == "truncated" else {}
     run_steps(agent, [1.0, 2.0, 4.0], tape, ends=ends, truncs=truncs)
-    rb = agent.policy.replay
+    rb = agent.controller.policy.replay
     assert rb.k[0].item() == 2 and rb.reward[0].item() == pytest.approx(1 + 0.9 * 2)
     assert rb.next_obs[0].tolist() == [2, 2]
     assert rb.terminated[0].item() == (1.0 if kind == "terminated" else 0.0)  # truncation bootstraps

@@ -4,12 +4,12 @@ import csv
 
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
-from sc2hrl.experiment import checkpoint as ckpt
+from sc2hrl.runs import checkpoints as ckpt
 from tests.conftest import DISTILL_TINY, run_entry
 
 HDRLN_TINY = ["agent=hdrln", "env=complex_domain", "env.observation.height=32", "env.observation.width=32",
               "env.game_steps_per_episode=480", "train.episodes=3", "agent.learning_starts=30",
-              "agent.batch_size=16", "agent.replay_capacity=500", "train.progress=false"]
+              "agent.batch_size=16", "replay.capacity=500", "train.progress=false"]
 
 
 def rows(path):

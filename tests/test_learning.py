@@ -28,7 +28,7 @@ def random_policy_mean(episodes=50, seed=12345):
 def test_dqn_beats_random_on_cartpole(tmp_path):
     run = tmp_path / "run"
     run_entry("train.py", "seed=0", "train.episodes=10000", "train.max_steps=6000", "agent.learning_starts=500",
-              "agent.eps_decay=2000", "agent.eps_end=0.02", "optim.lr=1e-3", "agent.target_update_unit=steps",
+              "schedule.decay=2000", "schedule.end=0.02", "optim.lr=1e-3", "agent.target_update_unit=steps",
               "agent.target_update_period=200", "agent.batch_size=64", "train.progress=false",
               f"hydra.run.dir={run}")
     run_entry("evaluate.py", f"run={run}", "episodes=20", "seed=12345", f"hydra.run.dir={tmp_path / 'eval'}")

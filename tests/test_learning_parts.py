@@ -99,7 +99,7 @@ def test_optimise_reduces_td_error_and_target_copy():
 
 
 def test_unknown_loss():
-    with pytest.raises(ValueError, match="agent.loss"):
+    with pytest.raises(ValueError, match="agent.policy.loss"):
         DQNPolicy(MLP([2], 2), lambda p: torch.optim.SGD(p, lr=1), ReplayBuffer(2, (2,)), loss="l3")
 
 
@@ -144,7 +144,7 @@ def test_replay_refuses_what_does_not_fit_before_allocating():
     from sc2hrl.learning.replay import check_fits, transition_bytes
 
     assert transition_bytes((84, 64), "uint8") == 2 * 84 * 64 + 20
-    with pytest.raises(MemoryError, match="agent.replay_capacity=1000000000000"):
+    with pytest.raises(MemoryError, match="replay.capacity=1000000000000"):
         ReplayBuffer(10**12, (84, 64), obs_dtype="float32")
     assert check_fits(1000, (4,), "float32") == 1000 * (2 * 16 + 20)
 

@@ -17,6 +17,7 @@ defaults:
   - override /action_space: compass
   - override /reward: diff
   - override /network: mlp
+  - override /replay: frames
   - _self_
 
 env:
@@ -33,18 +34,20 @@ reward:
 network:
   hidden: [256, 256]
 agent:
-  gamma: 0.5
   batch_size: 64
-  eps_start: 0.95
-  eps_end: 0.05
-  eps_decay: 2000
   learning_starts: 500
   train_frequency: 2
   target_update_period: 250
   target_update_unit: steps
-  replay_capacity: 50000
-  replay_dtype: uint8
-  replay_frames: true       # each screen stored once: ~1 frame per transition instead of 2
+  policy:
+    gamma: 0.5
+schedule:
+  start: 0.95
+  end: 0.05
+  decay: 2000
+replay:
+  capacity: 50000
+  obs_dtype: uint8
 optim:
   lr: 1.0e-3
 train:

@@ -1,20 +1,6 @@
-# DQN with the report's toy-problem hyperparameters (FACTS: appendix), Double DQN on.
+# DQN (sc2hrl.agents.dqn.DQNAgent.from_spec) with the report's toy-problem hyperparameters
+# (FACTS: appendix) and Double DQN on. Every default lives in sc2hrl/config/schemas.py
+# (DQNAgentConfig, DQNPolicyConfig); its exploration is the `schedule` group, its memory the
+# `replay` group:  python train.py agent.batch_size=64 agent.policy.gamma=0.9 schedule.decay=20000
 defaults:
   - base_dqn
-gamma: 0.99
-batch_size: 128
-eps_start: 0.95
-eps_end: 0.01
-eps_decay: 40000
-eps_schedule: exponential   # or linear (over eps_decay steps, as SB3/CleanRL)
-target_update_period: 5
-target_update_unit: episodes
-replay_capacity: 100000
-replay_dtype: float32
-learning_starts: 1000
-train_frequency: 1
-gradient_steps: 1
-loss: huber
-double_dqn: true
-grad_clip: 10.0
-supervised_episodes: 0

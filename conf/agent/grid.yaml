@@ -11,19 +11,21 @@ defaults:
   - override /action_space: grid
   - override /reward: distance
   - override /network: fully_conv
+  - override /replay: frames
   - _self_
 
 agent:
   batch_size: 32
-  eps_start: 0.95
-  eps_end: 0.05
-  eps_decay: 80000
   target_update_period: 5
   target_update_unit: episodes
-  replay_capacity: 50000
-  replay_dtype: uint8
-  replay_frames: true       # each screen stored once: ~1 frame per transition instead of 2
   learning_starts: 1000
+schedule:
+  start: 0.95
+  end: 0.05
+  decay: 80000
+replay:
+  capacity: 50000
+  obs_dtype: uint8
 optim:
   lr: 1.0e-4
 network:

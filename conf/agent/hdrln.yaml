@@ -11,19 +11,13 @@ defaults:
   - override /action_space: targets
   - override /reward: sparse
   - override /network: small_conv
+  - override /schedule: linear
   - _self_
 
 agent:
-  gamma: 0.99
   batch_size: 64
-  eps_start: 0.95
-  eps_end: 0.05
-  eps_decay: 5000
-  eps_schedule: linear
   target_update_period: 500
   target_update_unit: steps
-  replay_capacity: 20000
-  replay_dtype: uint8
   learning_starts: 500
   train_frequency: 4
   skills:
@@ -33,6 +27,15 @@ agent:
     directions: 4
     length: 8
     function: Attack_screen
+  policy:
+    gamma: 0.99
+schedule:
+  start: 0.95
+  end: 0.05
+  decay: 5000
+replay:
+  capacity: 20000
+  obs_dtype: uint8
 optim:
   lr: 5.0e-4
 env:

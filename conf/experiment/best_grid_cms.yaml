@@ -7,9 +7,10 @@
 defaults:
   - skill_shards
   - _self_
-agent:
-  eps_decay: 4000
-  replay_capacity: 50000
+schedule:
+  decay: 4000
+replay:
+  capacity: 50000
 train:
   episodes: 150
   model_save_period: 25

@@ -6,9 +6,10 @@
 defaults:
   - skill_roaches
   - _self_
-agent:
-  eps_decay: 4000
-  replay_capacity: 50000
+schedule:
+  decay: 4000
+replay:
+  capacity: 50000
 train:
   episodes: 600
   model_save_period: 100

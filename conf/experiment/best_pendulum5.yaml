@@ -9,14 +9,16 @@ defaults:
   - override /optim: adam
 agent:
   batch_size: 64
-  eps_start: 1.0
-  eps_end: 0.01
-  eps_decay: 20000
   target_update_period: 500
   target_update_unit: steps
-  replay_capacity: 200000
   learning_starts: 1000
   supervised_episodes: 4
+schedule:
+  start: 1.0
+  end: 0.01
+  decay: 20000
+replay:
+  capacity: 200000
 optim:
   lr: 5.0e-4
 network:

@@ -9,16 +9,19 @@ defaults:
   - override /network: mlp
   - override /optim: adam
 agent:
-  gamma: 0.99
   batch_size: 128
-  eps_start: 0.95
-  eps_end: 0.01
-  eps_decay: 40000
   target_update_period: 5
   target_update_unit: episodes
-  replay_capacity: 2000000
-  double_dqn: false
-  loss: mse
+  policy:
+    gamma: 0.99
+    double_dqn: false
+    loss: mse
+schedule:
+  start: 0.95
+  end: 0.01
+  decay: 40000
+replay:
+  capacity: 2000000
 optim:
   lr: 1.0e-4
 train:

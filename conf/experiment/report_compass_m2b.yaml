@@ -2,17 +2,19 @@
 # The 2019 report's compass agent on MoveToBeacon (its appendix): batch 32, lr 2e-4,
 # eps 0.95 -> 0.05 over 80000 steps, replay 1e6, 2000 episodes, a test every 200 episodes;
 # `diff` reward. It reached ~21-22 beacons at best. The 1e6-screen uint8 replay preallocates
-# 2 x 1e6 x 64 x 64 bytes = 8.2 GB; lower agent.replay_capacity on a small machine.
+# 2 x 1e6 x 64 x 64 bytes = 8.2 GB; lower replay.capacity on a small machine.
 #   python train.py experiment=report_compass_m2b
 defaults:
   - override /env: move2beacon
   - override /agent: report_compass   # the report's preset (agent=compass is our learning one)
 agent:
   batch_size: 32
-  eps_start: 0.95
-  eps_end: 0.05
-  eps_decay: 80000
-  replay_capacity: 1000000
+schedule:
+  start: 0.95
+  end: 0.05
+  decay: 80000
+replay:
+  capacity: 1000000
 optim:
   lr: 2.0e-4
 train:

@@ -9,10 +9,12 @@ defaults:
   - override /action_space: grid20
 agent:
   batch_size: 128
-  eps_start: 1.0
-  eps_end: 0.1
-  eps_decay: 1000000
-  replay_capacity: 1000000
+schedule:
+  start: 1.0
+  end: 0.1
+  decay: 1000000
+replay:
+  capacity: 1000000
 optim:
   lr: 1.0e-4
 train:

@@ -10,8 +10,8 @@ defaults:
   - override /reward: sparse
 action_space:
   function: Attack_screen
-agent:
-  replay_capacity: 200000
+replay:
+  capacity: 200000
 train:
   episodes: 30000
   model_save_period: 500

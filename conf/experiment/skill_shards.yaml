@@ -15,14 +15,17 @@ env:
     height: 20
     width: 20
 agent:
-  gamma: 0.9
   batch_size: 64
-  eps_decay: 2000
   learning_starts: 500
   train_frequency: 2
   target_update_period: 250
   target_update_unit: steps
-  replay_capacity: 20000
+  policy:
+    gamma: 0.9
+schedule:
+  decay: 2000
+replay:
+  capacity: 20000
 optim:
   lr: 1.0e-3
 train:

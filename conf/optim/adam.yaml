@@ -1,5 +1,4 @@
-_target_: torch.optim.Adam
-_partial_: true
-lr: 1.0e-4
-eps: 1.0e-8
-fused: true   # one C++ kernel per step (CPU needs torch >= 2.4; DQNPolicy falls back to foreach where unsupported)
+# torch.optim.Adam as a partial (the policy module passes the parameters); defaults in
+# sc2hrl/config/schemas.py (AdamConfig: lr 1e-4, eps 1e-8, fused).
+defaults:
+  - base_adam

@@ -1,3 +1,3 @@
 # Use the env's own reward.
-_target_: sc2hrl.envs.wrappers.identity
+_target_: sc2hrl.envs.parts.identity
 _partial_: true

@@ -1,6 +1,6 @@
 # @package _global_
 # The report's open question: which Adam learning rate x epsilon decay works? Optuna TPE over
-# optim.lr x agent.eps_decay (both log scale), median pruning on the periodic evaluations.
+# optim.lr x schedule.decay (both log scale), median pruning on the periodic evaluations.
 #
 #   python train.py -m +sweep=lr_eps_decay                       # CartPole (env=cartpole default)
 #   python train.py -m +sweep=lr_eps_decay env=acrobot           # any toy problem
@@ -36,4 +36,4 @@ hydra:
       n_warmup_steps: 150  # episodes before a trial can be pruned (learning_starts, epsilon)
     params:
       optim.lr: tag(log, interval(1e-5, 1e-2))
-      agent.eps_decay: tag(log, interval(2000, 200000))
+      schedule.decay: tag(log, interval(2000, 200000))

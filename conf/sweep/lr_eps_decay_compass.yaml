@@ -25,4 +25,4 @@ hydra:
       n_warmup_steps: 200
     params:
       optim.lr: tag(log, interval(2e-5, 2e-3))
-      agent.eps_decay: tag(log, interval(10000, 300000))
+      schedule.decay: tag(log, interval(10000, 300000))

@@ -20,7 +20,7 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 from optuna.trial import TrialState
 
-from sc2hrl.experiment import trial as trial_api
+from sc2hrl.sweeps import trial as trial_api
 
 from . import budget, reports, search_space
 from .config import Direction

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from sc2hrl.agents.base import AgentSpec, epsilon_greedy
 from sc2hrl.learning.dqn import DQNPolicy
 from sc2hrl.learning.nstep import NStepAccumulator
 
@@ -31,15 +32,19 @@ class DQNAgent:
         train_frequency: env steps between updates; ``gradient_steps`` per update.
         target_update_period: copy the target every this many ``target_update_unit``
             (``episodes`` as in the report, or ``steps``).
-        n_step: store n-step transitions (``gamma**k`` targets); 1 is plain DQN.
-        num_envs: env streams the n-step accumulator keeps apart.
+        nstep: the n-step accumulator transitions pass through before the replay (None: one-step).
+        obs_shape: shape of one observation (default: the replay's).
+
+    Built from config by :meth:`from_spec` (``conf/agent/dqn.yaml``).
     """
 
     def __init__(self, policy: DQNPolicy, n_actions: int, epsilon: Callable[[int], float], batch_size: int = 32,
                  learning_starts: int = 1000, train_frequency: int = 1, gradient_steps: int = 1,
                  target_update_period: int = 5, target_update_unit: str = "episodes",
                  device: str | torch.device = "cpu", seed: int = 0, expert: Expert | None = None,
-                 supervised_episodes: int = 0, n_step: int = 1, num_envs: int = 1):
+                 supervised_episodes: int = 0, nstep: NStepAccumulator | None = None,
+                 obs_shape: tuple[int, ...] | None = None):
+        target_update_unit = str(getattr(target_update_unit, "value", target_update_unit))
         if target_update_unit not in ("episodes", "steps"):
             raise ValueError(f"agent.target_update_unit must be 'episodes' or 'steps', got {target_update_unit!r}")
         if supervised_episodes > 0 and expert is None:
@@ -56,7 +61,8 @@ class DQNAgent:
         self.device = torch.device(device)
         self.expert = expert
         self.supervised_episodes = int(supervised_episodes)
-        self.nstep = NStepAccumulator(n_step, policy.gamma, num_envs) if n_step > 1 else None
+        self.nstep = nstep
+        self.obs_shape = tuple(obs_shape if obs_shape is not None else policy.replay.obs_shape)
         self.rng = np.random.default_rng(seed)
         self.learning = True
         self.steps = 0
@@ -64,6 +70,25 @@ class DQNAgent:
         self._loss_sum = torch.zeros((), device=self.device)
         self._q_sum = torch.zeros((), device=self.device)
         self._n_losses = 0
+
+    @classmethod
+    def from_spec(cls, spec: AgentSpec, policy: Callable[..., DQNPolicy], epsilon: Callable[[int], float],
+                  replay: Callable | None = None, n_step: int = 1, **hyperparameters) -> DQNAgent:
+        """Network (``spec.network``) -> replay -> policy module -> agent, each handed to the next.
+
+        ``policy`` and ``replay`` are partials (the ``agent.policy`` node and the ``replay`` group)
+        completed here with the spec's sizes; ``replay=None`` builds an acting-only agent (no
+        memory allocated; :meth:`observe_batch` then fails). ``epsilon`` is the ``schedule`` group.
+        """
+        if n_step < 1:
+            raise ValueError(f"agent.n_step must be >= 1, got {n_step}")
+        network = spec.build_network()
+        memory = None if replay is None else replay(obs_shape=spec.obs_shape, device=spec.device, seed=spec.seed,
+                                                    streams=spec.num_envs, lookback=n_step)
+        module = policy(network=network, optimizer=spec.optimizer, replay=memory)
+        nstep = NStepAccumulator(n_step, module.gamma, spec.num_envs) if n_step > 1 else None
+        return cls(module, spec.n_actions, epsilon, device=spec.device, seed=spec.seed, expert=spec.expert,
+                   nstep=nstep, obs_shape=spec.obs_shape, **hyperparameters)
 
     # -- modes ---------------------------------------------------------------------------
     def train(self) -> DQNAgent:
@@ -82,7 +107,7 @@ class DQNAgent:
     def to_tensor(self, obs) -> torch.Tensor:
         """One observation (or a stacked batch) as a float32 batch tensor on the agent's device."""
         t = torch.as_tensor(np.asarray(obs), device=self.device).float()
-        return t.unsqueeze(0) if t.dim() == len(self.policy.replay.obs_shape) else t
+        return t.unsqueeze(0) if t.dim() == len(self.obs_shape) else t
 
     @torch.inference_mode()
     def greedy(self, obs) -> np.ndarray:
@@ -102,30 +127,24 @@ class DQNAgent:
         """One action for one observation (see :meth:`act_batch`)."""
         return int(self.act_batch(np.asarray(obs)[None], [info or {}])[0])
 
-    needs_infos = False  # the loops pass step infos to act_batch only when asked (or supervised)
+    @property
+    def needs_infos(self) -> bool:
+        """Infos are read only by the scripted expert, during supervised episodes."""
+        return self.supervised
 
     def reset_streams(self, streams) -> None:
         """New episodes begin in these env streams (a flat agent keeps no per-stream state)."""
-
-    def pop_extra_stats(self) -> dict[str, float]:
-        """Agent-specific scalars to log per episode (none for the flat DQN)."""
-        return {}
 
     def act_batch(self, obs, infos: list[dict] | None = None, streams=None) -> np.ndarray:
         """Actions for a batch of observations (one per env): the expert's during supervised
         episodes, else epsilon-greedy with one batched forward pass. ``streams`` (which env each
         row is) matters only to agents with per-env state."""
-        n = len(obs)
         if self.supervised:
-            infos = infos or [{}] * n
+            infos = infos or [{}] * len(obs)
             return np.array([self.expert(o, i) for o, i in zip(obs, infos)], dtype=np.int64)
         if not self.learning:
             return self.greedy(obs)
-        explore = self.rng.random(n) < self.epsilon(self.steps)
-        randoms = self.rng.integers(self.n_actions, size=n)
-        if explore.all():  # no forward pass needed
-            return randoms
-        return np.where(explore, randoms, self.greedy(obs))
+        return epsilon_greedy(self.rng, self.greedy, obs, self.epsilon(self.steps), self.n_actions)
 
     # -- learning ------------------------------------------------------------------------
     def observe(self, obs, action: int, reward: float, next_obs, terminated: bool) -> None:
@@ -142,6 +161,8 @@ class DQNAgent:
         """
         if not self.learning:
             return
+        if self.policy.replay is None:
+            raise RuntimeError("this agent was built for acting only (no replay): it cannot learn")
         if self.nstep is None:
             self.policy.replay.add_batch(obs, actions, rewards, next_obs, terminated)
         else:
@@ -150,6 +171,17 @@ class DQNAgent:
                 for tr in self.nstep.push(i, obs[i], actions[i], rewards[i], next_obs[i], terminated[i], truncated[i]):
                     self.policy.store(tr.obs, tr.action, tr.reward, tr.next_obs, tr.terminated, tr.k, stream=i)
         self.advance(len(actions))
+
+    @property
+    def n_step(self) -> int:
+        """The n of the n-step returns (1: one-step transitions)."""
+        return 1 if self.nstep is None else self.nstep.n
+
+    def store(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1, stream: int = 0) -> None:
+        """Store one k-step transition as it is (a controller's skill transition, say); the
+        steps it spans are counted by :meth:`advance`."""
+        if self.learning:
+            self.policy.store(obs, action, reward, next_obs, terminated, k, stream=stream)
 
     def advance(self, n: int) -> None:
         """Count ``n`` env steps; run the gradient steps and step-unit target copies they cross."""
@@ -175,16 +207,17 @@ class DQNAgent:
         if self.target_update_unit == "episodes" and self.episodes % self.target_update_period == 0:
             self.policy.update_target()
 
-    def pop_stats(self) -> tuple[float, float]:
-        """Mean loss and mean Q since the last call (NaN if no update happened); one host sync."""
-        if self._n_losses == 0:
-            return float("nan"), float("nan")
-        loss = (self._loss_sum / self._n_losses).item()
-        q = (self._q_sum / self._n_losses).item()
-        self._loss_sum.zero_()
-        self._q_sum.zero_()
-        self._n_losses = 0
-        return loss, q
+    def pop_stats(self) -> dict[str, float]:
+        """Mean loss and mean Q since the last call (NaN if no update happened; one host sync)
+        and the current epsilon."""
+        stats = {"train/epsilon": self.current_epsilon, "train/loss": float("nan"), "train/mean_q": float("nan")}
+        if self._n_losses:
+            stats["train/loss"] = (self._loss_sum / self._n_losses).item()
+            stats["train/mean_q"] = (self._q_sum / self._n_losses).item()
+            self._loss_sum.zero_()
+            self._q_sum.zero_()
+            self._n_losses = 0
+        return stats
 
     # -- state ---------------------------------------------------------------------------
     def get_state(self, with_replay: bool = False) -> dict:

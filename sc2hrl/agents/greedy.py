@@ -1,5 +1,5 @@
-"""A frozen greedy agent over any Q function (a distilled head, a loaded network) for the
-evaluation loop: the same acting interface as the DQN agent in testing mode."""
+"""A frozen agent over any Q function (a distilled head, a loaded network): an :class:`Actor`
+for the rollout loop, greedy or (for collecting a teacher's states) epsilon-greedy."""
 
 from __future__ import annotations
 
@@ -8,17 +8,32 @@ from collections.abc import Callable
 import numpy as np
 import torch
 
+from sc2hrl.agents.base import epsilon_greedy
+
 
 class GreedyAgent:
-    """``argmax_a q_values(obs)[a]``; never learns."""
+    """``argmax_a q_values(obs)[a]``, a uniform action with probability ``epsilon``; never learns.
+
+    Args:
+        q_values: ``obs batch (float tensor) -> Q (batch, n_actions)``.
+        device: where the observations go.
+        epsilon: exploration probability (0: greedy).
+        n_actions: size of the action space (needed with ``epsilon > 0``).
+        seed: seed of the exploration rng.
+    """
 
     needs_infos = False
-    supervised = False
     learning = False
 
-    def __init__(self, q_values: Callable[[torch.Tensor], torch.Tensor], device: str | torch.device = "cpu"):
+    def __init__(self, q_values: Callable[[torch.Tensor], torch.Tensor], device: str | torch.device = "cpu",
+                 epsilon: float = 0.0, n_actions: int | None = None, seed: int = 0):
+        if epsilon > 0 and n_actions is None:
+            raise ValueError("GreedyAgent: epsilon > 0 needs n_actions")
         self.q_values = q_values
+        self.n_actions = n_actions
         self.device = torch.device(device)
+        self.epsilon = float(epsilon)
+        self.rng = np.random.default_rng(seed)
 
     def train(self) -> GreedyAgent:
         return self
@@ -34,4 +49,4 @@ class GreedyAgent:
         return self.q_values(torch.as_tensor(np.asarray(obs), device=self.device).float()).argmax(dim=1).cpu().numpy()
 
     def act_batch(self, obs, infos=None, streams=None) -> np.ndarray:
-        return self.greedy(obs)
+        return epsilon_greedy(self.rng, self.greedy, np.asarray(obs), self.epsilon, self.n_actions or 0)

@@ -16,13 +16,14 @@ the options running in the training envs.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from sc2hrl.agents.base import AgentSpec
 from sc2hrl.agents.dqn import DQNAgent
-from sc2hrl.agents.skills import Skill
+from sc2hrl.agents.skills import Skill, primitive_options
 from sc2hrl.envs.target_actions import TargetActions
 
 
@@ -51,7 +52,7 @@ class HDRLNAgent:
     needs_infos = True  # options act from the env's info (raw screen, army position)
 
     def __init__(self, controller: DQNAgent, options: Sequence[Skill], env_actions: TargetActions, num_envs: int = 1):
-        if controller.nstep is not None:
+        if controller.n_step != 1:
             raise ValueError("agent.n_step must be 1 for agent=hdrln: skill transitions already span k steps")
         if controller.n_actions != len(options):
             raise ValueError(f"the controller has {controller.n_actions} actions for {len(options)} options")
@@ -61,20 +62,39 @@ class HDRLNAgent:
         self.controller = controller
         self.options = list(options)
         self.env_actions = env_actions
-        self.gamma = controller.policy.gamma
+        self.gamma = controller.policy.gamma  # the SMDP return's discount is the controller's
         self.num_envs = int(num_envs)
         self._streams: dict[bool, dict[int, _Running]] = {True: {}, False: {}}  # by learning mode
         self._chosen = np.zeros(len(self.options), dtype=np.int64)
         self._length_sum = np.zeros(len(self.options))
         self._finished = np.zeros(len(self.options), dtype=np.int64)
 
+    @classmethod
+    def from_spec(cls, spec: AgentSpec, skills: Callable[..., list[Skill]], primitives: Mapping,
+                  policy: Callable, epsilon: Callable[[int], float], replay: Callable | None = None,
+                  n_step: int = 1, **hyperparameters) -> HDRLNAgent:
+        """Options (``primitives``: compass moves; ``skills``: the ``agent.skills`` partial, given the
+        env's screen geometry), then a DQN controller over them built by
+        :meth:`DQNAgent.from_spec` with the same hyperparameters as ``agent=dqn``."""
+        if spec.env is None:
+            raise ValueError("agent=hdrln needs env.batched=false (its options read each env's screen)")
+        base = spec.env.unwrapped
+        if not hasattr(base, "geometry"):
+            raise ValueError(f"agent=hdrln needs a minigame env (env=complex_domain, ...), got {type(base).__name__}")
+        if not getattr(base, "info_screen", False):
+            raise ValueError("agent=hdrln needs env.info_screen=true (its skills read the raw screen from each info)")
+        options = primitive_options(base.geometry, **dict(primitives))
+        options += list(skills(geometry=base.geometry, device=spec.device, seed=spec.seed))
+        if not options:
+            raise ValueError("agent=hdrln has no options: set agent.primitives.directions or agent.skills")
+        controller = DQNAgent.from_spec(spec.replace(n_actions=len(options), expert=None), policy, epsilon,
+                                        replay, n_step, **hyperparameters)
+        return cls(controller, options, base.actions, num_envs=spec.num_envs)
+
     # -- the controller's counters, modes and state ---------------------------------------
-    policy = property(lambda self: self.controller.policy)
     steps = property(lambda self: self.controller.steps)
     episodes = property(lambda self: self.controller.episodes)
     learning = property(lambda self: self.controller.learning)
-    epsilon = property(lambda self: self.controller.epsilon)
-    supervised = False
 
     @property
     def option_names(self) -> list[str]:
@@ -91,8 +111,6 @@ class HDRLNAgent:
     def end_episode(self) -> None:
         self.controller.end_episode()
 
-    def pop_stats(self) -> tuple[float, float]:
-        return self.controller.pop_stats()
 
     def get_state(self, with_replay: bool = False) -> dict:
         return {"steps": self.steps, "episodes": self.episodes, "options": self.option_names,
@@ -103,11 +121,12 @@ class HDRLNAgent:
             raise ValueError(f"checkpoint options {state['options']} differ from this agent's {self.option_names}")
         self.controller.set_state(state["controller"])
 
-    def pop_extra_stats(self) -> dict[str, float]:
-        """Per option since the last call: the share of the controller's choices and the mean
-        length of its finished executions (``options/choice_<name>``, ``options/length_<name>``)."""
+    def pop_stats(self) -> dict[str, float]:
+        """The controller's scalars and, per option since the last call, the share of the
+        controller's choices and the mean length of its finished executions
+        (``options/choice_<name>``, ``options/length_<name>``)."""
         total = self._chosen.sum()
-        out: dict[str, float] = {}
+        out: dict[str, float] = self.controller.pop_stats()
         for i, name in enumerate(self.option_names):
             if total:
                 out[f"options/choice_{name}"] = float(self._chosen[i] / total)
@@ -179,6 +198,8 @@ class HDRLNAgent:
         episode; count the env steps (the controller optimises on its schedule)."""
         if not self.learning:
             return
+        if self.controller.policy.replay is None:
+            raise RuntimeError("this agent was built for acting only (no replay): it cannot learn")
         truncated = np.zeros(len(actions), bool) if truncated is None else np.asarray(truncated)
         table = self._streams[True]
         for s in range(len(actions)):
@@ -194,7 +215,6 @@ class HDRLNAgent:
         ``(s, o, R, s', k, terminated)`` when learning (a truncation bootstraps: not terminated)."""
         run = self._streams[self.learning].pop(stream)
         if self.learning and run.k > 0:
-            self.controller.policy.store(run.start_obs, run.option, run.ret, obs_now, terminated, run.k,
-                                         stream=stream)
+            self.controller.store(run.start_obs, run.option, run.ret, obs_now, terminated, run.k, stream=stream)
             self._length_sum[run.option] += run.k
             self._finished[run.option] += 1

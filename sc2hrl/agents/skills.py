@@ -22,11 +22,13 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import torch
 
+from sc2hrl.agents.base import epsilon_greedy
 from sc2hrl.envs import objectives
-from sc2hrl.envs.action_spaces import FUNCTION_IDS, ActionSpace
+from sc2hrl.envs.action_spaces import FUNCTION_IDS, ActionSpace, CompassActions
 from sc2hrl.envs.observations import Observation
 
 Command = tuple[int, tuple[int, int]]  # (pysc2 function id, screen pixel)
+COMPASS_NAMES = ("up", "right", "down", "left", "up_right", "down_right", "down_left", "up_left")
 
 
 class Skill:
@@ -83,14 +85,12 @@ class PolicySkill(Skill):
         self.rng = np.random.default_rng(seed)
 
     @torch.no_grad()
+    def greedy(self, obs: np.ndarray) -> np.ndarray:
+        return self.q_values(torch.as_tensor(obs, device=self.device).float()).argmax(dim=1).cpu().numpy()
+
     def choose(self, obs: np.ndarray) -> np.ndarray:
         """Indices of ``actions`` for a batch of this skill's observations."""
-        x = torch.as_tensor(obs, device=self.device).float()
-        best = self.q_values(x).argmax(dim=1).cpu().numpy()
-        if self.epsilon > 0:
-            explore = self.rng.random(len(best)) < self.epsilon
-            best = np.where(explore, self.rng.integers(self.actions.n, size=len(best)), best)
-        return best
+        return epsilon_greedy(self.rng, self.greedy, obs, self.epsilon, self.actions.n)
 
     def act_batch(self, infos):
         obs = np.stack([self.observation({"feature_screen": info["screen"]}) for info in infos])
@@ -135,3 +135,13 @@ class PrimitiveSkill(Skill):
             target = self.actions.target(self.index, info.get("army_xy"))
             out.append(None if target is None else (self.actions.function_of(self.index), target))
         return out
+
+
+def primitive_options(geometry, directions: int = 4, length: float = 8.0,
+                      function: str = "Attack_screen") -> list[Skill]:
+    """``directions`` compass moves of ``length`` pixels with ``function`` as one-step options
+    (``agent.primitives``; 0 directions: none)."""
+    if directions == 0:
+        return []
+    part = CompassActions(length, function, directions).bind(geometry)
+    return [PrimitiveSkill(part, i, f"move_{COMPASS_NAMES[i]}") for i in range(part.n)]

@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from sc2hrl.envs.observations import ScreenGeometry
-from sc2hrl.envs.wrappers import install_part
+from sc2hrl.envs.parts import install_part
 
 FUNCTION_IDS = {"Move_screen": 331, "Attack_screen": 12}  # pysc2 4.0.0 function ids
 DIRECTIONS = ((0, -1), (1, 0), (0, 1), (-1, 0))  # up, right, down, left (screen y grows down)

@@ -165,6 +165,13 @@ class MinigameEnv(gym.Env):
             if self._factory is not None:
                 self._env = None
 
+    def observe(self, timestep) -> tuple[np.ndarray, dict]:
+        """Adopt a pysc2 ``TimeStep`` played outside this env (pysc2's ``run_loop`` driving a
+        :class:`~sc2hrl.loops.pysc2_agent.TrainedAgent`): its observation and step info."""
+        self._timestep = timestep
+        self._scene = self._read_scene(timestep)
+        return self.observation(timestep.observation), self._info(float(timestep.reward or 0.0), None, False)
+
     # -- helpers -------------------------------------------------------------------------
     def _read_scene(self, ts) -> dict:
         screen = np.asarray(ts.observation["feature_screen"])

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 
-from sc2hrl.envs.wrappers import install_part
+from sc2hrl.envs.parts import install_part
 
 
 def _dist(a, b) -> float | None:

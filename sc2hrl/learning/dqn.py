@@ -29,19 +29,20 @@ class DQNPolicy(nn.Module):
     Args:
         network: the online Q network, ``obs -> (batch, n_actions)``; the target is a copy.
         optimizer: a partial ``params -> torch.optim.Optimizer`` (Hydra ``_partial_: true``).
-        replay: the replay buffer transitions are stored in and sampled from.
+        replay: the replay buffer transitions are stored in and sampled from (None: acting only).
         gamma: discount; a transition spanning ``k`` steps bootstraps with ``gamma**k``.
         loss: ``huber`` or ``mse`` on the TD error.
         double_dqn: evaluate the online argmax with the target network (van Hasselt 2016).
         grad_clip: max global grad norm (0 disables).
     """
 
-    def __init__(self, network: nn.Module, optimizer: Callable, replay: ReplayBuffer,
+    def __init__(self, network: nn.Module, optimizer: Callable, replay: ReplayBuffer | None,
                  gamma: float = 0.99, loss: str = "huber", double_dqn: bool = False,
                  grad_clip: float = 10.0):
         super().__init__()
+        loss = str(getattr(loss, "value", loss))  # a config enum or a plain string
         if loss not in LOSSES:
-            raise ValueError(f"agent.loss: unknown loss {loss!r}, choose one of {sorted(LOSSES)}")
+            raise ValueError(f"agent.policy.loss: unknown loss {loss!r}, choose one of {sorted(LOSSES)}")
         self.network = network
         self.target = copy.deepcopy(network)
         self.target.requires_grad_(False)

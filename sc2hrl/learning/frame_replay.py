@@ -59,7 +59,7 @@ class FrameReplayBuffer:
                  device: str | torch.device = "cpu", seed: int = 0, streams: int = 1, lookback: int = 1,
                  frame_margin: float = 0.02, reuse_window: int | None = None):
         if capacity <= 0:
-            raise ValueError(f"agent.replay_capacity must be > 0, got {capacity}")
+            raise ValueError(f"replay.capacity must be > 0, got {capacity}")
         self.capacity = int(capacity)
         self.obs_shape = tuple(obs_shape)
         self.device = torch.device(device)

@@ -32,7 +32,7 @@ class Batch(NamedTuple):
 def storage_dtype(name: str) -> torch.dtype:
     """The torch dtype for a config string (``float32``, ``float16``, ``uint8``, ``int8``)."""
     if name not in DTYPES:
-        raise ValueError(f"agent.replay_dtype: unknown dtype {name!r}, choose one of {sorted(DTYPES)}")
+        raise ValueError(f"replay.obs_dtype: unknown dtype {name!r}, choose one of {sorted(DTYPES)}")
     return DTYPES[name]
 
 
@@ -65,9 +65,9 @@ def check_fits(capacity: int, obs_shape: Sequence[int], obs_dtype: str, device: 
     need = int(capacity) * transition_bytes(obs_shape, obs_dtype) if need is None else int(need)
     free = available_memory(device)
     if free is not None and need > fraction * free:
-        raise MemoryError(f"agent.replay_capacity={capacity} needs {need / 2**30:.1f} GiB for {obs_dtype} "
+        raise MemoryError(f"replay.capacity={capacity} needs {need / 2**30:.1f} GiB for {obs_dtype} "
                           f"observations of shape {tuple(obs_shape)}, but only {free / 2**30:.1f} GiB is free "
-                          "on " + str(device) + ": lower the capacity or use agent.replay_dtype=uint8")
+                          "on " + str(device) + ": lower the capacity or use replay.obs_dtype=uint8")
     return need
 
 
@@ -79,9 +79,11 @@ class ReplayBuffer:
     """
 
     def __init__(self, capacity: int, obs_shape: Sequence[int], obs_dtype: str = "float32",
-                 device: str | torch.device = "cpu", seed: int = 0):
+                 device: str | torch.device = "cpu", seed: int = 0, streams: int = 1, lookback: int = 1):
+        # streams, lookback: the common replay constructor (FrameReplayBuffer lays frames out per
+        # stream); a buffer that stores whole transitions needs neither
         if capacity <= 0:
-            raise ValueError(f"agent.replay_capacity must be > 0, got {capacity}")
+            raise ValueError(f"replay.capacity must be > 0, got {capacity}")
         self.capacity = int(capacity)
         self.obs_shape = tuple(obs_shape)
         self.device = torch.device(device)

@@ -9,6 +9,21 @@ import torch.nn.functional as F
 from torch import nn
 
 
+def conv_trunk(in_channels: int, channels: Sequence[int], kernels: Sequence[int]) -> tuple[nn.Sequential, int]:
+    """FullyConv's resolution-keeping stack: same-padded convolutions with ReLU (odd kernels);
+    returns it and its output channels. Shared with the distilled student's trunk."""
+    if len(channels) != len(kernels):
+        raise ValueError("network.channels and network.kernels must have the same length")
+    layers: list[nn.Module] = []
+    c = int(in_channels)
+    for out, k in zip(channels, kernels):
+        if k % 2 == 0:
+            raise ValueError(f"network.kernels must be odd to keep the resolution, got {k}")
+        layers += [nn.Conv2d(c, int(out), int(k), padding=int(k) // 2), nn.ReLU()]
+        c = int(out)
+    return nn.Sequential(*layers), c
+
+
 class FullyConv(nn.Module):
     """Same-padded convolutions (resolution kept), then a 1x1 convolution: a Q map, flattened.
 
@@ -37,15 +52,7 @@ class FullyConv(nn.Module):
             raise ValueError(f"network.grid {list(self.grid)} has {self.grid[0] * self.grid[1]} cells but the "
                              f"action space has {n_actions} actions; set network.grid=[rows,cols] of the "
                              f"action space")
-        if len(channels) != len(kernels):
-            raise ValueError("network.channels and network.kernels must have the same length")
-        layers: list[nn.Module] = []
-        for out, k in zip(channels, kernels):
-            if k % 2 == 0:
-                raise ValueError(f"network.kernels must be odd to keep the resolution, got {k}")
-            layers += [nn.Conv2d(c, int(out), int(k), padding=int(k) // 2), nn.ReLU()]
-            c = int(out)
-        self.features = nn.Sequential(*layers)
+        self.features, c = conv_trunk(c, channels, kernels)
         self.q = nn.Conv2d(c, 1, 1)
         self.in_channels = int(in_shape[0])
         self.input_scale = float(input_scale)

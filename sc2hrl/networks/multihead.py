@@ -12,6 +12,9 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from sc2hrl.networks.fully_conv import conv_trunk
+from sc2hrl.networks.mlp import mlp_trunk
+
 KINDS = ("fully_conv", "mlp")
 
 
@@ -54,23 +57,11 @@ class MultiHeadNet(nn.Module):
         self.config = {"kind": kind, "channels": [int(c) for c in channels], "kernels": [int(k) for k in kernels],
                        "hidden": [int(h) for h in hidden], "input_scale": float(input_scale)}
         self.input_scale = float(input_scale)
-        c, h, w = self.in_shape
-        layers: list[nn.Module] = []
+        # the single nets' own trunks (FullyConv's conv stack, the MLP's layers)
         if kind == "fully_conv":
-            if len(channels) != len(kernels):
-                raise ValueError("network.channels and network.kernels must have the same length")
-            for out, k in zip(channels, kernels):
-                layers += [nn.Conv2d(c, int(out), int(k), padding=int(k) // 2), nn.ReLU()]
-                c = int(out)
-            self.width = c
+            self.trunk, self.width = conv_trunk(self.in_shape[0], channels, kernels)
         else:
-            layers.append(nn.Flatten())
-            width = c * h * w
-            for units in hidden:
-                layers += [nn.Linear(width, int(units)), nn.ReLU()]
-                width = int(units)
-            self.width = width
-        self.trunk = nn.Sequential(*layers)
+            self.trunk, self.width = mlp_trunk(self.in_shape, hidden)
         self.heads = nn.ModuleList()
         self.head_specs: list[dict] = []
         for spec in heads:

@@ -3,7 +3,7 @@
 Two wiring steps belong to the lead and may not have landed yet; until they do, these helpers
 apply them locally (and do nothing once they are in place):
 
-1. ``register_minigame_configs`` is called from ``sc2hrl.experiment.schemas.register_configs``.
+1. ``register_minigame_configs`` is called from ``sc2hrl.config.schemas.register_configs``.
    Here: called before composing, and by a shim around train.py in subprocesses.
 2. ``conf/train.yaml`` lists ``agent`` after network/optim/action_space/reward, so that the
    agent presets can override those groups. Here: a copy of ``conf/`` with that order.
@@ -22,11 +22,11 @@ from hydra import compose, initialize_config_dir
 from hydra.core.config_store import ConfigStore
 
 import sc2hrl  # noqa: F401 - pysc2 workarounds first
+from sc2hrl.config.schemas import register_configs
 from sc2hrl.envs.minigame_schema import register_minigame_configs
-from sc2hrl.experiment.schemas import register_configs
 
 ROOT = Path(__file__).resolve().parents[2]
-TINY = ["train.episodes=2", "agent.learning_starts=20", "agent.batch_size=8", "agent.replay_capacity=1000",
+TINY = ["train.episodes=2", "agent.learning_starts=20", "agent.batch_size=8", "replay.capacity=1000",
         "train.model_save_period=1", "train.progress=false", "eval.episodes=1", "eval.num_envs=1"]
 
 

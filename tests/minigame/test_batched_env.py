@@ -4,7 +4,7 @@ import numpy as np
 
 from sc2hrl.envs.action_spaces import CompassActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
-from sc2hrl.experiment import checkpoint as ckpt
+from sc2hrl.runs import checkpoints as ckpt
 from tests.conftest import TINY, run_entry
 
 

@@ -8,7 +8,8 @@ import pytest
 import torch
 from omegaconf import OmegaConf
 
-from sc2hrl.experiment.builders import build_agent, build_env
+from sc2hrl.build.agents import build_agent
+from sc2hrl.build.envs import build_env
 
 from .conftest import TINY
 
@@ -23,10 +24,10 @@ ENVS = ["move2beacon", "collect_mineral_shards", "defeat_roaches", "complex_doma
     ["agent=grid", "action_space=grid20", "action_space.function=Attack_screen", "reward=sparse"],
     ["agent=grid", "action_space=screen", "network.grid=[42,58]", "env.observation.height=42",
      "env.observation.width=58"],
-    ["agent=dqn", "network=report_conv", "action_space=compass", "reward=distance", "agent.replay_dtype=uint8"],
+    ["agent=dqn", "network=report_conv", "action_space=compass", "reward=distance", "replay.obs_dtype=uint8"],
 ])
 def test_every_minigame_option_composes_and_builds(compose_train, env, overrides):
-    cfg = compose_train(f"env={env}", *overrides, "agent.replay_capacity=64")
+    cfg = compose_train(f"env={env}", *overrides, "replay.capacity=64")
     built = build_env(cfg)
     agent = build_agent(cfg, built, torch.device("cpu"))
     obs, info = built.reset(seed=0)
@@ -39,12 +40,12 @@ def test_every_minigame_option_composes_and_builds(compose_train, env, overrides
 
 def test_agent_presets_carry_the_reports_hyperparameters(compose_train):
     c = compose_train("agent=report_compass", "env=move2beacon")
-    assert (c.agent.batch_size, c.optim.lr, c.agent.eps_end, c.agent.eps_decay) == (32, 2e-4, 0.05, 80000)
+    assert (c.agent.batch_size, c.optim.lr, c.schedule.end, c.schedule.decay) == (32, 2e-4, 0.05, 80000)
     assert (c.action_space._target_.rsplit(".", 1)[1], c.reward._target_.rsplit(".", 1)[1]) == ("compass", "diff")
     assert (c.action_space.directions, c.reward.weight, c.network._target_) == (4, 1.0, "sc2hrl.networks.small_conv.SmallConv")
-    assert c.env.observation._target_.endswith("UnitLayer") and c.agent.replay_dtype == "uint8"
+    assert c.env.observation._target_.endswith("UnitLayer") and c.replay.obs_dtype == "uint8"
     r = compose_train("experiment=report_compass_m2b")
-    assert (r.agent.replay_capacity, r.agent.gamma, r.action_space.directions) == (1000000, 0.99, 4)
+    assert (r.replay.capacity, r.agent.policy.gamma, r.action_space.directions) == (1000000, 0.99, 4)
     assert r.env.observation._target_.endswith("UnitLayer") and r.network._target_.endswith("SmallConv")
     n = compose_train("agent=compass", "env=move2beacon")  # ours: egocentric, 8 directions, MLP
     assert n.env.observation._target_.endswith("Egocentric") and n.action_space.directions == 8
@@ -108,11 +109,11 @@ def test_train_without_the_game_fails_with_one_line(run_train, tmp_path):
 @pytest.mark.parametrize("name", ["report_compass_m2b", "report_grid_m2b", "report_grid_cms", "report_grid_dr",
                                   "best_compass_m2b", "best_grid_m2b"])
 def test_minigame_experiment_files_compose_and_build(compose_train, name):
-    from sc2hrl.experiment.validate import validate_train
+    from sc2hrl.config.validate import validate_train
 
     cfg = compose_train(f"experiment={name}")
     validate_train(cfg)
-    small = compose_train(f"experiment={name}", "agent.replay_capacity=256")  # the report's replays are GBs
+    small = compose_train(f"experiment={name}", "replay.capacity=256")  # the report's replays are GBs
     env = build_env(small)
     build_agent(small, env, torch.device("cpu"))
     kind = small.action_space._target_.rsplit(".", 1)[1]

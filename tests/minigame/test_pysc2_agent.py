@@ -11,7 +11,7 @@ def test_trained_run_plays_through_pysc2_run_loop(tmp_path):
     from pysc2.env import run_loop
 
     from sc2hrl.engine import make_env
-    from sc2hrl.experiment.pysc2_agent import TrainedAgent
+    from sc2hrl.loops.pysc2_agent import TrainedAgent
 
     run = tmp_path / "run"
     run_entry("train.py", "agent=compass", "env=move2beacon", *TINY, "train.episodes=2",
@@ -35,7 +35,7 @@ def test_trained_run_plays_through_pysc2_run_loop(tmp_path):
 
 
 def test_toy_run_is_refused(tiny_run):
-    from sc2hrl.experiment.pysc2_agent import TrainedAgent
+    from sc2hrl.loops.pysc2_agent import TrainedAgent
 
     with pytest.raises(ValueError, match="not a minigame run"):
         TrainedAgent(tiny_run)

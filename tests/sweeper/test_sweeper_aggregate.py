@@ -3,7 +3,7 @@
 import pandas as pd
 import yaml
 
-from sc2hrl.experiment import aggregate
+from sc2hrl.sweeps import aggregate
 
 
 def fake_run(root, num, overrides, returns):

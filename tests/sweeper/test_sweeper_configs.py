@@ -8,8 +8,8 @@ from hydra import compose, initialize_config_dir
 from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
-from sc2hrl.experiment.schemas import register_configs
-from sc2hrl.experiment.trial import build_pruner
+from sc2hrl.config.schemas import register_configs
+from sc2hrl.sweeps.trial import build_pruner
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
 SWEEPS = sorted(p.stem for p in (CONF / "sweep").glob("*.yaml"))
@@ -28,8 +28,8 @@ def test_sweep_file_composes(name):
         cfg = compose("train", overrides=[f"+sweep={name}"], return_hydra_config=True)
     sweeper = cfg.hydra.sweeper
     assert sweeper._target_.endswith("sc2hrl_optuna_sweeper.optuna_sweeper.OptunaSweeper")
-    assert set(sweeper.params) == {"optim.lr", "agent.eps_decay"}
-    assert OmegaConf.select(cfg, "optim.lr") is not None and OmegaConf.select(cfg, "agent.eps_decay") is not None
+    assert set(sweeper.params) == {"optim.lr", "schedule.decay"}
+    assert OmegaConf.select(cfg, "optim.lr") is not None and OmegaConf.select(cfg, "schedule.decay") is not None
     assert cfg.eval.every_episodes > 0  # the pruner needs periodic evaluations
     instantiate(sweeper.sampler)
     build_pruner(OmegaConf.to_container(sweeper.pruner))

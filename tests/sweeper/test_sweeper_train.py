@@ -10,9 +10,7 @@ import pytest
 import yaml
 from sweeper_helpers import REPO, sweep_env
 
-from sc2hrl.experiment import aggregate
-
-LOOP = REPO / "sc2hrl" / "experiment" / "train_loop.py"
+from sc2hrl.sweeps import aggregate
 
 
 def test_the_installed_package_provides_the_plugin(tmp_path):
@@ -38,7 +36,7 @@ def test_lr_eps_decay_sweep_of_train_py(tmp_path):
     for t in study.trials:
         run = sweep / str(t.number)
         cfg = yaml.safe_load((run / ".hydra" / "config.yaml").read_text())
-        assert cfg["optim"]["lr"] == t.params["optim.lr"] and cfg["agent"]["eps_decay"] == t.params["agent.eps_decay"]
+        assert cfg["optim"]["lr"] == t.params["optim.lr"] and cfg["schedule"]["decay"] == t.params["schedule.decay"]
         assert t.intermediate_values.keys() == {1, 2, 3}  # every evaluation reached the trial
         assert (run / "results" / "episodes.csv").exists() and any((run / "checkpoints").iterdir())
     assert yaml.safe_load((sweep / "optimization_results.yaml").read_text())["best_value"] == study.best_value
@@ -49,8 +47,6 @@ def test_lr_eps_decay_sweep_of_train_py(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.skipif("stop_requested" not in LOOP.read_text(),
-                    reason="the training loop does not call trial.stop_requested after a polite stop yet")
 def test_ctrl_c_stops_a_train_py_sweep_and_keeps_the_interrupted_run_resumable(tmp_path):
     sweep = tmp_path / "sweep"
     cmd = [sys.executable, str(REPO / "train.py"), "-m", "+sweep=lr_eps_decay", f"hydra.sweep.dir={sweep}",

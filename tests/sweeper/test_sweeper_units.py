@@ -9,7 +9,7 @@ from optuna.distributions import CategoricalDistribution, FloatDistribution, Int
 from hydra_plugins.sc2hrl_optuna_sweeper import budget, search_space
 from hydra_plugins.sc2hrl_optuna_sweeper._impl import storage_url
 from hydra_plugins.sc2hrl_optuna_sweeper.reports import _redact
-from sc2hrl.experiment import trial
+from sc2hrl.sweeps import trial
 
 pytestmark = [pytest.mark.filterwarnings("ignore::optuna.exceptions.ExperimentalWarning"),
               pytest.mark.filterwarnings("ignore:Heartbeat of storage:UserWarning")]
@@ -17,13 +17,13 @@ pytestmark = [pytest.mark.filterwarnings("ignore::optuna.exceptions.Experimental
 
 def test_override_sweeps_become_optuna_distributions():
     space, fixed = search_space.parse([
-        "optim.lr=tag(log, interval(1e-5, 1e-2))", "agent.eps_decay=tag(log, interval(1000, 100000))",
+        "optim.lr=tag(log, interval(1e-5, 1e-2))", "schedule.decay=tag(log, interval(1000, 100000))",
         "a=interval(0, 1)", "b=range(1, 10, 3)", "c=choice(x, y)", "d=range(0.0, 1.0, 0.25)",
         "train.episodes=3", "+e=choice(1, 2)", "c=5",
     ])
     assert space == {
         "optim.lr": FloatDistribution(1e-5, 1e-2, log=True),
-        "agent.eps_decay": FloatDistribution(1000, 100000, log=True),  # Hydra's interval is float
+        "schedule.decay": FloatDistribution(1000, 100000, log=True),  # Hydra's interval is float
         "a": FloatDistribution(0, 1),
         "b": IntDistribution(1, 7, step=3),  # range's stop is exclusive, as in Hydra
         "d": FloatDistribution(0.0, 0.75, step=0.25),

@@ -4,7 +4,7 @@ It "trains" for ``steps`` steps, reports a value after each one through ``trial.
 training loop's periodic evaluations), writes a results file, and returns the last value. Config
 lists of trial numbers make it misbehave on purpose: ``fail_on`` raises, ``nan_on`` returns NaN,
 ``bad_on`` reports poor values (a pruning target). Ctrl-C is caught like the training loop does
-(sc2hrl.experiment.interrupt.StopRequest) and handed to ``trial.stop_requested``.
+(sc2hrl.loops.interrupt.StopRequest) and handed to ``trial.stop_requested``.
 """
 
 import math
@@ -17,8 +17,8 @@ import optuna
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from sc2hrl.experiment import trial
-from sc2hrl.experiment.interrupt import StopRequest
+from sc2hrl.loops.interrupt import StopRequest
+from sc2hrl.sweeps import trial
 
 
 @hydra.main(config_path="conf", config_name="config", version_base="1.3")

@@ -1,6 +1,6 @@
 """Mean +- std learning curves over the seeds of a multirun.
 
-    python -m sc2hrl.experiment.aggregate multirun/2026-12-13/17-40-00 [--eval] [--window 10]
+    python -m sc2hrl.sweeps.aggregate multirun/2026-12-13/17-40-00 [--eval] [--window 10]
 
 Reads every job's ``results/episodes.csv`` (or, with ``--eval``, ``results/train_evaluations.csv``)
 under the directory, groups jobs by their overrides without ``seed`` (so ``seed=0,1,2

@@ -16,7 +16,7 @@ the storage, by whichever process runs the job. Outside a sweep :func:`report` i
 
 Usage in the loop::
 
-    from sc2hrl.experiment import trial
+    from sc2hrl.sweeps import trial
     if trial.report(mean_return, step):  # after each periodic evaluation
         ...  # final checkpoint, results files
         raise optuna.TrialPruned()
@@ -180,3 +180,15 @@ def stop_requested(signal_name: str = "SIGINT") -> None:
     """
     if active():
         raise KeyboardInterrupt(f"{signal_name} during Optuna trial {os.environ[ENV_TRIAL]}")
+
+
+def conclude(pruned: bool, stop_signal: str = "", episodes: int = 0, last_eval: float | None = None) -> None:
+    """After the training loop returned (final checkpoint and results written): on Ctrl-C/SIGTERM
+    stop the sweep (:func:`stop_requested`); when :func:`report` said prune, raise
+    ``optuna.TrialPruned`` so the sweeper records the trial as PRUNED."""
+    if stop_signal:
+        stop_requested(stop_signal)
+    if pruned:
+        import optuna
+
+        raise optuna.TrialPruned(f"pruned at episode {episodes} (eval {last_eval:.3f})")

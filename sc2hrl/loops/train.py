@@ -21,11 +21,14 @@ from tensorboard.compat.proto.summary_pb2 import Summary
 from torch.utils.tensorboard import SummaryWriter
 from tqdm.auto import tqdm
 
-from sc2hrl.agents.dqn import DQNAgent
-from sc2hrl.experiment import checkpoint as ckpt
-from sc2hrl.experiment.evaluation import evaluate
-from sc2hrl.experiment.interrupt import StopRequest
-from sc2hrl.experiment.results import EPISODE_FIELDS, TRAIN_EVAL_FIELDS, CsvLog, plot_training
+from sc2hrl.agents.base import Agent
+from sc2hrl.loops.interrupt import StopRequest
+from sc2hrl.loops.rollout import rollout
+from sc2hrl.runs import checkpoints as ckpt
+from sc2hrl.runs.results import EPISODE_FIELDS, TRAIN_EVAL_FIELDS, CsvLog, plot_training
+
+# on_evaluation(mean_return, episode) -> True to stop the run (a sweep's pruner; see sc2hrl.sweeps.trial)
+EvaluationCallback = Callable[[float, int], bool]
 
 
 def _env_rng_states(envs: gym.vector.VectorEnv) -> list | None:
@@ -63,11 +66,13 @@ def add_scalars(tb: SummaryWriter, scalars: dict[str, float], step: int) -> None
 class Trainer:
     """Trains ``agent`` on the vector env ``env`` (autoreset disabled: the loop resets each
     finished env itself, after its bookkeeping); ``make_eval_env`` builds fresh single envs
-    for greedy evaluations."""
+    for greedy evaluations; ``on_evaluation`` hears each periodic evaluation and may stop the
+    run (``pruned``)."""
 
-    def __init__(self, agent: DQNAgent, env: gym.vector.VectorEnv, make_eval_env: Callable[[], gym.Env],
-                 cfg: DictConfig, run_dir: Path):
+    def __init__(self, agent: Agent, env: gym.vector.VectorEnv, make_eval_env: Callable[[], gym.Env],
+                 cfg: DictConfig, run_dir: Path, on_evaluation: EvaluationCallback | None = None):
         self.agent, self.env, self.make_eval_env = agent, env, make_eval_env
+        self.on_evaluation = on_evaluation
         self.cfg, self.run_dir = cfg, Path(run_dir)
         self.ckpt_dir = self.run_dir / "checkpoints"
         self.best_eval = -math.inf
@@ -101,7 +106,8 @@ class Trainer:
 
     # -- the loop ------------------------------------------------------------------------
     def run(self) -> float:
-        """Train until ``train.episodes`` or ``train.max_steps``; returns the sweep objective."""
+        """Train until ``train.episodes`` or ``train.max_steps`` (or a stop signal, or
+        ``on_evaluation`` saying stop: then ``pruned``); returns the sweep objective."""
         t = self.cfg.train
         agent, env = self.agent.train(), self.env
         episodes_csv = CsvLog(self.run_dir / "results" / "episodes.csv", EPISODE_FIELDS)
@@ -131,14 +137,6 @@ class Trainer:
             tb.flush()
             tb.close()
             plot_training(self.run_dir)
-        if self.stop_signal:
-            from sc2hrl.experiment import trial
-
-            trial.stop_requested(self.stop_signal)  # in a sweep: stop the whole sweep cleanly
-        if self.pruned:
-            import optuna
-
-            raise optuna.TrialPruned(f"pruned at episode {agent.episodes} (eval {self.last_eval:.3f})")
         return self.objective()
 
     def _collect(self, stop: StopRequest, max_steps: int, seed, bar, episodes_csv, evals_csv, tb) -> None:
@@ -154,7 +152,7 @@ class Trainer:
                     or self.solved)
 
         while not done():
-            want = agent.needs_infos or agent.supervised  # split infos only for agents that read them
+            want = agent.needs_infos  # split infos only for agents that read them
             actions = agent.act_batch(obs, env_infos if want else None)
             next_obs, rewards, terminated, truncated, infos = env.step(actions)
             env_infos = split_infos(infos, n) if want else None
@@ -192,17 +190,18 @@ class Trainer:
         sps = (agent.steps - self._steps0) / max(now - self._t0, 1e-9)
         self._t0, self._steps0 = now, agent.steps
         self.recent.append(ret)
-        loss, q = agent.pop_stats()
+        stats = agent.pop_stats()  # train/loss, train/epsilon, options/... (agent-specific)
+        nan = float("nan")
+        loss, q, eps = stats.get("train/loss", nan), stats.get("train/mean_q", nan), stats.get("train/epsilon", nan)
         if not math.isnan(loss) and not math.isfinite(loss):
             raise FloatingPointError(f"loss became {loss} at step {agent.steps}; "
-                                     "lower optim.lr or use agent.loss=huber")
-        n, eps = agent.episodes, agent.epsilon(agent.steps)
+                                     "lower optim.lr or use agent.policy.loss=huber")
+        n = agent.episodes
         if n % t.log_every_episodes == 0:
             episodes_csv.write(episode=n, step=agent.steps, **{"return": ret}, length=length, epsilon=eps,
                                loss=loss, mean_q=q, wall_time=round(self.wall_time, 3), score=score)
             scalars = {"episode/return": ret, "episode/score": score, "episode/length": length,
-                       "train/epsilon": eps, "train/loss": loss, "train/mean_q": q, "train/steps_per_s": sps}
-            scalars.update(agent.pop_extra_stats())  # e.g. HDRLN option choices and lengths
+                       "train/steps_per_s": sps, **stats}
             add_scalars(tb, {k: v for k, v in scalars.items() if not math.isnan(v)}, agent.steps)
         bar.update(1)
         bar.set_postfix(steps=agent.steps, sps=f"{sps:.0f}", ret=f"{np.mean(self.recent):.1f}", eps=f"{eps:.3f}",
@@ -219,12 +218,10 @@ class Trainer:
         return float(np.mean(self.recent)) if self.recent else float("nan")
 
     def _evaluate(self, evals_csv: CsvLog, tb: SummaryWriter) -> bool:
-        """Greedy evaluation; saves best.pt on improvement; reports to a sweep trial. True: prune."""
-        from sc2hrl.experiment import trial
-
+        """Greedy evaluation; saves best.pt on improvement; tells ``on_evaluation``. True: stop (prune)."""
         e, agent = self.cfg.eval, self.agent
-        res = evaluate(agent, self.make_eval_env, e.episodes, e.num_envs, seed=self.cfg.seed + 10_000,
-                       reset_options=dict(e.reset_options))
+        res = rollout(agent, self.make_eval_env, e.episodes, e.num_envs, seed=self.cfg.seed + 10_000,
+                      reset_options=dict(e.reset_options))
         self.last_eval = res.mean
         evals_csv.write(episode=agent.episodes, step=agent.steps, mean_return=res.mean, std_return=res.std,
                         mean_score=float(res.scores.mean()))
@@ -236,4 +233,4 @@ class Trainer:
         if e.stop_above is not None and res.mean >= e.stop_above:
             self.solved = True
             tqdm.write(f"evaluation mean {res.mean:.2f} >= eval.stop_above={e.stop_above}: stopping", file=sys.stderr)
-        return trial.report(res.mean, agent.episodes)
+        return bool(self.on_evaluation and self.on_evaluation(res.mean, agent.episodes))

@@ -12,7 +12,39 @@ import torch
 
 LATEST = "latest.pt"
 BEST = "best.pt"
+STUDENT = "student.pt"  # a distill.py run's multi-head network
 _PERIODIC = re.compile(r"^ep_(\d+)\.pt$")
+NAMES = {"latest": LATEST, "best": BEST, "student": STUDENT}
+
+
+def resolve(run_dir: Path, which: str = "latest", best_falls_back: bool = False) -> Path:
+    """The one checkpoint resolver: ``latest``, ``best``, ``student`` (a distill.py run) or a file
+    name in ``<run>/checkpoints``. ``best_falls_back``: ``best`` means ``latest`` where the run
+    has no best.pt (it has one only when training ran periodic evaluations)."""
+    directory = Path(run_dir) / "checkpoints"
+    names = [NAMES.get(which, which)]
+    if which == "best" and best_falls_back:
+        names.append(LATEST)
+    for name in names:
+        if (directory / name).is_file():
+            return directory / name
+    if which == "student":
+        raise FileNotFoundError(f"{run_dir} is not a distill.py run (no checkpoints/{STUDENT})")
+    hint = " (best.pt exists only when training ran periodic evaluations)" if which == "best" else ""
+    raise FileNotFoundError(f"checkpoint={which}: no {names[0]} in {directory}{hint}")
+
+
+def select(run_dir: Path, which: str) -> list[Path]:
+    """:func:`resolve`, or for ``all`` every periodic checkpoint and latest.pt, in training order."""
+    if which != "all":
+        return [resolve(run_dir, which)]
+    directory = Path(run_dir) / "checkpoints"
+    paths = [p for _, p in periodic(directory)]
+    if (directory / LATEST).is_file():
+        paths.append(directory / LATEST)
+    if not paths:
+        raise FileNotFoundError(f"checkpoint=all: no checkpoint in {directory}")
+    return paths
 
 
 def save_atomic(state: dict, path: Path) -> None:

@@ -1,4 +1,5 @@
-"""Test a trained run: rebuild its setup, play greedy episodes per checkpoint, write results."""
+"""Test a trained run (``evaluate.py``): rebuild its setup, play greedy episodes per checkpoint,
+write results and GIFs. The agent is built for acting only: no replay, no optimiser step."""
 
 from __future__ import annotations
 
@@ -7,29 +8,16 @@ from pathlib import Path
 from omegaconf import DictConfig
 from tqdm.auto import tqdm
 
-from sc2hrl.experiment import checkpoint as ckpt
-from sc2hrl.experiment.builders import build_agent, build_env, seed_everything, set_threads
-from sc2hrl.experiment.evaluation import evaluate
-from sc2hrl.experiment.results import CsvLog, plot_histogram, plot_progression
-from sc2hrl.experiment.validate import ConfigError, resolve_device
+from sc2hrl.agents.base import Actor
+from sc2hrl.build.agents import build_agent
+from sc2hrl.build.envs import build_env
+from sc2hrl.build.runtime import seed_everything, set_threads
+from sc2hrl.config.validate import resolve_device
+from sc2hrl.loops.rollout import rollout
+from sc2hrl.runs import checkpoints as ckpt
+from sc2hrl.runs.results import CsvLog, plot_histogram, plot_progression
 
 EVAL_FIELDS = ("checkpoint", "train_episode", "train_step", "test_episode", "return", "length", "score")
-
-
-def select_checkpoints(run_dir: Path, which: str) -> list[Path]:
-    """The checkpoint files ``latest``, ``best``, ``all`` (periodic + latest) or one file name."""
-    directory = run_dir / "checkpoints"
-    if which == "all":
-        paths = [p for _, p in ckpt.periodic(directory)]
-        if (directory / ckpt.LATEST).is_file():
-            paths.append(directory / ckpt.LATEST)
-    else:
-        name = {"latest": ckpt.LATEST, "best": ckpt.BEST}.get(which, which)
-        paths = [directory / name] if (directory / name).is_file() else []
-    if not paths:
-        hint = " (best.pt exists only when training ran periodic evaluations)" if which == "best" else ""
-        raise ConfigError(f"checkpoint={which}: nothing to evaluate in {directory}{hint}")
-    return paths
 
 
 def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir: Path) -> list[dict]:
@@ -39,10 +27,10 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     set_threads(cfg.num_threads)
     seed_everything(cfg.seed)
     make_env = lambda: build_env(train_cfg)  # noqa: E731
+    paths = ckpt.select(run_dir, cfg.checkpoint)
     probe = make_env()
-    agent = build_agent(train_cfg, probe, device)
+    agent = build_agent(train_cfg, probe, device, acting_only=True)
     probe.close()
-    paths = select_checkpoints(run_dir, cfg.checkpoint)
     results = run_dir / "results"
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "evaluations.csv").unlink(missing_ok=True)  # one evaluation per file, never appended
@@ -56,9 +44,9 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
             if any(s["train_step"] == state["agent"]["steps"] for s in summaries):
                 bar.update(cfg.episodes)  # latest.pt is the same weights as the last periodic file
                 continue
-            agent.set_state(state["agent"])
-            res = evaluate(agent, make_env, cfg.episodes, cfg.num_envs, seed=cfg.seed,
-                           reset_options=dict(cfg.reset_options), progress=bar)
+            restore(agent, state, path)
+            res = rollout(agent, make_env, cfg.episodes, cfg.num_envs, seed=cfg.seed,
+                          reset_options=dict(cfg.reset_options), progress=bar)
             a = state["agent"]
             for i, (r, n, s) in enumerate(zip(res.returns, res.lengths, res.scores)):
                 log.write(checkpoint=path.name, train_episode=a["episodes"], train_step=a["steps"], test_episode=i,
@@ -85,19 +73,27 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     return summaries
 
 
-def save_episode_gif(agent, train_cfg: DictConfig, seed: int, reset_options: dict, path: Path,
+def restore(agent, state: dict, path: Path) -> None:
+    """``agent.set_state`` with one line when the checkpoint does not fit the run's config."""
+    try:
+        agent.set_state(state["agent"])
+    except (KeyError, RuntimeError) as e:  # missing keys, size mismatches of the network
+        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise ValueError(f"checkpoint {path} does not fit the run's config: {first}") from e
+
+
+def save_episode_gif(actor: Actor, train_cfg: DictConfig, seed: int, reset_options: dict, path: Path,
                      max_frames: int = 600) -> Path:
-    """One greedy test episode (the same seed as test episode ``seed``) as an animated GIF."""
+    """One greedy test episode (the same seed as test episode ``seed``) as an animated GIF,
+    played by the same rollout loop as the test episodes."""
     from sc2hrl.engine.render import save_gif
 
-    env = build_env(train_cfg, render_mode="rgb_array")
-    try:
-        obs, _ = env.reset(seed=seed, options=reset_options or None)
-        frames, done = [env.render()], False
-        while not done and len(frames) < max_frames:
-            obs, _, terminated, truncated, _ = env.step(int(agent.greedy(obs[None])[0]))
-            frames.append(env.render())
-            done = terminated or truncated
-    finally:
-        env.close()
+    frames: list = []
+
+    def record(slot, env, obs, info, done) -> bool:
+        frames.append(env.render())
+        return len(frames) >= max_frames
+
+    rollout(actor, lambda: build_env(train_cfg, render_mode="rgb_array"), 1, 1, seed=seed,
+            reset_options=reset_options, observer=record)
     return save_gif([f for f in frames if f is not None], path, fps=8)

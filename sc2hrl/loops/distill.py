@@ -21,18 +21,20 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 from torch.utils.tensorboard import SummaryWriter
 from tqdm.auto import tqdm
 
 from sc2hrl.agents.greedy import GreedyAgent
-from sc2hrl.experiment import checkpoint as ckpt
-from sc2hrl.experiment.builders import build_env
-from sc2hrl.experiment.evaluation import evaluate
-from sc2hrl.experiment.hierarchy import STUDENT, load_q_network, load_student
-from sc2hrl.experiment.results import CsvLog
+from sc2hrl.build.envs import build_env
+from sc2hrl.build.skills import load_q_network, load_student
 from sc2hrl.learning.distill import agreement, distillation_loss
+from sc2hrl.learning.optim import make_optimizer
+from sc2hrl.loops.rollout import rollout
 from sc2hrl.networks.multihead import MultiHeadNet, count_parameters
+from sc2hrl.runs import checkpoints as ckpt
+from sc2hrl.runs.results import CsvLog
 
 FIELDS = ("head", "teacher", "map", "teacher_params", "teacher_score", "student_score", "score_ratio",
           "agreement", "agreement_before", "student_score_before", "new")
@@ -58,28 +60,24 @@ class Teacher:
         return None if g is None else [int(v) for v in g]
 
 
-@torch.no_grad()
-def collect(network, cfg: DictConfig, n_states: int, epsilon: float, seed: int, device, progress) -> np.ndarray:
-    """``n_states`` observations of the teacher playing its own env epsilon-greedily."""
-    env = build_env(cfg)
-    rng = np.random.default_rng(seed)
-    states, episode = [], 0
-    obs, _ = env.reset(seed=seed)
-    try:
-        while len(states) < n_states:
+def collect(network, cfg: DictConfig, n_states: int, epsilon: float, seed: int, device, progress,
+            num_envs: int = 8) -> np.ndarray:
+    """``n_states`` observations of the teacher playing its own env epsilon-greedily (the rollout
+    loop, ``num_envs`` envs at once; episode ``i`` seeded ``seed + i``)."""
+    states: list[np.ndarray] = []
+
+    def keep(slot, env, obs, info, done) -> bool:
+        if not done:  # the states the teacher acts on (not the terminal ones)
             states.append(obs)
-            if rng.random() < epsilon:
-                action = int(rng.integers(env.action_space.n))
-            else:
-                action = int(network(torch.as_tensor(obs[None], device=device).float()).argmax(1)[0])
-            obs, _, term, trunc, _ = env.step(action)
             progress.update(1)
-            if term or trunc:
-                episode += 1
-                obs, _ = env.reset(seed=seed + episode)
-    finally:
-        env.close()
-    return np.stack(states)
+        return len(states) >= n_states
+
+    probe = build_env(cfg)
+    n_actions = int(probe.action_space.n)
+    probe.close()
+    actor = GreedyAgent(network, device, epsilon=epsilon, n_actions=n_actions, seed=seed)
+    rollout(actor, lambda: build_env(cfg), episodes=n_states, num_envs=num_envs, seed=seed, observer=keep)
+    return np.stack(states[:n_states])
 
 
 def load_teacher(run: str, cfg: DictConfig, device, progress, index: int) -> Teacher:
@@ -95,8 +93,8 @@ def load_teacher(run: str, cfg: DictConfig, device, progress, index: int) -> Tea
 
 def teacher_score(teacher: Teacher, q_values, cfg: DictConfig, device) -> float:
     """Mean game score of greedy test episodes of ``q_values`` in the teacher's env."""
-    res = evaluate(GreedyAgent(q_values, device), lambda: build_env(teacher.cfg), cfg.distill.test_episodes,
-                   num_envs=min(8, cfg.distill.test_episodes), seed=cfg.seed + 20_000)
+    res = rollout(GreedyAgent(q_values, device), lambda: build_env(teacher.cfg), cfg.distill.test_episodes,
+                  num_envs=min(8, cfg.distill.test_episodes), seed=cfg.seed + 20_000)
     return float(res.scores.mean())
 
 
@@ -104,7 +102,7 @@ def train_student(student: MultiHeadNet, teachers: list[Teacher], heads: list[in
                   tb: SummaryWriter, params, progress) -> None:
     """``distill.steps`` gradient steps, minibatches drawn per teacher (head) in turn."""
     d = cfg.distill
-    opt = torch.optim.Adam(params, lr=d.lr)
+    opt = make_optimizer(instantiate(cfg.optim), params)  # the optim group (conf/distill.yaml: adam, lr 1e-3)
     gen = torch.Generator(device=teachers[0].obs.device).manual_seed(cfg.seed)
     student.train()
     for step in range(d.steps):
@@ -171,7 +169,7 @@ def run_distill(cfg: DictConfig, run_dir: Path, device) -> list[dict]:
     heads_state = [{"run": r, "config": c} for r, c in zip(old_runs, old_configs)]
     heads_state += [{"run": t.run, "config": OmegaConf.to_container(t.cfg, resolve=True)} for t in teachers[n_old:]]
     ckpt.save_atomic({"spec": student.spec(), "network": student.state_dict(), "heads": heads_state},
-                     run_dir / "checkpoints" / STUDENT)
+                     run_dir / "checkpoints" / ckpt.STUDENT)
     rows = []
     for j, t in enumerate(teachers):
         t_score = teacher_score(t, t.network, cfg, device)

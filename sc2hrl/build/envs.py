@@ -1,0 +1,100 @@
+"""Build a run's envs from its config (shared by train, evaluate, distill and the pysc2 adapter)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+from hydra.errors import InstantiationException
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+
+from sc2hrl.config.validate import ConfigError
+from sc2hrl.envs.factory import make_env
+
+LOOP_KEYS = ("expert", "num_envs", "batched")  # the training loop's business, not the env constructor's
+# MinigameEnvConfig keys the batched core uses; the others must keep their defaults with env.batched=true
+BATCHED_KEYS = ("map_name", "screen_size", "step_mul", "game_steps_per_episode", "observation", "target")
+
+
+def build_env(cfg: DictConfig, render_mode: str | None = None) -> gym.Env:
+    """The env of ``cfg.env`` wrapped by the ``action_space`` and ``reward`` options.
+
+    An env option with a ``_target_`` (the minigames) is instantiated (all keys but
+    :data:`LOOP_KEYS` go to the constructor); one without (the ``EnvConfig`` schema: toy
+    problems, plain gymnasium ids) goes through :func:`~sc2hrl.envs.factory.make_env`.
+    """
+    env_cfg = cfg.env
+    if "_target_" in env_cfg:
+        node = OmegaConf.masked_copy(env_cfg, [k for k in env_cfg if k not in LOOP_KEYS])
+        try:
+            env = instantiate(node, **({"render_mode": render_mode} if render_mode else {}))
+        except InstantiationException as e:  # surface "the game is not installed" as our one line
+            if isinstance(e.__cause__, FileNotFoundError):
+                raise e.__cause__ from None
+            raise
+    else:
+        env = make_env(env_cfg.id, OmegaConf.to_container(env_cfg.kwargs), env_cfg.max_episode_steps, render_mode)
+    env = instantiate(cfg.action_space)(env)
+    env = instantiate(cfg.reward)(env)
+    return env
+
+
+def build_vector_env(cfg: DictConfig) -> gym.vector.VectorEnv:
+    """``env.num_envs`` copies of :func:`build_env` stepped together, autoreset disabled (the
+    training loop resets each finished env itself, so checkpoints see the state before a reset)."""
+    n = int(cfg.env.get("num_envs", 1))
+    if cfg.env.get("batched", False):
+        return build_batched_env(cfg, n)
+    return gym.vector.SyncVectorEnv([lambda: build_env(cfg) for _ in range(n)],
+                                    autoreset_mode=gym.vector.AutoresetMode.DISABLED)
+
+
+def build_batched_env(cfg: DictConfig, n: int) -> gym.vector.VectorEnv:
+    """``env.batched=true``: all worlds in one batched engine core (embedded minigames only).
+
+    Every env key the core does not use must keep its default: a changed one is an error naming
+    it (it would be silently dropped otherwise)."""
+    from sc2hrl.envs.batched import BatchedMinigameEnv
+    from sc2hrl.envs.minigame_schema import MinigameEnvConfig
+
+    if "map_name" not in cfg.env:
+        raise ConfigError("env.batched=true needs a minigame env (env=move2beacon, ...)")
+    defaults = OmegaConf.structured(MinigameEnvConfig)
+    for key in cfg.env:
+        if key in BATCHED_KEYS or key in LOOP_KEYS or key == "_target_":
+            continue
+        if OmegaConf.select(cfg.env, key) != OmegaConf.select(defaults, key):
+            raise ConfigError(f"env.{key} does not apply with env.batched=true (the batched engine core "
+                              f"ignores it): keep its default {OmegaConf.select(defaults, key)!r} or set "
+                              "env.batched=false")
+    kwargs = {k: instantiate(cfg.env[k]) if k == "observation" else cfg.env[k] for k in BATCHED_KEYS}
+    envs = BatchedMinigameEnv(num_envs=n, seed=cfg.seed, **kwargs)
+    envs = instantiate(cfg.action_space)(envs)
+    return instantiate(cfg.reward)(envs)
+
+
+def first_env(env: gym.Env) -> gym.Env | None:
+    """The env itself, the first sub-env of a vector env of envs, or None (a batched core)."""
+    if hasattr(env, "envs"):
+        return env.envs[0]
+    return None if isinstance(env, gym.vector.VectorEnv) else env
+
+
+def spaces_of(env: gym.Env) -> tuple[tuple[int, ...], int]:
+    """Observation shape and number of discrete actions, with a clear error for other spaces."""
+    action_space = getattr(env, "single_action_space", env.action_space)
+    observation_space = getattr(env, "single_observation_space", env.observation_space)
+    if not isinstance(action_space, gym.spaces.Discrete):
+        raise ConfigError(f"the agents need a discrete action space, env has {action_space}; "
+                          "use a toy env (sc2hrl/Toy*) or an action_space option that discretises it")
+    return tuple(observation_space.shape), int(action_space.n)
+
+
+def build_expert(cfg: DictConfig, env: gym.Env) -> Any:
+    """The env's scripted expert, or None."""
+    if cfg.env.get("expert") is None:
+        return None
+    single = first_env(env) or env
+    values = getattr(single.unwrapped, "action_values", None)
+    return instantiate(cfg.env.expert, **({"action_values": list(values)} if values is not None else {}))

@@ -1,0 +1,117 @@
+"""Skills for the hierarchical agent, and frozen networks, loaded from run directories.
+
+A trained minigame run is one skill of a DSN array (its own observation reduction, action space
+and frozen Q network, all rebuilt from its saved config); a ``distill.py`` run gives one skill per
+head of its student network. Only the parts of a run's env are used (no game starts, no replay is
+allocated). :func:`build_skills` is the ``_target_`` of ``agent.skills`` (``agent=hdrln``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import torch
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+
+from sc2hrl.agents.skills import PolicySkill, ScriptedSkill, Skill
+from sc2hrl.build.envs import build_env
+from sc2hrl.config.run_config import load_run_config
+from sc2hrl.config.validate import ConfigError
+from sc2hrl.envs.objectives import MAP_OBJECTIVES, OBJECTIVES
+from sc2hrl.networks.multihead import MultiHeadNet
+from sc2hrl.runs import checkpoints as ckpt
+
+
+def minigame_parts(cfg: DictConfig, what: str = "a skill"):
+    """The MinigameEnv of a run config, built lazily: its observation and action parts, no game."""
+    if "map_name" not in cfg.env:
+        raise ConfigError(f"{what} must be a minigame run (its env has no map_name)")
+    return build_env(cfg).unwrapped
+
+
+def load_q_network(run: str | Path, which: str = "best", device: str | torch.device = "cpu"):
+    """(run config, its env's parts, its frozen online Q network in eval mode) of a DQN run."""
+    run_dir, cfg = load_run_config(run)
+    if "skills" in cfg.agent:
+        raise ConfigError(f"{run_dir} is a hierarchical run; a skill must be a flat DQN run")
+    base = minigame_parts(cfg)
+    network = instantiate(cfg.network, in_shape=list(base.observation_space.shape), n_actions=int(base.action_space.n))
+    state = ckpt.load(ckpt.resolve(run_dir, which, best_falls_back=True), map_location=device)["agent"]
+    try:
+        network.load_state_dict(state["policy"]["network"])
+    except (KeyError, RuntimeError) as e:
+        raise ConfigError(f"{run_dir}: its checkpoint does not fit the network of its config ({e})") from e
+    network.to(device).eval().requires_grad_(False)
+    return cfg, base, network
+
+
+def load_student(run: str | Path, device: str | torch.device = "cpu") -> tuple[MultiHeadNet, dict]:
+    """The student network of a distill.py run and its checkpoint (``heads``: teacher configs)."""
+    state = ckpt.load(ckpt.resolve(Path(run).expanduser(), "student"), map_location=device)
+    net = MultiHeadNet(**state["spec"]).to(device)
+    net.load_state_dict(state["network"])
+    return net.eval(), state
+
+
+def _objective(cfg: DictConfig, override: str | None) -> str:
+    if override:
+        return override
+    name = str(cfg.env.map_name)
+    if name not in MAP_OBJECTIVES:
+        raise ConfigError(f"cannot tell the objective of a {name} skill: set agent.skills.objectives")
+    return MAP_OBJECTIVES[name]
+
+
+def _check_geometry(base, geometry, where: str) -> None:
+    if base.geometry.size != geometry.size:
+        raise ConfigError(f"{where} was trained at screen_size {base.geometry.size}, this env has {geometry.size}")
+
+
+def array_skills(runs, objectives, checkpoint, max_steps, epsilon, geometry, device, seed) -> list[Skill]:
+    """A DSN array: one frozen DQN per run directory."""
+    if not runs:
+        raise ConfigError("agent.skills.kind=array needs agent.skills.runs=[<run dir>,...]")
+    skills = []
+    for i, run in enumerate(runs):
+        cfg, base, network = load_q_network(run, checkpoint, device)
+        _check_geometry(base, geometry, f"skill {run}")
+        objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
+        skills.append(PolicySkill(objective, base.observation, base.actions, network, objective, max_steps,
+                                  epsilon, device, seed + i))
+    return skills
+
+
+def distilled_skills(student, objectives, max_steps, epsilon, geometry, device, seed) -> list[Skill]:
+    """One skill per head of the distilled student of a distill.py run."""
+    if not student:
+        raise ConfigError("agent.skills.kind=distilled needs agent.skills.student=<distill.py run dir>")
+    net, state = load_student(student, device)
+    net.requires_grad_(False)
+    skills = []
+    for i, head in enumerate(state["heads"]):
+        cfg = OmegaConf.create(head["config"])
+        base = minigame_parts(cfg)
+        _check_geometry(base, geometry, f"head {i} of {student}")
+        objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
+        skills.append(PolicySkill(f"{objective}_head{i}", base.observation, base.actions,
+                                  lambda x, h=i: net(x, h), objective, max_steps, epsilon, device, seed + i))
+    return skills
+
+
+def build_skills(kind: str = "array", runs=(), student: str | None = None, objectives=(), checkpoint: str = "best",
+                 max_steps: int = 40, epsilon: float = 0.0, function: str | None = None, *, geometry,
+                 device: str | torch.device = "cpu", seed: int = 0) -> list[Skill]:
+    """The skills of ``agent.skills`` (``kind``: ``array`` of run directories, ``distilled`` heads of
+    a student, ``scripted`` objectives, ``none``) for an env of this screen ``geometry``."""
+    kind = str(getattr(kind, "value", kind))
+    runs, objectives = list(runs), list(objectives)
+    if kind == "array":
+        return array_skills(runs, objectives, checkpoint, max_steps, epsilon, geometry, device, seed)
+    if kind == "distilled":
+        return distilled_skills(student, objectives, max_steps, epsilon, geometry, device, seed)
+    if kind == "scripted":
+        return [ScriptedSkill(o, max_steps, function, geometry) for o in (objectives or OBJECTIVES)]
+    if kind == "none":
+        return []
+    raise ConfigError(f"agent.skills.kind: unknown {kind!r} (array, distilled, scripted, none)")

@@ -1,0 +1,57 @@
+"""Structured-config schema of ``distill.py`` (``conf/distill.yaml``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Any
+
+from omegaconf import MISSING
+
+
+class DistillLoss(str, Enum):
+    kl = "kl"  # KL(softmax(q_T / tau) || softmax(q_S)), Rusu et al.'s best
+    nll = "nll"  # negative log-likelihood of the teacher's argmax
+    mse = "mse"  # squared error on the Q values
+
+
+@dataclass
+class DistillSection:
+    loss: DistillLoss = DistillLoss.kl
+    tau: float = 0.01  # KL temperature of the teacher's softmax
+    states_per_teacher: int = 20000  # teacher states collected per skill (epsilon below)
+    collect_epsilon: float = 0.05  # the teachers act epsilon-greedily while their states are collected
+    steps: int = 10000  # gradient steps; 3000 left the shards head at 0.80 of its teacher, 10000 at 0.92
+    batch_size: int = 128  # minibatches drawn per teacher in turn
+    freeze_trunk: bool = False  # growing a student: train only the new heads (old heads stay exact)
+    test_episodes: int = 20  # greedy test episodes per head and per teacher
+    agreement_states: int = 2000  # held-out teacher states for the greedy-action agreement
+
+
+@dataclass
+class StudentConfig:
+    """:class:`~sc2hrl.networks.multihead.MultiHeadNet`'s trunk (the heads come from the teachers)."""
+
+    kind: str = "fully_conv"  # fully_conv (a 1x1 conv head per skill) | mlp (a linear head per skill)
+    channels: list[int] = field(default_factory=lambda: [16, 30])  # fully_conv trunk (3 heads: 0.32 of 3 teachers)
+    kernels: list[int] = field(default_factory=lambda: [5, 3])
+    hidden: list[int] = field(default_factory=lambda: [256])  # mlp trunk
+    input_scale: float = 1.0
+
+
+@dataclass
+class DistillConfig:
+    skills: list[str] = MISSING  # teacher run directories (same env.observation shape: the trunk is shared)
+    student: str | None = None  # grow this distill.py run by one head per new skill
+    checkpoint: str = "best"  # teachers' checkpoint: best (latest where missing) | latest | a file name
+    network: StudentConfig = field(default_factory=StudentConfig)
+    optim: Any = MISSING  # the optim group (conf/distill.yaml: adam at lr 1e-3)
+    distill: DistillSection = field(default_factory=DistillSection)
+    seed: int = 0
+    device: str = "auto"
+    num_threads: int = 1
+    progress: bool | None = None  # null: a progress bar only when stderr is a terminal
+
+
+def register_distill_configs(cs) -> None:
+    cs.store(name="distill_schema", node=DistillConfig)

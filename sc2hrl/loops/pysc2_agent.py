@@ -1,0 +1,67 @@
+"""A trained run as a pysc2 agent: ``pysc2.agents.base_agent.BaseAgent`` over a run directory.
+
+It plays through pysc2's own ``run_loop`` on any pysc2 env (the embedded engine or the real
+game), using the run's own observation reduction and action space, greedily. Any agent option
+works (a DQN run, an HDRLN run: its options read the step infos built here)::
+
+    from pysc2.env import run_loop
+    from sc2hrl.engine import make_env
+    from sc2hrl.loops.pysc2_agent import TrainedAgent
+
+    agent = TrainedAgent("outputs/2026-12-13/17-25-00", checkpoint="best")
+    run_loop.run_loop([agent], make_env("MoveToBeacon"), max_episodes=5)
+
+Where the run's actions need a selection first (Move_screen unavailable), the agent spends that
+pysc2 step on ``select_army``; the trained MinigameEnv did the same inside one of its steps.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pysc2.agents import base_agent  # noqa: E402
+from pysc2.lib import actions  # noqa: E402
+
+from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
+from sc2hrl.build.agents import build_agent  # noqa: E402
+from sc2hrl.build.envs import build_env  # noqa: E402
+from sc2hrl.config.run_config import load_run_config  # noqa: E402
+from sc2hrl.config.validate import ConfigError, resolve_device  # noqa: E402
+from sc2hrl.runs import checkpoints as ckpt  # noqa: E402
+
+NO_OP, SELECT_ARMY = 0, 7
+
+
+class TrainedAgent(base_agent.BaseAgent):
+    """Greedy play of a minigame run's checkpoint (``latest``, ``best`` or a file name), acting
+    through the :class:`~sc2hrl.agents.base.Actor` interface only (no replay is built)."""
+
+    def __init__(self, run: str | Path, checkpoint: str = "latest", device: str = "cpu"):
+        super().__init__()
+        run_dir, cfg = load_run_config(run)
+        if "map_name" not in cfg.env:
+            raise ConfigError(f"run: {run_dir} is not a minigame run (env has no map_name)")
+        env = build_env(cfg)  # built lazily: only its parts are used here, no game starts
+        self.minigame = env.unwrapped
+        self.actor = build_agent(cfg, env, resolve_device(device), acting_only=True)
+        self.actor.set_state(ckpt.load(ckpt.resolve(run_dir, checkpoint))["agent"])
+        self.actor.eval()
+        self.map_name = str(cfg.env.map_name)
+
+    def reset(self):
+        super().reset()
+        self.actor.reset_streams([0])
+
+    def step(self, obs):
+        super().step(obs)
+        available = obs.observation["available_actions"]
+        parts = self.minigame.actions
+        if parts.function_of(0) not in available:  # every action of these spaces needs the army selected
+            return actions.FunctionCall(SELECT_ARMY if SELECT_ARMY in available else NO_OP,
+                                        [[0]] if SELECT_ARMY in available else [])
+        observation, info = self.minigame.observe(obs)
+        index = int(self.actor.act_batch(observation[None], [info], streams=[0])[0])
+        function_id, target = parts.function_of(index), parts.target(index, info["army_xy"])
+        if target is None or function_id not in available:
+            return actions.FunctionCall(NO_OP, [])
+        return actions.FunctionCall(function_id, [[0], list(target)])

@@ -1,0 +1,1 @@
+"""Run artefacts: checkpoints (one resolver), CSV logs and plots under a run directory."""

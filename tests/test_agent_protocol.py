@@ -1,7 +1,6 @@
 """Every agent option satisfies the agent protocol and runs train -> evaluate (GIF included) ->
 ``TrainedAgent`` through pysc2's own ``run_loop``, in process; acting never touches a replay."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest

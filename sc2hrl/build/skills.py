@@ -18,7 +18,8 @@ from sc2hrl.agents.skills import PolicySkill, ScriptedSkill, Skill
 from sc2hrl.build.envs import build_env
 from sc2hrl.config.run_config import load_run_config
 from sc2hrl.config.validate import ConfigError
-from sc2hrl.envs.objectives import MAP_OBJECTIVES, OBJECTIVES
+from sc2hrl.envs.maps import MINIGAMES
+from sc2hrl.envs.objectives import OBJECTIVES
 from sc2hrl.networks.multihead import MultiHeadNet
 from sc2hrl.runs import checkpoints as ckpt
 
@@ -58,9 +59,10 @@ def _objective(cfg: DictConfig, override: str | None) -> str:
     if override:
         return override
     name = str(cfg.env.map_name)
-    if name not in MAP_OBJECTIVES:
+    objective = MINIGAMES[name].objective if name in MINIGAMES else None
+    if objective is None:
         raise ConfigError(f"cannot tell the objective of a {name} skill: set agent.skills.objectives")
-    return MAP_OBJECTIVES[name]
+    return objective
 
 
 def _check_geometry(base, geometry, where: str) -> None:

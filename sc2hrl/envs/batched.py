@@ -25,7 +25,7 @@ from sc2hrl.engine import (
 from sc2hrl.engine.render_features import unit_layers  # noqa: E402
 from sc2hrl.envs import observations as ob  # noqa: E402
 from sc2hrl.envs.action_spaces import ActionSpace, CompassActions  # noqa: E402
-from sc2hrl.envs.minigame import DEFAULT_TARGETS  # noqa: E402
+from sc2hrl.envs.maps import default_target  # noqa: E402
 from sc2hrl.envs.rewards import Reward, Sparse  # noqa: E402
 
 SCREEN_NAMES = features.ScreenFeatures._fields
@@ -44,7 +44,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
                                   step_mul=step_mul, episode_loops=game_steps_per_episode or None,
                                   auto_reset=False, auto_select=True)
         self.geometry = ob.ScreenGeometry(int(screen_size))
-        self.target_rule = ob.TARGETS[getattr(target, "value", target) or DEFAULT_TARGETS.get(map_name, "nearest_other")]
+        self.target_rule = ob.TARGETS[getattr(target, "value", target) or default_target(map_name)]
         self._screens = np.zeros((self.num_envs, len(SCREEN_NAMES), screen_size, screen_size), np.int32)
         self.set_observation(observation or ob.UnitLayer())
         self.set_action_space(action_space or CompassActions())

@@ -18,14 +18,11 @@ import numpy as np
 from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
 from sc2hrl.envs import observations as ob
 from sc2hrl.envs.action_spaces import ActionSpace, CompassActions
+from sc2hrl.envs.maps import MINIGAMES, default_target
 from sc2hrl.envs.rewards import Reward, Sparse
 from sc2hrl.envs.sc2_backend import BACKENDS
 
 NO_OP, SELECT_ARMY = 0, 7
-DEFAULT_TARGETS = {"MoveToBeacon": "centroid_neutral", "CollectMineralShards": "nearest_neutral",
-                   "DefeatRoaches": "weakest_enemy", "ComplexDomain": "nearest_other"}
-MAP_IDS = {"MoveToBeacon": "sc2hrl/MoveToBeacon-v0", "CollectMineralShards": "sc2hrl/CollectMineralShards-v0",
-           "DefeatRoaches": "sc2hrl/DefeatRoaches-v0", "ComplexDomain": "sc2hrl/ComplexDomain-v0"}
 PALETTE = np.array([[15, 15, 20], [80, 200, 80], [80, 80, 200], [230, 200, 60], [220, 60, 60]], np.uint8)
 
 
@@ -200,7 +197,7 @@ def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 6
                   render_mode: str | None = None, info_screen: bool = False) -> MinigameEnv:
     """A :class:`MinigameEnv` on ``backend`` (``embedded`` or ``sc2``); the env config's ``_target_``.
 
-    ``target`` defaults to the map's own (``DEFAULT_TARGETS``); ``sc2_env_class`` replaces pysc2's
+    ``target`` defaults to the map's own (``sc2hrl.envs.maps``); ``sc2_env_class`` replaces pysc2's
     ``SC2Env`` on the sc2 backend (``pysc2.env.mock_sc2_env.SC2TestEnv`` for tests). The real game
     is launched once and not relaunched per seed.
     """
@@ -215,7 +212,7 @@ def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 6
         raise ValueError("env.sc2_env_class is used only with env.backend=sc2")
     factory = BACKENDS[backend](**settings)
     return MinigameEnv(factory, screen_size, observation=observation, action_space=action_space, reward=reward,
-                       target=target or DEFAULT_TARGETS.get(map_name, "nearest_other"),
+                       target=target or default_target(map_name),
                        rebuild_on_seed=backend == "embedded", select_step_mul=select_step_mul,
                        info_screen=info_screen,
                        render_mode=render_mode)
@@ -223,9 +220,9 @@ def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 6
 
 def register_minigames() -> None:
     """Register ``sc2hrl/<Map>-v0`` (compass actions, sparse reward, embedded engine); idempotent."""
-    for map_name, env_id in MAP_IDS.items():
-        if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point="sc2hrl.envs.minigame:make_minigame",
+    for map_name, game in MINIGAMES.items():
+        if game.env_id not in gym.registry:
+            gym.register(id=game.env_id, entry_point="sc2hrl.envs.minigame:make_minigame",
                          kwargs={"map_name": map_name})
 
 

@@ -22,7 +22,6 @@ from sc2hrl.envs import observations as ob
 UNIT_TYPE = 6  # feature_screen layer index (pysc2 4.0.0)
 BEACON_TYPE, SHARD_TYPE = 317, 1680
 OBJECTIVES = ("beacon", "shards", "enemies")
-MAP_OBJECTIVES = {"MoveToBeacon": "beacon", "CollectMineralShards": "shards", "DefeatRoaches": "enemies"}
 
 
 def mask(screen: np.ndarray, objective: str) -> np.ndarray:

@@ -130,58 +130,67 @@ def run_distill(cfg: DictConfig, run_dir: Path, device) -> list[dict]:
     d = cfg.distill
     if not cfg.skills:
         raise ValueError("skills=[<run dir>,...] must name at least one trained run")
-    show = (not sys.stderr.isatty()) if cfg.progress is None else not cfg.progress
-    old_runs, old_configs, student = [], [], None
-    if cfg.student:
-        student, state = load_student(cfg.student, device)
-        old_runs = [h["run"] for h in state["heads"]]
-        old_configs = [h["config"] for h in state["heads"]]
-    runs = old_runs + [str(r) for r in cfg.skills]
-    n_old = len(old_runs)
+    hide = (not sys.stderr.isatty()) if cfg.progress is None else not cfg.progress
+    student, old_heads = load_student(cfg.student, device) if cfg.student else (None, {"heads": []})
+    old_heads = old_heads["heads"]
+    runs, n_old = [h["run"] for h in old_heads] + [str(r) for r in cfg.skills], len(old_heads)
     with tqdm(total=len(runs) * (d.states_per_teacher + d.agreement_states), desc="collect", unit="state",
-              disable=show, dynamic_ncols=True) as bar:
+              disable=hide, dynamic_ncols=True) as bar:
         teachers = [load_teacher(r, cfg, device, bar, i) for i, r in enumerate(runs)]
+    student = student_for(teachers, student, cfg, device)
+    before = {j: (held_out_agreement(student, teachers[j], j), teacher_score(teachers[j], lambda x, h=j: student(x, h),
+                                                                                cfg, device)) for j in range(n_old)}
+    new_heads = [student.add_head(t.q.shape[1], t.grid()) for t in teachers[n_old:]]
+    params, train_on, heads = trainable(student, teachers, n_old, new_heads, d.freeze_trunk)
+    tb = SummaryWriter(str(run_dir / "tb"))
+    with tqdm(total=d.steps, desc="distill", unit="step", disable=hide, dynamic_ncols=True) as bar:
+        train_student(student, train_on, heads, cfg, tb, params, bar)
+    tb.close()
+    heads_state = [{"run": h["run"], "config": h["config"]} for h in old_heads]
+    heads_state += [{"run": t.run, "config": OmegaConf.to_container(t.cfg, resolve=True)} for t in teachers[n_old:]]
+    ckpt.save_atomic({"spec": student.spec(), "network": student.state_dict(), "heads": heads_state},
+                     run_dir / "checkpoints" / ckpt.STUDENT)
+    rows = [head_row(student, j, t, before.get(j), j >= n_old, cfg, device) for j, t in enumerate(teachers)]
+    write_table(rows, count_parameters(student), run_dir / "results", cfg)
+    return rows
+
+
+def student_for(teachers: list[Teacher], student: MultiHeadNet | None, cfg: DictConfig, device) -> MultiHeadNet:
+    """A new student for the teachers' common input shape, or the grown one after checking it fits."""
     shapes = {tuple(t.obs.shape[1:]) for t in teachers}
     if len(shapes) != 1:
         raise ValueError(f"the teachers' observations differ in shape {sorted(shapes)}: a shared trunk needs "
                          "one input format (train the skills with the same env.observation, e.g. ObjectiveChannels)")
+    shape = shapes.pop()
     if student is None:
         n = cfg.network
-        student = MultiHeadNet(teachers[0].obs.shape[1:], [], n.kind, n.channels, n.kernels, n.hidden,
-                               n.input_scale).to(device)
-    elif tuple(student.in_shape) != shapes.pop():
-        raise ValueError(f"student {cfg.student} takes {student.in_shape}, the new skills give {teachers[-1].obs.shape[1:]}")
-    before = {j: (held_out_agreement(student, teachers[j], j), teacher_score(teachers[j], lambda x, h=j: student(x, h),
-                                                                                cfg, device)) for j in range(n_old)}
-    new_heads = [student.add_head(t.q.shape[1], t.grid()) for t in teachers[n_old:]]
-    if n_old and d.freeze_trunk:
-        params = [p for h in new_heads for p in student.heads[h].parameters()]
-        train_on, heads = teachers[n_old:], new_heads
-    elif n_old:  # the trunk adapts to the new teachers only: the old heads drift (measured)
-        params = list(student.trunk.parameters()) + [p for h in new_heads for p in student.heads[h].parameters()]
-        train_on, heads = teachers[n_old:], new_heads
-    else:
-        params, train_on, heads = list(student.parameters()), teachers, list(range(len(teachers)))
-    tb = SummaryWriter(str(run_dir / "tb"))
-    with tqdm(total=d.steps, desc="distill", unit="step", disable=show, dynamic_ncols=True) as bar:
-        train_student(student, train_on, heads, cfg, tb, params, bar)
-    tb.close()
-    heads_state = [{"run": r, "config": c} for r, c in zip(old_runs, old_configs)]
-    heads_state += [{"run": t.run, "config": OmegaConf.to_container(t.cfg, resolve=True)} for t in teachers[n_old:]]
-    ckpt.save_atomic({"spec": student.spec(), "network": student.state_dict(), "heads": heads_state},
-                     run_dir / "checkpoints" / ckpt.STUDENT)
-    rows = []
-    for j, t in enumerate(teachers):
-        t_score = teacher_score(t, t.network, cfg, device)
-        s_score = teacher_score(t, lambda x, h=j: student(x, h), cfg, device)
-        ag_before, sc_before = before.get(j, (float("nan"), float("nan")))
-        rows.append({"head": j, "teacher": t.run, "map": t.map_name, "teacher_params": count_parameters(t.network),
-                     "teacher_score": t_score, "student_score": s_score,
-                     "score_ratio": s_score / t_score if t_score else float("nan"),
-                     "agreement": held_out_agreement(student, t, j), "agreement_before": ag_before,
-                     "student_score_before": sc_before, "new": j >= n_old})
-    write_table(rows, count_parameters(student), run_dir / "results", cfg)
-    return rows
+        return MultiHeadNet(shape, [], n.kind, n.channels, n.kernels, n.hidden, n.input_scale).to(device)
+    if tuple(student.in_shape) != shape:
+        raise ValueError(f"student {cfg.student} takes {student.in_shape}, the new skills give {shape}")
+    return student
+
+
+def trainable(student: MultiHeadNet, teachers: list[Teacher], n_old: int, new_heads: list[int], freeze_trunk: bool):
+    """(parameters, teachers, heads) to train: all of a new student; a grown one's new heads, with the
+    trunk unless ``freeze_trunk`` (then the old heads stay exact; else they drift, as measured)."""
+    if not n_old:
+        return list(student.parameters()), teachers, list(range(len(teachers)))
+    params = [p for h in new_heads for p in student.heads[h].parameters()]
+    if not freeze_trunk:
+        params = list(student.trunk.parameters()) + params
+    return params, teachers[n_old:], new_heads
+
+
+def head_row(student: MultiHeadNet, j: int, t: Teacher, before, new: bool, cfg: DictConfig, device) -> dict:
+    """One row of the table: head ``j`` against its teacher (scores, agreement, before growing)."""
+    t_score = teacher_score(t, t.network, cfg, device)
+    s_score = teacher_score(t, lambda x: student(x, j), cfg, device)
+    ag_before, sc_before = before or (float("nan"), float("nan"))
+    return {"head": j, "teacher": t.run, "map": t.map_name, "teacher_params": count_parameters(t.network),
+            "teacher_score": t_score, "student_score": s_score,
+            "score_ratio": s_score / t_score if t_score else float("nan"),
+            "agreement": held_out_agreement(student, t, j), "agreement_before": ag_before,
+            "student_score_before": sc_before, "new": new}
 
 
 def write_table(rows: list[dict], student_params: int, out: Path, cfg: DictConfig) -> None:

@@ -59,18 +59,24 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     finally:
         bar.close()
         log.close()
-    title = f"{train_cfg.env.get('id') or train_cfg.env.get('map_name', '')} ({cfg.episodes} test episodes)"
-    periodic_rows = sorted(summaries, key=lambda s: s["train_episode"])
-    plot_progression([s["train_episode"] for s in periodic_rows], [s["mean"] for s in periodic_rows],
-                     [s["std"] for s in periodic_rows], out_dir / "progression.png", title)
-    plot_histogram(last.returns, out_dir / "reward_histogram.png", f"{title}, {paths[-1].name}")
-    names = ["evaluations.csv", "progression.png", "reward_histogram.png"]
+    names = ["evaluations.csv", *write_plots(summaries, last.returns, train_cfg, cfg, paths[-1].name, out_dir)]
     names += [save_episode_gif(agent, train_cfg, cfg.seed + i, dict(cfg.reset_options), out_dir / f"episode_{i:03d}.gif").name
               for i in range(cfg.gif)]
     results.mkdir(exist_ok=True)
     for name in names:
         (results / name).write_bytes((out_dir / name).read_bytes())
     return summaries
+
+
+def write_plots(summaries: list[dict], last_returns, train_cfg: DictConfig, cfg: DictConfig, last_name: str,
+                out_dir: Path) -> list[str]:
+    """``progression.png`` (mean +- std per checkpoint) and ``reward_histogram.png`` (the last one)."""
+    title = f"{train_cfg.env.get('id') or train_cfg.env.get('map_name', '')} ({cfg.episodes} test episodes)"
+    rows = sorted(summaries, key=lambda s: s["train_episode"])
+    plot_progression([s["train_episode"] for s in rows], [s["mean"] for s in rows], [s["std"] for s in rows],
+                     out_dir / "progression.png", title)
+    plot_histogram(last_returns, out_dir / "reward_histogram.png", f"{title}, {last_name}")
+    return ["progression.png", "reward_histogram.png"]
 
 
 def restore(agent, state: dict, path: Path) -> None:

@@ -41,46 +41,65 @@ def rollout(actor: Actor, make_env: Callable[[], gym.Env], episodes: int, num_en
         raise ValueError(f"a rollout needs episodes >= 1 and num_envs >= 1, got {episodes} and {num_envs}")
     was_learning = actor.learning
     actor.eval()
-    envs = [make_env() for _ in range(min(num_envs, episodes))]
-    returns, lengths, scores = np.zeros(episodes), np.zeros(episodes, dtype=np.int64), np.zeros(episodes)
-    slot_episode = [-1] * len(envs)
-    obs, infos = [None] * len(envs), [{}] * len(envs)
-    started, stop = 0, False
-
-    def start(j: int) -> bool:
-        nonlocal started
-        slot_episode[j] = started
-        obs[j], infos[j] = envs[j].reset(seed=seed + started, options=reset_options or None)
-        actor.reset_streams([j])
-        started += 1
-        return bool(observer and observer(j, envs[j], obs[j], infos[j], False))
-
+    pool = _Pool(actor, [make_env() for _ in range(min(num_envs, episodes))], episodes, seed, reset_options,
+                 observer, progress)
     try:
-        for j in range(len(envs)):
-            stop = start(j) or stop
-        while not stop and any(e >= 0 for e in slot_episode):
-            active = [j for j, e in enumerate(slot_episode) if e >= 0]
-            actions = actor.act_batch(np.stack([obs[j] for j in active]),
-                                      [infos[j] for j in active] if actor.needs_infos else None, streams=active)
-            for j, a in zip(active, actions):
-                o, r, term, trunc, info = envs[j].step(int(a))
-                i = slot_episode[j]
-                returns[i] += r
-                scores[i] += info.get("score", r)
-                lengths[i] += 1
-                obs[j], infos[j] = o, info
-                stop = bool(observer and observer(j, envs[j], o, info, term or trunc)) or stop
-                if term or trunc:
-                    if progress is not None:
-                        progress.update(1)
-                    if started < episodes and not stop:
-                        stop = start(j) or stop
-                    else:
-                        slot_episode[j] = -1
+        pool.run()
     finally:
-        for env in envs:
+        for env in pool.envs:
             env.close()
         if was_learning:
             actor.train()
-    n = started if stop else episodes
-    return EvalResult(returns[:n], lengths[:n], scores[:n])
+    n = pool.started if pool.stopped else episodes
+    return EvalResult(pool.returns[:n], pool.lengths[:n], pool.scores[:n])
+
+
+class _Pool:
+    """The envs of one rollout: slot ``j`` plays episode ``episode[j]`` (-1: idle)."""
+
+    def __init__(self, actor, envs, episodes, seed, reset_options, observer, progress):
+        self.actor, self.envs, self.episodes, self.seed = actor, envs, episodes, seed
+        self.reset_options, self.observer, self.progress = reset_options or None, observer, progress
+        self.returns, self.scores = np.zeros(episodes), np.zeros(episodes)
+        self.lengths = np.zeros(episodes, dtype=np.int64)
+        self.episode = [-1] * len(envs)
+        self.obs, self.infos = [None] * len(envs), [{}] * len(envs)
+        self.started, self.stopped = 0, False
+
+    def _observe(self, j: int, done: bool) -> None:
+        if self.observer and self.observer(j, self.envs[j], self.obs[j], self.infos[j], done):
+            self.stopped = True
+
+    def start(self, j: int) -> None:
+        self.episode[j] = self.started
+        self.obs[j], self.infos[j] = self.envs[j].reset(seed=self.seed + self.started, options=self.reset_options)
+        self.actor.reset_streams([j])
+        self.started += 1
+        self._observe(j, False)
+
+    def run(self) -> None:
+        for j in range(len(self.envs)):
+            self.start(j)
+        while not self.stopped and any(e >= 0 for e in self.episode):
+            active = [j for j, e in enumerate(self.episode) if e >= 0]
+            actions = self.actor.act_batch(np.stack([self.obs[j] for j in active]),
+                                           [self.infos[j] for j in active] if self.actor.needs_infos else None,
+                                           streams=active)
+            for j, a in zip(active, actions):
+                self.step(j, int(a))
+
+    def step(self, j: int, action: int) -> None:
+        obs, reward, terminated, truncated, info = self.envs[j].step(action)
+        i = self.episode[j]
+        self.returns[i] += reward
+        self.scores[i] += info.get("score", reward)
+        self.lengths[i] += 1
+        self.obs[j], self.infos[j] = obs, info
+        self._observe(j, terminated or truncated)
+        if terminated or truncated:
+            if self.progress is not None:
+                self.progress.update(1)
+            if self.started < self.episodes and not self.stopped:
+                self.start(j)
+            else:
+                self.episode[j] = -1

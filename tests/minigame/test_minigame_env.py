@@ -9,13 +9,20 @@ from gymnasium.utils.env_checker import check_env
 
 from sc2hrl.agents import minigame_experts as experts
 from sc2hrl.envs.action_spaces import CompassActions, GridActions, ScreenActions
-from sc2hrl.envs.minigame import MAP_IDS, make_minigame
+from sc2hrl.envs.maps import MINIGAMES
+from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.observations import Egocentric, UnitChannels
 
 SPEED_PX = 2.25 / 16 * 8 * 64 / 24  # marine speed per agent step at step_mul 8, screen 64: 3 px
 
 
-@pytest.mark.parametrize("env_id", list(MAP_IDS.values()))
+def test_the_env_layer_knows_exactly_the_engine_maps():
+    from sc2hrl.engine.maps import MAPS
+
+    assert set(MINIGAMES) == set(MAPS)
+
+
+@pytest.mark.parametrize("env_id", [g.env_id for g in MINIGAMES.values()])
 def test_registered_ids_pass_check_env(env_id):
     env = gym.make(env_id)
     check_env(env.unwrapped, skip_render_check=True)

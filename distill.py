@@ -20,20 +20,30 @@ from omegaconf import DictConfig
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
 from sc2hrl.build.runtime import seed_everything, set_threads
 from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError, resolve_device
+from sc2hrl.config.validate import ConfigError, resolve_device, validate_distill
 from sc2hrl.loops.distill import run_distill
+from sc2hrl.runs.checkpoints import CheckpointError
+from sc2hrl.runs.run_dir import RunInUse, RunLock, discard_if_untouched
 
 register_configs()
 
 
 @hydra.main(config_path="conf", config_name="distill", version_base="1.3")
 def main(cfg: DictConfig) -> float:
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
+        RunLock(run_dir).acquire()
+    except RunInUse as e:
+        print(f"error: {e}", file=sys.stderr)
+        sys.exit(2)
+    try:
+        validate_distill(cfg)
         device = resolve_device(cfg.device)
         set_threads(cfg.num_threads)
         seed_everything(cfg.seed)
-        rows = run_distill(cfg, Path(HydraConfig.get().runtime.output_dir), device)
-    except (ConfigError, FileNotFoundError, ValueError) as e:
+        rows = run_distill(cfg, run_dir, device)
+    except (ConfigError, CheckpointError, FileNotFoundError, ValueError) as e:
+        discard_if_untouched(run_dir)
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)
     for r in rows:

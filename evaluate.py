@@ -2,7 +2,8 @@
 
 Rebuilds the exact setup from ``<run>/.hydra/config.yaml``, plays greedy episodes in testing
 mode (no updates) and writes ``evaluations.csv``, ``progression.png`` and
-``reward_histogram.png`` into ``<run>/results`` (and into Hydra's own ``outputs/evaluations/...``).
+``reward_histogram.png`` into ``<run>/results`` (and into ``<run>/evaluations/<time>/`` with Hydra's
+record of the command); it writes nothing anywhere else, and nothing at all when it fails.
 """
 
 from __future__ import annotations
@@ -17,20 +18,24 @@ from omegaconf import DictConfig
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
 from sc2hrl.config.run_config import load_run_config
 from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError
+from sc2hrl.config.validate import ConfigError, validate_evaluate
 from sc2hrl.loops.evaluation import evaluate_run
+from sc2hrl.runs.checkpoints import CheckpointError
+from sc2hrl.runs.run_dir import discard_if_untouched
 
 register_configs()
 
 
 @hydra.main(config_path="conf", config_name="evaluate", version_base="1.3")
 def main(cfg: DictConfig) -> float:
+    out_dir = Path(HydraConfig.get().runtime.output_dir)  # <run>/evaluations/<time>
     try:
-        if cfg.episodes <= 0:
-            raise ConfigError(f"episodes must be > 0, got {cfg.episodes}")
+        validate_evaluate(cfg)
         run_dir, train_cfg = load_run_config(cfg.run)
-        summaries = evaluate_run(run_dir, train_cfg, cfg, Path(HydraConfig.get().runtime.output_dir))
-    except (ConfigError, FileNotFoundError, ValueError) as e:
+        summaries = evaluate_run(run_dir, train_cfg, cfg, out_dir)
+    except (ConfigError, CheckpointError, FileNotFoundError, ValueError) as e:
+        if out_dir.resolve() != Path.cwd().resolve():
+            discard_if_untouched(out_dir, stop_at=Path(str(cfg.run)))
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)
     for s in summaries:

@@ -4,6 +4,11 @@ Builds env and agent from the composed config (the agent's ``_target_`` tree: ne
 schedule, policy module), then runs the training loop into Hydra's run directory. Returns the
 sweep objective (mean evaluation return); inside an Optuna sweep the loop's periodic
 evaluations go to the trial's pruner.
+
+Every failure is one line on stderr: exit 2 for a config or run-directory problem (nothing is
+left behind: a fresh run directory is removed again, a refused resume writes nothing), 3 when
+training diverged (latest.pt keeps the last finite state), 130 for a second Ctrl-C. Inside a
+sweep the error is raised instead, so the sweeper records the trial as FAIL and goes on.
 """
 
 from __future__ import annotations
@@ -19,23 +24,37 @@ import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything impo
 from sc2hrl.build.agents import build_agent
 from sc2hrl.build.envs import build_env, build_vector_env
 from sc2hrl.build.runtime import seed_everything, set_threads
-from sc2hrl.config.run_config import resume_config
+from sc2hrl.config.run_config import record_resume, resume_config
 from sc2hrl.config.schemas import register_configs
 from sc2hrl.config.validate import ConfigError, resolve_device, validate_train
 from sc2hrl.loops.train import Trainer
 from sc2hrl.runs import checkpoints as ckpt
+from sc2hrl.runs.run_dir import RunInUse, RunLock, discard_if_untouched
 from sc2hrl.sweeps import trial
 
 register_configs()
+SETUP_ERRORS = (ConfigError, ckpt.CheckpointError, FileNotFoundError, MemoryError, RunInUse)
+
+
+def fail(error: BaseException, code: int, run_dir: Path | None = None) -> None:
+    """One line and exit ``code`` (a fresh run directory is removed); in a sweep, raise it."""
+    if trial.active():
+        raise error
+    if run_dir is not None:
+        discard_if_untouched(run_dir)
+    print(f"error: {error}", file=sys.stderr)
+    sys.exit(code)
 
 
 @hydra.main(config_path="conf", config_name="train", version_base="1.3")
 def main(cfg: DictConfig) -> float:
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
-        run_dir = Path(HydraConfig.get().runtime.output_dir)
+        changes = None
         if cfg.resume:
-            run_dir, cfg = resume_config(cfg)
-        elif (run_dir / "checkpoints" / ckpt.LATEST).exists():
+            run_dir, cfg, changes = resume_config(cfg)
+        RunLock(run_dir).acquire()  # held until the process ends (kill -9 included)
+        if not cfg.resume and (run_dir / "checkpoints" / ckpt.LATEST).exists():
             raise ConfigError(f"hydra.run.dir: {run_dir} already holds a run; continue it with resume={run_dir} "
                               "or choose a new directory")
         validate_train(cfg)
@@ -48,10 +67,23 @@ def main(cfg: DictConfig) -> float:
                           on_evaluation=trial.report)
         if cfg.resume:
             trainer.restore(ckpt.load(run_dir / "checkpoints" / ckpt.LATEST, map_location=device))
-    except (ConfigError, FileNotFoundError, MemoryError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        sys.exit(2)
-    value = trainer.run()
+            record_resume(run_dir, changes)
+    except RunInUse as e:  # another process trains there: touch nothing
+        fail(e, 2)
+    except SETUP_ERRORS as e:
+        # a fresh run's directory, or the one Hydra made for a resume of no run (no .hydra/ in it)
+        made = Path(HydraConfig.get().runtime.output_dir)
+        fail(e, 2, made if not cfg.resume or not (made / ".hydra").exists() else None)
+    try:
+        value = trainer.run()
+    except (FloatingPointError, ckpt.CheckpointError) as e:
+        fail(e, 3)
+    except KeyboardInterrupt as e:  # a second Ctrl-C: stop at once
+        if trial.active():
+            raise
+        print(f"error: interrupted twice: stopped at once after {agent.episodes} episodes; "
+              f"checkpoints/latest.pt is the last one written ({e or 'KeyboardInterrupt'})", file=sys.stderr)
+        sys.exit(130)
     trial.conclude(trainer.pruned, trainer.stop_signal, agent.episodes, trainer.last_eval)
     return value
 

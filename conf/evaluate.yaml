@@ -3,12 +3,14 @@
 # sc2hrl/config/schemas.py (EvaluateConfig), documented field by field.
 defaults:
   - evaluate_schema
+  - override hydra/job_logging: stdout   # no log file: evaluate writes into the run it tests, nothing else
   - _self_
 
 run: ???           # the training run directory (its .hydra/config.yaml rebuilds the setup)
 
 hydra:
-  run:
-    dir: outputs/evaluations/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  run:  # <run>/evaluations/<time> (nowhere when run= is no run directory: one line, nothing written)
+    dir: ${sc2hrl.eval_dir:${run},evaluations/${now:%Y-%m-%d_%H-%M-%S}}
+  output_subdir: ${sc2hrl.eval_subdir:${run}}
   job:
     chdir: false

@@ -17,8 +17,10 @@ defaults:
 # `python train.py --help` shows the composed values.
 
 hydra:
-  run:
-    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  run:  # a resume runs in the resumed directory (sc2hrl/config/run_config.py: register_resolvers)
+    dir: ${sc2hrl.run_dir:${resume},outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}}
+  # Hydra's .hydra/ files only where no run is yet: a run's saved config is never overwritten
+  output_subdir: ${sc2hrl.hydra_subdir:${resume},${hydra.run.dir}}
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}

@@ -7,6 +7,7 @@ import sys
 import time
 
 import pytest
+import torch
 
 from sc2hrl.runs import checkpoints as ckpt
 from tests.conftest import ROOT, TINY, run_entry
@@ -105,9 +106,18 @@ def test_basic_multirun_sweep(tmp_path):
 
 
 def test_vectorised_collection_counts_every_env(tmp_path):
+    from hydra import compose, initialize_config_dir
+
+    from sc2hrl.build.agents import build_agent
+    from sc2hrl.build.envs import build_env, build_vector_env
+    from sc2hrl.loops.train import Trainer
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("train", overrides=[*TINY, "env.num_envs=4", "train.episodes=12"])
     run = tmp_path / "run"
-    run_entry("train.py", *TINY, "env.num_envs=4", "train.episodes=12", "train.save_replay=true",
-              f"hydra.run.dir={run}")
+    env = build_vector_env(cfg)
+    agent = build_agent(cfg, env, torch.device("cpu"))
+    Trainer(agent, env, lambda: build_env(cfg), cfg, run).run()
     state = ckpt.load(run / "checkpoints" / "latest.pt")
     episodes = rows(run / "results" / "episodes.csv")
     assert len(episodes) == 12 and state["agent"]["episodes"] == 12
@@ -115,7 +125,7 @@ def test_vectorised_collection_counts_every_env(tmp_path):
     # 4 envs step together: the step counter moves in multiples of 4
     assert all(int(r["step"]) % 4 == 0 for r in episodes)
     # the replay holds every env's transitions (capacity 2000 not reached)
-    assert state["agent"]["policy"]["replay"]["size"] == state["agent"]["steps"] >= int(episodes[-1]["step"])
+    assert len(agent.policy.replay) == agent.steps >= int(episodes[-1]["step"])
 
 
 def test_evaluate_accepts_run_made_before_a_schema_key_was_added(tiny_run, tmp_path):

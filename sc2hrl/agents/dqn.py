@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -70,6 +71,7 @@ class DQNAgent:
         self._loss_sum = torch.zeros((), device=self.device)
         self._q_sum = torch.zeros((), device=self.device)
         self._n_losses = 0
+        self._stats_since = 0  # env step of the last pop_stats
 
     @classmethod
     def from_spec(cls, spec: AgentSpec, policy: Callable[..., DQNPolicy], epsilon: Callable[[int], float],
@@ -209,14 +211,26 @@ class DQNAgent:
 
     def pop_stats(self) -> dict[str, float]:
         """Mean loss and mean Q since the last call (NaN if no update happened; one host sync)
-        and the current epsilon."""
+        and the current epsilon.
+
+        Raises FloatingPointError when an update since the last call gave a non-finite loss or
+        left a non-finite weight: the caller stops before anything of the diverged state is saved.
+        """
         stats = {"train/epsilon": self.current_epsilon, "train/loss": float("nan"), "train/mean_q": float("nan")}
+        since, self._stats_since = self._stats_since, self.steps
         if self._n_losses:
-            stats["train/loss"] = (self._loss_sum / self._n_losses).item()
+            loss = (self._loss_sum / self._n_losses).item()
+            stats["train/loss"] = loss
             stats["train/mean_q"] = (self._q_sum / self._n_losses).item()
             self._loss_sum.zero_()
             self._q_sum.zero_()
             self._n_losses = 0
+            finite = torch.stack([p.isfinite().all() for p in self.policy.network.parameters()]).all().item()
+            if not math.isfinite(loss) or not finite:
+                what = f"the loss became {loss}" if not math.isfinite(loss) else "a weight became non-finite"
+                raise FloatingPointError(
+                    f"training diverged: {what} between env steps {since} and {self.steps} (episode "
+                    f"{self.episodes}); lower optim.lr, keep agent.policy.grad_clip > 0 or use agent.policy.loss=huber")
         return stats
 
     # -- state ---------------------------------------------------------------------------

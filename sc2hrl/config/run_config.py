@@ -17,8 +17,45 @@ FLAT_SCHEDULE = {"eps_start": "start", "eps_end": "end", "eps_decay": "decay"}
 FLAT_REPLAY = {"replay_capacity": "capacity", "replay_dtype": "obs_dtype"}
 
 
+RESUME_GLOB = "resume_*.yaml"
+
+
+def _is_run(path) -> bool:
+    return path is not None and (Path(str(path)) / ".hydra" / "config.yaml").is_file()
+
+
+def register_resolvers() -> None:
+    """The resolvers ``conf/*.yaml`` use so that Hydra never overwrites a run's saved config:
+
+    - ``${sc2hrl.run_dir:${resume},<default>}``: a resume runs in the resumed directory;
+    - ``${sc2hrl.hydra_subdir:${resume},${hydra.run.dir}}``: Hydra's ``.hydra/`` files are written
+      only into a directory that holds no run yet (a resume records its overrides itself,
+      ``.hydra/resume_<n>.yaml``, once they passed validation);
+    - ``${sc2hrl.eval_dir:${run},<subdir>}``: evaluate.py's own files go under the run it tests
+      (nowhere when ``run`` is no run directory: it fails with one line and leaves nothing).
+    """
+    def run_dir(resume, default):
+        return str(resume) if resume else default
+
+    def hydra_subdir(resume, directory):
+        if resume or _is_run(directory) or (Path(str(directory)) / "checkpoints").exists():
+            return None
+        return ".hydra"
+
+    def eval_dir(run, subdir):
+        return str(Path(str(run)) / subdir) if _is_run(run) else "."
+
+    def eval_subdir(run):
+        return ".hydra" if _is_run(run) else None
+
+    for name, fn in (("sc2hrl.run_dir", run_dir), ("sc2hrl.hydra_subdir", hydra_subdir),
+                     ("sc2hrl.eval_dir", eval_dir), ("sc2hrl.eval_subdir", eval_subdir)):
+        OmegaConf.register_new_resolver(name, fn, replace=True)
+
+
 def load_run_config(run: str | Path) -> tuple[Path, DictConfig]:
-    """The run directory and its saved ``.hydra/config.yaml`` (one-line errors otherwise)."""
+    """The run directory and its saved ``.hydra/config.yaml`` with the overrides of its resumes
+    (``.hydra/resume_<n>.yaml``, in order) applied; one-line errors otherwise."""
     run_dir = Path(run).expanduser()
     if not run_dir.is_dir():
         raise ConfigError(f"run: {run_dir} is not a directory")
@@ -33,6 +70,9 @@ def load_run_config(run: str | Path) -> tuple[Path, DictConfig]:
         if not isinstance(cfg, DictConfig):
             raise ValueError("not a mapping")
         cfg = upgrade(cfg)
+        for resume in sorted(path.parent.glob(RESUME_GLOB), key=lambda p: int(p.stem.split("_")[1])):
+            for key, value in (OmegaConf.load(resume).get("values") or {}).items():
+                OmegaConf.update(cfg, key, value, merge=False, force_add=True)
     except Exception as e:  # yaml or omegaconf errors of a damaged file
         raise ConfigError(f"run: cannot read {path}: {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}") from e
     OmegaConf.set_struct(cfg, True)
@@ -79,8 +119,10 @@ def upgrade(cfg: DictConfig) -> DictConfig:
     return cfg
 
 
-def resume_config(cfg: DictConfig) -> tuple[Path, DictConfig]:
-    """For ``resume=<run>``: the run's saved config with this command's ``key=value`` overrides.
+def resume_config(cfg: DictConfig) -> tuple[Path, DictConfig, dict]:
+    """For ``resume=<run>``: the run's config with this command's ``key=value`` overrides, and those
+    overrides as ``{key: value}`` (to :func:`record_resume` once the run starts; nothing is written
+    here, so a refused resume leaves the run as it was).
 
     Only values can change on resume (``train.episodes=600``); switching a group would not be
     the same run and is refused.
@@ -88,14 +130,25 @@ def resume_config(cfg: DictConfig) -> tuple[Path, DictConfig]:
     run_dir, saved = load_run_config(cfg.resume)
     hydra_cfg = HydraConfig.get()
     groups = set(hydra_cfg.runtime.choices)  # env, agent, experiment, hydra/sweeper, ...
+    changes = {}
     for override in hydra_cfg.overrides.task:
-        key, _, value = override.partition("=")
-        key = key.lstrip("+~")
-        if key == "resume":
+        key = override.partition("=")[0].lstrip("+~")
+        if key == "resume" or key.startswith("hydra."):
             continue
         if key in groups:
             raise ConfigError(f"resume: cannot switch config group {key!r} of an existing run")
-        OmegaConf.update(saved, key, OmegaConf.select(cfg, key), merge=False)
+        value = OmegaConf.select(cfg, key)
+        changes[key] = OmegaConf.to_container(value, resolve=True) if OmegaConf.is_config(value) else value
+        OmegaConf.update(saved, key, value, merge=False)
     saved.resume = str(run_dir)
-    OmegaConf.save(saved, run_dir / ".hydra" / "config.yaml")
-    return run_dir, saved
+    return run_dir, saved, changes
+
+
+def record_resume(run_dir: Path, changes: dict) -> Path:
+    """Write ``.hydra/resume_<n>.yaml`` (the n-th resume's overrides) beside the run's untouched
+    ``config.yaml``; :func:`load_run_config` applies them in order."""
+    hydra_dir = Path(run_dir) / ".hydra"
+    n = 1 + max((int(p.stem.split("_")[1]) for p in hydra_dir.glob(RESUME_GLOB)), default=0)
+    path = hydra_dir / f"resume_{n}.yaml"
+    OmegaConf.save(OmegaConf.create({"values": changes}), path)
+    return path

@@ -226,10 +226,13 @@ class EvaluateConfig:
 
 
 def register_configs() -> None:
-    """Register every schema (idempotent; called by the entry points before composition)."""
+    """Register every schema and the config resolvers (idempotent; called by the entry points
+    before composition)."""
     from sc2hrl.config.distill_schema import register_distill_configs
+    from sc2hrl.config.run_config import register_resolvers
     from sc2hrl.envs.minigame_schema import register_minigame_configs
 
+    register_resolvers()
     cs = ConfigStore.instance()
     cs.store(name="train_schema", node=TrainConfig)
     cs.store(name="evaluate_schema", node=EvaluateConfig)

@@ -25,6 +25,8 @@ def _check(ok: bool, message: str) -> None:
 
 POSITIVE, NON_NEGATIVE = (lambda v: v > 0, "> 0"), (lambda v: v >= 0, ">= 0")
 UNIT = (lambda v: 0.0 <= v <= 1.0, "in [0, 1]")
+NON_EMPTY = (lambda v: len(v) > 0, "a non-empty list")
+SCREEN = (lambda v: 16 <= v <= 512, "in [16, 512] pixels")
 # key -> (predicate, what it must be); a key absent from the composed config is skipped
 CHECKS: dict[str, tuple[Callable, str]] = {
     "optim.lr": POSITIVE,
@@ -50,8 +52,32 @@ CHECKS: dict[str, tuple[Callable, str]] = {
     "eval.episodes": POSITIVE,
     "eval.num_envs": POSITIVE,
     "env.num_envs": POSITIVE,
+    "env.screen_size": SCREEN,
+    "env.minimap_size": SCREEN,
+    "env.step_mul": POSITIVE,
+    "env.select_step_mul": POSITIVE,
+    "env.game_steps_per_episode": POSITIVE,
+    "env.max_episode_steps": POSITIVE,
+    "network.hidden": NON_EMPTY,
+    "network.channels": NON_EMPTY,
+    "network.kernels": NON_EMPTY,
     "num_threads": NON_NEGATIVE,
 }
+EVALUATE_CHECKS: dict[str, tuple[Callable, str]] = {
+    "episodes": POSITIVE, "num_envs": POSITIVE, "gif": NON_NEGATIVE, "num_threads": NON_NEGATIVE}
+DISTILL_CHECKS: dict[str, tuple[Callable, str]] = {
+    "optim.lr": POSITIVE, "distill.tau": POSITIVE, "distill.states_per_teacher": POSITIVE,
+    "distill.collect_epsilon": UNIT, "distill.steps": POSITIVE, "distill.batch_size": POSITIVE,
+    "distill.test_episodes": POSITIVE, "distill.agreement_states": POSITIVE, "num_threads": NON_NEGATIVE,
+    "network.channels": NON_EMPTY, "network.kernels": NON_EMPTY, "network.hidden": NON_EMPTY}
+
+
+def check_known(cfg: DictConfig, schema: type) -> None:
+    """Every top-level key is a field of ``schema``: a ``+key=value`` override that adds a key
+    nothing reads is an error, not silence."""
+    unknown = sorted(set(cfg) - set(schema.__dataclass_fields__) - {"hydra"})
+    if unknown:
+        raise ConfigError(f"{unknown[0]}: no such key (a '+' override added it, but nothing reads it)")
 
 
 def check_values(cfg: DictConfig, checks: dict[str, tuple[Callable, str]] = CHECKS) -> None:
@@ -60,13 +86,37 @@ def check_values(cfg: DictConfig, checks: dict[str, tuple[Callable, str]] = CHEC
         value = OmegaConf.select(cfg, key, default=None)
         if value is None or isinstance(value, bool):
             continue
+        if OmegaConf.is_list(value):
+            _check(ok(value), f"{key} must be {what}, got {list(value)}")
+            continue
         if isinstance(value, float) and not math.isfinite(value):
             raise ConfigError(f"{key} must be a finite number {what}, got {value}")
         _check(ok(value), f"{key} must be {what}, got {value}")
 
 
+def validate_evaluate(cfg: DictConfig) -> None:
+    """``evaluate.py``'s values."""
+    from sc2hrl.config.schemas import EvaluateConfig
+
+    check_known(cfg, EvaluateConfig)
+    check_values(cfg, EVALUATE_CHECKS)
+    resolve_device(cfg.device)
+
+
+def validate_distill(cfg: DictConfig) -> None:
+    """``distill.py``'s values."""
+    from sc2hrl.config.distill_schema import DistillConfig
+
+    check_known(cfg, DistillConfig)
+    check_values(cfg, DISTILL_CHECKS)
+    resolve_device(cfg.device)
+
+
 def validate_train(cfg: DictConfig) -> None:
     """Reject values that make no sense before any work is done."""
+    from sc2hrl.config.schemas import TrainConfig
+
+    check_known(cfg, TrainConfig)
     check_values(cfg)
     s, a = cfg.get("schedule"), cfg.agent
     if s is not None:
@@ -80,6 +130,9 @@ def validate_train(cfg: DictConfig) -> None:
            "agent.supervised_episodes > 0 needs env.expert (a scripted expert for this env)")
     _check(not (cfg.env.get("batched", False) and supervised > 0),
            "agent.supervised_episodes needs env.batched=false (the experts read the facade's info)")
+    _check(not (cfg.train.save_replay and cfg.env.get("num_envs", 1) > 1),
+           "train.save_replay=true needs env.num_envs=1: an exact resume would need every env's "
+           "unfinished episode, and the other envs' are not in the checkpoint")
     resolve_device(cfg.device)
 
 

@@ -44,7 +44,7 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
             if any(s["train_step"] == state["agent"]["steps"] for s in summaries):
                 bar.update(cfg.episodes)  # latest.pt is the same weights as the last periodic file
                 continue
-            restore(agent, state, path)
+            ckpt.restore_into(agent, state["agent"], path)
             res = rollout(agent, make_env, cfg.episodes, cfg.num_envs, seed=cfg.seed,
                           reset_options=dict(cfg.reset_options), progress=bar)
             a = state["agent"]
@@ -77,15 +77,6 @@ def write_plots(summaries: list[dict], last_returns, train_cfg: DictConfig, cfg:
                      out_dir / "progression.png", title)
     plot_histogram(last_returns, out_dir / "reward_histogram.png", f"{title}, {last_name}")
     return ["progression.png", "reward_histogram.png"]
-
-
-def restore(agent, state: dict, path: Path) -> None:
-    """``agent.set_state`` with one line when the checkpoint does not fit the run's config."""
-    try:
-        agent.set_state(state["agent"])
-    except (KeyError, RuntimeError) as e:  # missing keys, size mismatches of the network
-        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise ValueError(f"checkpoint {path} does not fit the run's config: {first}") from e
 
 
 def save_episode_gif(actor: Actor, train_cfg: DictConfig, seed: int, reset_options: dict, path: Path,

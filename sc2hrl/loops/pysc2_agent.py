@@ -44,7 +44,8 @@ class TrainedAgent(base_agent.BaseAgent):
         env = build_env(cfg)  # built lazily: only its parts are used here, no game starts
         self.minigame = env.unwrapped
         self.actor = build_agent(cfg, env, resolve_device(device), acting_only=True)
-        self.actor.set_state(ckpt.load(ckpt.resolve(run_dir, checkpoint))["agent"])
+        path = ckpt.resolve(run_dir, checkpoint)
+        ckpt.restore_into(self.actor, ckpt.load(path)["agent"], path)
         self.actor.eval()
         self.map_name = str(cfg.env.map_name)
 

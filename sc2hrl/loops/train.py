@@ -25,7 +25,7 @@ from sc2hrl.agents.base import Agent
 from sc2hrl.loops.interrupt import StopRequest
 from sc2hrl.loops.rollout import rollout
 from sc2hrl.runs import checkpoints as ckpt
-from sc2hrl.runs.results import EPISODE_FIELDS, TRAIN_EVAL_FIELDS, CsvLog, plot_training
+from sc2hrl.runs.results import EPISODE_FIELDS, TRAIN_EVAL_FIELDS, CsvLog, cut_rows, plot_training
 
 # on_evaluation(mean_return, episode) -> True to stop the run (a sweep's pruner; see sc2hrl.sweeps.trial)
 EvaluationCallback = Callable[[float, int], bool]
@@ -90,7 +90,13 @@ class Trainer:
                 "wall_time": self.wall_time, "recent": list(self.recent)}
 
     def restore(self, state: dict) -> None:
-        self.agent.set_state(state["agent"])
+        """Continue from a checkpoint dict; the results files are cut back to its episode count
+        (rows written after it, by a run killed before its next checkpoint, would repeat)."""
+        ckpt.restore_into(self.agent, state["agent"], "checkpoints/latest.pt")
+        for leftover in [*self.ckpt_dir.glob("*.tmp"), *(self.run_dir / "results").glob("*.tmp")]:
+            leftover.unlink()  # a write cut short by a kill: the file it was to replace is intact
+        for name in ("episodes.csv", "train_evaluations.csv"):
+            cut_rows(self.run_dir / "results" / name, "episode", self.agent.episodes)
         ckpt.set_rng_state(state["rng"])
         self.best_eval, self.last_eval = state["best_eval"], state["last_eval"]
         self.wall_time = state["wall_time"]
@@ -121,6 +127,7 @@ class Trainer:
                    disable=(not sys.stderr.isatty()) if t.progress is None else not t.progress)
         self.pruned, self.stop_signal, self.solved = False, "", False
         self._t0, self._steps0 = time.perf_counter(), agent.steps
+        diverged = False
         try:
             with StopRequest() as stop:
                 self._collect(stop, max_steps, seed=self.cfg.seed if fresh else None, bar=bar,
@@ -129,9 +136,13 @@ class Trainer:
                 self.stop_signal = stop.signal_name
                 tqdm.write(f"{stop.signal_name}: stopping after {agent.episodes} episodes, "
                            f"{agent.steps} steps; checkpoint saved", file=sys.stderr)
+        except FloatingPointError:
+            diverged = True  # latest.pt keeps the last finite state: nothing diverged is saved
+            raise
         finally:
             bar.close()
-            self.save(periodic=False)
+            if not diverged:
+                self.save(periodic=False)
             episodes_csv.close()
             evals_csv.close()
             tb.flush()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import os
 import random
 import re
@@ -13,6 +14,12 @@ import torch
 LATEST = "latest.pt"
 BEST = "best.pt"
 STUDENT = "student.pt"  # a distill.py run's multi-head network
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be written (disk full, ...) or read (truncated, empty, foreign)."""
+
+
 _PERIODIC = re.compile(r"^ep_(\d+)\.pt$")
 NAMES = {"latest": LATEST, "best": BEST, "student": STUDENT}
 
@@ -48,11 +55,21 @@ def select(run_dir: Path, which: str) -> list[Path]:
 
 
 def save_atomic(state: dict, path: Path) -> None:
-    """``torch.save`` to ``path.tmp`` then rename: a crash never leaves a half-written file."""
+    """``torch.save`` to ``path.tmp`` then rename: a crash never leaves a half-written file. A failed
+    write (a full disk, say) removes the temporary file and raises one :class:`CheckpointError`;
+    the previous file at ``path`` stays as it was."""
+    path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
-    torch.save(state, tmp)
-    os.replace(tmp, path)
+    try:
+        torch.save(state, tmp)
+        os.replace(tmp, path)
+    except (OSError, RuntimeError) as e:  # torch wraps a failed write of its zip file in RuntimeError
+        tmp.unlink(missing_ok=True)
+        cause = e if isinstance(e, OSError) else (e.__cause__ or e.__context__ or e)
+        full = isinstance(cause, OSError) and cause.errno in (errno.ENOSPC, errno.EDQUOT)
+        why = "the disk is full" if full else f"{type(cause).__name__}: {str(cause).splitlines()[0] if str(cause) else ''}"
+        raise CheckpointError(f"cannot write checkpoint {path}: {why}; {path.name} keeps its previous content") from e
 
 
 def load(path: Path, map_location: str | torch.device = "cpu") -> dict:
@@ -60,10 +77,29 @@ def load(path: Path, map_location: str | torch.device = "cpu") -> dict:
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"no checkpoint at {path}")
+    if path.stat().st_size == 0:
+        raise CheckpointError(f"cannot read checkpoint {path}: the file is empty")
     try:
-        return torch.load(path, map_location=map_location, weights_only=False)
+        state = torch.load(path, map_location=map_location, weights_only=False)
     except Exception as e:  # torch raises several types for corrupt files
-        raise ValueError(f"cannot read checkpoint {path}: {e}") from e
+        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise CheckpointError(f"cannot read checkpoint {path} (truncated or not a checkpoint): {first}") from e
+    if not isinstance(state, dict):
+        raise CheckpointError(f"cannot read checkpoint {path}: it holds a {type(state).__name__}, not a state dict")
+    return state
+
+
+def restore_into(target, state: dict, path: Path | str = "the checkpoint") -> None:
+    """``target.set_state(state)`` with one :class:`CheckpointError` line naming what does not fit
+    (a size mismatch of the network, missing or unexpected keys) when the checkpoint is not of
+    this config."""
+    try:
+        target.set_state(state)
+    except (KeyError, RuntimeError, ValueError) as e:
+        lines = [ln.strip() for ln in str(e).strip().splitlines() if ln.strip()] or [type(e).__name__]
+        detail = next((ln for ln in lines if ln.startswith(("size mismatch", "Missing key", "Unexpected key"))),
+                      lines[0])
+        raise CheckpointError(f"{path} does not fit this run's config: {detail}") from e
 
 
 def periodic(directory: Path) -> list[tuple[int, Path]]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import os
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -30,6 +31,29 @@ class CsvLog:
 
     def close(self) -> None:
         self._file.close()
+
+
+def cut_rows(path: Path, key: str, last: int) -> int:
+    """Keep only the rows of a CSV log whose ``key`` is at most ``last`` (a resumed run cuts its
+    logs back to its checkpoint); rewritten atomically. Returns the number of rows dropped."""
+    path = Path(path)
+    if not path.is_file():
+        return 0
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        fields, rows = reader.fieldnames, list(reader)
+    if not fields:
+        return 0
+    keep = [r for r in rows if r.get(key) not in (None, "") and float(r[key]) <= last]
+    if len(keep) == len(rows):
+        return 0
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=fields)
+        writer.writeheader()
+        writer.writerows(keep)
+    os.replace(tmp, path)
+    return len(rows) - len(keep)
 
 
 def read_csv(path: Path) -> dict[str, np.ndarray]:

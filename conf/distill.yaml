@@ -12,7 +12,8 @@ optim:
   lr: 1.0e-3
 
 hydra:
-  run:
+  run:  # rerun a killed distillation with the same hydra.run.dir: it continues where it stopped
     dir: outputs/distill/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  output_subdir: ${sc2hrl.hydra_subdir:null,${hydra.run.dir}}   # never over a run's saved config
   job:
     chdir: false

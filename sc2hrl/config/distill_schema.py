@@ -23,6 +23,7 @@ class DistillSection:
     collect_epsilon: float = 0.05  # the teachers act epsilon-greedily while their states are collected
     steps: int = 10000  # gradient steps; 3000 left the shards head at 0.80 of its teacher, 10000 at 0.92
     batch_size: int = 128  # minibatches drawn per teacher in turn
+    save_every: int = 1000  # gradient steps between checkpoints of the student in training (a killed run resumes)
     freeze_trunk: bool = False  # growing a student: train only the new heads (old heads stay exact)
     test_episodes: int = 20  # greedy test episodes per head and per teacher
     agreement_states: int = 2000  # held-out teacher states for the greedy-action agreement

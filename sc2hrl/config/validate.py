@@ -7,8 +7,11 @@ make no sense. The checks are keyed by path and apply wherever the chosen option
 
 from __future__ import annotations
 
+import inspect
 import math
-from collections.abc import Callable
+import types
+import typing
+from collections.abc import Callable, Sequence
 
 import torch
 from omegaconf import DictConfig, OmegaConf
@@ -25,7 +28,7 @@ def _check(ok: bool, message: str) -> None:
 
 POSITIVE, NON_NEGATIVE = (lambda v: v > 0, "> 0"), (lambda v: v >= 0, ">= 0")
 UNIT = (lambda v: 0.0 <= v <= 1.0, "in [0, 1]")
-NON_EMPTY = (lambda v: len(v) > 0, "a non-empty list")
+NON_EMPTY = (lambda v: not OmegaConf.is_list(v) or len(v) > 0, "a non-empty list")  # SmallConv.hidden is one int
 SCREEN = (lambda v: 16 <= v <= 512, "in [16, 512] pixels")
 # key -> (predicate, what it must be); a key absent from the composed config is skipped
 CHECKS: dict[str, tuple[Callable, str]] = {
@@ -58,6 +61,13 @@ CHECKS: dict[str, tuple[Callable, str]] = {
     "env.select_step_mul": POSITIVE,
     "env.game_steps_per_episode": POSITIVE,
     "env.max_episode_steps": POSITIVE,
+    "env.observation.height": POSITIVE,
+    "env.observation.width": POSITIVE,
+    "env.observation.span": POSITIVE,
+    "action_space.length": POSITIVE,
+    "action_space.rows": POSITIVE,
+    "action_space.cols": POSITIVE,
+    "network.input_scale": POSITIVE,
     "network.hidden": NON_EMPTY,
     "network.channels": NON_EMPTY,
     "network.kernels": NON_EMPTY,
@@ -67,7 +77,7 @@ EVALUATE_CHECKS: dict[str, tuple[Callable, str]] = {
     "episodes": POSITIVE, "num_envs": POSITIVE, "gif": NON_NEGATIVE, "num_threads": NON_NEGATIVE}
 DISTILL_CHECKS: dict[str, tuple[Callable, str]] = {
     "optim.lr": POSITIVE, "distill.tau": POSITIVE, "distill.states_per_teacher": POSITIVE,
-    "distill.collect_epsilon": UNIT, "distill.steps": POSITIVE, "distill.batch_size": POSITIVE,
+    "distill.collect_epsilon": UNIT, "distill.steps": POSITIVE, "distill.batch_size": POSITIVE, "distill.save_every": POSITIVE,
     "distill.test_episodes": POSITIVE, "distill.agreement_states": POSITIVE, "num_threads": NON_NEGATIVE,
     "network.channels": NON_EMPTY, "network.kernels": NON_EMPTY, "network.hidden": NON_EMPTY}
 
@@ -80,8 +90,81 @@ def check_known(cfg: DictConfig, schema: type) -> None:
         raise ConfigError(f"{unknown[0]}: no such key (a '+' override added it, but nothing reads it)")
 
 
+def check_finite(cfg: DictConfig, prefix: str = "") -> None:
+    """No number anywhere in the config is NaN or infinite (no key means anything by them)."""
+    for key in cfg:
+        if key == "hydra":
+            continue
+        node = cfg._get_node(key)
+        if OmegaConf.is_config(node):
+            if OmegaConf.is_dict(node):
+                check_finite(node, f"{prefix}{key}.")
+            continue
+        value = node._value()
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ConfigError(f"{prefix}{key} must be a finite number, got {value}")
+
+
+# the groups whose options are plain _target_ nodes (no schema): their values are checked against
+# the target's signature (Hydra checks only the names)
+SIGNATURE_CHECKED = ("network", "action_space", "reward", "env.observation")
+
+
+def _accepts(hint, value) -> bool:
+    """Whether ``value`` (a config leaf) fits the annotation ``hint``; unknown hints accept."""
+    if hint in (inspect.Parameter.empty, typing.Any):
+        return True
+    origin = typing.get_origin(hint)
+    if origin in (typing.Union, types.UnionType):
+        return any(_accepts(h, value) for h in typing.get_args(hint))
+    if hint is type(None):
+        return value is None
+    if hint is bool:
+        return isinstance(value, bool)
+    if hint is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if hint is float:
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    if hint is str:
+        return isinstance(value, str)
+    if origin in (list, tuple, Sequence, typing.Sequence) or hint in (list, tuple):
+        args = typing.get_args(hint)
+        if isinstance(value, str) or not OmegaConf.is_list(value) and not isinstance(value, (list, tuple)):
+            return False
+        return not args or all(_accepts(args[0], v) for v in value)
+    return True
+
+
+def check_signature_types(cfg: DictConfig, keys: Sequence[str] = SIGNATURE_CHECKED) -> None:
+    """Each value of these ``_target_`` nodes fits its constructor parameter's annotation."""
+    from hydra.utils import get_method
+
+    for key in keys:
+        node = OmegaConf.select(cfg, key, default=None)
+        if not OmegaConf.is_dict(node) or "_target_" not in node:
+            continue
+        try:
+            target = get_method(node._target_)
+            hints = typing.get_type_hints(target.__init__ if inspect.isclass(target) else target)
+        except Exception:  # an unimportable target fails at instantiation with its own message
+            continue
+        for name in node:
+            if name.startswith("_") or name not in hints or OmegaConf.is_interpolation(node, name):
+                continue
+            value = node[name]
+            if not _accepts(hints[name], value):
+                shown = list(value) if OmegaConf.is_list(value) else value
+                raise ConfigError(f"{key}.{name} must be {_describe(hints[name])}, got {shown!r}")
+
+
+def _describe(hint) -> str:
+    return getattr(hint, "__name__", None) or str(hint).replace("typing.", "").replace("collections.abc.", "")
+
+
 def check_values(cfg: DictConfig, checks: dict[str, tuple[Callable, str]] = CHECKS) -> None:
-    """Every key of ``checks`` present in ``cfg`` (and not null) is finite and satisfies its rule."""
+    """No number is NaN or infinite; every key of ``checks`` present in ``cfg`` (and not null)
+    satisfies its rule."""
+    check_finite(cfg)
     for key, (ok, what) in checks.items():
         value = OmegaConf.select(cfg, key, default=None)
         if value is None or isinstance(value, bool):
@@ -117,6 +200,7 @@ def validate_train(cfg: DictConfig) -> None:
     from sc2hrl.config.schemas import TrainConfig
 
     check_known(cfg, TrainConfig)
+    check_signature_types(cfg)
     check_values(cfg)
     s, a = cfg.get("schedule"), cfg.agent
     if s is not None:

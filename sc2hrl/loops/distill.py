@@ -99,13 +99,23 @@ def teacher_score(teacher: Teacher, q_values, cfg: DictConfig, device) -> float:
 
 
 def train_student(student: MultiHeadNet, teachers: list[Teacher], heads: list[int], cfg: DictConfig,
-                  tb: SummaryWriter, params, progress) -> None:
-    """``distill.steps`` gradient steps, minibatches drawn per teacher (head) in turn."""
+                  tb: SummaryWriter, params, progress, resume: dict | None = None, save=None) -> None:
+    """``distill.steps`` gradient steps, minibatches drawn per teacher (head) in turn. Every
+    ``distill.save_every`` steps ``save(training_state)`` (optimiser, sampler, step); ``resume``
+    is such a state: training goes on exactly where it stopped."""
     d = cfg.distill
     opt = make_optimizer(instantiate(cfg.optim), params)  # the optim group (conf/distill.yaml: adam, lr 1e-3)
     gen = torch.Generator(device=teachers[0].obs.device).manual_seed(cfg.seed)
+    first = 0
+    if resume is not None:
+        opt.load_state_dict(resume["optimizer"])
+        gen.set_state(resume["generator"])
+        first = int(resume["step"])
+        progress.update(first)
     student.train()
-    for step in range(d.steps):
+    for step in range(first, d.steps):
+        if save is not None and step > first and step % d.save_every == 0:
+            save({"optimizer": opt.state_dict(), "generator": gen.get_state(), "step": step})
         j = step % len(heads)
         t = teachers[j]
         idx = torch.randint(0, t.n_train, (d.batch_size,), generator=gen, device=t.obs.device)
@@ -126,7 +136,10 @@ def held_out_agreement(student: MultiHeadNet, teacher: Teacher, head: int) -> fl
 
 
 def run_distill(cfg: DictConfig, run_dir: Path, device) -> list[dict]:
-    """Distil ``cfg.skills`` into a new student (or into ``cfg.student``, grown); returns the table rows."""
+    """Distil ``cfg.skills`` into a new student (or into ``cfg.student``, grown); returns the table
+    rows. A run directory holding an unfinished student (a killed distillation) continues it
+    exactly: the teachers' states are collected again (seeded: the same states), the student,
+    its optimiser and sampler come from the last ``distill.save_every`` checkpoint."""
     d = cfg.distill
     if not cfg.skills:
         raise ValueError("skills=[<run dir>,...] must name at least one trained run")
@@ -134,25 +147,49 @@ def run_distill(cfg: DictConfig, run_dir: Path, device) -> list[dict]:
     student, old_heads = load_student(cfg.student, device) if cfg.student else (None, {"heads": []})
     old_heads = old_heads["heads"]
     runs, n_old = [h["run"] for h in old_heads] + [str(r) for r in cfg.skills], len(old_heads)
+    unfinished = unfinished_student(run_dir, runs, device)
     with tqdm(total=len(runs) * (d.states_per_teacher + d.agreement_states), desc="collect", unit="state",
               disable=hide, dynamic_ncols=True) as bar:
         teachers = [load_teacher(r, cfg, device, bar, i) for i, r in enumerate(runs)]
     student = student_for(teachers, student, cfg, device)
-    before = {j: (held_out_agreement(student, teachers[j], j), teacher_score(teachers[j], lambda x, h=j: student(x, h),
-                                                                                cfg, device)) for j in range(n_old)}
+    before = unfinished["before"] if unfinished else {
+        j: (held_out_agreement(student, teachers[j], j), teacher_score(teachers[j], lambda x, h=j: student(x, h),
+                                                                      cfg, device)) for j in range(n_old)}
     new_heads = [student.add_head(t.q.shape[1], t.grid()) for t in teachers[n_old:]]
+    if unfinished:
+        student.load_state_dict(unfinished["network"])
     params, train_on, heads = trainable(student, teachers, n_old, new_heads, d.freeze_trunk)
-    tb = SummaryWriter(str(run_dir / "tb"))
-    with tqdm(total=d.steps, desc="distill", unit="step", disable=hide, dynamic_ncols=True) as bar:
-        train_student(student, train_on, heads, cfg, tb, params, bar)
-    tb.close()
     heads_state = [{"run": h["run"], "config": h["config"]} for h in old_heads]
     heads_state += [{"run": t.run, "config": OmegaConf.to_container(t.cfg, resolve=True)} for t in teachers[n_old:]]
-    ckpt.save_atomic({"spec": student.spec(), "network": student.state_dict(), "heads": heads_state},
-                     run_dir / "checkpoints" / ckpt.STUDENT)
+
+    def save(training: dict | None) -> None:  # training None: the finished student
+        ckpt.save_atomic({"spec": student.spec(), "network": student.state_dict(), "heads": heads_state,
+                          "runs": runs, "before": before, "training": training}, run_dir / "checkpoints" / ckpt.STUDENT)
+
+    tb = SummaryWriter(str(run_dir / "tb"))
+    with tqdm(total=d.steps, desc="distill", unit="step", disable=hide, dynamic_ncols=True) as bar:
+        train_student(student, train_on, heads, cfg, tb, params, bar,
+                      resume=unfinished["training"] if unfinished else None, save=save)
+    tb.close()
+    save(None)
     rows = [head_row(student, j, t, before.get(j), j >= n_old, cfg, device) for j, t in enumerate(teachers)]
     write_table(rows, count_parameters(student), run_dir / "results", cfg)
     return rows
+
+
+def unfinished_student(run_dir: Path, runs: list[str], device) -> dict | None:
+    """The checkpoint of a distillation into ``run_dir`` that was cut short, or None (a new one)."""
+    path = run_dir / "checkpoints" / ckpt.STUDENT
+    if not path.is_file():
+        return None
+    state = ckpt.load(path, map_location=device)
+    if state.get("training") is None:
+        raise ValueError(f"{run_dir} already holds a distilled student: grow it with student={run_dir} "
+                         "or choose a new hydra.run.dir")
+    if state.get("runs") != runs:
+        raise ValueError(f"{run_dir} holds an unfinished distillation of {state.get('runs')}, not of {runs}: "
+                         "rerun it with its own skills or choose a new hydra.run.dir")
+    return state
 
 
 def student_for(teachers: list[Teacher], student: MultiHeadNet | None, cfg: DictConfig, device) -> MultiHeadNet:

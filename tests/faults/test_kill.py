@@ -60,3 +60,32 @@ def test_kill_9_then_resume_loses_nothing_and_matches_an_uninterrupted_run(tmp_p
     got, want = rows(run), rows(reference)
     assert [r[0] for r in got] == [str(i) for i in range(1, 41)]  # none duplicated, none missing
     assert got == want
+
+
+def test_kill_9_of_distill_then_rerun_continues_to_the_same_student(tmp_path, skill_runs):
+    import torch
+
+    args = [f"skills=[{skill_runs['beacon']}]", "distill.states_per_teacher=300", "distill.agreement_states=50",
+            "distill.steps=3000", "distill.save_every=100", "distill.test_episodes=1", "progress=false"]
+    reference = tmp_path / "reference"
+    run_entry("distill.py", *args, f"hydra.run.dir={reference}")
+    run = tmp_path / "killed"
+    student = run / "checkpoints" / "student.pt"
+    cut_in_training = False
+    for delay in (4.0, 5.0, 6.0, 7.0):
+        proc = subprocess.Popen([sys.executable, str(ROOT / "distill.py"), *args, f"hydra.run.dir={run}"], cwd=ROOT,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(delay)
+        if proc.poll() is not None:
+            break
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        if student.exists() and ckpt.load(student).get("training") is not None:
+            cut_in_training = True
+            break
+    run_entry("distill.py", *args, f"hydra.run.dir={run}")  # the same command again: it continues
+    assert cut_in_training, "no kill landed while the student trained (the machine was too fast or slow)"
+    got, want = ckpt.load(student), ckpt.load(reference / "checkpoints" / "student.pt")
+    assert got["training"] is None and got["heads"] == want["heads"]
+    assert all(torch.equal(got["network"][k], want["network"][k]) for k in want["network"])
+    assert not list(run.rglob("*.tmp"))

@@ -61,3 +61,22 @@ def test_journal_storage_path_is_relative_to_the_launch_directory(tmp_path):
     backend = optuna.storages.journal.JournalFileBackend(str(tmp_path / "study.log"))
     study = load_study(optuna.storages.JournalStorage(backend))
     assert states(study) == {0: "COMPLETE", 1: "COMPLETE"}
+
+
+@pytest.mark.parametrize("kind", ["sqlite", "postgres"])
+def test_submitit_local_launcher_runs_two_parallel_trials_on_one_storage(tmp_path, kind):
+    """hydra/launcher=submitit_local: the code path of a SLURM sweep (submitit jobs), two trials
+    at a time, each job reporting to the study in the shared storage by itself."""
+    pytest.importorskip("hydra_plugins.hydra_submitit_launcher", reason="pip install hydra-submitit-launcher")
+    storage = {"sqlite": f"sqlite:///{tmp_path / 'shared.db'}", "postgres": POSTGRES}[kind]
+    if storage is None:
+        pytest.skip("set SC2HRL_TEST_POSTGRES_URL to a PostgreSQL database URL")
+    name = f"submitit_{uuid.uuid4().hex[:8]}"
+    sweep = tmp_path / "sweep"
+    run_app(sweep, "hydra/launcher=submitit_local", "hydra.launcher.timeout_min=5", "hydra.launcher.cpus_per_task=1",
+            "hydra.sweeper.n_jobs=2", "hydra.sweeper.n_trials=4", f"hydra.sweeper.storage={storage}",
+            f"hydra.sweeper.study_name={name}", "sleep=0.2", "steps=2", timeout=300)
+    study = load_study(storage, name)
+    assert sorted(states(study).values()) == ["COMPLETE"] * 4
+    pids = {(sweep / str(n) / "results" / "done.txt").read_text().split("pid=")[1] for n in range(4)}
+    assert str(os.getpid()) not in pids and len(pids) == 4  # each trial a submitit job of its own

@@ -31,6 +31,8 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     probe = make_env()
     agent = build_agent(train_cfg, probe, device, acting_only=True)
     probe.close()
+    first = ckpt.load(paths[0], map_location=device)  # a damaged or foreign checkpoint fails before any file
+    ckpt.restore_into(agent, first["agent"], paths[0])
     results = run_dir / "results"
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "evaluations.csv").unlink(missing_ok=True)  # one evaluation per file, never appended
@@ -40,7 +42,7 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
                disable=None if cfg.progress is None else not cfg.progress)
     try:
         for path in paths:
-            state = ckpt.load(path, map_location=device)
+            state = first if path == paths[0] else ckpt.load(path, map_location=device)
             if any(s["train_step"] == state["agent"]["steps"] for s in summaries):
                 bar.update(cfg.episodes)  # latest.pt is the same weights as the last periodic file
                 continue

@@ -229,3 +229,33 @@ def test_failing_evaluate_resume_and_distill_leave_no_outputs_folder(tmp_path):
                               timeout=120)
         one_line_error(proc)
         assert sorted(p.name for p in tmp_path.iterdir()) == [], (entry, list(tmp_path.rglob("*")))
+
+
+@pytest.mark.parametrize("damage", ["truncated", "empty", "foreign"])
+def test_evaluate_of_a_damaged_checkpoint_is_one_line_and_writes_nothing(tiny_run, damage):
+    latest = tiny_run / "checkpoints" / "latest.pt"
+    data = latest.read_bytes()
+    latest.write_bytes({"truncated": data[: len(data) // 2], "empty": b"", "foreign": b"not a checkpoint"}[damage])
+    proc = run_entry("evaluate.py", f"run={tiny_run}", "episodes=1", check=False)
+    one_line_error(proc, "latest.pt")
+    assert not (tiny_run / "evaluations").exists()
+
+
+@pytest.mark.parametrize("damage", ["config", "checkpoint", "toy"])
+def test_distill_from_a_damaged_or_wrong_teacher_is_one_line_and_leaves_no_run(tiny_run, skill_runs, tmp_path,
+                                                                              damage):
+    import shutil
+
+    teacher = tiny_run  # a toy run: no minigame skill
+    if damage != "toy":
+        teacher = tmp_path / "teacher"
+        shutil.copytree(skill_runs["beacon"], teacher)
+    if damage == "config":
+        (teacher / ".hydra" / "config.yaml").write_text(": : :\n")
+    elif damage == "checkpoint":
+        for p in (teacher / "checkpoints").glob("*.pt"):
+            p.write_bytes(b"")
+    out = tmp_path / "student"
+    proc = run_entry("distill.py", f"skills=[{teacher}]", f"hydra.run.dir={out}", check=False)
+    one_line_error(proc, {"config": "config.yaml", "checkpoint": "checkpoint", "toy": "minigame run"}[damage])
+    assert not out.exists()

@@ -66,25 +66,23 @@ def test_kill_9_of_distill_then_rerun_continues_to_the_same_student(tmp_path, sk
     import torch
 
     args = [f"skills=[{skill_runs['beacon']}]", "distill.states_per_teacher=300", "distill.agreement_states=50",
-            "distill.steps=3000", "distill.save_every=100", "distill.test_episodes=1", "progress=false"]
+            "distill.steps=600", "distill.save_every=20", "distill.batch_size=32", "distill.test_episodes=1",
+            "progress=false"]
     reference = tmp_path / "reference"
     run_entry("distill.py", *args, f"hydra.run.dir={reference}")
     run = tmp_path / "killed"
     student = run / "checkpoints" / "student.pt"
-    cut_in_training = False
-    for delay in (4.0, 5.0, 6.0, 7.0):
-        proc = subprocess.Popen([sys.executable, str(ROOT / "distill.py"), *args, f"hydra.run.dir={run}"], cwd=ROOT,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(delay)
-        if proc.poll() is not None:
-            break
-        os.kill(proc.pid, signal.SIGKILL)
-        proc.wait()
-        if student.exists() and ckpt.load(student).get("training") is not None:
-            cut_in_training = True
-            break
+    proc = subprocess.Popen([sys.executable, str(ROOT / "distill.py"), *args, f"hydra.run.dir={run}"], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while not student.exists() and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.02)  # until the first checkpoint of the student in training
+    time.sleep(0.3)  # a few more steps (and maybe a checkpoint write) before the kill
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    cut = ckpt.load(student)
+    assert cut["training"] is not None and 0 < cut["training"]["step"] < 600
     run_entry("distill.py", *args, f"hydra.run.dir={run}")  # the same command again: it continues
-    assert cut_in_training, "no kill landed while the student trained (the machine was too fast or slow)"
     got, want = ckpt.load(student), ckpt.load(reference / "checkpoints" / "student.pt")
     assert got["training"] is None and got["heads"] == want["heads"]
     assert all(torch.equal(got["network"][k], want["network"][k]) for k in want["network"])

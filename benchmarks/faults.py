@@ -34,7 +34,7 @@ from _entry import ROOT, read_rows, run_entry
 
 OUT = ROOT / "benchmarks" / "results"
 RUNS = OUT / "runs" / "faults"
-TRAIN = ["train.episodes=120", "agent.learning_starts=50", "agent.batch_size=16", "replay.capacity=20000",
+TRAIN = ["train.episodes=400", "agent.learning_starts=50", "agent.batch_size=16", "replay.capacity=20000",
          "train.model_save_period=1", "train.progress=false", "seed=7"]
 COLUMNS = ("episode", "step", "return", "length", "epsilon", "loss", "mean_q", "score")
 
@@ -71,15 +71,14 @@ def train_scenario(name: str, extra: list[str], tries: int, rng: np.random.Gener
     ref, run = RUNS / f"{name}_reference", RUNS / name
     for d in (ref, run):
         shutil.rmtree(d, ignore_errors=True)
-    t0 = time.perf_counter()
     run_entry("train.py", *TRAIN, *extra, f"hydra.run.dir={ref}")
-    length = time.perf_counter() - t0
     kills = unloadable = resumes = 0
     for _ in range(tries):
         latest = run / "checkpoints" / "latest.pt"
         args = [f"resume={run}"] if latest.exists() else [f"hydra.run.dir={run}"]
         resumes += latest.exists()
-        landed = kill_after(start([*TRAIN, *extra, *args]), float(rng.uniform(2.0, max(2.5, length))))
+        # the interpreter and the build take ~2 s; each life then trains up to 2 s more before its kill
+        landed = kill_after(start([*TRAIN, *extra, *args]), float(rng.uniform(2.0, 4.0)))
         kills += landed
         if latest.exists() and not loads(latest):
             unloadable += 1
@@ -106,12 +105,12 @@ def sweep_scenario(tries: int, rng: np.random.Generator) -> dict:
     sweep = RUNS / "sweep"
     shutil.rmtree(sweep, ignore_errors=True)
     cmd = ["-m", "+sweep=lr_eps_decay", f"hydra.sweep.dir={sweep}", "hydra.sweeper.n_trials=6",
-           "hydra.sweeper.heartbeat_interval=1", "hydra.sweeper.plots=false", "train.episodes=60",
+           "hydra.sweeper.heartbeat_interval=1", "hydra.sweeper.plots=false", "train.episodes=150",
            "eval.every_episodes=20", "train.progress=false"]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     kills = 0
     for _ in range(tries):
-        kills += kill_after(start(cmd, env), float(rng.uniform(4.0, 12.0)))
+        kills += kill_after(start(cmd, env), float(rng.uniform(3.0, 8.0)))
         time.sleep(2.5)  # > 2 heartbeats: the killed trial is stale for the next process
     proc = start(cmd, env)
     proc.wait(timeout=1800)

@@ -1,0 +1,1 @@
+"""Wiring: envs, agents (``instantiate`` of ``_target_`` trees) and skills from run directories."""

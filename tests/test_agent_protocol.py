@@ -30,10 +30,16 @@ SETUPS = {
              "env.observation.width=20"],
     "hdrln": ["env=complex_domain", "agent.skills.kind=scripted", "env.observation.height=32",
               "env.observation.width=32"],
+    "ppo": ["env=move2beacon", "action_space=grid20", "network.kind=fully_conv", "network.grid=[20,20]",
+            "env.observation.height=20", "env.observation.width=20", "agent.rollout_steps=16"],
 }
-TINY = ["train.episodes=2", "env.game_steps_per_episode=160", "agent.learning_starts=10", "agent.batch_size=8",
-        "replay.capacity=400", "train.model_save_period=1", "train.progress=false", "eval.every_episodes=0",
-        "agent.train_frequency=1"]
+COMMON = ["train.episodes=2", "env.game_steps_per_episode=160", "train.model_save_period=1", "train.progress=false",
+          "eval.every_episodes=0"]
+DQN_TINY = ["agent.learning_starts=10", "agent.batch_size=8", "replay.capacity=400", "agent.train_frequency=1"]
+
+
+def tiny(option: str) -> list[str]:
+    return COMMON + ([] if option == "ppo" else DQN_TINY)
 
 
 def compose_cfg(config: str, overrides) -> OmegaConf:
@@ -42,7 +48,8 @@ def compose_cfg(config: str, overrides) -> OmegaConf:
 
 
 def updates_of(agent) -> int:
-    return getattr(agent, "controller", agent).policy.updates
+    inner = getattr(agent, "controller", agent)
+    return inner.policy.updates if hasattr(inner, "policy") else inner.updates
 
 
 def test_every_agent_option_has_a_setup_here():
@@ -58,7 +65,7 @@ def test_agent_option_trains_evaluates_with_gif_and_plays_through_pysc2(option, 
     from sc2hrl.engine import make_env
     from sc2hrl.loops.pysc2_agent import TrainedAgent
 
-    cfg = compose_cfg("train", [f"agent={option}", *SETUPS[option], *TINY])
+    cfg = compose_cfg("train", [f"agent={option}", *SETUPS[option], *tiny(option)])
     run = tmp_path / "run"
     (run / ".hydra").mkdir(parents=True)
     OmegaConf.save(cfg, run / ".hydra" / "config.yaml")
@@ -85,7 +92,7 @@ def test_agent_option_trains_evaluates_with_gif_and_plays_through_pysc2(option, 
 
 @pytest.mark.parametrize("option", ["dqn", "hdrln"])
 def test_an_acting_only_agent_has_no_replay_and_rollouts_never_update(option):
-    cfg = compose_cfg("train", [f"agent={option}", *SETUPS[option], *TINY])
+    cfg = compose_cfg("train", [f"agent={option}", *SETUPS[option], *tiny(option)])
     env = build_env(cfg)
     actor = build_agent(cfg, env, torch.device("cpu"), acting_only=True)
     policy = getattr(actor, "controller", actor).policy

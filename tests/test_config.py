@@ -48,7 +48,8 @@ PARTNERS = {
 @pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in options(g)])
 def test_compose_and_instantiate_each_option(group, option):
     partners = PARTNERS.get(group, {}).get(option, [])
-    cfg = compose_train(*partners, f"{group}={option}", "replay.capacity=1000")
+    small = [] if (group, option) == ("agent", "ppo") else ["replay.capacity=1000"]  # ppo has no replay
+    cfg = compose_train(*partners, f"{group}={option}", *small)
     assert OmegaConf.is_struct(cfg)
     validate_train(cfg)
     env = build_env(cfg)

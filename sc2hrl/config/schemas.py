@@ -174,6 +174,27 @@ class HDRLNAgentConfig(DQNAgentConfig):
 
 
 @dataclass
+class PPOAgentConfig:
+    """:class:`~sc2hrl.agents.ppo.PPOAgent` (CleanRL's PPO defaults); no replay, no epsilon: its
+    network is the ``network=actor_critic`` group, its optimiser the ``optim`` group."""
+
+    _target_: str = "sc2hrl.agents.ppo.PPOAgent.from_spec"
+    rollout_steps: int = 128  # env steps per stream between updates (rollout = rollout_steps x env.num_envs)
+    epochs: int = 4  # passes over each rollout
+    minibatches: int = 4  # minibatches per pass
+    gamma: float = 0.99  # discount
+    gae_lambda: float = 0.95  # GAE's lambda
+    clip: float = 0.2  # ratio clipping (and value clipping with clip_value)
+    value_coef: float = 0.5  # weight of the value loss
+    entropy_coef: float = 0.01  # weight of the entropy bonus
+    max_grad_norm: float = 0.5  # global gradient norm clip, 0 disables
+    clip_value: bool = True  # PPO2's clipped value loss
+    normalize_advantages: bool = True  # per minibatch
+    anneal_steps: int | None = None  # anneal the learning rate linearly to 0 over this many env steps
+    sample_in_eval: bool = False  # testing mode samples instead of taking the most likely action
+
+
+@dataclass
 class TrainSection:
     episodes: int = 3000  # the report's EPISODES
     max_steps: int | None = None  # stop at this many env steps if reached first
@@ -239,6 +260,7 @@ def register_configs() -> None:
     cs.store(group="env", name="base_env", node=EnvConfig)
     cs.store(group="agent", name="base_dqn", node=DQNAgentConfig)
     cs.store(group="agent", name="base_hdrln", node=HDRLNAgentConfig)
+    cs.store(group="agent", name="base_ppo", node=PPOAgentConfig)
     cs.store(group="replay", name="base_uniform", node=UniformReplayConfig)
     cs.store(group="replay", name="base_frames", node=FrameReplayConfig)
     cs.store(group="schedule", name="base_exponential", node=ExponentialScheduleConfig)

@@ -27,6 +27,7 @@ register_configs()
 SETUPS = {"toy": ("train", [], validate_train, CHECKS),
           "minigame": ("train", ["agent=compass", "env=move2beacon"], validate_train, CHECKS),
           "hdrln": ("train", ["agent=hdrln", "env=complex_domain", "agent.skills.kind=scripted"], validate_train, CHECKS),
+          "ppo": ("train", ["agent=ppo"], validate_train, CHECKS),
           "evaluate": ("evaluate", ["run=some/run"], validate_evaluate, EVALUATE_CHECKS),
           "distill": ("distill", ["skills=[some/run]"], validate_distill, DISTILL_CHECKS)}
 # a value outside each checked key's range

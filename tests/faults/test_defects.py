@@ -89,10 +89,11 @@ def test_resume_into_its_own_directory_never_rewrites_the_saved_config(tiny_run)
 
 def test_a_refused_resume_writes_nothing_and_the_run_still_resumes(tiny_run, tmp_path):
     before = {p.name: p.read_bytes() for p in (tiny_run / ".hydra").iterdir()}
+    outputs = sorted((ROOT / "outputs").rglob("*")) if (ROOT / "outputs").exists() else []
     proc = run_entry("train.py", f"resume={tiny_run}", "optim.lr=-1", check=False)
     one_line_error(proc, "optim.lr")
     assert {p.name: p.read_bytes() for p in (tiny_run / ".hydra").iterdir()} == before
-    assert not (ROOT / "outputs").exists() or not any((ROOT / "outputs").rglob(".lock"))
+    assert (sorted((ROOT / "outputs").rglob("*")) if (ROOT / "outputs").exists() else []) == outputs
     run_entry("train.py", f"resume={tiny_run}", "train.episodes=9")
 
 

@@ -28,8 +28,8 @@ def test_sweep_file_composes(name):
         cfg = compose("train", overrides=[f"+sweep={name}"], return_hydra_config=True)
     sweeper = cfg.hydra.sweeper
     assert sweeper._target_.endswith("sc2hrl_optuna_sweeper.optuna_sweeper.OptunaSweeper")
-    assert set(sweeper.params) == {"optim.lr", "schedule.decay"}
-    assert OmegaConf.select(cfg, "optim.lr") is not None and OmegaConf.select(cfg, "schedule.decay") is not None
+    assert "optim.lr" in sweeper.params
+    assert all(OmegaConf.select(cfg, key) is not None for key in sweeper.params)  # every searched key exists
     assert cfg.eval.every_episodes > 0  # the pruner needs periodic evaluations
     instantiate(sweeper.sampler)
     build_pruner(OmegaConf.to_container(sweeper.pruner))

@@ -131,7 +131,7 @@ def old_add_batch(replay: ReplayBuffer, obs, action, reward, next_obs, terminate
 def env_variant(old: bool, num_envs: int = 1):
     policy = make_policy({"fused": True})
     agent = DQNAgent(policy, ACTIONS, LinearEpsilon(0.04, 0.04, 1), batch_size=BATCH, learning_starts=10**12,
-                     seed=0, num_envs=num_envs)
+                     seed=0)
     env = gym.vector.SyncVectorEnv([lambda: gym.make("CartPole-v1") for _ in range(num_envs)],
                                    autoreset_mode=gym.vector.AutoresetMode.DISABLED)
     state = {"obs": env.reset(seed=0)[0]}

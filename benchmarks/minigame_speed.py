@@ -1,6 +1,8 @@
-"""Training speed on the embedded minigames: 1 env vs 16 envs (façades or the batched core).
+"""Training speed on the embedded minigames: 1 env vs 16 envs (façades or the batched core) vs 64.
 
     python benchmarks/minigame_speed.py [--steps 9600] [--repeats 2] [--agent compass]
+    python benchmarks/minigame_speed.py --agent ppo --extra "action_space=grid20 network.kind=fully_conv \
+        network.grid=[20,20] env.observation.height=20 env.observation.width=20" --out minigame_speed_ppo.md
 
 Each configuration trains ``python train.py agent=<agent> env=move2beacon`` for ``--steps`` env
 steps (learning included: updates every ``agent.train_frequency`` env steps as configured), runs
@@ -26,6 +28,7 @@ CONFIGS = {
     "1 env": ["env.num_envs=1"],
     "16 envs, façades (SyncVectorEnv)": ["env.num_envs=16"],
     "16 envs, batched core": ["env.num_envs=16", "env.batched=true"],
+    "64 envs, batched core": ["env.num_envs=64", "env.batched=true"],
 }
 
 
@@ -44,13 +47,16 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=9600)
     parser.add_argument("--repeats", type=int, default=2)
     parser.add_argument("--agent", default="compass")
+    parser.add_argument("--extra", default="", help="more train.py overrides, space-separated")
+    parser.add_argument("--out", default="minigame_speed.md", help="results file under benchmarks/results")
     args = parser.parse_args()
+    extra_overrides = args.extra.split()
     results: dict[str, list[float]] = {name: [] for name in CONFIGS}
     with tempfile.TemporaryDirectory() as tmp:
         i = 0
         for _ in range(args.repeats):  # alternate configurations, so load drifts hit all alike
             for name, extra in CONFIGS.items():
-                results[name].append(steps_per_s(args.agent, args.steps, extra, Path(tmp), i))
+                results[name].append(steps_per_s(args.agent, args.steps, [*extra_overrides, *extra], Path(tmp), i))
                 i += 1
     base = np.mean(results["1 env"])
     lines = ["| configuration | env steps/s of training (mean +- std) | ratio to 1 env |", "|---|---|---|"]
@@ -59,11 +65,11 @@ def main() -> None:
     table = "\n".join(lines)
     print(table)
     OUT.mkdir(parents=True, exist_ok=True)
-    (OUT / "minigame_speed.md").write_text(
-        f"# Minigame training speed: 1 vs 16 embedded envs\n\n`python benchmarks/minigame_speed.py --steps "
-        f"{args.steps} --repeats {args.repeats} --agent {args.agent}` (agent={args.agent}, MoveToBeacon, learning "
-        "included; 2-core CPU shared with other work, runs alternated, ratios from the same command).\n\n"
-        + table + "\n")
+    extra = f' --extra "{args.extra}"' if args.extra else ""
+    (OUT / args.out).write_text(
+        f"# Minigame training speed: 1 vs 16 vs 64 embedded envs\n\n`python benchmarks/minigame_speed.py --steps "
+        f"{args.steps} --repeats {args.repeats} --agent {args.agent}{extra}` (agent={args.agent}, MoveToBeacon, "
+        "learning included; 2-core CPU, runs alternated, ratios from the same command).\n\n" + table + "\n")
 
 
 if __name__ == "__main__":

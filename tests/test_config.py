@@ -6,7 +6,7 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from sc2hrl.build.agents import build_agent
-from sc2hrl.build.envs import build_env
+from sc2hrl.build.envs import build_env, build_vector_env
 from sc2hrl.config.schemas import register_configs
 from sc2hrl.config.validate import ConfigError, validate_train
 from tests.conftest import ROOT, run_entry
@@ -64,9 +64,10 @@ def test_experiment_files_compose_and_build(name, request):
     if name in ("hdrln_array", "hdrln_distilled"):  # their skill runs come from benchmarks/hierarchy.py
         runs = request.getfixturevalue("skill_runs")
         extra = [f"agent.skills.runs=[{runs['beacon']},{runs['roaches']}]", f"agent.skills.student={runs['student']}"]
-    cfg = compose_train(f"experiment={name}", "replay.capacity=1000", *extra)  # report replays need GBs
+    small = [] if name.startswith("ppo") else ["replay.capacity=1000"]  # report replays need GBs; ppo has none
+    cfg = compose_train(f"experiment={name}", *small, *extra)
     validate_train(cfg)
-    env = build_env(cfg)
+    env = build_vector_env(cfg) if cfg.env.get("batched", False) else build_env(cfg)
     build_agent(cfg, env, torch.device("cpu"))
 
 

@@ -29,6 +29,7 @@ OUT = ROOT / "benchmarks" / "results"
 TASKS = {
     "mtb_grid": ("best_grid_m2b", ">= 25", "~8 (84x64 grid)", "random 1, human 26, FullyConv 26"),
     "mtb_compass": ("best_compass_m2b", ">= 25", "~21-22 at best", "random 1, human 26, FullyConv 26"),
+    "mtb_ppo": ("ppo_m2b", ">= 26", "~21-22 at best (compass DQN)", "random 1, human 26, FullyConv 26, Reaver 26.3"),
     "cms_grid": ("best_grid_cms", ">= 100", "~8 (20x20 grid)", "random 17, human 133, FullyConv 103"),
     "dr_grid": ("best_grid_dr", ">= 100", "~30 mean, max 250", "random 1, human 41, FullyConv 100"),
 }

@@ -24,6 +24,7 @@ YAML file naming it.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
@@ -117,6 +118,17 @@ class AgentSpec:
         if self.network is None:
             raise ValueError("this AgentSpec has no network factory")
         return self.network(self.obs_shape, self.n_actions if n_actions is None else n_actions)
+
+
+def check_diverged(loss: float, params, since: int, steps: int, episodes: int, hint: str) -> None:
+    """Raise FloatingPointError when the mean ``loss`` of the updates between env steps ``since`` and
+    ``steps`` is not finite or a weight of ``params`` is not (one host sync); the shared divergence
+    check of the agents' ``pop_stats``, so the training loop saves nothing diverged."""
+    finite = torch.stack([p.isfinite().all() for p in params]).all().item()
+    if not math.isfinite(loss) or not finite:
+        what = f"the loss became {loss}" if not math.isfinite(loss) else "a weight became non-finite"
+        raise FloatingPointError(f"training diverged: {what} between env steps {since} and {steps} "
+                                 f"(episode {episodes}); {hint}")
 
 
 def epsilon_greedy(rng: np.random.Generator, greedy: Callable[[np.ndarray], np.ndarray], obs: np.ndarray,

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 import torch
 
-from sc2hrl.agents.base import AgentSpec, epsilon_greedy
+from sc2hrl.agents.base import AgentSpec, check_diverged, epsilon_greedy
 from sc2hrl.learning.dqn import DQNPolicy
 from sc2hrl.learning.nstep import NStepAccumulator
 
@@ -225,12 +224,8 @@ class DQNAgent:
             self._loss_sum.zero_()
             self._q_sum.zero_()
             self._n_losses = 0
-            finite = torch.stack([p.isfinite().all() for p in self.policy.network.parameters()]).all().item()
-            if not math.isfinite(loss) or not finite:
-                what = f"the loss became {loss}" if not math.isfinite(loss) else "a weight became non-finite"
-                raise FloatingPointError(
-                    f"training diverged: {what} between env steps {since} and {self.steps} (episode "
-                    f"{self.episodes}); lower optim.lr, keep agent.policy.grad_clip > 0 or use agent.policy.loss=huber")
+            check_diverged(loss, self.policy.network.parameters(), since, self.steps, self.episodes,
+                           "lower optim.lr, keep agent.policy.grad_clip > 0 or use agent.policy.loss=huber")
         return stats
 
     # -- state ---------------------------------------------------------------------------

@@ -12,13 +12,11 @@ module (``network=actor_critic``).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import torch
 from torch.distributions import Categorical
 
-from sc2hrl.agents.base import AgentSpec
+from sc2hrl.agents.base import AgentSpec, check_diverged
 from sc2hrl.learning.optim import make_optimizer
 from sc2hrl.learning.ppo import clipped_loss, explained_variance, gae
 
@@ -206,10 +204,7 @@ class PPOAgent:
         stats["train/lr"] = float(self.optimizer.param_groups[0]["lr"])
         since, self._since = self._since, self.steps
         if self._n:
-            finite = torch.stack([p.isfinite().all() for p in self.params]).all().item()
-            if not math.isfinite(stats["train/loss"]) or not finite:
-                raise FloatingPointError(f"training diverged: the loss became {stats['train/loss']} (or a weight "
-                                         f"non-finite) between env steps {since} and {self.steps}; lower optim.lr")
+            check_diverged(stats["train/loss"], self.params, since, self.steps, self.episodes, "lower optim.lr")
         self._sums, self._n = {}, 0
         return stats
 

@@ -84,6 +84,7 @@ class BatchedWorld:
         self.game_loop = np.zeros(n, dtype=np.int64)
         self.score = np.zeros(n, dtype=np.int64)
         self.collected_minerals = np.zeros(n, dtype=np.int64)
+        self.damage = np.zeros((n, 2))  # damage the player's units dealt, took (score_by_vital's life)
         self.done = np.zeros(n, dtype=bool)
         self.map_ended = np.zeros(n, dtype=bool)  # ended by the map (time up / all dead)
         self._next_tag = np.ones(n, dtype=np.int64)
@@ -108,6 +109,7 @@ class BatchedWorld:
         self.game_loop[w] = 0
         self.score[w] = 0
         self.collected_minerals[w] = 0
+        self.damage[w] = 0.0
         self.done[w] = False
         self.map_ended[w] = False
 

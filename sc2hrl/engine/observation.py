@@ -92,6 +92,8 @@ def build(world, w, aif, map_name, last_actions=()):
     score = np.zeros(len(features.ScoreCumulative), dtype=np.int32)
     score[0] = world.score[w]
     score[7] = world.collected_minerals[w]  # ScoreCumulative.collected_minerals
+    vital = np.zeros((len(features.ScoreByVital), len(features.ScoreVitals)), np.int32)
+    vital[:2, 0] = world.damage[w]  # total_damage_dealt / total_damage_taken, life
     player = np.array((1, world.collected_minerals[w], 0, food, 0, food, 0, 0, len(army), 0, 0),
                       dtype=np.int32)
     out = NamedDict({
@@ -111,8 +113,7 @@ def build(world, w, aif, map_name, last_actions=()):
         "score_by_category": _named(
             np.zeros((len(features.ScoreByCategory), len(features.ScoreCategories)), np.int32),
             [features.ScoreByCategory, features.ScoreCategories]),
-        "score_by_vital": _named(np.zeros((len(features.ScoreByVital), len(features.ScoreVitals)),
-                                          np.int32), [features.ScoreByVital, features.ScoreVitals]),
+        "score_by_vital": _named(vital, [features.ScoreByVital, features.ScoreVitals]),
         "upgrades": np.zeros(0, dtype=np.int32),
         "home_race_requested": np.array([0], dtype=np.int32),
         "away_race_requested": np.array([0], dtype=np.int32),

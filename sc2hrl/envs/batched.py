@@ -103,7 +103,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         before = list(self._scenes)
         scores, dones = self.world.step(commands)
         self._render()
-        if self.reward.uses_scene:
+        if self.reward.uses_scene or self.reward.uses_damage:
             rewards = np.array([self.reward(float(scores[w]), before[w], self._scenes[w], self.geometry.diagonal)
                                 for w in range(self.num_envs)], np.float32)
         else:
@@ -138,14 +138,16 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         """The scenes (army and target pixels) of ``worlds``, where a part reads them."""
         target_needed = self.reward.uses_scene
         army_needed = self.actions.needs_army or target_needed or self.info_screen
-        if not army_needed:
+        damage = self.world.damage if self.reward.uses_damage else None
+        if not (army_needed or self.reward.uses_damage):
             return
         for w in range(self.num_envs) if worlds is None else np.flatnonzero(worlds):
             screen = self._screens[w]
-            army = ob.army_position(screen)
+            army = ob.army_position(screen) if army_needed else None
             target = self.target_rule(screen, army) if target_needed else None
             self._scenes[w] = {"army_xy": None if army is None else tuple(map(float, army)),
-                               "target_xy": None if target is None else tuple(map(float, target))}
+                               "target_xy": None if target is None else tuple(map(float, target)),
+                               "damage": None if damage is None else (float(damage[w, 0]), float(damage[w, 1]))}
 
     def _observations(self, worlds: np.ndarray | None = None) -> np.ndarray:
         """The observations of all worlds, reducing again only the screens of ``worlds`` (bool

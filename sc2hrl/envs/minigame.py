@@ -174,8 +174,10 @@ class MinigameEnv(gym.Env):
         screen = np.asarray(ts.observation["feature_screen"])
         army = ob.army_position(screen)
         target = self.target_rule(screen, army)
+        vital = ts.observation.get("score_by_vital")  # (dealt, taken, healed) x (life, shields, energy)
+        damage = None if vital is None else (float(vital[0][0]), float(vital[1][0]))
         return {"army_xy": None if army is None else tuple(map(float, army)),
-                "target_xy": None if target is None else tuple(map(float, target))}
+                "target_xy": None if target is None else tuple(map(float, target)), "damage": damage}
 
     def _info(self, score: float, target_pixel, selected: bool) -> dict:
         a, t = self._scene["army_xy"], self._scene["target_xy"]

@@ -8,6 +8,9 @@ playable pixel rectangle (71.6 px at screen 64), so a normalised distance lies i
 - :class:`Sparse`: ``r = score``.
 - :class:`Distance`: ``r = score - weight * |m' - t'| / D`` (the report's grid-agent reward:
   the normalised negative distance added each step).
+- :class:`Combat`: ``r = score + dealt * dD - taken * dT``, with ``dD`` and ``dT`` the hit
+  points the player's units dealt and took this step (pysc2's ``score_by_vital``, life row; the
+  real game fills it too): pays for a fight as it happens, not only when a unit dies.
 - :class:`Diff`: ``r = score + weight * (|m - t'| - |m' - t'|) / D``: the distance travelled
   towards the target this step (the report's compass-agent reward). Both distances are to the
   *current* target ``t'``, so a respawned beacon causes no jump. With ``weight = 1`` it is (up to
@@ -35,11 +38,13 @@ class Reward:
     """Base: ``__call__(score, before, after, diagonal) -> float``.
 
     ``before`` and ``after`` are the env's scene dicts (``army_xy``, ``target_xy``) of the
-    previous and the new observation. ``uses_scene``: whether it reads them (the batched env
-    locates army and target on screen only for the parts that need them).
+    previous and the new observation, with ``damage`` = (dealt, taken) so far this episode.
+    ``uses_scene``: whether it reads army and target (the batched env locates them on screen only
+    for the parts that need them); ``uses_damage``: whether it reads ``damage``.
     """
 
     uses_scene = True
+    uses_damage = False
 
     def __call__(self, score: float, before: dict, after: dict, diagonal: float) -> float:
         raise NotImplementedError
@@ -88,6 +93,28 @@ class Diff(Reward):
         return float(score) + self.weight * (d0 - d1) / (self.normaliser or diagonal)
 
 
+class Combat(Reward):
+    """Score plus ``dealt`` per hit point of damage dealt minus ``taken`` per hit point taken.
+
+    The defaults price damage at the game's own exchange rate on DefeatRoaches: a roach's 145 HP
+    are worth its +10 (``dealt`` = 10 / 145), a marine's 45 HP its -1 (``taken`` = 1 / 45).
+    """
+
+    uses_scene = False
+    uses_damage = True
+
+    def __init__(self, dealt: float = 10 / 145, taken: float = 1 / 45):
+        if dealt < 0 or taken < 0:
+            raise ValueError(f"reward.dealt and reward.taken must be >= 0, got {dealt} and {taken}")
+        self.dealt, self.taken = float(dealt), float(taken)
+
+    def __call__(self, score, before, after, diagonal):
+        d0, d1 = before.get("damage"), after.get("damage")
+        if d0 is None or d1 is None:
+            return float(score)
+        return float(score) + self.dealt * (d1[0] - d0[0]) - self.taken * (d1[1] - d0[1])
+
+
 # -- config options: env -> env ---------------------------------------------------------------
 def install(env, part: Reward):
     """Install a reward into the MinigameEnv under ``env``."""
@@ -107,3 +134,8 @@ def distance(env, weight: float = 1.0):
 def diff(env, weight: float = 1.0, normaliser: float | None = None):
     """``reward=diff``: :class:`Diff` (``normaliser``: pixels per unit of reward; null: the diagonal)."""
     return install(env, Diff(weight, normaliser))
+
+
+def combat(env, dealt: float = 10 / 145, taken: float = 1 / 45):
+    """``reward=combat``: :class:`Combat` (per hit point dealt / taken)."""
+    return install(env, Combat(dealt, taken))

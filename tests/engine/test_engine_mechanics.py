@@ -78,6 +78,7 @@ def test_marine_kills_a_roach_in_the_shots_damage_armour_and_hp_imply():
     span = hits[-1][0] - hits[0][0]
     assert abs(span - (shots - 1) * 0.8608 * 16) <= 1.0
     assert w.score[0] == 10
+    assert tuple(w.damage[0]) == (shots * 5.0, 0.0)  # score_by_vital: dealt, taken (the roach held fire)
 
 
 def test_roaches_defend_themselves_and_their_group():
@@ -90,6 +91,9 @@ def test_roaches_defend_themselves_and_their_group():
     assert w.atgt[0, r1] == m and w.atgt[0, r2] == m
     w.advance(200)
     assert not w.alive[0, m]  # two roaches beat one marine
+    dealt, taken = w.damage[0]
+    assert taken >= 45 and taken % 16 == 0  # 16 per roach hit (marine armour 0), overkill included
+    assert dealt > 0 and dealt % 5 == 0 and dealt < 290  # 6 - 1 armour per hit, both roaches alive
 
 
 def test_separation_keeps_units_apart():
@@ -242,9 +246,10 @@ def test_fast_forward_matches_single_loops(map_name):
         for _ in range(120):
             c = np.stack([rng.choice([0, 1, 1, 2, 4]), rng.integers(0, 64), rng.integers(0, 64)])
             r, d = w.step(np.stack([c, c[::-1] % 6]))
-            trace.append((r, d, w.pos.copy(), w.hp.copy(), w.alive.copy()))
+            trace.append((r, d, w.pos.copy(), w.hp.copy(), w.alive.copy(), w.damage.copy()))
         runs.append(trace)
-    for (r1, d1, p1, h1, a1), (r2, d2, p2, h2, a2) in zip(*runs):
+    for (r1, d1, p1, h1, a1, g1), (r2, d2, p2, h2, a2, g2) in zip(*runs):
+        np.testing.assert_array_equal(g1, g2)
         np.testing.assert_array_equal(r1, r2)
         np.testing.assert_array_equal(d1, d2)
         np.testing.assert_array_equal(a1, a2)

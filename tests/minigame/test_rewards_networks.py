@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import torch
 
-from sc2hrl.envs.rewards import Diff, Distance, Sparse
+from sc2hrl.envs.rewards import Combat, Diff, Distance, Sparse
 from sc2hrl.networks.fully_conv import FullyConv
 from sc2hrl.networks.small_conv import SmallConv
 
@@ -99,3 +99,54 @@ def test_diff_at_the_reports_scale_pays_about_one_per_step_straight_at_the_beaco
         rewards = env.step(np.array(acts))[1]
         paid += [r for r, f in zip(rewards, far) if f]
     assert len(paid) > 4 and 0.8 < np.mean(paid) <= 1.05  # 8 directions: within 22.5 degrees of straight
+
+
+def test_combat_pays_damage_dealt_and_charges_damage_taken():
+    def at(dealt, taken):
+        return {"army_xy": None, "target_xy": None, "damage": (dealt, taken)}
+
+    combat = Combat()
+    assert combat(0.0, at(0, 0), at(145, 45), 71.6) == pytest.approx(10.0 - 1.0)  # a roach's HP, a marine's
+    assert combat(10.0, at(100, 20), at(110, 36), 71.6) == pytest.approx(10 + 10 * 10 / 145 - 16 / 45)
+    assert Combat(dealt=1.0, taken=0.0)(-1.0, at(0, 0), at(5, 45), 71.6) == pytest.approx(4.0)
+    assert combat(2.0, {"army_xy": None, "target_xy": None, "damage": None}, at(5, 5), 71.6) == 2.0  # unknown
+    with pytest.raises(ValueError, match="dealt"):
+        Combat(dealt=-1.0)
+
+
+def test_combat_reward_reads_the_engines_damage_on_the_facade_and_the_batched_core():
+    """Both envs pay score + dealt * dD - taken * dT with the damage the engine counted (the
+    façade through pysc2's score_by_vital); on DefeatRoaches the squad soon fights."""
+    from sc2hrl.envs.action_spaces import GridActions
+    from sc2hrl.envs.batched import BatchedMinigameEnv
+    from sc2hrl.envs.minigame import make_minigame
+
+    facade = make_minigame("DefeatRoaches", action_space=GridActions(20, 20, function="Attack_screen"),
+                           reward=Combat())
+    obs, info = facade.reset(seed=3)
+    seen = prev = 0.0, 0.0
+    fought = False
+    for _ in range(30):
+        goal = info["target_xy"] or info["army_xy"]
+        obs, reward, terminated, truncated, info = facade.step(facade.actions.action_for(info["army_xy"], goal))
+        vital = facade._timestep.observation["score_by_vital"]
+        seen = (float(vital[0][0]), float(vital[1][0]))
+        assert reward == pytest.approx(info["score"] + (seen[0] - prev[0]) * 10 / 145 - (seen[1] - prev[1]) / 45)
+        fought |= seen[0] > prev[0]
+        prev = seen
+        if terminated or truncated:
+            break
+    assert fought and seen[0] > 0
+
+    env = BatchedMinigameEnv("DefeatRoaches", 4, action_space=GridActions(20, 20, function="Attack_screen"),
+                             reward=Combat(), target="weakest_enemy", seed=5)
+    env.reset(seed=5)
+    for _ in range(20):
+        before = env.world.damage.copy()
+        acts = [env.actions.action_for(s["army_xy"], (32.0, 30.0)) for s in env._scenes]
+        _, rewards, terminated, truncated, info = env.step(np.array(acts))
+        live = ~(terminated | truncated)  # ended worlds were reset (their counters restart)
+        shaped = info["score"] + (env.world.damage[:, 0] - before[:, 0]) * 10 / 145 \
+            - (env.world.damage[:, 1] - before[:, 1]) / 45
+        np.testing.assert_allclose(rewards[live], shaped[live], rtol=1e-5, atol=1e-5)
+    assert env.world.damage.sum() > 0

@@ -39,7 +39,7 @@ PARTNERS = {
               "hdrln": ["env=complex_domain", "agent.skills.kind=scripted"],
               "hdrln_toy": ["agent.skills.kind=none"]},  # its skill runs: the toy test of test_hierarchy_entrypoints
     "action_space": {o: MINIGAME[:1] + MINIGAME[2:] for o in ("compass", "grid", "grid20", "screen", "targets")},
-    "reward": {o: MINIGAME[:2] + MINIGAME[3:] for o in ("sparse", "distance", "diff")},
+    "reward": {o: MINIGAME[:2] + MINIGAME[3:] for o in ("sparse", "distance", "diff", "combat")},
     "network": {"small_conv": MINIGAME[:3], "fully_conv": ["env=move2beacon", "action_space=grid20", "reward=diff",
                                                            "network.grid=[20,20]"],
                 "report_conv": ["env=move2beacon", "action_space=compass", "reward=diff"]},

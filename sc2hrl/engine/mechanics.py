@@ -116,9 +116,11 @@ def _combat(v, running, dist, edge):
         dmg = units.hit_damage(kind[wf, uf], kind[wf, vf])
         n, u = alive.shape
         v.hp -= np.bincount(wf * u + vf, weights=dmg, minlength=n * u).reshape(n, u)
-        # pysc2's score_by_vital life row: damage the player's units dealt and took (overkill included)
-        v.damage[:, 0] += np.bincount(wf, weights=dmg * (ally[wf, uf] == units.SELF), minlength=n)
-        v.damage[:, 1] += np.bincount(wf, weights=dmg * (ally[wf, vf] == units.SELF), minlength=n)
+        # pysc2's score_by_vital life row: damage the player's units dealt to others and took from
+        # anyone (overkill included); fire on an own unit (an Attack_screen click on it) is taken, not dealt
+        own_victim = ally[wf, vf] == units.SELF
+        v.damage[:, 0] += np.bincount(wf, weights=dmg * ((ally[wf, uf] == units.SELF) & ~own_victim), minlength=n)
+        v.damage[:, 1] += np.bincount(wf, weights=dmg * own_victim, minlength=n)
         v.cd[wf, uf] += units.COOLDOWN[kind[wf, uf]]
         _alert(v, wf, uf, vf, hostile, dist, acquiring & (cur != ATTACK_MOVE))
     v.cd[...] = np.where(v.cd > 0, v.cd - 1.0, v.cd)

@@ -96,6 +96,19 @@ def test_roaches_defend_themselves_and_their_group():
     assert dealt > 0 and dealt % 5 == 0 and dealt < 290  # 6 - 1 armour per hit, both roaches alive
 
 
+def test_fire_on_an_own_unit_is_damage_taken_never_dealt():
+    """An Attack_screen click on an own marine makes the others shoot it (as in the game); the
+    score_by_vital counters must not pay that as damage dealt (a combat reward would then pay
+    for friendly fire)."""
+    w = empty_world()
+    m1 = w.add_unit(0, units.MARINE, units.SELF, 28.0, 28.0)
+    m2 = w.add_unit(0, units.MARINE, units.SELF, 31.0, 28.0)
+    w.issue(0, np.arange(w.map.max_units) == m1, ATTACK_UNIT, target=m2)
+    w.advance(40)
+    assert w.hp[0, m2] < 45
+    assert w.damage[0, 0] == 0.0 and w.damage[0, 1] == 45 - w.hp[0, m2]
+
+
 def test_separation_keeps_units_apart():
     w = empty_world()
     a = w.add_unit(0, units.MARINE, units.SELF, 25.0, 25.0)

@@ -1,14 +1,16 @@
 """Does hierarchy pay on the complex domain? Flat DQN vs HDRLN (DSN array, distilled network), per seed.
 
-    python benchmarks/hierarchy.py [--seeds 0,1,2] [--max-steps 24000] [--episodes 50]
+    python benchmarks/hierarchy.py [--seeds 0,1,2] [--max-steps 200000] [--episodes 50]
                                    [--skill-episodes 100] [--only flat,array,distilled,scripted]
+                                   [--skills skill_beacon,skill_shards,skill_roaches]
                                    [--retrain-skills] [--train-extra "..."] [--distill-extra "..."]
 
 For every seed ``s`` (each seed's own skills and student, so the hierarchy's gain is measured
 against skills as good as that seed makes them):
 
-1. Skills: ``train.py experiment=skill_beacon|skill_shards|skill_roaches seed=s`` on the
-   minigames (kept in ``benchmarks/results/runs/hierarchy/s<s>/`` and reused unless
+1. Skills: ``train.py experiment=<skill> seed=s`` for the beacon, shards and roach skills of
+   ``--skills`` (default ``skill_beacon,skill_shards,skill_roaches``; ``skill_shards_fast`` trains
+   the shards skill on 64 batched worlds) on the minigames (kept in ``benchmarks/results/runs/hierarchy/s<s>/`` and reused unless
    ``--retrain-skills``), each tested for ``--skill-episodes`` greedy episodes on its own
    minigame (the protocol of ``minigame_learning.py``: best checkpoint, test seeds 20000+).
 2. ``distill.py seed=s`` distils that seed's three skills into one student, each head tested for
@@ -39,7 +41,7 @@ from _entry import read_rows, run_entry
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
 RUNS = OUT / "runs" / "hierarchy"
-SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")
+DEFAULT_SKILLS = SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")
 KINDS = {"flat": "flat DQN (4 compass attack-moves)", "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
          "scripted": "HDRLN, scripted skills (reference)"}
@@ -56,7 +58,7 @@ def test_score(run_dir: Path, episodes: int, checkpoint: str = "latest") -> tupl
 def skills(seed: int, episodes: int, retrain: bool, extra: list[str]) -> dict:
     """Seed ``seed``'s three skills, trained (or reused) and tested on their own minigames."""
     out = {}
-    for name in SKILLS:
+    for name in SKILLS:  # each name is its run directory's and its experiment's
         run_dir = RUNS / f"s{seed}" / name
         wall = None
         if retrain or not (run_dir / "checkpoints" / "latest.pt").exists():
@@ -201,11 +203,13 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", default="0,1,2")
-    parser.add_argument("--max-steps", type=int, default=24000, help="env steps per complex-domain run")
+    parser.add_argument("--max-steps", type=int, default=200000, help="env steps per complex-domain run")
     parser.add_argument("--episodes", type=int, default=50, help="greedy test episodes per complex-domain run")
     parser.add_argument("--skill-episodes", type=int, default=100,
                         help="greedy test episodes per skill and per distilled head")
     parser.add_argument("--only", default="flat,array,distilled,scripted")
+    parser.add_argument("--skills", default=",".join(SKILLS),
+                        help="the beacon, shards and roach skills' experiments, in that order")
     parser.add_argument("--retrain-skills", action="store_true")
     parser.add_argument("--train-extra", default="", help="overrides added to every train.py call")
     parser.add_argument("--distill-extra", default="", help="overrides added to every distill.py call")
@@ -217,6 +221,10 @@ def main() -> None:
         (OUT / "distill_growth.md").write_text(text)
         print(text)
         return
+    global SKILLS
+    SKILLS = tuple(args.skills.split(","))
+    if len(SKILLS) != 3:
+        parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")
     seeds, kinds, extra = [int(s) for s in args.seeds.split(",")], args.only.split(","), args.train_extra.split()
     store = OUT / "hierarchy.json"
     saved = json.loads(store.read_text()) if store.exists() else {}
@@ -230,6 +238,7 @@ def main() -> None:
         result["minutes"] = (time.perf_counter() - t0) / 60
         result["command"] = (f"python benchmarks/hierarchy.py --seeds {seed} --max-steps {args.max_steps} "
                              f"--episodes {args.episodes} --skill-episodes {args.skill_episodes} --only {args.only}"
+                             + (f" --skills {args.skills}" if SKILLS != DEFAULT_SKILLS else "")
                              + (f' --train-extra "{args.train_extra}"' if extra else "")
                              + (f' --distill-extra "{args.distill_extra}"' if args.distill_extra else ""))
         saved[str(seed)] = result

@@ -201,6 +201,7 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
 
 
 def main() -> None:
+    global SKILLS
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", default="0,1,2")
     parser.add_argument("--max-steps", type=int, default=200000, help="env steps per complex-domain run")
@@ -221,7 +222,6 @@ def main() -> None:
         (OUT / "distill_growth.md").write_text(text)
         print(text)
         return
-    global SKILLS
     SKILLS = tuple(args.skills.split(","))
     if len(SKILLS) != 3:
         parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")

@@ -386,3 +386,26 @@ def test_hdrln_offers_only_the_skills_whose_objective_is_on_screen():
     plain = HDRLNAgent(TapeController([0], []), options, TargetActions().bind(GEOMETRY))
     plain.act_batch(np.zeros((1, 2), np.float32), [info()])
     assert plain.controller.masks is None  # initiation_sets off: every option may start
+
+
+def test_option_stats_say_where_the_controller_chose_a_skill():
+    """options/present_<skill>: the share of decisions with its objective on screen;
+    options/chosen_present_<skill>: the share of its own choices made there (training only)."""
+    tape = []
+    controller = TapeController([1, 1, 0, 1], tape)
+    options = [FixedSkill("always", 1), ScriptedSkill("beacon", max_steps=1, geometry=GEOMETRY)]
+    agent = HDRLNAgent(controller, options, TargetActions().bind(GEOMETRY))
+    zero = np.zeros((1, 2), np.float32)
+    for screen_info in (info(beacon=(30, 30)), info(), info(beacon=(30, 30)), info(beacon=(40, 40))):
+        agent.act_batch(zero, [screen_info])
+        agent.observe_batch(zero, [0], [0.0], zero, [False], [False])
+    stats = agent.pop_stats()
+    assert stats["options/choice_scripted_beacon"] == pytest.approx(3 / 4)
+    assert stats["options/present_scripted_beacon"] == pytest.approx(3 / 4)  # 3 of 4 decisions had one
+    assert stats["options/chosen_present_scripted_beacon"] == pytest.approx(2 / 3)  # chosen once without
+    assert "options/present_always" not in stats  # no objective: always available
+    assert not any(k.startswith("options/") for k in agent.pop_stats())  # counters were reset
+    agent.eval()
+    controller.choices = [1]
+    agent.act_batch(zero, [info()])
+    assert not any(k.startswith("options/") for k in agent.pop_stats())  # testing mode counts nothing

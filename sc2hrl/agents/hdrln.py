@@ -71,6 +71,8 @@ class HDRLNAgent:
         self.initiation_sets = bool(initiation_sets)
         self._streams: dict[bool, dict[int, _Running]] = {True: {}, False: {}}  # by learning mode
         self._chosen = np.zeros(len(self.options), dtype=np.int64)
+        self._present = np.zeros(len(self.options), dtype=np.int64)  # decisions at which it could start
+        self._chosen_present = np.zeros(len(self.options), dtype=np.int64)  # its choices where it could
         self._length_sum = np.zeros(len(self.options))
         self._finished = np.zeros(len(self.options), dtype=np.int64)
 
@@ -137,17 +139,25 @@ class HDRLNAgent:
     def pop_stats(self) -> dict[str, float]:
         """The controller's scalars and, per option since the last call, the share of the
         controller's choices and the mean length of its finished executions
-        (``options/choice_<name>``, ``options/length_<name>``)."""
+        (``options/choice_<name>``, ``options/length_<name>``); for a skill with an objective also
+        the share of decisions at which its objective was on screen (``options/present_<name>``)
+        and the share of its own choices made there (``options/chosen_present_<name>``): a
+        controller that chooses skills where they apply has the latter near 1 even where the
+        former is well below."""
         total = self._chosen.sum()
         out: dict[str, float] = self.controller.pop_stats()
-        for i, name in enumerate(self.option_names):
+        for i, (name, option) in enumerate(zip(self.option_names, self.options)):
             if total:
                 out[f"options/choice_{name}"] = float(self._chosen[i] / total)
+                if getattr(option, "objective", None) is not None:
+                    out[f"options/present_{name}"] = float(self._present[i] / total)
+                    if self._chosen[i]:
+                        out[f"options/chosen_present_{name}"] = float(self._chosen_present[i] / self._chosen[i])
             if self._finished[i]:
                 out[f"options/length_{name}"] = float(self._length_sum[i] / self._finished[i])
-        self._chosen[:] = 0
+        for counter in (self._chosen, self._present, self._chosen_present, self._finished):
+            counter[:] = 0
         self._length_sum[:] = 0.0
-        self._finished[:] = 0
         return out
 
     # -- acting ---------------------------------------------------------------------------
@@ -181,11 +191,14 @@ class HDRLNAgent:
                 self._finish(s, obs[row], terminated=False)
         free = [row for row, s in enumerate(streams) if s not in table]
         if free:
-            chosen = self.controller.act_batch(obs[free], masks=self._initiation([infos[r] for r in free]))
-            for row, option in zip(free, chosen):
+            avail = self._available([infos[r] for r in free]) if self.learning or self.initiation_sets else None
+            chosen = self.controller.act_batch(obs[free], masks=self._initiation(avail))
+            for i, (row, option) in enumerate(zip(free, chosen)):
                 table[streams[row]] = _Running(int(option), obs[row].copy())
                 if self.learning:
                     self._chosen[int(option)] += 1
+                    self._present += avail[i]
+                    self._chosen_present[int(option)] += avail[i, int(option)]
         actions = np.zeros(len(obs), dtype=np.int64)
         by_option: dict[int, list[int]] = {}
         for row, s in enumerate(streams):
@@ -199,12 +212,17 @@ class HDRLNAgent:
                 table[streams[r]].acted += 1
         return actions
 
-    def _initiation(self, infos: list[dict]) -> np.ndarray | None:
-        """With ``initiation_sets``: which options may start in each env (:meth:`Skill.available`:
-        a skill's objective on screen; a primitive move always); a row with none allows all."""
+    def _available(self, infos: list[dict]) -> np.ndarray:
+        """(rows, options): which options could start in each env (:meth:`Skill.available`: a
+        skill's objective on screen; a primitive move always)."""
+        return np.array([[option.available(info) for option in self.options] for info in infos], bool)
+
+    def _initiation(self, avail: np.ndarray | None) -> np.ndarray | None:
+        """With ``initiation_sets``: the options that may start in each env (``avail``); a row
+        with none allows all."""
         if not self.initiation_sets:
             return None
-        masks = np.array([[option.available(info) for option in self.options] for info in infos], bool)
+        masks = avail.copy()
         masks[~masks.any(axis=1)] = True
         return masks
 

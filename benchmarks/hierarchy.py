@@ -127,6 +127,40 @@ def hierarchy(kinds: list[str], seed: int, max_steps: int, episodes: int, extra:
     return out
 
 
+def option_stats(run_dir: Path, last: float = 0.2) -> dict[str, float]:
+    """Mean of each ``options/*`` TensorBoard scalar over the last ``last`` of training's episodes."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    events = EventAccumulator(str(run_dir / "tb"), size_guidance={"scalars": 0})
+    events.Reload()
+    out = {}
+    for tag in events.Tags()["scalars"]:
+        if tag.startswith("options/"):
+            values = [e.value for e in events.Scalars(tag)]
+            out[tag[len("options/"):]] = float(np.mean(values[int(len(values) * (1 - last)):]))
+    return out
+
+
+def option_table(seeds: list[str]) -> str:
+    """Per seed and HDRLN kind: each option's share of the controller's choices over the last
+    fifth of training, and for each skill the share of its choices made with its objective on
+    screen against the share of decisions that had it there."""
+    lines = ["| seed | agent | option | choices | its choices with the objective on screen | "
+             "decisions with it on screen | mean length (steps) |", "|---|---|---|---|---|---|---|"]
+    for seed in seeds:
+        for kind in ("array", "distilled", "scripted"):
+            run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}"
+            if not (run_dir / "tb").exists():
+                continue
+            stats = option_stats(run_dir)
+            for name in sorted({k.split("_", 1)[1] for k in stats if k.startswith("choice_")},
+                               key=lambda n: (not n.startswith("move_"), n)):
+                cells = [f"{stats[key + name]:.2f}" if key + name in stats else ""
+                         for key in ("choice_", "chosen_present_", "present_", "length_")]
+                lines.append(f"| {seed} | {kind} | {name} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) if len(lines) > 2 else ""
+
+
 def plot(results: dict, path: Path, max_steps: int) -> None:
     import matplotlib
 
@@ -155,6 +189,25 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def curve_table(saved: dict, seeds: list[str]) -> str:
+    """Mean training-episode score in the first and the last tenth of each run's episodes."""
+    lines = ["| agent | " + " | ".join(f"seed {s}: first -> last tenth" for s in seeds) + " |",
+             "|" + "---|" * (len(seeds) + 1)]
+    for kind, label in KINDS.items():
+        cells = []
+        for s in seeds:
+            run = saved[s]["runs"].get(kind)
+            if not run or not run["scores"]:
+                cells.append("")
+                continue
+            scores = np.asarray(run["scores"])
+            tenth = max(1, len(scores) // 10)
+            cells.append(f"{scores[:tenth].mean():.2f} -> {scores[-tenth:].mean():.2f}")
+        if any(cells):
+            lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
 
 
 def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
@@ -195,9 +248,13 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
             "greedy episodes, seeds 20000+; '/ flat' divides by the flat DQN of the same seed. Scores are the "
             "game's own (beacon +1, shard +1, roach +10, marine lost -1; at most 27 per cycle).\n\n"
             + "\n".join(lines) + "\n\n![learning curves](hierarchy.png)\n\n"
+            "Does the controller learn? The game score per training episode (exploring), the first tenth of "
+            "the training episodes against the last tenth, per seed:\n\n" + curve_table(saved, seeds) + "\n\n"
             f"## The skills (on their own minigames, {skill_episodes} greedy episodes, best checkpoint)\n\n"
             + "\n".join(skill_lines) + "\n\n## The distilled students (each head in its teacher's minigame, "
-            f"{skill_episodes} greedy episodes)\n\n" + "\n".join(dist_lines) + "\n")
+            f"{skill_episodes} greedy episodes)\n\n" + "\n".join(dist_lines) + "\n"
+            + ("\n## What the controllers chose (TensorBoard `options/`, the last fifth of training)\n\n"
+               + options + "\n" if (options := option_table(seeds)) else ""))
 
 
 def main() -> None:
@@ -214,6 +271,8 @@ def main() -> None:
     parser.add_argument("--retrain-skills", action="store_true")
     parser.add_argument("--train-extra", default="", help="overrides added to every train.py call")
     parser.add_argument("--distill-extra", default="", help="overrides added to every distill.py call")
+    parser.add_argument("--report", action="store_true",
+                        help="only rewrite hierarchy.md and hierarchy.png from hierarchy.json and the run directories")
     parser.add_argument("--growth", action="store_true",
                         help="only the growth experiment (needs seed 0's skills): writes distill_growth.md")
     args = parser.parse_args()
@@ -229,7 +288,7 @@ def main() -> None:
     store = OUT / "hierarchy.json"
     saved = json.loads(store.read_text()) if store.exists() else {}
     saved = {k: v for k, v in saved.items() if k.isdigit()}  # the layout before per-seed skills is dropped
-    for seed in seeds:
+    for seed in [] if args.report else seeds:
         t0 = time.perf_counter()
         result = {"skills": skills(seed, args.skill_episodes, args.retrain_skills, extra)}
         result["distill"] = (distill(seed, args.retrain_skills, args.skill_episodes, args.distill_extra.split())

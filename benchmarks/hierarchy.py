@@ -276,14 +276,14 @@ def main() -> None:
     parser.add_argument("--growth", action="store_true",
                         help="only the growth experiment (needs seed 0's skills): writes distill_growth.md")
     args = parser.parse_args()
+    SKILLS = tuple(args.skills.split(","))
+    if len(SKILLS) != 3:
+        parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")
     if args.growth:
         text = growth(args.retrain_skills)
         (OUT / "distill_growth.md").write_text(text)
         print(text)
         return
-    SKILLS = tuple(args.skills.split(","))
-    if len(SKILLS) != 3:
-        parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")
     seeds, kinds, extra = [int(s) for s in args.seeds.split(",")], args.only.split(","), args.train_extra.split()
     store = OUT / "hierarchy.json"
     saved = json.loads(store.read_text()) if store.exists() else {}

@@ -31,11 +31,12 @@ from torch.utils.tensorboard import SummaryWriter
 from tqdm.auto import tqdm
 
 from sc2hrl.agents.greedy import GreedyAgent
-from sc2hrl.build.envs import build_env
+from sc2hrl.build.envs import build_batched_env, build_env
 from sc2hrl.build.skills import load_q_network, load_student
+from sc2hrl.config.validate import ConfigError
 from sc2hrl.learning.distill import agreement, distillation_loss
 from sc2hrl.learning.optim import make_optimizer
-from sc2hrl.loops.rollout import rollout
+from sc2hrl.loops.rollout import rollout, rollout_vector
 from sc2hrl.networks.multihead import PRIMITIVE, MultiHeadNet, count_parameters
 from sc2hrl.runs import checkpoints as ckpt
 from sc2hrl.runs.results import CsvLog
@@ -97,9 +98,18 @@ def load_teacher(run: str, cfg: DictConfig, device, progress, index: int) -> Tea
 
 
 def teacher_score(teacher: Teacher, q_values, cfg: DictConfig, device) -> float:
-    """Mean game score of greedy test episodes of ``q_values`` in the teacher's env."""
-    res = rollout(GreedyAgent(q_values, device), lambda: build_env(teacher.cfg), cfg.distill.test_episodes,
-                  num_envs=min(8, cfg.distill.test_episodes), seed=cfg.seed + 20_000)
+    """Mean game score of greedy test episodes of ``q_values`` in the teacher's env: one world
+    each of the batched engine core where the teacher's env runs on it (``distill.batched_tests``),
+    else on 8 envs of its own kind with episode ``i`` seeded ``seed + 20000 + i``."""
+    seed, n = cfg.seed + 20_000, cfg.distill.test_episodes
+    if cfg.distill.batched_tests and "map_name" in teacher.cfg.env:
+        try:
+            envs = build_batched_env(teacher.cfg, n)
+        except ConfigError:  # an env key the batched core does not apply: test on the façades
+            pass
+        else:
+            return float(rollout_vector(GreedyAgent(q_values, device), envs, seed=seed).scores.mean())
+    res = rollout(GreedyAgent(q_values, device), lambda: build_env(teacher.cfg), n, num_envs=min(8, n), seed=seed)
     return float(res.scores.mean())
 
 

@@ -1,6 +1,7 @@
 """The one rollout loop: test episodes of an :class:`~sc2hrl.agents.base.Actor` on a pool of envs,
 one batched forward pass per step. Evaluation, GIF export and distillation's state collection
-all go through :func:`rollout`."""
+all go through :func:`rollout`; :func:`rollout_vector` plays one episode in each world of a
+vector env (the batched engine core: distillation's test episodes)."""
 
 from __future__ import annotations
 
@@ -103,3 +104,29 @@ class _Pool:
                 self.start(j)
             else:
                 self.episode[j] = -1
+
+
+def rollout_vector(actor: Actor, envs: gym.vector.VectorEnv, seed: int = 0) -> EvalResult:
+    """One test episode in each of the ``envs.num_envs`` worlds of a vector env (reset once with
+    ``seed``; a world that finished keeps stepping, its steps uncounted), so every world counts
+    exactly one episode and short episodes are not over-represented."""
+    was_learning = actor.learning
+    actor.eval()
+    n = envs.num_envs
+    returns, scores, lengths = np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
+    try:
+        obs, infos = envs.reset(seed=seed)
+        actor.reset_streams(range(n))
+        live = np.ones(n, bool)
+        while live.any():
+            actions = actor.act_batch(obs, None, streams=range(n))
+            obs, reward, terminated, truncated, infos = envs.step(actions)
+            returns += np.where(live, reward, 0.0)
+            scores += np.where(live, infos.get("score", reward), 0.0)
+            lengths += live
+            live &= ~(np.asarray(terminated) | np.asarray(truncated))
+    finally:
+        envs.close()
+        if was_learning:
+            actor.train()
+    return EvalResult(returns, lengths, scores)

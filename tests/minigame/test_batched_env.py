@@ -165,3 +165,35 @@ def test_target_actions_and_info_screens_on_the_batched_core():
             army = army_position(info["screen"][w])
             assert info["army_xy"][w] == (None if army is None else tuple(map(float, army)))
     assert set(BatchedMinigameEnv("DefeatRoaches", 2, seed=0).reset(seed=0)[1]) == {"score"}  # off by default
+
+
+def test_rollout_vector_counts_one_whole_episode_per_world():
+    """rollout_vector: each world's first episode, whatever its length (short DefeatRoaches
+    episodes are not over-represented), its return and game score exactly as a plain loop sums them."""
+    import torch
+
+    from sc2hrl.agents.greedy import GreedyAgent
+    from sc2hrl.loops.rollout import rollout_vector
+
+    def q(x):  # attack the cell under the first enemy pixel row-major, else the middle cell
+        flat = (x[:, -1] > 0).flatten(1).float()
+        return flat + 1e-3 * torch.arange(flat.shape[1], 0, -1)
+
+    def make_env():
+        return BatchedMinigameEnv("DefeatRoaches", 6, action_space=GridActions(20, 20, function="Attack_screen"),
+                                  observation=ObjectiveChannels("enemies", 20, 20), seed=1)
+
+    res = rollout_vector(GreedyAgent(q), make_env(), seed=7)
+    env, actor = make_env(), GreedyAgent(q)
+    obs, _ = env.reset(seed=7)
+    live, ret, score, length = np.ones(6, bool), np.zeros(6), np.zeros(6), np.zeros(6, int)
+    while live.any():
+        obs, r, term, trunc, info = env.step(actor.act_batch(obs))
+        ret += np.where(live, r, 0)
+        score += np.where(live, info["score"], 0)
+        length += live
+        live &= ~(term | trunc)
+    np.testing.assert_array_equal(res.lengths, length)
+    np.testing.assert_allclose(res.returns, ret)
+    np.testing.assert_allclose(res.scores, score)
+    assert len(res.scores) == 6 and res.lengths.min() >= 1 and len(set(res.lengths.tolist())) > 1

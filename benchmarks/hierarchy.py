@@ -227,7 +227,7 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
                      + (f"{np.mean(ratios):.2f} | {min(ratios):.2f} |" if ratios else " | |"))
     skill_lines = ["| skill | " + " | ".join(f"seed {s}" for s in seeds) + " | mean | worst |",
                    "|" + "---|" * (len(seeds) + 3)]
-    for name in SKILLS:
+    for name in dict.fromkeys(n for s in seeds for n in saved[s]["skills"]):  # the skills each seed trained
         got = [saved[s]["skills"].get(name) for s in seeds]
         means = [g["mean"] for g in got if g]
         skill_lines.append(f"| {name} | " + " | ".join(f"{g['mean']:.2f} +- {g['std']:.1f} ({g['steps']} steps)"

@@ -45,6 +45,7 @@ DEFAULT_SKILLS = SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")
 KINDS = {"flat": "flat DQN (4 compass attack-moves)", "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
          "scripted": "HDRLN, scripted skills (reference)"}
+WINDOW = 50  # episodes per point of the learning curves (32 worlds finish ~1,000-1,500 episodes per run)
 
 
 def test_score(run_dir: Path, episodes: int, checkpoint: str = "latest") -> tuple[float, float]:
@@ -171,9 +172,9 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for kind, runs in results.items():
         curves = []
-        for r in runs:  # rolling mean of 10 episodes, on a common env-step grid
+        for r in runs:  # rolling mean of WINDOW episodes, on a common env-step grid
             s = np.asarray(r["scores"])
-            smooth = np.convolve(s, np.ones(10) / 10, "valid") if len(s) >= 10 else s
+            smooth = np.convolve(s, np.ones(WINDOW) / WINDOW, "valid") if len(s) >= WINDOW else s
             steps = np.asarray(r["steps"][len(s) - len(smooth):])
             curves.append(np.interp(grid, steps, smooth, left=np.nan))
         c = np.array(curves)
@@ -182,7 +183,7 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
         if len(runs) > 1:
             ax.fill_between(grid, np.nanmin(c, axis=0), np.nanmax(c, axis=0), alpha=0.2)
     ax.set_xlabel("env steps")
-    ax.set_ylabel("game score per episode (rolling mean of 10)")
+    ax.set_ylabel(f"game score per training episode (rolling mean of {WINDOW})")
     ax.set_title("ComplexDomain: flat DQN vs HDRLN (mean over seeds; band: min-max)")
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)

@@ -48,6 +48,11 @@ def test_evaluate_smoke(tiny_run, tmp_path):
     assert "best.pt" in best.stdout
 
 
+def test_evaluate_batched_needs_a_minigame_run(tiny_run, tmp_path):
+    proc = run_entry("evaluate.py", f"run={tiny_run}", "batched=true", f"hydra.run.dir={tmp_path / 'e'}", check=False)
+    assert proc.returncode == 2 and "batched=true" in proc.stderr and "Traceback" not in proc.stderr
+
+
 @pytest.mark.parametrize("run", ["does/not/exist", "."])
 def test_evaluate_bad_run_dir_is_one_line(tmp_path, run):
     proc = run_entry("evaluate.py", f"run={run}", f"hydra.run.dir={tmp_path / 'e'}", check=False)

@@ -47,6 +47,14 @@ def test_train_hdrln_with_the_distilled_network(skill_runs, tmp_path):
     state = ckpt.load(batched / "checkpoints" / "latest.pt")["agent"]
     assert state["options"][-2:] == ["beacon_head0", "enemies_head1"] and state["episodes"] >= 3
     assert state["controller"]["policy"]["updates"] > 0
+    # evaluate batched=true: one test episode per world of one batched core, the same twice
+    scores = []
+    for k in range(2):
+        run_entry("evaluate.py", f"run={batched}", "episodes=3", "batched=true", f"hydra.run.dir={tmp_path / f'e{k}'}")
+        evals = rows(tmp_path / f"e{k}" / "evaluations.csv")
+        assert len(evals) == 3 and all(int(r["length"]) >= 1 for r in evals)
+        scores.append([r["score"] for r in evals])
+    assert scores[0] == scores[1]
 
 
 def test_distill_writes_a_student_and_grows_it(skill_runs, tmp_path):

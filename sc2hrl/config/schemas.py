@@ -242,6 +242,7 @@ class EvaluateConfig:
     checkpoint: str = "latest"  # latest | best | all | a file name in checkpoints/
     num_envs: int = 16  # envs stepped together (one batched forward pass per step)
     seed: int = 12345  # test episode i is reset with seed + i
+    batched: bool = False  # embedded minigames: one test episode per world of one batched core seeded `seed`
     device: str = "auto"
     num_threads: int = 1  # torch CPU threads; 0 = torch default
     reset_options: dict[str, Any] = field(default_factory=dict)

@@ -10,10 +10,10 @@ from tqdm.auto import tqdm
 
 from sc2hrl.agents.base import Actor
 from sc2hrl.build.agents import build_agent
-from sc2hrl.build.envs import build_env
+from sc2hrl.build.envs import build_batched_env, build_env
 from sc2hrl.build.runtime import seed_everything, set_threads
-from sc2hrl.config.validate import resolve_device
-from sc2hrl.loops.rollout import rollout
+from sc2hrl.config.validate import ConfigError, resolve_device
+from sc2hrl.loops.rollout import rollout, rollout_vector
 from sc2hrl.runs import checkpoints as ckpt
 from sc2hrl.runs.results import CsvLog, plot_histogram, plot_progression
 
@@ -26,6 +26,9 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     device = resolve_device(cfg.device)
     set_threads(cfg.num_threads)
     seed_everything(cfg.seed)
+    if cfg.batched and ("map_name" not in train_cfg.env or cfg.reset_options):
+        raise ConfigError("batched=true tests embedded minigame runs without reset_options "
+                          f"(this run's env: {train_cfg.env.get('map_name') or train_cfg.env.get('id')})")
     make_env = lambda: build_env(train_cfg)  # noqa: E731
     paths = ckpt.select(run_dir, cfg.checkpoint)
     probe = make_env()
@@ -47,8 +50,11 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
                 bar.update(cfg.episodes)  # latest.pt is the same weights as the last periodic file
                 continue
             ckpt.restore_into(agent, state["agent"], path)
-            res = rollout(agent, make_env, cfg.episodes, cfg.num_envs, seed=cfg.seed,
-                          reset_options=dict(cfg.reset_options), progress=bar)
+            if cfg.batched:  # one world per test episode, all in one batched engine core
+                res = rollout_vector(agent, build_batched_env(train_cfg, cfg.episodes), seed=cfg.seed, progress=bar)
+            else:
+                res = rollout(agent, make_env, cfg.episodes, cfg.num_envs, seed=cfg.seed,
+                              reset_options=dict(cfg.reset_options), progress=bar)
             a = state["agent"]
             for i, (r, n, s) in enumerate(zip(res.returns, res.lengths, res.scores)):
                 log.write(checkpoint=path.name, train_episode=a["episodes"], train_step=a["steps"], test_episode=i,

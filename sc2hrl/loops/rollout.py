@@ -106,7 +106,20 @@ class _Pool:
                 self.episode[j] = -1
 
 
-def rollout_vector(actor: Actor, envs: gym.vector.VectorEnv, seed: int = 0) -> EvalResult:
+def split_infos(infos: dict, n: int) -> list[dict]:
+    """A vector env's info dict of arrays as one dict per env (masked keys only where set)."""
+    out: list[dict] = [{} for _ in range(n)]
+    for key, values in infos.items():
+        if key.startswith("_"):
+            continue
+        mask = infos.get("_" + key)
+        for i in range(n):
+            if mask is None or mask[i]:
+                out[i][key] = values[i]
+    return out
+
+
+def rollout_vector(actor: Actor, envs: gym.vector.VectorEnv, seed: int = 0, progress=None) -> EvalResult:
     """One test episode in each of the ``envs.num_envs`` worlds of a vector env (reset once with
     ``seed``; a world that finished keeps stepping, its steps uncounted), so every world counts
     exactly one episode and short episodes are not over-represented."""
@@ -119,12 +132,15 @@ def rollout_vector(actor: Actor, envs: gym.vector.VectorEnv, seed: int = 0) -> E
         actor.reset_streams(range(n))
         live = np.ones(n, bool)
         while live.any():
-            actions = actor.act_batch(obs, None, streams=range(n))
+            actions = actor.act_batch(obs, split_infos(infos, n) if actor.needs_infos else None, streams=range(n))
             obs, reward, terminated, truncated, infos = envs.step(actions)
             returns += np.where(live, reward, 0.0)
             scores += np.where(live, infos.get("score", reward), 0.0)
             lengths += live
-            live &= ~(np.asarray(terminated) | np.asarray(truncated))
+            ended = live & (np.asarray(terminated) | np.asarray(truncated))
+            live &= ~ended
+            if progress is not None and ended.any():
+                progress.update(int(ended.sum()))
     finally:
         envs.close()
         if was_learning:

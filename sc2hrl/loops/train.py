@@ -23,7 +23,7 @@ from tqdm.auto import tqdm
 
 from sc2hrl.agents.base import Agent
 from sc2hrl.loops.interrupt import StopRequest
-from sc2hrl.loops.rollout import rollout
+from sc2hrl.loops.rollout import rollout, split_infos
 from sc2hrl.runs import checkpoints as ckpt
 from sc2hrl.runs.results import EPISODE_FIELDS, TRAIN_EVAL_FIELDS, CsvLog, cut_rows, plot_training
 
@@ -40,19 +40,6 @@ def _env_rng_states(envs: gym.vector.VectorEnv) -> list | None:
 def _set_env_rng_states(envs: gym.vector.VectorEnv, states: list | None) -> None:
     for env, state in zip(getattr(envs, "envs", []), states or []):
         env.unwrapped.np_random.bit_generator.state = state
-
-
-def split_infos(infos: dict, n: int) -> list[dict]:
-    """A vector env's info dict of arrays as one dict per env (masked keys only where set)."""
-    out: list[dict] = [{} for _ in range(n)]
-    for key, values in infos.items():
-        if key.startswith("_"):
-            continue
-        mask = infos.get("_" + key)
-        for i in range(n):
-            if mask is None or mask[i]:
-                out[i][key] = values[i]
-    return out
 
 
 def add_scalars(tb: SummaryWriter, scalars: dict[str, float], step: int) -> None:

@@ -1,7 +1,7 @@
 """The one rollout loop: test episodes of an :class:`~sc2hrl.agents.base.Actor` on a pool of envs,
 one batched forward pass per step. Evaluation, GIF export and distillation's state collection
 all go through :func:`rollout`; :func:`rollout_vector` plays one episode in each world of a
-vector env (the batched engine core: distillation's test episodes)."""
+vector env (the batched engine core: distillation's tests, `evaluate.py batched=true`)."""
 
 from __future__ import annotations
 

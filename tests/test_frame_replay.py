@@ -37,7 +37,7 @@ def assert_same_live(fb: FrameReplayBuffer, plain: ReplayBuffer):
     assert 0 < n <= len(plain)
     got, want = fb.gather(torch.arange(n)), plain.gather(torch.arange(len(plain) - n, len(plain)))
     for name, g, w in zip(got._fields, got, want):
-        assert torch.equal(g, w), name
+        assert (g is None and w is None) if name == "next_mask" else torch.equal(g, w), name
 
 
 def feed(fb, plain, n_envs, steps, seed, n_step=1, check_every=1):
@@ -119,7 +119,7 @@ def test_state_dict_round_trip_then_both_go_on_alike():
         b.add_batch(o, act, r, no, term)
     assert (a.written, a.added, len(a)) == (b.written, b.added, len(b))
     for x, y in zip(a.sample(64), b.sample(64)):
-        assert torch.equal(x, y)
+        assert (x is None and y is None) or torch.equal(x, y)
     with pytest.raises(ValueError, match="frames"):
         FrameReplayBuffer(cap + 1, SHAPE, "uint8").load_state_dict(a.state_dict())
 

@@ -83,6 +83,22 @@ def test_objective_channels_show_one_objective():
     assert objectives.ObjectiveChannels("enemies", hp_levels=4).channels == 3
 
 
+def test_objective_map_gives_each_objective_its_own_channel():
+    part = objectives.ObjectiveMap(height=64, width=64).bind(GEOMETRY)
+    obs = part({"feature_screen": screen(beacon=(30, 30), shards=[(10, 10)])})
+    assert obs.shape == (4, 64, 64) and obs.dtype == np.uint8
+    own, beacon, shards, enemies = (obs[c] > 0 for c in range(4))
+    assert own.any() and beacon.any() and shards.any() and not enemies.any()
+    assert not (beacon & shards).any()  # both "neutral" in player_relative, apart here
+    only_shards = part({"feature_screen": screen(shards=[(10, 10)])})
+    assert not only_shards[1].any() and np.array_equal(only_shards[2], obs[2])
+    hp = objectives.ObjectiveMap(["enemies"], 20, 20, hp_levels=4)
+    assert hp.channels == 3 and hp.high == 4 and hp.space.shape == (3, 20, 20)
+    for bad in (["gas"], [], ["beacon", "beacon"]):
+        with pytest.raises(ValueError, match="objective"):
+            objectives.ObjectiveMap(bad)
+
+
 def test_skill_termination_and_scripted_commands():
     skill = ScriptedSkill("beacon", max_steps=5, geometry=GEOMETRY)
     assert skill.act(info(beacon=(30, 30))) == (MOVE, (30, 30))
@@ -386,6 +402,30 @@ def test_hdrln_offers_only_the_skills_whose_objective_is_on_screen():
     plain = HDRLNAgent(TapeController([0], []), options, TargetActions().bind(GEOMETRY))
     plain.act_batch(np.zeros((1, 2), np.float32), [info()])
     assert plain.controller.masks is None  # initiation_sets off: every option may start
+
+
+def test_hdrln_stores_the_next_states_initiation_sets_with_each_skill_transition():
+    """With initiation_sets, a finished option's transition carries the options that may start in
+    its s' (the target's max runs over those); without, none is stored."""
+    options = [FixedSkill("always", 1), ScriptedSkill("beacon", geometry=GEOMETRY)]
+    for sets in (True, False):
+        controller = TapeController([0, 0, 0], [])
+        agent = HDRLNAgent(controller, options, TargetActions().bind(GEOMETRY), initiation_sets=sets)
+        agent.train()
+        obs = np.zeros((1, 2), np.float32)
+        for screen_info in (info(), info(beacon=(30, 30)), info()):
+            action = agent.act_batch(obs, [screen_info])
+            agent.observe_batch(obs, action, [1.0], obs, [False], [False])
+        replay = controller.policy.replay
+        if sets:  # the first option ended where the beacon was on screen, the second where it was not
+            assert len(replay) == 2 and replay.next_mask[:2].tolist() == [[True, True], [True, False]]
+        else:
+            assert len(replay) == 2 and replay.next_mask is None
+    long = HDRLNAgent(TapeController([0], []), [FixedSkill("long", 3)], TargetActions().bind(GEOMETRY),
+                      initiation_sets=True).train()
+    for _ in range(2):  # the second call has no free stream: nothing to mask
+        long.act_batch(np.zeros((1, 2), np.float32), [info()])
+        long.observe_batch(np.zeros((1, 2)), [0], [0.0], np.zeros((1, 2)), [False], [False])
 
 
 def test_option_stats_say_where_the_controller_chose_a_skill():

@@ -82,6 +82,42 @@ def test_double_dqn_target_uses_online_argmax_and_target_values():
                           torch.tensor([0.9 * 3.0]))
 
 
+def test_masked_target_maximises_over_the_allowed_actions_only():
+    """next_mask (the options whose initiation set holds in s'): max and the Double-DQN argmax run
+    over the allowed actions; a row allowing none allows all."""
+    table = [[1.0, 3.0, 2.0]]
+    mask = torch.tensor([[True, False, True], [False, False, False], [True, True, True]])
+    next_obs, zero = torch.zeros((3, 1)), torch.zeros(3)
+    plain = make_policy(table)
+    assert torch.allclose(plain.td_target(zero, next_obs, zero, next_mask=mask), 0.9 * torch.tensor([2.0, 3.0, 3.0]))
+    double = make_policy(table, double=True)
+    with torch.no_grad():  # online ranks 0 > 1 > 2; the target keeps the old table
+        double.network.table.copy_(torch.tensor([[5.0, 4.0, 0.0]]))
+    masked = torch.tensor([[False, True, True]] * 3)
+    assert torch.allclose(double.td_target(zero, next_obs, zero, next_mask=masked), torch.full((3,), 0.9 * 3.0))
+    assert torch.allclose(double.td_target(zero, next_obs, torch.ones(3), next_mask=masked), zero)  # no nan
+
+
+def test_replay_keeps_next_masks_through_sampling_and_state():
+    buf = ReplayBuffer(8, (1,), seed=0)
+    buf.add(np.zeros(1), 0, 0.0, np.zeros(1), False)  # before any mask: allows all
+    assert buf.next_mask is None and buf.sample(4).next_mask is None
+    for i in range(1, 6):
+        buf.add(np.full(1, i), 0, 0.0, np.zeros(1), False, next_mask=[i % 2 == 0, True, False])
+    buf.add_batch(np.full((2, 1), 9), [0, 0], [0.0, 0.0], np.zeros((2, 1)), [False, False])
+    assert buf.nbytes() == 8 * (2 * 4 + 8 + 4 + 4 + 4) + 8 * 3
+    batch = buf.sample(64)
+    for obs, m in zip(batch.obs[:, 0].long().tolist(), batch.next_mask.tolist()):
+        assert m == ([True, True, True] if obs in (0, 9) else [obs % 2 == 0, True, False])
+    copy = ReplayBuffer(8, (1,), seed=5)
+    copy.load_state_dict(buf.state_dict())
+    assert torch.equal(copy.next_mask[:len(buf)], buf.next_mask[:len(buf)])
+    policy = make_policy([[0.0, 1.0]])
+    policy.replay = buf
+    policy.store(np.zeros(1), 0, 0.0, np.zeros(1), False, next_mask=[True, False, True])
+    assert buf.next_mask[(buf.pos - 1) % 8].tolist() == [True, False, True]
+
+
 def test_optimise_reduces_td_error_and_target_copy():
     torch.manual_seed(0)
     net = MLP([4], 3, hidden=[16])

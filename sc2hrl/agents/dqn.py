@@ -184,11 +184,12 @@ class DQNAgent:
         """The n of the n-step returns (1: one-step transitions)."""
         return 1 if self.nstep is None else self.nstep.n
 
-    def store(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1, stream: int = 0) -> None:
-        """Store one k-step transition as it is (a controller's skill transition, say); the
-        steps it spans are counted by :meth:`advance`."""
+    def store(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1, stream: int = 0,
+              next_mask=None) -> None:
+        """Store one k-step transition as it is (a controller's skill transition, say; ``next_mask``:
+        the actions allowed in ``next_obs``); the steps it spans are counted by :meth:`advance`."""
         if self.learning:
-            self.policy.store(obs, action, reward, next_obs, terminated, k, stream=stream)
+            self.policy.store(obs, action, reward, next_obs, terminated, k, stream=stream, next_mask=next_mask)
 
     def advance(self, n: int) -> None:
         """Count ``n`` env steps; run the gradient steps and step-unit target copies they cross."""

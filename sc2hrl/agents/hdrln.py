@@ -185,14 +185,16 @@ class HDRLNAgent:
         obs = np.asarray(obs)
         streams = list(range(len(obs))) if streams is None else [int(s) for s in streams]
         table = self._streams[self.learning]
-        for row, s in enumerate(streams):
-            run = table.get(s)
-            if run is not None and self.options[run.option].terminated(infos[row], run.acted):
-                self._finish(s, obs[row], terminated=False)
-        free = [row for row, s in enumerate(streams) if s not in table]
+        ending = {row for row, s in enumerate(streams)
+                  if (run := table.get(s)) is not None and self.options[run.option].terminated(infos[row], run.acted)}
+        free = [row for row, s in enumerate(streams) if s not in table or row in ending]
+        avail = self._available([infos[r] for r in free]) if free and (self.learning or self.initiation_sets) else None
+        masks = self._initiation(avail)
+        for i, row in enumerate(free):
+            if row in ending:  # the next state's initiation sets bound the target's max (None: all options)
+                self._finish(streams[row], obs[row], terminated=False, next_mask=None if masks is None else masks[i])
         if free:
-            avail = self._available([infos[r] for r in free]) if self.learning or self.initiation_sets else None
-            chosen = self.controller.act_batch(obs[free], masks=self._initiation(avail))
+            chosen = self.controller.act_batch(obs[free], masks=masks)
             for i, (row, option) in enumerate(zip(free, chosen)):
                 table[streams[row]] = _Running(int(option), obs[row].copy())
                 if self.learning:
@@ -220,7 +222,7 @@ class HDRLNAgent:
     def _initiation(self, avail: np.ndarray | None) -> np.ndarray | None:
         """With ``initiation_sets``: the options that may start in each env (``avail``); a row
         with none allows all."""
-        if not self.initiation_sets:
+        if not self.initiation_sets or avail is None:
             return None
         masks = avail.copy()
         masks[~masks.any(axis=1)] = True
@@ -254,11 +256,15 @@ class HDRLNAgent:
                 self._finish(s, next_obs[s], terminated=bool(terminated[s]))
         self.controller.advance(len(actions))
 
-    def _finish(self, stream: int, obs_now, terminated: bool) -> None:
+    def _finish(self, stream: int, obs_now, terminated: bool, next_mask=None) -> None:
         """End the option running in ``stream`` at observation ``obs_now``; store its transition
-        ``(s, o, R, s', k, terminated)`` when learning (a truncation bootstraps: not terminated)."""
+        ``(s, o, R, s', k, terminated)`` when learning (a truncation bootstraps: not terminated;
+        ``next_mask``: the options that may start at ``obs_now``, with ``initiation_sets``; an
+        option ended by the episode's end stores none: its target either does not bootstrap or,
+        after a time limit, maximises over every option, since no info of ``s'`` is seen)."""
         run = self._streams[self.learning].pop(stream)
         if self.learning and run.k > 0:
-            self.controller.store(run.start_obs, run.option, run.ret, obs_now, terminated, run.k, stream=stream)
+            self.controller.store(run.start_obs, run.option, run.ret, obs_now, terminated, run.k, stream=stream,
+                                  next_mask=next_mask)
             self._length_sum[run.option] += run.k
             self._finished[run.option] += 1

@@ -8,7 +8,10 @@ game):
 - where to go for it (:func:`goal`: the scripted skills' target),
 - and it gives :class:`ObjectiveChannels`, an observation that shows the army and one
   objective only. A skill trained on MoveToBeacon with ``objective: beacon`` then sees exactly
-  the same kind of input on the complex domain, where shards and roaches are also on screen.
+  the same kind of input on the complex domain, where shards and roaches are also on screen;
+  and :class:`ObjectiveMap`, the army and every objective in a channel of its own (a controller
+  choosing between the skills must tell the beacon from the shards, which ``player_relative``
+  shows alike as "neutral").
 
 Unit types are SC2's ids (FACTS section 2): Beacon_Terran 317, the shards' NaturalMinerals 1680.
 """
@@ -89,4 +92,37 @@ class ObjectiveChannels(ob.Observation):
         if self.hp_levels:
             hp = np.rint(np.clip(screen[..., ob.HP_RATIO, :, :], 0, 255) * self.hp_levels / 255.0)
             out.append(np.where(target, hp, 0))
+        return np.stack(out, axis=-3).astype(np.uint8)
+
+
+class ObjectiveMap(ob.Observation):
+    """The own units, then one 0/1 channel per objective of ``objectives`` (in that order), then
+    optionally the HP ratio of every unit quantised to ``0..hp_levels``.
+
+    For the complex domain's controller: ``player_relative`` (and :class:`~sc2hrl.envs.
+    observations.UnitChannels`) shows the beacon and the mineral shards alike as "neutral", so
+    from it a controller cannot tell which skill's objective is on screen; here each has its own
+    channel, read exactly as the skills' termination test reads it (:func:`mask`).
+    """
+
+    def __init__(self, objectives=OBJECTIVES, height: int = 32, width: int = 32, hp_levels: int = 0):
+        super().__init__(height, width)
+        self.objectives = tuple(check(o) for o in objectives)
+        if not self.objectives:
+            raise ValueError(f"observation.objectives: name at least one of {list(OBJECTIVES)}")
+        if len(set(self.objectives)) != len(self.objectives):
+            raise ValueError(f"observation.objectives names one twice: {list(self.objectives)}")
+        if hp_levels < 0:
+            raise ValueError(f"observation.hp_levels must be >= 0, got {hp_levels}")
+        self.hp_levels = int(hp_levels)
+        self.channels = 1 + len(self.objectives) + (1 if self.hp_levels else 0)
+
+    @property
+    def high(self) -> int:
+        return max(1, self.hp_levels)
+
+    def layers(self, screen):
+        out = [screen[..., ob.PLAYER_RELATIVE, :, :] == ob.SELF, *(mask(screen, o) for o in self.objectives)]
+        if self.hp_levels:
+            out.append(np.rint(np.clip(screen[..., ob.HP_RATIO, :, :], 0, 255) * self.hp_levels / 255.0))
         return np.stack(out, axis=-3).astype(np.uint8)

@@ -66,34 +66,47 @@ class DQNPolicy(nn.Module):
         return self.network(obs)
 
     def store(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1,
-              stream: int = 0) -> None:
-        """Store one (possibly k-step) transition of env ``stream`` in the replay."""
-        self.replay.add(obs, action, reward, next_obs, terminated, k, stream=stream)
+              stream: int = 0, next_mask=None) -> None:
+        """Store one (possibly k-step) transition of env ``stream`` in the replay (``next_mask``:
+        the actions allowed in ``next_obs``, for a target that maximises over those only)."""
+        if next_mask is None:
+            self.replay.add(obs, action, reward, next_obs, terminated, k, stream=stream)
+        elif not hasattr(self.replay, "next_mask"):
+            raise ValueError(f"{type(self.replay).__name__} keeps no action masks: use replay=uniform "
+                             "with agent.initiation_sets=true")
+        else:
+            self.replay.add(obs, action, reward, next_obs, terminated, k, stream=stream, next_mask=next_mask)
 
     def sample(self, batch_size: int) -> Batch:
         """A uniform mini-batch from the replay."""
         return self.replay.sample(batch_size)
 
     @torch.no_grad()
-    def best_values(self, next_obs: torch.Tensor, q_target: torch.Tensor | None = None) -> torch.Tensor:
+    def best_values(self, next_obs: torch.Tensor, q_target: torch.Tensor | None = None,
+                    next_mask: torch.Tensor | None = None) -> torch.Tensor:
         """``max_a' Q_target(s', a')``, or with Double DQN ``Q_target(s', argmax_a' Q(s', a'))``
-        (``q_target``: ``Q_target(s')`` when already computed)."""
+        (``q_target``: ``Q_target(s')`` when already computed; ``next_mask``: bool (batch,
+        n_actions), the max and argmax run over the allowed actions only, a row allowing none
+        allows all)."""
         q_target = self.target(next_obs) if q_target is None else q_target
+        blocked = None if next_mask is None else ~(next_mask | ~next_mask.any(dim=1, keepdim=True))
         if self.double_dqn:
-            best = self.network(next_obs).argmax(dim=1, keepdim=True)
+            online = self.network(next_obs)
+            best = (online if blocked is None else online.masked_fill(blocked, float("-inf"))).argmax(1, keepdim=True)
             return q_target.gather(1, best).squeeze(1)
-        return q_target.max(dim=1).values
+        return (q_target if blocked is None else q_target.masked_fill(blocked, float("-inf"))).max(dim=1).values
 
     @torch.no_grad()
     def td_target(self, reward: torch.Tensor, next_obs: torch.Tensor, terminated: torch.Tensor,
-                  k: torch.Tensor | None = None, q_target: torch.Tensor | None = None) -> torch.Tensor:
+                  k: torch.Tensor | None = None, q_target: torch.Tensor | None = None,
+                  next_mask: torch.Tensor | None = None) -> torch.Tensor:
         """``y = R + gamma**k * (1 - terminated) * best_values(s')`` (k = 1 for one-step)."""
         discount = self.gamma if k is None else torch.pow(self.gamma, k)
-        return reward + discount * (1.0 - terminated) * self.best_values(next_obs, q_target)
+        return reward + discount * (1.0 - terminated) * self.best_values(next_obs, q_target, next_mask)
 
     def optimise(self, batch: Batch) -> tuple[torch.Tensor, torch.Tensor]:
         """One gradient step on a batch; returns detached (loss, mean Q) without a host sync."""
-        y = self.td_target(batch.reward, batch.next_obs, batch.terminated, batch.k)
+        y = self.td_target(batch.reward, batch.next_obs, batch.terminated, batch.k, next_mask=batch.next_mask)
         loss, q = self._step(batch.obs, batch.action, y)
         return loss, q.mean()
 
@@ -131,13 +144,14 @@ class DQNPolicy(nn.Module):
             big = sample_many(batch_size, m) if sample_many else self.sample(batch_size)
             with torch.no_grad():
                 q_next = self.target(big.next_obs)
+            masks = big.next_mask
             if not self.double_dqn:
-                y_all = self.td_target(big.reward, big.next_obs, big.terminated, big.k, q_next)
+                y_all = self.td_target(big.reward, big.next_obs, big.terminated, big.k, q_next, masks)
             for j in range(m):
                 rows = slice(j * batch_size, (j + 1) * batch_size)
                 if self.double_dqn:
                     y = self.td_target(big.reward[rows], big.next_obs[rows], big.terminated[rows], big.k[rows],
-                                       q_next[rows])
+                                       q_next[rows], None if masks is None else masks[rows])
                 else:
                     y = y_all[rows]
                 loss, q = self._step(big.obs[rows], big.action[rows], y)

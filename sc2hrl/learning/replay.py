@@ -3,7 +3,9 @@
 Observations are stored in a configurable dtype (``uint8`` for screens: 4x smaller than
 float32); they are cast to float32 on sampling. Transitions carry ``k``, the number of env
 steps they span (1 for primitive actions, the skill length for skill transitions), so the
-same buffer serves one-step DQN and the SMDP ``gamma**k`` target.
+same buffer serves one-step DQN and the SMDP ``gamma**k`` target. A transition may also carry the
+mask of the actions allowed in its next state (``next_mask``: the options whose initiation set
+holds there), so that the target maximises only over what could really be chosen.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ class Batch(NamedTuple):
     next_obs: torch.Tensor
     terminated: torch.Tensor
     k: torch.Tensor
+    next_mask: torch.Tensor | None = None  # bool (batch, n_actions): allowed in s' (None: all)
 
 
 def storage_dtype(name: str) -> torch.dtype:
@@ -95,6 +98,7 @@ class ReplayBuffer:
         self.reward = torch.zeros(self.capacity, dtype=torch.float32, device=self.device)
         self.terminated = torch.zeros(self.capacity, dtype=torch.float32, device=self.device)
         self.k = torch.ones(self.capacity, dtype=torch.float32, device=self.device)
+        self.next_mask: torch.Tensor | None = None  # allocated by the first add with a mask
         self.pos = 0
         self.size = 0
         self.generator = torch.Generator(device=self.device)
@@ -107,13 +111,23 @@ class ReplayBuffer:
 
     def nbytes(self) -> int:
         """Bytes held by the preallocated storage."""
-        return sum(t.element_size() * t.nelement() for t in
-                   (self.obs, self.next_obs, self.action, self.reward, self.terminated, self.k))
+        tensors = (self.obs, self.next_obs, self.action, self.reward, self.terminated, self.k)
+        return sum(t.element_size() * t.nelement() for t in tensors + ((self.next_mask,) if self.next_mask is not None
+                                                                       else ()))
 
     def add(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1,
-            stream: int = 0) -> None:
-        """Store one transition, overwriting the oldest once full (``stream`` is not needed here)."""
+            stream: int = 0, next_mask=None) -> None:
+        """Store one transition, overwriting the oldest once full (``stream`` is not needed here;
+        ``next_mask``: bool (n_actions,), the actions allowed in ``next_obs``; once one transition
+        has a mask, those stored without one allow every action)."""
         i = self.pos
+        if next_mask is not None:
+            next_mask = torch.as_tensor(np.asarray(next_mask, bool), device=self.device)
+            if self.next_mask is None:
+                self.next_mask = torch.ones((self.capacity, len(next_mask)), dtype=torch.bool, device=self.device)
+            self.next_mask[i] = next_mask
+        elif self.next_mask is not None:
+            self.next_mask[i] = True
         if self._host is not None:
             for view, value in zip(self._host, (obs, next_obs, action, reward, terminated, k)):
                 view[i] = value
@@ -143,6 +157,8 @@ class ReplayBuffer:
             for field, value in zip(FIELDS, values):
                 t = getattr(self, field)
                 t[idx] = torch.as_tensor(np.asarray(value), device=self.device).to(t.dtype)
+        if self.next_mask is not None:  # transitions of a plain batch allow every action
+            self.next_mask[torch.as_tensor(np.arange(start, start + n) % self.capacity, device=self.device)] = True
         self.pos = (start + n) % self.capacity
         self.size = min(self.size + n, self.capacity)
 
@@ -150,7 +166,7 @@ class ReplayBuffer:
         """The transitions at positions ``idx`` (0 = the oldest stored one), observations as float32."""
         i = (torch.as_tensor(idx, device=self.device) + self.pos - self.size) % self.capacity
         return Batch(self.obs[i].float(), self.action[i], self.reward[i], self.next_obs[i].float(),
-                     self.terminated[i], self.k[i])
+                     self.terminated[i], self.k[i], None if self.next_mask is None else self.next_mask[i])
 
     def sample(self, batch_size: int) -> Batch:
         """A uniform mini-batch (with replacement), observations as float32."""
@@ -158,7 +174,8 @@ class ReplayBuffer:
             raise RuntimeError("cannot sample from an empty replay buffer")
         idx = torch.randint(0, self.size, (batch_size,), generator=self.generator, device=self.device)
         return Batch(self.obs[idx].float(), self.action[idx], self.reward[idx],
-                     self.next_obs[idx].float(), self.terminated[idx], self.k[idx])
+                     self.next_obs[idx].float(), self.terminated[idx], self.k[idx],
+                     None if self.next_mask is None else self.next_mask[idx])
 
     def sample_many(self, batch_size: int, n: int) -> Batch:
         """``n`` mini-batches stacked along dim 0 (rows ``j * batch_size ...`` are batch ``j``): the
@@ -168,10 +185,13 @@ class ReplayBuffer:
     def state_dict(self) -> dict:
         """The filled part of the buffer and its cursor (for resumable checkpoints)."""
         n = self.size
-        return {"obs": self.obs[:n].clone(), "next_obs": self.next_obs[:n].clone(),
-                "action": self.action[:n].clone(), "reward": self.reward[:n].clone(),
-                "terminated": self.terminated[:n].clone(), "k": self.k[:n].clone(),
-                "pos": self.pos, "size": n, "generator": self.generator.get_state()}
+        state = {"obs": self.obs[:n].clone(), "next_obs": self.next_obs[:n].clone(),
+                 "action": self.action[:n].clone(), "reward": self.reward[:n].clone(),
+                 "terminated": self.terminated[:n].clone(), "k": self.k[:n].clone(),
+                 "pos": self.pos, "size": n, "generator": self.generator.get_state()}
+        if self.next_mask is not None:
+            state["next_mask"] = self.next_mask[:n].clone()
+        return state
 
     def load_state_dict(self, state: dict) -> None:
         n = int(state["size"])
@@ -179,5 +199,11 @@ class ReplayBuffer:
             raise ValueError(f"checkpointed replay holds {n} transitions, capacity is {self.capacity}")
         for name in ("obs", "next_obs", "action", "reward", "terminated", "k"):
             getattr(self, name)[:n] = state[name].to(self.device)
+        if "next_mask" in state:
+            mask = state["next_mask"].to(self.device)
+            self.next_mask = torch.ones((self.capacity, mask.shape[1]), dtype=torch.bool, device=self.device)
+            self.next_mask[:n] = mask
+        else:
+            self.next_mask = None
         self.pos, self.size = int(state["pos"]), n
         self.generator.set_state(state["generator"])

@@ -5,7 +5,7 @@ import numpy as np
 from sc2hrl.engine.render_features import unit_layers, unit_layers_batch
 from sc2hrl.envs.action_spaces import CompassActions, GridActions
 from sc2hrl.envs.batched import SCREEN_NAMES, BatchedMinigameEnv
-from sc2hrl.envs.objectives import ObjectiveChannels
+from sc2hrl.envs.objectives import ObjectiveChannels, ObjectiveMap
 from sc2hrl.envs.observations import Egocentric, ScreenGeometry, UnitChannels, UnitLayer, resize_max
 from sc2hrl.envs.rewards import Sparse
 from sc2hrl.runs import checkpoints as ckpt
@@ -90,7 +90,8 @@ def test_batched_rendering_equals_world_by_world_rendering():
 def test_observation_batch_equals_one_screen_at_a_time():
     screens = _stepped_world()._screens
     parts = [UnitLayer(20, 20), UnitChannels(32, 32), Egocentric(), ObjectiveChannels("beacon"),
-             ObjectiveChannels("enemies", hp_levels=4), ObjectiveChannels("shards", 64, 64)]
+             ObjectiveChannels("enemies", hp_levels=4), ObjectiveChannels("shards", 64, 64),
+             ObjectiveMap(hp_levels=4)]
     for part in parts:
         part.bind(ScreenGeometry(64))
         want = np.stack([part({"feature_screen": s}) for s in screens])

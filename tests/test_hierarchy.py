@@ -421,7 +421,7 @@ def test_hdrln_stores_the_next_states_initiation_sets_with_each_skill_transition
             assert len(replay) == 2 and replay.next_mask[:2].tolist() == [[True, True], [True, False]]
         else:
             assert len(replay) == 2 and replay.next_mask is None
-    long = HDRLNAgent(TapeController([0], []), [FixedSkill("long", 3)], TargetActions().bind(GEOMETRY),
+    long = HDRLNAgent(TapeController([0], [], n_actions=1), [FixedSkill("long", 3)], TargetActions().bind(GEOMETRY),
                       initiation_sets=True).train()
     for _ in range(2):  # the second call has no free stream: nothing to mask
         long.act_batch(np.zeros((1, 2), np.float32), [info()])

@@ -4,6 +4,7 @@
                                    [--skill-episodes 100] [--only flat,array,distilled,scripted]
                                    [--skills skill_beacon,skill_shards,skill_roaches]
                                    [--retrain-skills] [--train-extra "..."] [--distill-extra "..."]
+    python benchmarks/hierarchy.py --ablation objective_map --seeds 0 [--only flat,array]
 
 For every seed ``s`` (each seed's own skills and student, so the hierarchy's gain is measured
 against skills as good as that seed makes them):
@@ -25,6 +26,12 @@ score per training episode against env steps, mean over seeds) and ``hierarchy.j
 re-run are kept from their last run (the JSON), so seeds can run in separate commands.
 ``--train-extra`` / ``--distill-extra`` add overrides to every ``train.py`` / ``distill.py`` call
 (a smoke run: ``"train.episodes=2"``, ``"distill.steps=20 distill.states_per_teacher=100"``).
+
+``--ablation NAME`` (one of ``ABLATIONS``) reruns only the complex-domain runs of ``--only`` with
+that ablation's overrides, on each seed's existing skills and student, into
+``runs/hierarchy/s<s>/hdrln_<kind>_<NAME>``; it writes ``hierarchy_ablations.md`` (each run beside
+the same seed's and kind's run of ``hierarchy.md``, with its option statistics) and
+``hierarchy_ablations.json``.
 """
 
 from __future__ import annotations
@@ -45,6 +52,16 @@ DEFAULT_SKILLS = SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")
 KINDS = {"flat": "flat DQN (4 compass attack-moves)", "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
          "scripted": "HDRLN, scripted skills (reference)"}
+ABLATIONS = {  # name -> (what changes, the train.py overrides)
+    "initiation_sets": ("a skill may start only where its objective is on screen; the target's max runs over "
+                        "the options that may start in s'", ["agent.initiation_sets=true"]),
+    "objective_map": ("the controller sees the own units and each objective in its own channel (ObjectiveMap: "
+                      "beacon, shards, enemies, HP) instead of UnitChannels' player_relative one-hot, where the beacon "
+                      "and the shards are both 'neutral'",
+                      ["env.observation._target_=sc2hrl.envs.objectives.ObjectiveMap"]),
+    "objective_map_sets": ("both of the above",
+                           ["env.observation._target_=sc2hrl.envs.objectives.ObjectiveMap", "agent.initiation_sets=true"]),
+}
 WINDOW = 50  # episodes per point of the learning curves (32 worlds finish ~1,000-1,500 episodes per run)
 
 
@@ -110,12 +127,14 @@ def growth(retrain: bool) -> str:
     return "\n".join(parts)
 
 
-def hierarchy(kinds: list[str], seed: int, max_steps: int, episodes: int, extra: list[str]) -> dict:
-    """Each kind's complex-domain run of seed ``seed``, with that seed's skills and student."""
+def hierarchy(kinds: list[str], seed: int, max_steps: int, episodes: int, extra: list[str],
+              suffix: str = "") -> dict:
+    """Each kind's complex-domain run of seed ``seed``, with that seed's skills and student (run
+    directories ``hdrln_<kind><suffix>``)."""
     out: dict[str, dict] = {}
     skill_runs = ",".join(str(RUNS / f"s{seed}" / s) for s in SKILLS)
     for kind in kinds:  # kinds alternate within each seed, so machine load drifts hit all alike
-        run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}"
+        run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}{suffix}"
         shutil.rmtree(run_dir, ignore_errors=True)
         own = {"array": [f"agent.skills.runs=[{skill_runs}]"],
                "distilled": [f"agent.skills.student={RUNS / f's{seed}' / 'student'}"]}.get(kind, [])
@@ -140,6 +159,36 @@ def option_stats(run_dir: Path, last: float = 0.2) -> dict[str, float]:
             values = [e.value for e in events.Scalars(tag)]
             out[tag[len("options/"):]] = float(np.mean(values[int(len(values) * (1 - last)):]))
     return out
+
+
+def ablation_table(ablations: dict, saved: dict) -> str:
+    """The Markdown of ``hierarchy_ablations.md``: each ablation run beside the same seed's and
+    kind's run of ``hierarchy.md``, with its training curve's ends and option statistics."""
+    lines = ["# HDRLN ablations on the complex domain (embedded engine, 2-core CPU)\n",
+             "`python benchmarks/hierarchy.py --ablation <name> --seeds <s> --only <kinds>`: the complex-domain runs "
+             "of `hierarchy.md` again (same skills, student, budget and test), with the ablation's overrides. "
+             "Option statistics: the last fifth of training; per skill (beacon, shards, roaches): its share of the "
+             "decisions, the share of its choices made with its objective on screen, and the share of all "
+             "decisions that had it on screen.\n"]
+    for name, (what, overrides) in ABLATIONS.items():
+        if name in ablations:
+            lines.append(f"- `{name}` ({' '.join(overrides)}): {what}.")
+    lines += ["", "| ablation | seed | agent | greedy test | hierarchy.md's run | training, first -> last tenth | "
+              "skill choices | with the objective on screen | decisions with it on screen |", "|" + "---|" * 9]
+    for name, by_seed in ablations.items():
+        for seed, runs in sorted(by_seed.items(), key=lambda kv: int(kv[0])):
+            for kind, r in runs.items():
+                base = saved.get(seed, {}).get("runs", {}).get(kind)
+                scores = np.asarray(r["scores"])
+                tenth = max(1, len(scores) // 10)
+                stats = r.get("options", {})
+                skills = [k[len("choice_"):] for k in stats if k.startswith("choice_") and not k.startswith("choice_move")]
+                cells = [", ".join(f"{stats.get(key + n, float('nan')):.2f}" for n in skills)
+                         for key in ("choice_", "chosen_present_", "present_")]
+                lines.append(f"| {name} | {seed} | {kind} | {r['mean']:.2f} +- {r['std']:.1f} | "
+                             + (f"{base['mean']:.2f}" if base else "") + f" | {scores[:tenth].mean():.2f} -> "
+                             f"{scores[-tenth:].mean():.2f} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def option_table(seeds: list[str]) -> str:
@@ -274,6 +323,8 @@ def main() -> None:
     parser.add_argument("--distill-extra", default="", help="overrides added to every distill.py call")
     parser.add_argument("--report", action="store_true",
                         help="only rewrite hierarchy.md and hierarchy.png from hierarchy.json and the run directories")
+    parser.add_argument("--ablation", choices=sorted(ABLATIONS),
+                        help="only the complex-domain runs of --only, with this ablation's overrides")
     parser.add_argument("--growth", action="store_true",
                         help="only the growth experiment (needs seed 0's skills): writes distill_growth.md")
     args = parser.parse_args()
@@ -289,6 +340,9 @@ def main() -> None:
     store = OUT / "hierarchy.json"
     saved = json.loads(store.read_text()) if store.exists() else {}
     saved = {k: v for k, v in saved.items() if k.isdigit()}  # the layout before per-seed skills is dropped
+    if args.ablation:
+        ablate(args.ablation, seeds, kinds, args, extra, saved)
+        return
     for seed in [] if args.report else seeds:
         t0 = time.perf_counter()
         result = {"skills": skills(seed, args.skill_episodes, args.retrain_skills, extra)}
@@ -311,6 +365,24 @@ def main() -> None:
     plot(by_kind, OUT / "hierarchy.png", args.max_steps)
     text = tables(saved, args.episodes, args.skill_episodes)
     (OUT / "hierarchy.md").write_text(text)
+    print(text)
+
+
+def ablate(name: str, seeds: list[int], kinds: list[str], args, extra: list[str], saved: dict) -> None:
+    """The complex-domain runs of ``kinds`` with ablation ``name``'s overrides, on each seed's
+    skills and student; accumulates ``hierarchy_ablations.json`` and rewrites its Markdown."""
+    store = OUT / "hierarchy_ablations.json"
+    ablations = json.loads(store.read_text()) if store.exists() else {}
+    for seed in seeds:
+        if "array" in kinds and not (RUNS / f"s{seed}" / SKILLS[0] / "checkpoints").exists():
+            raise SystemExit(f"--ablation needs seed {seed}'s skills: run benchmarks/hierarchy.py --seeds {seed} first")
+        runs = hierarchy(kinds, seed, args.max_steps, args.episodes, extra + ABLATIONS[name][1], suffix=f"_{name}")
+        for kind, r in runs.items():
+            r["options"] = option_stats(RUNS / f"s{seed}" / f"hdrln_{kind}_{name}")
+        ablations.setdefault(name, {}).setdefault(str(seed), {}).update(runs)
+        store.write_text(json.dumps(ablations, indent=1))
+    text = ablation_table(ablations, saved)
+    (OUT / "hierarchy_ablations.md").write_text(text)
     print(text)
 
 

@@ -174,7 +174,8 @@ def ablation_table(ablations: dict, saved: dict) -> str:
         if name in ablations:
             lines.append(f"- `{name}` ({' '.join(overrides)}): {what}.")
     lines += ["", "| ablation | seed | agent | greedy test | hierarchy.md's run | training, first -> last tenth | "
-              "skill choices | with the objective on screen | decisions with it on screen |", "|" + "---|" * 9]
+              "skill choices | with the objective on screen | decisions with it on screen | choice rate with / "
+              "without it on screen |", "|" + "---|" * 10]
     for name, by_seed in ablations.items():
         for seed, runs in sorted(by_seed.items(), key=lambda kv: int(kv[0])):
             for kind, r in runs.items():
@@ -185,10 +186,22 @@ def ablation_table(ablations: dict, saved: dict) -> str:
                 skills = [k[len("choice_"):] for k in stats if k.startswith("choice_") and not k.startswith("choice_move")]
                 cells = [", ".join(f"{stats.get(key + n, float('nan')):.2f}" for n in skills)
                          for key in ("choice_", "chosen_present_", "present_")]
+                cells.append(", ".join(f"{lift(stats, n):.2f}" for n in skills))
                 lines.append(f"| {name} | {seed} | {kind} | {r['mean']:.2f} +- {r['std']:.1f} | "
                              + (f"{base['mean']:.2f}" if base else "") + f" | {scores[:tenth].mean():.2f} -> "
                              f"{scores[-tenth:].mean():.2f} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def lift(stats: dict, name: str) -> float:
+    """P(the controller chooses skill ``name`` | its objective on screen) / P(... | not on screen),
+    from its share of choices c, the share of those made with the objective on screen q and the
+    share of decisions that had it there p: ``(c q / p) / (c (1 - q) / (1 - p))``. Above 1: the
+    skill is chosen more where it applies; nan where undefined."""
+    q, p = stats.get(f"chosen_present_{name}"), stats.get(f"present_{name}")
+    if q is None or p is None or not 0 < p < 1 or q >= 1:
+        return float("inf") if q is not None and q >= 1 and p is not None and p < 1 else float("nan")
+    return (q / p) / ((1 - q) / (1 - p))
 
 
 def option_table(seeds: list[str]) -> str:
@@ -196,7 +209,8 @@ def option_table(seeds: list[str]) -> str:
     fifth of training, and for each skill the share of its choices made with its objective on
     screen against the share of decisions that had it there."""
     lines = ["| seed | agent | option | choices | its choices with the objective on screen | "
-             "decisions with it on screen | mean length (steps) |", "|---|---|---|---|---|---|---|"]
+             "decisions with it on screen | choice rate with / without it on screen | mean length (steps) |",
+             "|---|---|---|---|---|---|---|---|"]
     for seed in seeds:
         for kind in ("array", "distilled", "scripted"):
             run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}"
@@ -206,7 +220,9 @@ def option_table(seeds: list[str]) -> str:
             for name in sorted({k.split("_", 1)[1] for k in stats if k.startswith("choice_")},
                                key=lambda n: (not n.startswith("move_"), n)):
                 cells = [f"{stats[key + name]:.2f}" if key + name in stats else ""
-                         for key in ("choice_", "chosen_present_", "present_", "length_")]
+                         for key in ("choice_", "chosen_present_", "present_")]
+                cells += [f"{lift(stats, name):.2f}" if "present_" + name in stats else "",
+                          f"{stats['length_' + name]:.2f}" if "length_" + name in stats else ""]
                 lines.append(f"| {seed} | {kind} | {name} | " + " | ".join(cells) + " |")
     return "\n".join(lines) if len(lines) > 2 else ""
 
@@ -355,6 +371,8 @@ def main() -> None:
                              + (f" --skills {args.skills}" if SKILLS != DEFAULT_SKILLS else "")
                              + (f' --train-extra "{args.train_extra}"' if extra else "")
                              + (f' --distill-extra "{args.distill_extra}"' if args.distill_extra else ""))
+        old = saved.get(str(seed), {}).get("runs", {})
+        result["runs"] = {**{k: v for k, v in old.items() if k not in result["runs"]}, **result["runs"]}
         saved[str(seed)] = result
         OUT.mkdir(parents=True, exist_ok=True)
         store.write_text(json.dumps(saved, indent=1))

@@ -48,7 +48,8 @@ TASKS = {
 # ablation task -> (the task it varies, its overrides); it takes that task's experiment and levels
 ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "dr_dqn_fast_combat": ("dr_dqn_fast", ["reward=combat"]),
-             "dr_dqn_fast_combat_hp": ("dr_dqn_fast", ["reward=combat", "+env.observation.hp_levels=4"])}
+             "dr_dqn_fast_combat_hp": ("dr_dqn_fast", ["reward=combat", "+env.observation.hp_levels=4"]),
+             "dr_dqn_fast_combat_noop": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true"])}
 TASKS.update({task: TASKS[base] for task, (base, _) in ABLATIONS.items()})
 # map -> (published FullyConv level, our scripted expert's level: FACTS section 4 and the README)
 LEVELS = {"mtb": ("MoveToBeacon", 26, 24.9), "cms": ("CollectMineralShards", 103, 98), "dr": ("DefeatRoaches", 100, 46)}

@@ -5,3 +5,4 @@ _partial_: true
 rows: 64
 cols: 84
 function: Move_screen   # Attack_screen on DefeatRoaches
+noop: false             # true: one more action, no command (the army keeps its order)

@@ -4,3 +4,4 @@ _partial_: true
 rows: 20
 cols: 20
 function: Move_screen   # Attack_screen on DefeatRoaches
+noop: false             # true: one more action, no command (the army keeps its order)

@@ -30,6 +30,7 @@ optim:
   lr: 1.0e-4
 network:
   grid: ["${action_space.rows}", "${action_space.cols}"]   # one Q value per action cell
+  extra_actions: "${oc.select:action_space.noop,0}"       # the grid's no-op, if any: one more Q value
 env:
   observation:
     height: 64

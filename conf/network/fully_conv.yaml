@@ -7,3 +7,4 @@ channels: [16, 32]
 kernels: [5, 3]
 input_scale: 1.0
 dueling: false    # the dueling head: Q = V(s) + A(s, cell) - mean A (Wang et al. 2016)
+extra_actions: 0  # Q values of actions that are no grid cell (agent=grid sets it to action_space.noop)

@@ -9,7 +9,9 @@ issues ``select_army`` first whenever the function is not available, so every in
   army's centre, clamped to the playable area (the report's compass agent); ``directions=8``
   adds the diagonals (up-right, down-right, down-left, up-left), of the same length.
 - :class:`GridActions`: ``rows x cols`` cells over the playable area, the target is the cell's
-  centre (the report's grid agent: 84 x 64 and 20 x 20). Index ``r * cols + c``, row 0 on top.
+  centre (the report's grid agent: 84 x 64 and 20 x 20). Index ``r * cols + c``, row 0 on top;
+  with ``noop=true`` one more action, index ``rows * cols``, issues nothing, so the army keeps its
+  current order (on DefeatRoaches: keeps firing at the roach it was sent at).
 - :class:`ScreenActions`: every playable pixel (a grid of the playable pixel rectangle).
 
 The ``compass``, ``grid`` and ``screen`` functions below are the ``action_space`` config
@@ -106,15 +108,17 @@ class CompassActions(ActionSpace):
 
 
 class GridActions(ActionSpace):
-    """``rows x cols`` Move_screen (or Attack_screen) targets, the centres of grid cells."""
+    """``rows x cols`` Move_screen (or Attack_screen) targets, the centres of grid cells; with
+    ``noop`` a last action that issues no command (pysc2's ``no_op``: the current order goes on)."""
 
     needs_army = False  # a cell is a fixed pixel wherever the army stands
 
-    def __init__(self, rows: int = 20, cols: int = 20, function: str = "Move_screen"):
+    def __init__(self, rows: int = 20, cols: int = 20, function: str = "Move_screen", noop: bool = False):
         super().__init__(function)
         if rows < 1 or cols < 1:
             raise ValueError(f"action_space: rows and cols must be >= 1, got {rows}x{cols}")
         self.rows, self.cols = int(rows), int(cols)
+        self.noop = bool(noop)
         self._targets: list[tuple[int, int]] | None = None
 
     def bind(self, geometry: ScreenGeometry) -> GridActions:
@@ -123,7 +127,7 @@ class GridActions(ActionSpace):
 
     @property
     def n(self) -> int:
-        return self.rows * self.cols
+        return self.rows * self.cols + self.noop
 
     def cell_center(self, index: int) -> tuple[float, float]:
         """Continuous screen point at the centre of cell ``index`` (row-major, row 0 on top)."""
@@ -138,7 +142,8 @@ class GridActions(ActionSpace):
 
     def target(self, index, army_xy):
         if self._targets is None:  # one table per geometry: the batched env asks 64 times a step
-            self._targets = [self.geometry.clamp(*self.cell_center(i)) for i in range(self.n)]
+            cells = [self.geometry.clamp(*self.cell_center(i)) for i in range(self.rows * self.cols)]
+            self._targets = cells + [None] * self.noop  # None: the env sends no_op
         return self._targets[int(index)]
 
     def action_for(self, army_xy, goal_xy):
@@ -173,9 +178,9 @@ def compass(env, length: float = 8.0, function: str = "Move_screen", directions:
     return install(env, CompassActions(length, function, directions))
 
 
-def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen"):
-    """``action_space=grid`` / ``grid20``: :class:`GridActions`."""
-    return install(env, GridActions(rows, cols, function))
+def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noop: bool = False):
+    """``action_space=grid`` / ``grid20``: :class:`GridActions` (``noop``: one more action, no command)."""
+    return install(env, GridActions(rows, cols, function, noop))
 
 
 def screen(env, function: str = "Move_screen"):

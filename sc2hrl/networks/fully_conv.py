@@ -42,22 +42,29 @@ class FullyConv(nn.Module):
         dueling: the dueling head (Wang et al. 2016): the 1x1 convolution gives the advantage map
             A(s, cell), a linear layer on the globally averaged features the state value V(s), and
             Q = V + A - mean over cells of A (the map's mean carries no action preference).
+        extra_actions: Q values of actions that are no cell (a grid's no-op), after the map's:
+            a linear layer on the globally averaged features (``n_actions = rows * cols + extra``).
     """
 
     def __init__(self, in_shape: Sequence[int], n_actions: int, grid: Sequence[int] | None = None,
                  channels: Sequence[int] = (16, 32), kernels: Sequence[int] = (5, 3), input_scale: float = 1.0,
-                 dueling: bool = False):
+                 dueling: bool = False, extra_actions: int = 0):
         super().__init__()
         if len(in_shape) == 2:
             in_shape = (1, *in_shape)
         c, h, w = (int(v) for v in in_shape)
         self.grid = tuple(int(g) for g in grid) if grid is not None else (h, w)
-        if len(self.grid) != 2 or self.grid[0] * self.grid[1] != n_actions:
-            raise ValueError(f"network.grid {list(self.grid)} has {self.grid[0] * self.grid[1]} cells but the "
-                             f"action space has {n_actions} actions; set network.grid=[rows,cols] of the "
-                             f"action space")
+        extra = int(extra_actions)
+        if extra < 0:
+            raise ValueError(f"network.extra_actions must be >= 0, got {extra}")
+        if len(self.grid) != 2 or self.grid[0] * self.grid[1] + extra != n_actions:
+            raise ValueError(f"network.grid {list(self.grid)} has {self.grid[0] * self.grid[1]} cells"
+                             + (f" and {extra} extra actions" if extra else "") + f" but the action space has "
+                             f"{n_actions} actions; set network.grid=[rows,cols] of the action space"
+                             + " (and network.extra_actions to its actions that are no cell)")
         self.features, c = conv_trunk(c, channels, kernels)
         self.q = nn.Conv2d(c, 1, 1)
+        self.extra = nn.Linear(c, extra) if extra else None
         self.value = nn.Linear(c, 1) if dueling else None
         self.in_channels = int(in_shape[0])
         self.input_scale = float(input_scale)
@@ -70,6 +77,9 @@ class FullyConv(nn.Module):
         if q.shape[-2:] != self.grid:
             q = F.adaptive_avg_pool2d(q, self.grid)
         q = q.flatten(1)
+        pooled = features.mean(dim=(2, 3)) if self.extra is not None or self.value is not None else None
+        if self.extra is not None:
+            q = torch.cat([q, self.extra(pooled)], dim=1)
         if self.value is not None:  # advantages centred per state, plus the state's value
-            q = self.value(features.mean(dim=(2, 3))) + q - q.mean(dim=1, keepdim=True)
+            q = self.value(pooled) + q - q.mean(dim=1, keepdim=True)
         return q

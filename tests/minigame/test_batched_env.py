@@ -87,6 +87,24 @@ def test_batched_rendering_equals_world_by_world_rendering():
         assert np.array_equal(part[mask], want[mask]) and (part[~mask] == 7).all()
 
 
+def test_grid_noop_keeps_the_squads_attack_order():
+    """One Attack_screen click on the roaches, then only no-ops: the squad keeps attacking and
+    kills (+10s); no-ops alone never start a fight."""
+    def run(first_click: bool) -> float:
+        env = BatchedMinigameEnv("DefeatRoaches", 4, action_space=GridActions(20, 20, "Attack_screen", noop=True),
+                                 observation=ObjectiveChannels("enemies", 20, 20), seed=3)
+        obs, _ = env.reset(seed=3)
+        noop = np.full(4, 400)
+        enemy_cell = obs[:, 1].reshape(4, -1).argmax(axis=1)  # the first enemy cell, row-major
+        score = 0.0
+        for t in range(24):
+            obs, _, term, trunc, info = env.step(enemy_cell if first_click and t == 0 else noop)
+            score += float(info["score"].sum())
+        return score
+
+    assert run(first_click=True) >= 20 and run(first_click=False) == 0
+
+
 def test_observation_batch_equals_one_screen_at_a_time():
     screens = _stepped_world()._screens
     parts = [UnitLayer(20, 20), UnitChannels(32, 32), Egocentric(), ObjectiveChannels("beacon"),

@@ -72,6 +72,12 @@ def test_grid_cells_map_to_the_right_pixels():
         assert full.action_for(None, full.cell_center(i)) == i
 
 
+def test_grid_noop_is_one_more_action_with_no_target():
+    grid = GridActions(20, 20, "Attack_screen", noop=True).bind(ob.ScreenGeometry(64))
+    assert grid.n == 401 and grid.target(400, (30, 30)) is None and grid.target(399, None) == (59, 43)
+    assert GridActions(20, 20).n == 400
+
+
 def test_compass_moves_from_the_army_and_is_clamped():
     c = CompassActions(8.0).bind(ob.ScreenGeometry(64))
     assert [c.target(a, (30.5, 20.5)) for a in range(4)] == [(30, 12), (38, 20), (30, 28), (22, 20)]

@@ -70,6 +70,22 @@ def test_fully_conv_dueling_head_is_value_plus_centred_advantage():
     assert FullyConv((2, 6, 6), 9, grid=(3, 3)).value is None  # off by default
 
 
+def test_fully_conv_extra_actions_follow_the_map():
+    """extra_actions (a grid's no-op): Q values from the pooled features, after the cells'."""
+    torch.manual_seed(0)
+    net = FullyConv((2, 6, 6), 10, grid=(3, 3), channels=(4,), kernels=(3,), extra_actions=1)
+    x = torch.rand(5, 2, 6, 6)
+    q = net(x)
+    features = net.features(x)
+    assert q.shape == (5, 10)
+    assert torch.allclose(q[:, :9], torch.nn.functional.adaptive_avg_pool2d(net.q(features), (3, 3)).flatten(1))
+    assert torch.allclose(q[:, 9:], net.extra(features.mean(dim=(2, 3))))
+    dueling = FullyConv((2, 6, 6), 10, grid=(3, 3), channels=(4,), kernels=(3,), extra_actions=1, dueling=True)
+    assert dueling(x).shape == (5, 10)
+    with pytest.raises(ValueError, match="extra actions"):
+        FullyConv((2, 6, 6), 9, grid=(3, 3), extra_actions=1)
+
+
 def test_fully_conv_rejects_a_wrong_grid():
     with pytest.raises(ValueError, match="network.grid"):
         FullyConv((1, 64, 64), 400)

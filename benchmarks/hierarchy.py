@@ -48,7 +48,7 @@ from _entry import read_rows, run_entry
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
 RUNS = OUT / "runs" / "hierarchy"
-DEFAULT_SKILLS = SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")
+DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")
 KINDS = {"flat": "flat DQN (4 compass attack-moves)", "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
          "scripted": "HDRLN, scripted skills (reference)"}
@@ -73,10 +73,10 @@ def test_score(run_dir: Path, episodes: int, checkpoint: str = "latest") -> tupl
     return float(scores.mean()), float(scores.std())
 
 
-def skills(seed: int, episodes: int, retrain: bool, extra: list[str]) -> dict:
+def skills(names: tuple, seed: int, episodes: int, retrain: bool, extra: list[str]) -> dict:
     """Seed ``seed``'s three skills, trained (or reused) and tested on their own minigames."""
     out = {}
-    for name in SKILLS:  # each name is its run directory's and its experiment's
+    for name in names:  # each name is its run directory's and its experiment's
         run_dir = RUNS / f"s{seed}" / name
         wall = None
         if retrain or not (run_dir / "checkpoints" / "latest.pt").exists():
@@ -91,12 +91,12 @@ def skills(seed: int, episodes: int, retrain: bool, extra: list[str]) -> dict:
     return out
 
 
-def distill(seed: int, retrain: bool, test_episodes: int, extra: list[str]) -> list[dict]:
+def distill(names: tuple, seed: int, retrain: bool, test_episodes: int, extra: list[str]) -> list[dict]:
     """Seed ``seed``'s student of its three skills: the rows of its ``distill.csv``."""
     student = RUNS / f"s{seed}" / "student"
     if retrain or not (student / "checkpoints" / "student.pt").exists():
         shutil.rmtree(student, ignore_errors=True)
-        runs = ",".join(str(RUNS / f"s{seed}" / s) for s in SKILLS)
+        runs = ",".join(str(RUNS / f"s{seed}" / s) for s in names)
         run_entry("distill.py", f"skills=[{runs}]", f"seed={seed}", f"distill.test_episodes={test_episodes}",
                   "progress=false", *extra, f"hydra.run.dir={student}")
     return [{"map": r["map"], "teacher": float(r["teacher_score"]), "student": float(r["student_score"]),
@@ -104,10 +104,10 @@ def distill(seed: int, retrain: bool, test_episodes: int, extra: list[str]) -> l
             for r in read_rows(student / "results" / "distill.csv")]
 
 
-def growth(retrain: bool) -> str:
+def growth(names: tuple, retrain: bool) -> str:
     """Distil beacon + shards, then add the roach skill with a frozen and with a free trunk;
     returns the Markdown of ``distill_growth.md`` (old heads before and after)."""
-    skill = [RUNS / "s0" / name for name in SKILLS]  # seed 0's skills
+    skill = [RUNS / "s0" / name for name in names]  # seed 0's skills
     base = RUNS / "s0" / "student_2"
     if retrain or not (base / "checkpoints" / "student.pt").exists():
         shutil.rmtree(base, ignore_errors=True)
@@ -127,12 +127,12 @@ def growth(retrain: bool) -> str:
     return "\n".join(parts)
 
 
-def hierarchy(kinds: list[str], seed: int, max_steps: int, episodes: int, extra: list[str],
+def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episodes: int, extra: list[str],
               suffix: str = "") -> dict:
     """Each kind's complex-domain run of seed ``seed``, with that seed's skills and student (run
     directories ``hdrln_<kind><suffix>``)."""
     out: dict[str, dict] = {}
-    skill_runs = ",".join(str(RUNS / f"s{seed}" / s) for s in SKILLS)
+    skill_runs = ",".join(str(RUNS / f"s{seed}" / s) for s in names)
     for kind in kinds:  # kinds alternate within each seed, so machine load drifts hit all alike
         run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}{suffix}"
         shutil.rmtree(run_dir, ignore_errors=True)
@@ -324,7 +324,6 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
 
 
 def main() -> None:
-    global SKILLS
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", default="0,1,2")
     parser.add_argument("--max-steps", type=int, default=200000, help="env steps per complex-domain run")
@@ -332,7 +331,7 @@ def main() -> None:
     parser.add_argument("--skill-episodes", type=int, default=100,
                         help="greedy test episodes per skill and per distilled head")
     parser.add_argument("--only", default="flat,array,distilled,scripted")
-    parser.add_argument("--skills", default=",".join(SKILLS),
+    parser.add_argument("--skills", default=",".join(DEFAULT_SKILLS),
                         help="the beacon, shards and roach skills' experiments, in that order")
     parser.add_argument("--retrain-skills", action="store_true")
     parser.add_argument("--train-extra", default="", help="overrides added to every train.py call")
@@ -344,11 +343,11 @@ def main() -> None:
     parser.add_argument("--growth", action="store_true",
                         help="only the growth experiment (needs seed 0's skills): writes distill_growth.md")
     args = parser.parse_args()
-    SKILLS = tuple(args.skills.split(","))
-    if len(SKILLS) != 3:
+    names = tuple(args.skills.split(","))
+    if len(names) != 3:
         parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")
     if args.growth:
-        text = growth(args.retrain_skills)
+        text = growth(names, args.retrain_skills)
         (OUT / "distill_growth.md").write_text(text)
         print(text)
         return
@@ -357,18 +356,18 @@ def main() -> None:
     saved = json.loads(store.read_text()) if store.exists() else {}
     saved = {k: v for k, v in saved.items() if k.isdigit()}  # the layout before per-seed skills is dropped
     if args.ablation:
-        ablate(args.ablation, seeds, kinds, args, extra, saved)
+        ablate(args.ablation, names, seeds, kinds, args, extra, saved)
         return
     for seed in [] if args.report else seeds:
         t0 = time.perf_counter()
-        result = {"skills": skills(seed, args.skill_episodes, args.retrain_skills, extra)}
-        result["distill"] = (distill(seed, args.retrain_skills, args.skill_episodes, args.distill_extra.split())
+        result = {"skills": skills(names, seed, args.skill_episodes, args.retrain_skills, extra)}
+        result["distill"] = (distill(names, seed, args.retrain_skills, args.skill_episodes, args.distill_extra.split())
                              if "distilled" in kinds else [])
-        result["runs"] = hierarchy(kinds, seed, args.max_steps, args.episodes, extra)
+        result["runs"] = hierarchy(names, kinds, seed, args.max_steps, args.episodes, extra)
         result["minutes"] = (time.perf_counter() - t0) / 60
         result["command"] = (f"python benchmarks/hierarchy.py --seeds {seed} --max-steps {args.max_steps} "
                              f"--episodes {args.episodes} --skill-episodes {args.skill_episodes} --only {args.only}"
-                             + (f" --skills {args.skills}" if SKILLS != DEFAULT_SKILLS else "")
+                             + (f" --skills {args.skills}" if names != DEFAULT_SKILLS else "")
                              + (f' --train-extra "{args.train_extra}"' if extra else "")
                              + (f' --distill-extra "{args.distill_extra}"' if args.distill_extra else ""))
         old = saved.get(str(seed), {}).get("runs", {})
@@ -386,15 +385,15 @@ def main() -> None:
     print(text)
 
 
-def ablate(name: str, seeds: list[int], kinds: list[str], args, extra: list[str], saved: dict) -> None:
+def ablate(name: str, names: tuple, seeds: list[int], kinds: list[str], args, extra: list[str], saved: dict) -> None:
     """The complex-domain runs of ``kinds`` with ablation ``name``'s overrides, on each seed's
     skills and student; accumulates ``hierarchy_ablations.json`` and rewrites its Markdown."""
     store = OUT / "hierarchy_ablations.json"
     ablations = json.loads(store.read_text()) if store.exists() else {}
     for seed in seeds:
-        if "array" in kinds and not (RUNS / f"s{seed}" / SKILLS[0] / "checkpoints").exists():
+        if "array" in kinds and not (RUNS / f"s{seed}" / names[0] / "checkpoints").exists():
             raise SystemExit(f"--ablation needs seed {seed}'s skills: run benchmarks/hierarchy.py --seeds {seed} first")
-        runs = hierarchy(kinds, seed, args.max_steps, args.episodes, extra + ABLATIONS[name][1], suffix=f"_{name}")
+        runs = hierarchy(names, kinds, seed, args.max_steps, args.episodes, extra + ABLATIONS[name][1], suffix=f"_{name}")
         for kind, r in runs.items():
             r["options"] = option_stats(RUNS / f"s{seed}" / f"hdrln_{kind}_{name}")
         ablations.setdefault(name, {}).setdefault(str(seed), {}).update(runs)

@@ -47,6 +47,7 @@ TASKS = {
 }
 # ablation task -> (the task it varies, its overrides); it takes that task's experiment and levels
 ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
+             "mtb_grid_lr": ("mtb_grid", ["optim.lr=2.5e-4", "train.episodes=80"]),  # the beacon skill, 4x lower lr
              "dr_dqn_fast_combat": ("dr_dqn_fast", ["reward=combat"]),
              "dr_dqn_fast_combat_hp": ("dr_dqn_fast", ["reward=combat", "+env.observation.hp_levels=4"]),
              "dr_dqn_fast_combat_noop": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true"])}

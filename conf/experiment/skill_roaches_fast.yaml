@@ -1,0 +1,13 @@
+# @package _global_
+# The roach skill at speed: experiment=dqn_fast_dr (the skill_roaches agent on 64 batched worlds,
+# FullyConv [8, 16]) trained on reward=combat (damage dealt and taken at the game's exchange rate:
+# the game's reward alone teaches the squad to keep away, docs/minigames.md) for 500,000 env
+# steps, about 8 min on 2 cores. Tested, like every skill, on the game's own score. Same
+# observation and action space as the other skills, so distill.py can give them one trunk.
+#   python train.py experiment=skill_roaches_fast
+defaults:
+  - dqn_fast_dr
+  - override /reward: combat
+  - _self_
+train:
+  max_steps: 500000

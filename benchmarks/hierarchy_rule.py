@@ -1,0 +1,114 @@
+"""Would choosing skills where they apply pay? The learned HDRLN controllers against a fixed rule.
+
+    python benchmarks/hierarchy_rule.py [--seeds 0,1,2] [--kinds array,distilled,scripted] [--episodes 50]
+
+The controllers of ``benchmarks/hierarchy.py`` do not pick a skill more often where its objective
+is on screen (``hierarchy.md``, option table). This asks whether they should: each seed's trained
+HDRLN run (``runs/hierarchy/s<s>/hdrln_<kind>``, its last checkpoint) plays ``--episodes`` greedy
+test episodes on the complex domain (one per world of the batched engine core, seeds 20000+)
+with its options chosen by a rule instead of by its controller:
+
+- ``learned``: the controller's own greedy choice (the same test as ``hierarchy.md``'s);
+- ``rule``: the skill of an objective on screen, roaches before shards before the beacon (the
+  order of their rewards: +10, +1, +1); with none on screen, the controller's best primitive
+  move. The skills and the primitive moves are the run's own, so the rule differs from the
+  learned controller only in when it starts a skill.
+
+Writes ``benchmarks/results/hierarchy_rule.md`` and ``hierarchy_rule.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "benchmarks" / "results"
+RUNS = OUT / "runs" / "hierarchy"
+PRIORITY = ("enemies", "shards", "beacon")  # by reward: +10 per roach, +1 per shard, +1 per beacon
+
+
+def rule_masks(agent, avail: np.ndarray) -> np.ndarray:
+    """Per row, the one option the rule allows: the first skill of ``PRIORITY`` whose objective is
+    on screen; else every primitive move (the controller's greedy choice among them)."""
+    objective = [getattr(o, "objective", None) for o in agent.options]
+    primitive = np.array([o is None for o in objective])
+    masks = np.zeros_like(avail)
+    for r in range(len(avail)):
+        for goal in PRIORITY:
+            found = [i for i, o in enumerate(objective) if o == goal and avail[r, i]]
+            if found:
+                masks[r, found[0]] = True
+                break
+        else:
+            masks[r] = primitive
+    return masks
+
+
+def play(run_dir: Path, episodes: int, rule: bool) -> dict:
+    """Greedy test episodes of ``run_dir``'s last checkpoint, options by its controller or the rule."""
+    import torch
+
+    from sc2hrl.build.agents import build_agent
+    from sc2hrl.build.envs import build_batched_env, build_env
+    from sc2hrl.config.run_config import load_run_config
+    from sc2hrl.loops.rollout import rollout_vector
+    from sc2hrl.runs import checkpoints as ckpt
+
+    _, cfg = load_run_config(run_dir)
+    probe = build_env(cfg)
+    agent = build_agent(cfg, probe, torch.device("cpu"), acting_only=True)
+    probe.close()
+    path = ckpt.resolve(run_dir, "latest")
+    ckpt.restore_into(agent, ckpt.load(path)["agent"], path)
+    agent.eval()
+    if rule:  # the controller chooses greedily among what the rule allows (one option, or the moves)
+        agent.initiation_sets = True
+        agent._initiation = lambda avail: None if avail is None else rule_masks(agent, avail)
+    res = rollout_vector(agent, build_batched_env(cfg, episodes), seed=20000)
+    return {"mean": float(res.scores.mean()), "std": float(res.scores.std()), "episodes": len(res.scores)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--seeds", default="0,1,2")
+    parser.add_argument("--kinds", default="array,distilled,scripted")
+    parser.add_argument("--episodes", type=int, default=50)
+    args = parser.parse_args()
+    import torch
+
+    torch.set_num_threads(1)
+    out: dict = {}
+    for seed in args.seeds.split(","):
+        for kind in args.kinds.split(","):
+            run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}"
+            if not (run_dir / "checkpoints").exists():
+                raise SystemExit(f"no run {run_dir}: run benchmarks/hierarchy.py --seeds {seed} first")
+            out.setdefault(kind, {})[seed] = {mode: play(run_dir, args.episodes, mode == "rule")
+                                              for mode in ("learned", "rule")}
+            print(kind, seed, out[kind][seed], flush=True)
+    (OUT / "hierarchy_rule.json").write_text(json.dumps(out, indent=1))
+    seeds = args.seeds.split(",")
+    lines = ["# Learned controllers against a fixed rule (complex domain)\n",
+             f"`python benchmarks/hierarchy_rule.py --seeds {args.seeds} --kinds {args.kinds} --episodes "
+             f"{args.episodes}`: each seed's HDRLN run of `hierarchy.md` (last checkpoint), {args.episodes} greedy "
+             "episodes on the batched engine core (seeds 20000+, one per world), its options chosen by its own "
+             "controller ('learned') or by the rule: the skill of an objective on screen, roaches before shards "
+             "before the beacon, else the controller's best primitive move ('rule').\n",
+             "| agent | options chosen by | " + " | ".join(f"seed {s}" for s in seeds) + " | mean |",
+             "|" + "---|" * (len(seeds) + 3)]
+    for kind, by_seed in out.items():
+        for mode in ("learned", "rule"):
+            cells = [by_seed[s][mode] for s in seeds]
+            lines.append(f"| {kind} | {mode} | " + " | ".join(f"{c['mean']:.2f} +- {c['std']:.1f}" for c in cells)
+                         + f" | {np.mean([c['mean'] for c in cells]):.2f} |")
+    text = "\n".join(lines) + "\n"
+    (OUT / "hierarchy_rule.md").write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()

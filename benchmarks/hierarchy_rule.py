@@ -9,6 +9,8 @@ test episodes on the complex domain (one per world of the batched engine core, s
 with its options chosen by a rule instead of by its controller:
 
 - ``learned``: the controller's own greedy choice (the same test as ``hierarchy.md``'s);
+- ``learned, epsilon 0.05``: the controller's choice, epsilon-greedy with the last training
+  epsilon (a uniformly random option with probability 0.05), as in its training episodes;
 - ``rule``: the skill of an objective on screen, roaches before shards before the beacon (the
   order of their rewards: +10, +1, +1); with none on screen, the controller's best primitive
   move. The skills and the primitive moves are the run's own, so the rule differs from the
@@ -48,10 +50,14 @@ def rule_masks(agent, avail: np.ndarray) -> np.ndarray:
     return masks
 
 
-def play(run_dir: Path, episodes: int, rule: bool) -> dict:
-    """Greedy test episodes of ``run_dir``'s last checkpoint, options by its controller or the rule."""
+MODES = {"learned": "learned", "eps": "learned, epsilon 0.05", "rule": "rule"}
+
+
+def play(run_dir: Path, episodes: int, mode: str) -> dict:
+    """Test episodes of ``run_dir``'s last checkpoint, its options chosen as ``mode`` says."""
     import torch
 
+    from sc2hrl.agents.base import epsilon_greedy
     from sc2hrl.build.agents import build_agent
     from sc2hrl.build.envs import build_batched_env, build_env
     from sc2hrl.config.run_config import load_run_config
@@ -65,9 +71,13 @@ def play(run_dir: Path, episodes: int, rule: bool) -> dict:
     path = ckpt.resolve(run_dir, "latest")
     ckpt.restore_into(agent, ckpt.load(path)["agent"], path)
     agent.eval()
-    if rule:  # the controller chooses greedily among what the rule allows (one option, or the moves)
+    if mode == "rule":  # the controller chooses greedily among what the rule allows (one option, or the moves)
         agent.initiation_sets = True
         agent._initiation = lambda avail: None if avail is None else rule_masks(agent, avail)
+    elif mode == "eps":
+        controller, rng = agent.controller, np.random.default_rng(20000)
+        controller.act_batch = lambda obs, infos=None, streams=None, masks=None: epsilon_greedy(
+            rng, controller.greedy, obs, 0.05, controller.n_actions)
     res = rollout_vector(agent, build_batched_env(cfg, episodes), seed=20000)
     return {"mean": float(res.scores.mean()), "std": float(res.scores.std()), "episodes": len(res.scores)}
 
@@ -87,8 +97,7 @@ def main() -> None:
             run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}"
             if not (run_dir / "checkpoints").exists():
                 raise SystemExit(f"no run {run_dir}: run benchmarks/hierarchy.py --seeds {seed} first")
-            out.setdefault(kind, {})[seed] = {mode: play(run_dir, args.episodes, mode == "rule")
-                                              for mode in ("learned", "rule")}
+            out.setdefault(kind, {})[seed] = {mode: play(run_dir, args.episodes, mode) for mode in MODES}
             print(kind, seed, out[kind][seed], flush=True)
     (OUT / "hierarchy_rule.json").write_text(json.dumps(out, indent=1))
     seeds = args.seeds.split(",")
@@ -96,14 +105,15 @@ def main() -> None:
              f"`python benchmarks/hierarchy_rule.py --seeds {args.seeds} --kinds {args.kinds} --episodes "
              f"{args.episodes}`: each seed's HDRLN run of `hierarchy.md` (last checkpoint), {args.episodes} greedy "
              "episodes on the batched engine core (seeds 20000+, one per world), its options chosen by its own "
-             "controller ('learned') or by the rule: the skill of an objective on screen, roaches before shards "
+             "controller ('learned'), by it with a random option 5% of the time ('learned, epsilon 0.05', the last "
+             "training epsilon) or by the rule: the skill of an objective on screen, roaches before shards "
              "before the beacon, else the controller's best primitive move ('rule').\n",
              "| agent | options chosen by | " + " | ".join(f"seed {s}" for s in seeds) + " | mean |",
              "|" + "---|" * (len(seeds) + 3)]
     for kind, by_seed in out.items():
-        for mode in ("learned", "rule"):
+        for mode, label in MODES.items():
             cells = [by_seed[s][mode] for s in seeds]
-            lines.append(f"| {kind} | {mode} | " + " | ".join(f"{c['mean']:.2f} +- {c['std']:.1f}" for c in cells)
+            lines.append(f"| {kind} | {label} | " + " | ".join(f"{c['mean']:.2f} +- {c['std']:.1f}" for c in cells)
                          + f" | {np.mean([c['mean'] for c in cells]):.2f} |")
     text = "\n".join(lines) + "\n"
     (OUT / "hierarchy_rule.md").write_text(text)

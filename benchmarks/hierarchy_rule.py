@@ -16,7 +16,9 @@ with its options chosen by a rule instead of by its controller:
   move. The skills and the primitive moves are the run's own, so the rule differs from the
   learned controller only in when it starts a skill.
 
-Writes ``benchmarks/results/hierarchy_rule.md`` and ``hierarchy_rule.json``.
+Writes ``benchmarks/results/hierarchy_rule.md`` and ``hierarchy_rule.json`` (runs not repeated are
+kept from the JSON, so kinds and seeds can run in separate commands; ``--kinds flat`` gives the
+flat DQN's epsilon row, its rule being its own greedy choice).
 """
 
 from __future__ import annotations
@@ -91,7 +93,8 @@ def main() -> None:
     import torch
 
     torch.set_num_threads(1)
-    out: dict = {}
+    store = OUT / "hierarchy_rule.json"
+    out: dict = json.loads(store.read_text()) if store.exists() else {}
     for seed in args.seeds.split(","):
         for kind in args.kinds.split(","):
             run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}"
@@ -99,10 +102,10 @@ def main() -> None:
                 raise SystemExit(f"no run {run_dir}: run benchmarks/hierarchy.py --seeds {seed} first")
             out.setdefault(kind, {})[seed] = {mode: play(run_dir, args.episodes, mode) for mode in MODES}
             print(kind, seed, out[kind][seed], flush=True)
-    (OUT / "hierarchy_rule.json").write_text(json.dumps(out, indent=1))
-    seeds = args.seeds.split(",")
+    store.write_text(json.dumps(out, indent=1))
+    seeds = sorted({s for by_seed in out.values() for s in by_seed}, key=int)
     lines = ["# Learned controllers against a fixed rule (complex domain)\n",
-             f"`python benchmarks/hierarchy_rule.py --seeds {args.seeds} --kinds {args.kinds} --episodes "
+             f"`python benchmarks/hierarchy_rule.py --seeds {','.join(seeds)} --kinds {','.join(out)} --episodes "
              f"{args.episodes}`: each seed's HDRLN run of `hierarchy.md` (last checkpoint), {args.episodes} greedy "
              "episodes on the batched engine core (seeds 20000+, one per world), its options chosen by its own "
              "controller ('learned'), by it with a random option 5% of the time ('learned, epsilon 0.05', the last "
@@ -112,9 +115,10 @@ def main() -> None:
              "|" + "---|" * (len(seeds) + 3)]
     for kind, by_seed in out.items():
         for mode, label in MODES.items():
-            cells = [by_seed[s][mode] for s in seeds]
-            lines.append(f"| {kind} | {label} | " + " | ".join(f"{c['mean']:.2f} +- {c['std']:.1f}" for c in cells)
-                         + f" | {np.mean([c['mean'] for c in cells]):.2f} |")
+            cells = [by_seed.get(s, {}).get(mode) for s in seeds]
+            lines.append(f"| {kind} | {label} | " + " | ".join(f"{c['mean']:.2f} +- {c['std']:.1f}" if c else ""
+                                                               for c in cells)
+                         + f" | {np.mean([c['mean'] for c in cells if c]):.2f} |")
     text = "\n".join(lines) + "\n"
     (OUT / "hierarchy_rule.md").write_text(text)
     print(text)

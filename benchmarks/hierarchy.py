@@ -180,16 +180,14 @@ def ablation_table(ablations: dict, saved: dict) -> str:
         for seed, runs in sorted(by_seed.items(), key=lambda kv: int(kv[0])):
             for kind, r in runs.items():
                 base = saved.get(seed, {}).get("runs", {}).get(kind)
-                scores = np.asarray(r["scores"])
-                tenth = max(1, len(scores) // 10)
                 stats = r.get("options", {})
                 skills = [k[len("choice_"):] for k in stats if k.startswith("choice_") and not k.startswith("choice_move")]
                 cells = [", ".join(f"{stats.get(key + n, float('nan')):.2f}" for n in skills)
                          for key in ("choice_", "chosen_present_", "present_")]
                 cells.append(", ".join(f"{lift(stats, n):.2f}" for n in skills))
                 lines.append(f"| {name} | {seed} | {kind} | {r['mean']:.2f} +- {r['std']:.1f} | "
-                             + (f"{base['mean']:.2f}" if base else "") + f" | {scores[:tenth].mean():.2f} -> "
-                             f"{scores[-tenth:].mean():.2f} | " + " | ".join(cells) + " |")
+                             + (f"{base['mean']:.2f}" if base else "") + f" | {first_last_tenth(r['scores'])} | "
+                             + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -199,8 +197,12 @@ def lift(stats: dict, name: str) -> float:
     share of decisions that had it there p: ``(c q / p) / (c (1 - q) / (1 - p))``. Above 1: the
     skill is chosen more where it applies; nan where undefined."""
     q, p = stats.get(f"chosen_present_{name}"), stats.get(f"present_{name}")
-    if q is None or p is None or not 0 < p < 1 or q >= 1:
-        return float("inf") if q is not None and q >= 1 and p is not None and p < 1 else float("nan")
+    if q is None or p is None:
+        return float("nan")
+    if q >= 1:  # every choice made with the objective on screen
+        return float("inf") if p < 1 else float("nan")
+    if not 0 < p < 1:
+        return float("nan")
     return (q / p) / ((1 - q) / (1 - p))
 
 
@@ -257,6 +259,13 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
     plt.close(fig)
 
 
+def first_last_tenth(scores) -> str:
+    """``"<mean of the first tenth> -> <mean of the last tenth>"`` of a run's training-episode scores."""
+    scores = np.asarray(scores)
+    tenth = max(1, len(scores) // 10)
+    return f"{scores[:tenth].mean():.2f} -> {scores[-tenth:].mean():.2f}"
+
+
 def curve_table(saved: dict, seeds: list[str]) -> str:
     """Mean training-episode score in the first and the last tenth of each run's episodes."""
     lines = ["| agent | " + " | ".join(f"seed {s}: first -> last tenth" for s in seeds) + " |",
@@ -268,9 +277,7 @@ def curve_table(saved: dict, seeds: list[str]) -> str:
             if not run or not run["scores"]:
                 cells.append("")
                 continue
-            scores = np.asarray(run["scores"])
-            tenth = max(1, len(scores) // 10)
-            cells.append(f"{scores[:tenth].mean():.2f} -> {scores[-tenth:].mean():.2f}")
+            cells.append(first_last_tenth(run["scores"]))
         if any(cells):
             lines.append(f"| {label} | " + " | ".join(cells) + " |")
     return "\n".join(lines)

@@ -40,15 +40,14 @@ def rule_masks(agent, avail: np.ndarray) -> np.ndarray:
     on screen; else every primitive move (the controller's greedy choice among them)."""
     objective = [getattr(o, "objective", None) for o in agent.options]
     primitive = np.array([o is None for o in objective])
+    ranked = [i for goal in PRIORITY for i, o in enumerate(objective) if o == goal]  # the skills, by priority
     masks = np.zeros_like(avail)
     for r in range(len(avail)):
-        for goal in PRIORITY:
-            found = [i for i, o in enumerate(objective) if o == goal and avail[r, i]]
-            if found:
-                masks[r, found[0]] = True
-                break
-        else:
+        first = next((i for i in ranked if avail[r, i]), None)
+        if first is None:
             masks[r] = primitive
+        else:
+            masks[r, first] = True
     return masks
 
 

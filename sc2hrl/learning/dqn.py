@@ -69,13 +69,11 @@ class DQNPolicy(nn.Module):
               stream: int = 0, next_mask=None) -> None:
         """Store one (possibly k-step) transition of env ``stream`` in the replay (``next_mask``:
         the actions allowed in ``next_obs``, for a target that maximises over those only)."""
-        if next_mask is None:
-            self.replay.add(obs, action, reward, next_obs, terminated, k, stream=stream)
-        elif not hasattr(self.replay, "next_mask"):
+        masked = {} if next_mask is None else {"next_mask": next_mask}
+        if masked and not hasattr(self.replay, "next_mask"):
             raise ValueError(f"{type(self.replay).__name__} keeps no action masks: use replay=uniform "
                              "with agent.initiation_sets=true")
-        else:
-            self.replay.add(obs, action, reward, next_obs, terminated, k, stream=stream, next_mask=next_mask)
+        self.replay.add(obs, action, reward, next_obs, terminated, k, stream=stream, **masked)
 
     def sample(self, batch_size: int) -> Batch:
         """A uniform mini-batch from the replay."""

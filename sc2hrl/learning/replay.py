@@ -111,9 +111,8 @@ class ReplayBuffer:
 
     def nbytes(self) -> int:
         """Bytes held by the preallocated storage."""
-        tensors = (self.obs, self.next_obs, self.action, self.reward, self.terminated, self.k)
-        return sum(t.element_size() * t.nelement() for t in tensors + ((self.next_mask,) if self.next_mask is not None
-                                                                       else ()))
+        tensors = [self.obs, self.next_obs, self.action, self.reward, self.terminated, self.k, self.next_mask]
+        return sum(t.element_size() * t.nelement() for t in tensors if t is not None)
 
     def add(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1,
             stream: int = 0, next_mask=None) -> None:

@@ -50,7 +50,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "mtb_grid_lr": ("mtb_grid", ["optim.lr=2.5e-4", "train.episodes=80"]),  # the beacon skill, 4x lower lr
              "dr_dqn_fast_combat": ("dr_dqn_fast", ["reward=combat"]),
              "dr_dqn_fast_combat_hp": ("dr_dqn_fast", ["reward=combat", "+env.observation.hp_levels=4"]),
-             "dr_dqn_fast_combat_noop": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true"])}
+             "dr_dqn_fast_combat_noop": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true"]),
+             "dr_dqn_fast_combat_order": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
+                                                          "action_space.order_channel=true"])}
 TASKS.update({task: TASKS[base] for task, (base, _) in ABLATIONS.items()})
 # map -> (published FullyConv level, our scripted expert's level: FACTS section 4 and the README)
 LEVELS = {"mtb": ("MoveToBeacon", 26, 24.9), "cms": ("CollectMineralShards", 103, 98), "dr": ("DefeatRoaches", 100, 46)}

@@ -6,3 +6,4 @@ rows: 64
 cols: 84
 function: Move_screen   # Attack_screen on DefeatRoaches
 noop: false             # true: one more action, no command (the army keeps its order)
+order_channel: false    # true: one more observation channel, the cell of the last command sent

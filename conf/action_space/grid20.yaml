@@ -5,3 +5,4 @@ rows: 20
 cols: 20
 function: Move_screen   # Attack_screen on DefeatRoaches
 noop: false             # true: one more action, no command (the army keeps its order)
+order_channel: false    # true: one more observation channel, the cell of the last command sent

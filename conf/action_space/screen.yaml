@@ -2,3 +2,4 @@
 _target_: sc2hrl.envs.action_spaces.screen
 _partial_: true
 function: Move_screen
+order_channel: false    # true: one more observation channel, the pixel of the last command sent

@@ -30,6 +30,10 @@ def minigame_parts(cfg: DictConfig, what: str = "a skill"):
     """The MinigameEnv of a run config, built lazily: its observation and action parts, no game."""
     if "map_name" not in cfg.env:
         raise ConfigError(f"{what} must be a minigame run (its env has no map_name)")
+    if OmegaConf.select(cfg, "action_space.order_channel", default=False):
+        # a skill acts on its observation part alone, which has no mark of the last command
+        raise ConfigError(f"{what} cannot be a run with action_space.order_channel=true (its network "
+                          "reads the mark of the last command, which a skill's observation does not have)")
     return build_env(cfg).unwrapped
 
 

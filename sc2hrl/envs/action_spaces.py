@@ -25,6 +25,7 @@ import math
 import numpy as np
 
 from sc2hrl.envs.observations import ScreenGeometry
+from sc2hrl.envs.order_channel import add_order_channel
 from sc2hrl.envs.parts import install_part
 
 FUNCTION_IDS = {"Move_screen": 331, "Attack_screen": 12}  # pysc2 4.0.0 function ids
@@ -178,11 +179,19 @@ def compass(env, length: float = 8.0, function: str = "Move_screen", directions:
     return install(env, CompassActions(length, function, directions))
 
 
-def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noop: bool = False):
-    """``action_space=grid`` / ``grid20``: :class:`GridActions` (``noop``: one more action, no command)."""
-    return install(env, GridActions(rows, cols, function, noop))
+def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noop: bool = False,
+         order_channel: bool = False):
+    """``action_space=grid`` / ``grid20``: :class:`GridActions` (``noop``: one more action, no command;
+    ``order_channel``: the observation gains the mark of the last command, ``sc2hrl.envs.order_channel``)."""
+    return _with_orders(install(env, GridActions(rows, cols, function, noop)), order_channel)
 
 
-def screen(env, function: str = "Move_screen"):
+def screen(env, function: str = "Move_screen", order_channel: bool = False):
     """``action_space=screen``: :class:`ScreenActions`."""
-    return install(env, ScreenActions(function))
+    return _with_orders(install(env, ScreenActions(function)), order_channel)
+
+
+def _with_orders(env, order_channel: bool):
+    if not order_channel:
+        return env
+    return add_order_channel(env)  # after install: it reads the parts installed here

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from pysc2.agents import base_agent  # noqa: E402
 from pysc2.lib import actions  # noqa: E402
 
@@ -27,6 +28,7 @@ from sc2hrl.build.agents import build_agent  # noqa: E402
 from sc2hrl.build.envs import build_env  # noqa: E402
 from sc2hrl.config.run_config import load_run_config  # noqa: E402
 from sc2hrl.config.validate import ConfigError, resolve_device  # noqa: E402
+from sc2hrl.envs.order_channel import OrderChannel  # noqa: E402
 from sc2hrl.runs import checkpoints as ckpt  # noqa: E402
 
 NO_OP, SELECT_ARMY = 0, 7
@@ -43,6 +45,9 @@ class TrainedAgent(base_agent.BaseAgent):
             raise ConfigError(f"run: {run_dir} is not a minigame run (env has no map_name)")
         env = build_env(cfg)  # built lazily: only its parts are used here, no game starts
         self.minigame = env.unwrapped
+        # action_space.order_channel: the observation ends with the mark of the last command sent
+        self.marks = env.marks if isinstance(env, OrderChannel) else None
+        self.order = None if self.marks is None else np.zeros(self.marks.shape, np.uint8)
         self.actor = build_agent(cfg, env, resolve_device(device), acting_only=True)
         path = ckpt.resolve(run_dir, checkpoint)
         ckpt.restore_into(self.actor, ckpt.load(path)["agent"], path)
@@ -52,6 +57,7 @@ class TrainedAgent(base_agent.BaseAgent):
     def reset(self):
         super().reset()
         self.actor.reset_streams([0])
+        self.order = None if self.marks is None else np.zeros(self.marks.shape, np.uint8)
 
     def step(self, obs):
         super().step(obs)
@@ -61,8 +67,12 @@ class TrainedAgent(base_agent.BaseAgent):
             return actions.FunctionCall(SELECT_ARMY if SELECT_ARMY in available else NO_OP,
                                         [[0]] if SELECT_ARMY in available else [])
         observation, info = self.minigame.observe(obs)
+        if self.marks is not None:
+            observation = np.concatenate([observation, self.order[None]])
         index = int(self.actor.act_batch(observation[None], [info], streams=[0])[0])
         function_id, target = parts.function_of(index), parts.target(index, info["army_xy"])
         if target is None or function_id not in available:
             return actions.FunctionCall(NO_OP, [])
+        if self.marks is not None:
+            self.order = self.marks(index)
         return actions.FunctionCall(function_id, [[0], list(target)])

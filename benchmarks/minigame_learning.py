@@ -52,7 +52,12 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "dr_dqn_fast_combat_hp": ("dr_dqn_fast", ["reward=combat", "+env.observation.hp_levels=4"]),
              "dr_dqn_fast_combat_noop": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true"]),
              "dr_dqn_fast_combat_order": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
-                                                          "action_space.order_channel=true"])}
+                                                          "action_space.order_channel=true"]),
+             # the report's supervised mode: FocusFireExpert plays the first 1280 episodes (20 per world)
+             "dr_dqn_fast_combat_expert": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280"]),
+             "dr_dqn_fast_combat_order_expert": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
+                                                                 "action_space.order_channel=true",
+                                                                 "agent.supervised_episodes=1280"])}
 TASKS.update({task: TASKS[base] for task, (base, _) in ABLATIONS.items()})
 # map -> (published FullyConv level, our scripted expert's level: FACTS section 4 and the README)
 LEVELS = {"mtb": ("MoveToBeacon", 26, 24.9), "cms": ("CollectMineralShards", 103, 98), "dr": ("DefeatRoaches", 100, 46)}

@@ -70,7 +70,9 @@ def build_batched_env(cfg: DictConfig, n: int) -> gym.vector.VectorEnv:
                               f"ignores it): keep its default {OmegaConf.select(defaults, key)!r} or set "
                               "env.batched=false")
     kwargs = {k: instantiate(cfg.env[k]) if k == "observation" else cfg.env[k] for k in BATCHED_KEYS}
-    envs = BatchedMinigameEnv(num_envs=n, seed=cfg.seed, **kwargs)
+    # supervised episodes: the scripted expert reads army and target from each step's info
+    scene = int(OmegaConf.select(cfg, "agent.supervised_episodes", default=0) or 0) > 0
+    envs = BatchedMinigameEnv(num_envs=n, seed=cfg.seed, info_scene=scene, **kwargs)
     envs = instantiate(cfg.action_space)(envs)
     return instantiate(cfg.reward)(envs)
 

@@ -11,7 +11,9 @@ Autoreset is disabled, as for the training loop's other vector envs: a finished 
 last screen until ``reset(options={"reset_mask": ...})``. With ``info_screen`` every step's and
 reset's info also holds ``screen`` (all worlds' raw feature screens, (n, 27, S, S); the buffer of
 the next step, so read it before stepping again) and ``army_xy`` (per world), as the façades'
-infos do: the HDRLN agent's options act from them.
+infos do: the HDRLN agent's options act from them. With ``info_scene`` the infos hold
+``army_xy``, ``target_xy`` (per world; the map's target rule) and ``action_space``, as every
+façade step's info does: the scripted experts of supervised episodes act from them.
 """
 
 from __future__ import annotations
@@ -43,9 +45,10 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
     def __init__(self, map_name: str, num_envs: int, screen_size: int = 64, step_mul: int = 8,
                  game_steps_per_episode: int | None = None, observation: ob.Observation | None = None,
                  action_space: ActionSpace | None = None, reward: Reward | None = None,
-                 target: str | None = None, seed: int | None = None, info_screen: bool = False):
+                 target: str | None = None, seed: int | None = None, info_screen: bool = False,
+                 info_scene: bool = False):
         self.map_name, self.num_envs = map_name, int(num_envs)
-        self.info_screen = bool(info_screen)
+        self.info_screen, self.info_scene = bool(info_screen), bool(info_scene)
         self.world = BatchedWorld(map_name, n_worlds=self.num_envs, seed=seed, screen_size=screen_size,
                                   step_mul=step_mul, episode_loops=game_steps_per_episode or None,
                                   auto_reset=False, auto_select=True)
@@ -124,7 +127,11 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         infos = {"score": scores}
         if self.info_screen:
             infos["screen"] = self._screens
+        if self.info_screen or self.info_scene:
             infos["army_xy"] = [scene["army_xy"] for scene in self._scenes]
+        if self.info_scene:
+            infos["target_xy"] = [scene["target_xy"] for scene in self._scenes]
+            infos["action_space"] = [self.actions] * self.num_envs
         return infos
 
     def _render(self, worlds: np.ndarray | None = None) -> None:
@@ -136,7 +143,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
 
     def _locate(self, worlds: np.ndarray | None = None) -> None:
         """The scenes (army and target pixels) of ``worlds``, where a part reads them."""
-        target_needed = self.reward.uses_scene
+        target_needed = self.reward.uses_scene or self.info_scene
         army_needed = self.actions.needs_army or target_needed or self.info_screen
         damage = self.world.damage if self.reward.uses_damage else None
         if not (army_needed or self.reward.uses_damage):

@@ -216,3 +216,43 @@ def test_rollout_vector_counts_one_whole_episode_per_world():
     np.testing.assert_allclose(res.returns, ret)
     np.testing.assert_allclose(res.scores, score)
     assert len(res.scores) == 6 and res.lengths.min() >= 1 and len(set(res.lengths.tolist())) > 1
+
+
+def test_info_scene_gives_the_focus_fire_expert_its_target_on_the_batched_core():
+    """Supervised episodes on env.batched=true: with info_scene the expert finds the weakest roach
+    (army_xy, target_xy, action_space in each world's info, as on the façade); without, it has no
+    goal and clicks the default cell."""
+    from sc2hrl.agents.minigame_experts import FocusFireExpert
+    from sc2hrl.loops.rollout import split_infos
+
+    def play(scene: bool) -> float:
+        env = BatchedMinigameEnv("DefeatRoaches", 16, action_space=GridActions(20, 20, "Attack_screen"),
+                                 observation=ObjectiveChannels("enemies", 20, 20), seed=0, info_scene=scene)
+        obs, info = env.reset(seed=0)
+        if scene:
+            assert {"army_xy", "target_xy", "action_space"} <= set(info) and len(info["target_xy"]) == 16
+        expert, done, score = FocusFireExpert(), np.zeros(16, bool), np.zeros(16)
+        while not done.all():
+            infos = [{**i, "action_space": env.actions} for i in split_infos(info, 16)]
+            obs, _, term, trunc, info = env.step(np.array([expert(o, i) for o, i in zip(obs, infos)]))
+            score += np.where(done, 0, info["score"])
+            done |= term | trunc
+        return float(score.mean())
+
+    assert play(scene=True) >= play(scene=False) + 5  # 100 episodes: 32.65 against 17.90
+
+
+def test_supervised_episodes_turn_on_the_batched_infos_the_expert_reads():
+    from hydra import compose, initialize_config_dir
+
+    from sc2hrl.build.envs import build_vector_env
+    from sc2hrl.config.schemas import register_configs
+    from tests.conftest import ROOT
+
+    register_configs()
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("train", overrides=["experiment=dqn_fast_dr", "env.num_envs=2"])
+        supervised = compose("train", overrides=["experiment=dqn_fast_dr", "env.num_envs=2",
+                                                 "agent.supervised_episodes=4"])
+    assert not build_vector_env(cfg).unwrapped.info_scene
+    assert build_vector_env(supervised).unwrapped.info_scene

@@ -222,8 +222,6 @@ def validate_train(cfg: DictConfig) -> None:
     supervised = a.get("supervised_episodes", 0)
     _check(supervised == 0 or cfg.env.get("expert") is not None,
            "agent.supervised_episodes > 0 needs env.expert (a scripted expert for this env)")
-    _check(not (cfg.env.get("batched", False) and supervised > 0),
-           "agent.supervised_episodes needs env.batched=false (the experts read the facade's info)")
     _check(not (cfg.train.save_replay and cfg.env.get("num_envs", 1) > 1),
            "train.save_replay=true needs env.num_envs=1: an exact resume would need every env's "
            "unfinished episode, and the other envs' are not in the checkpoint")

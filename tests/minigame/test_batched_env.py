@@ -1,6 +1,7 @@
 """The batched-core vector env (env.batched=true)."""
 
 import numpy as np
+import torch
 
 from sc2hrl.engine.render_features import unit_layers, unit_layers_batch
 from sc2hrl.envs.action_spaces import CompassActions, GridActions
@@ -245,8 +246,12 @@ def test_info_scene_gives_the_focus_fire_expert_its_target_on_the_batched_core()
 def test_supervised_episodes_turn_on_the_batched_infos_the_expert_reads():
     from hydra import compose, initialize_config_dir
 
+    from sc2hrl.agents.minigame_experts import FocusFireExpert
+    from sc2hrl.build.agents import build_agent
     from sc2hrl.build.envs import build_vector_env
     from sc2hrl.config.schemas import register_configs
+    from sc2hrl.config.validate import validate_train
+    from sc2hrl.loops.rollout import split_infos
     from tests.conftest import ROOT
 
     register_configs()
@@ -255,4 +260,11 @@ def test_supervised_episodes_turn_on_the_batched_infos_the_expert_reads():
         supervised = compose("train", overrides=["experiment=dqn_fast_dr", "env.num_envs=2",
                                                  "agent.supervised_episodes=4"])
     assert not build_vector_env(cfg).unwrapped.info_scene
-    assert build_vector_env(supervised).unwrapped.info_scene
+    envs = build_vector_env(supervised)
+    assert envs.unwrapped.info_scene
+    validate_train(supervised)
+    agent = build_agent(supervised, envs, torch.device("cpu"))
+    obs, info = envs.reset(seed=0)
+    infos = split_infos(info, 2)
+    assert agent.supervised and agent.needs_infos
+    assert list(agent.act_batch(obs, infos)) == [FocusFireExpert()(o, i) for o, i in zip(obs, infos)]

@@ -16,20 +16,30 @@ at the roach nearest to it. The rules read the true unit positions and hit point
 - ``random cell``: a uniformly drawn cell (the epsilon = 1 agent).
 
 Writes ``benchmarks/results/dr_targeting.md``.
+
+    python benchmarks/dr_targeting.py --runs dr_dqn_fast_combat_s0,dr_dqn_fast_combat_order_s0 [--episodes 100]
+
+measures trained grid runs instead (names under ``benchmarks/results/runs/`` or paths): their
+greedy policy (best.pt) on the same test worlds, and what it clicks: the share of no-ops, of
+clicks on a cell holding a roach (an order on that roach; every other click is an attack-move),
+and of clicks that change the clicked cell. Rows accumulate in ``dr_policies.md`` by run.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 import numpy as np
+import torch
 
 from sc2hrl.engine import camera, units
 from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
 
 OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+RUNS = OUT / "runs"
 RULES = ("weakest", "first", "nearest", "random roach", "centroid", "random cell")
 
 
@@ -72,12 +82,86 @@ def play(rule: str, episodes: int, grid: int, step_mul: int = 8, seed: int = 200
     return scores
 
 
+def roach_cells(world, w: int, actions: GridActions) -> set[int]:
+    """The grid cells that hold a living roach of world ``w``."""
+    enemy = world.alive[w] & (world.alliance[w] == units.ENEMY)
+    ex, ey = camera.world_to_screen(world.pos[w, enemy, 0], world.pos[w, enemy, 1], actions.geometry.size)
+    return {actions.action_for(None, (x, y)) for x, y in zip(ex, ey)}
+
+
+def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
+    """Score and click statistics of a grid run's greedy policy (best.pt), one world per episode."""
+    from sc2hrl.build.agents import build_agent
+    from sc2hrl.build.envs import build_batched_env
+    from sc2hrl.config.run_config import load_run_config
+    from sc2hrl.runs import checkpoints as ckpt
+
+    run_dir, cfg = load_run_config(run)
+    envs = build_batched_env(cfg, episodes)
+    agent = build_agent(cfg, envs, torch.device("cpu"), acting_only=True)
+    path = ckpt.resolve(run_dir, "best", best_falls_back=True)
+    ckpt.restore_into(agent, ckpt.load(path)["agent"], path)
+    agent.eval()
+    world, actions = envs.unwrapped.world, envs.unwrapped.actions
+    cells = actions.rows * actions.cols
+    obs, info = envs.reset(seed=seed)
+    scores, done = np.zeros(episodes), np.zeros(episodes, bool)
+    last = np.full(episodes, -1)
+    n = {"actions": 0, "noop": 0, "on_roach": 0, "changes": 0}
+    while not done.all():
+        acts = np.asarray(agent.act_batch(obs, None))
+        for w in np.flatnonzero(~done):
+            a = int(acts[w])
+            n["actions"] += 1
+            if a >= cells:
+                n["noop"] += 1
+                continue
+            n["on_roach"] += a in roach_cells(world, w, actions)
+            n["changes"] += bool(last[w] >= 0 and last[w] != a)
+            last[w] = a
+        obs, _, terminated, truncated, info = envs.step(acts)
+        scores += np.where(done, 0.0, info["score"])
+        done |= terminated | truncated
+    clicks = max(n["actions"] - n["noop"], 1)
+    return {"score": float(scores.mean()), "std": float(scores.std()), "steps": n["actions"] / episodes,
+            "noop": n["noop"] / n["actions"], "on_roach": n["on_roach"] / clicks, "changes": n["changes"] / clicks,
+            "checkpoint": path.name}
+
+
+def policies(runs: list[str], episodes: int) -> None:
+    """Measure trained runs; rows accumulate in dr_policies.json / .md."""
+    store = OUT / "dr_policies.json"
+    saved = json.loads(store.read_text()) if store.exists() else {}
+    for name in runs:
+        path = Path(name) if Path(name).is_dir() else RUNS / name
+        saved[path.name] = {**policy_stats(path, episodes), "episodes": episodes}
+        print(path.name, saved[path.name], flush=True)
+    store.write_text(json.dumps(saved, indent=1))
+    lines = ["| run | score (mean +- std) | steps per episode | no-op share | clicks on a roach cell | "
+             "clicks that change the cell |", "|---|---|---|---|---|---|"]
+    for name, r in sorted(saved.items()):
+        lines.append(f"| {name} ({r['checkpoint']}) | {r['score']:.2f} +- {r['std']:.1f} | {r['steps']:.0f} | "
+                     f"{r['noop']:.0%} | {r['on_roach']:.0%} | {r['changes']:.0%} |")
+    text = ("# DefeatRoaches: what the trained grid policies click\n\n"
+            "`python benchmarks/dr_targeting.py --runs <run,...> --episodes <n>`: each run's greedy policy "
+            "(best.pt) in n test worlds (seeds 20000+) of the batched core. A click on a cell holding a roach "
+            "orders the squad onto that roach; any other click is an attack-move (each marine fires at the "
+            "roach nearest to it). The fixed rules of `dr_targeting.md` score 25-33 when they keep one "
+            "roach and 3 when they draw it anew each step.\n\n" + "\n".join(lines) + "\n")
+    (OUT / "dr_policies.md").write_text(text)
+    print(text)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--grid", type=int, default=20)
     parser.add_argument("--step-mul", default="8", help="game loops per agent step; a list runs each")
+    parser.add_argument("--runs", default="", help="trained grid runs to measure instead of the rules")
     args = parser.parse_args()
+    if args.runs:
+        policies(args.runs.split(","), args.episodes)
+        return
     muls = [int(m) for m in args.step_mul.split(",")]
     lines = ["| rule | " + " | ".join(f"step_mul {m}: mean +- std (min, max)" for m in muls) + " |",
              "|---|" + "---|" * len(muls)]

@@ -135,3 +135,36 @@ def test_n_step_agent_stores_k_step_transitions():
     assert replay.reward[:4].tolist() == [1.75, 1.75, 1.5, 1.0]
     assert replay.next_obs[:4, 0].tolist() == [3.0, 4.0, 4.0, 4.0]
     assert replay.terminated[:4].tolist() == [0.0] * 4
+
+
+def test_supervised_transitions_are_marked_for_the_margin_loss():
+    torch.manual_seed(0)
+    policy = DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p, lr=1e-3), ReplayBuffer(100, (3,), seed=0),
+                       margin=0.8)
+    agent = DQNAgent(policy, 2, ExponentialEpsilon(1.0, 0.0, 1e9), batch_size=4, learning_starts=5,
+                     target_update_period=2, seed=0, expert=lambda obs, info: 1, supervised_episodes=1)
+    feed(agent, 6)
+    agent.end_episode()
+    feed(agent, 4)
+    assert policy.replay.expert[:10].tolist() == [True] * 6 + [False] * 4 and policy.updates > 0
+
+
+def test_a_margin_without_demonstrations_or_with_n_step_returns_is_refused():
+    from hydra import compose, initialize_config_dir
+
+    from sc2hrl.build.agents import build_agent
+    from sc2hrl.build.envs import build_env
+    from sc2hrl.config.schemas import register_configs
+    from sc2hrl.config.validate import ConfigError, validate_train
+    from tests.conftest import ROOT
+
+    register_configs()
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        alone = compose("train", overrides=["agent.policy.margin=0.8"])
+        nstep = compose("train", overrides=["env=move2beacon", "agent=compass", "agent.policy.margin=0.8",
+                                            "agent.supervised_episodes=1", "agent.n_step=3", "replay.capacity=1000"])
+    with pytest.raises(ConfigError, match="supervised_episodes"):
+        validate_train(alone)
+    validate_train(nstep)
+    with pytest.raises(ConfigError, match="n_step=1"):
+        build_agent(nstep, build_env(nstep), torch.device("cpu"))

@@ -37,7 +37,7 @@ def assert_same_live(fb: FrameReplayBuffer, plain: ReplayBuffer):
     assert 0 < n <= len(plain)
     got, want = fb.gather(torch.arange(n)), plain.gather(torch.arange(len(plain) - n, len(plain)))
     for name, g, w in zip(got._fields, got, want):
-        assert (g is None and w is None) if name == "next_mask" else torch.equal(g, w), name
+        assert (g is None and w is None) if name in ("next_mask", "expert") else torch.equal(g, w), name
 
 
 def feed(fb, plain, n_envs, steps, seed, n_step=1, check_every=1):
@@ -155,3 +155,21 @@ def test_grid_preset_builds_the_frame_replay():
     assert isinstance(replay, FrameReplayBuffer) and replay.capacity == 100
     assert replay.reuse_window == FrameReplayBuffer.default_window(streams=2, lookback=1)
     assert compose_train("agent=dqn").replay._target_.endswith(".ReplayBuffer")  # frames off by default
+
+
+def test_frame_replay_marks_expert_transitions_like_the_plain_buffer():
+    from sc2hrl.learning.replay import ReplayBuffer
+
+    plain, frames = ReplayBuffer(5, (2,), seed=0), FrameReplayBuffer(5, (2,), obs_dtype="float32", seed=0)
+    for buf in (plain, frames):
+        buf.add_batch(np.zeros((2, 2)), [0, 1], [0.0, 1.0], np.ones((2, 2)), [False, False])
+        assert buf.sample(3).expert is None
+        buf.add_batch(np.ones((2, 2)), [1, 1], [2.0, 3.0], np.ones((2, 2)), [False, False], expert=np.array([True, False]))
+        buf.add_batch(np.ones((2, 2)), [0, 0], [4.0, 5.0], np.ones((2, 2)), [False, False])  # wraps
+    for buf in (plain, frames):
+        batch = buf.gather(torch.arange(len(buf)))
+        assert batch.reward.tolist() == [1.0, 2.0, 3.0, 4.0, 5.0]
+        assert batch.expert.tolist() == [False, True, False, False, False]
+    clone = FrameReplayBuffer(5, (2,), obs_dtype="float32", seed=0)
+    clone.load_state_dict(frames.state_dict())
+    assert torch.equal(clone.gather(torch.arange(5)).expert, frames.gather(torch.arange(5)).expert)

@@ -190,3 +190,51 @@ def test_linear_epsilon():
 
     eps = LinearEpsilon(start=1.0, end=0.04, decay=1000)
     assert eps(0) == 1.0 and eps(500) == pytest.approx(0.52) and eps(1000) == eps(5000) == pytest.approx(0.04)
+
+
+def test_replay_marks_expert_transitions_through_sampling_and_state():
+    buf = ReplayBuffer(6, (1,), seed=0)
+    buf.add_batch(np.zeros((2, 1)), [0, 1], [0.0, 0.0], np.zeros((2, 1)), [False, False])
+    assert buf.expert is None and buf.sample(4).expert is None  # nobody marked anything yet
+    buf.add_batch(np.ones((3, 1)), [1, 1, 1], [1.0, 1.0, 1.0], np.ones((3, 1)), [False] * 3, expert=True)
+    buf.add_batch(np.full((2, 1), 2.0), [0, 0], [2.0, 2.0], np.ones((2, 1)), [False] * 2, expert=None)
+    buf.add(np.zeros(1), 0, 3.0, np.zeros(1), False)  # wraps onto slot 1: the learner's own
+    assert buf.expert.tolist() == [False, False, True, True, True, False]  # slot 0 holds the reward 2 row
+    batch = buf.gather(torch.arange(6))
+    assert batch.expert.tolist() == (batch.reward == 1.0).tolist()  # exactly the rows the expert acted in
+    clone = ReplayBuffer(6, (1,), seed=0)
+    clone.load_state_dict(buf.state_dict())
+    assert torch.equal(clone.expert, buf.expert)
+    assert buf.nbytes() == 6 * (4 + 4 + 8 + 4 + 4 + 4) + 6  # the bool marks are in the storage
+
+
+def test_margin_loss_exact_value():
+    policy = DQNPolicy(MLP([1], 3, hidden=[4]), lambda p: torch.optim.SGD(p, lr=0.1), ReplayBuffer(8, (1,)),
+                       margin=0.8)
+    q = torch.tensor([[1.0, 2.0, 0.0], [0.0, 0.0, 5.0], [9.0, 0.0, 0.0]])
+    action = torch.tensor([0, 2, 1])
+    # row 0: max(1, 2.8, 0.8) - 1 = 1.8; row 1: the expert's action is best by > margin: 0; row 2 not an expert's
+    loss = policy.margin_loss(q, action, torch.tensor([True, True, False]))
+    assert loss.item() == pytest.approx((1.8 + 0.0) / 2)
+    assert policy.margin_loss(q, action, torch.zeros(3, dtype=torch.bool)).item() == 0.0
+    with pytest.raises(ValueError, match="margin"):
+        DQNPolicy(MLP([1], 3, hidden=[4]), lambda p: torch.optim.SGD(p, lr=0.1), None, margin=-1.0)
+
+
+def test_the_margin_makes_the_greedy_action_the_experts_where_td_alone_does_not():
+    """Demonstrations with zero reward everywhere: the TD loss alone leaves the argmax arbitrary,
+    the margin loss makes it the expert's (a function of the state) on most states."""
+    def agreement(margin: float) -> float:
+        torch.manual_seed(0)
+        rng = np.random.default_rng(0)
+        buf = ReplayBuffer(512, (4,), seed=0)
+        obs = rng.normal(size=(512, 4)).astype(np.float32)
+        expert_action = (obs[:, 0] > 0).astype(np.int64) + 2 * (obs[:, 1] > 0)  # 4 actions
+        buf.add_batch(obs, expert_action, np.zeros(512), obs, np.ones(512, bool), expert=True)
+        policy = DQNPolicy(MLP([4], 4, hidden=[32]), lambda p: torch.optim.Adam(p, lr=3e-3), buf, margin=margin)
+        for _ in range(300):
+            policy.optimise(policy.sample(64))
+        with torch.no_grad():
+            return float((policy(torch.as_tensor(obs)).argmax(1).numpy() == expert_action).mean())
+
+    assert agreement(0.8) >= 0.9 and agreement(0.0) <= 0.5

@@ -87,6 +87,8 @@ class DQNAgent:
         memory = None if replay is None else replay(obs_shape=spec.obs_shape, device=spec.device, seed=spec.seed,
                                                     streams=spec.num_envs, lookback=n_step)
         module = policy(network=network, optimizer=spec.optimizer, replay=memory)
+        if n_step > 1 and module.margin > 0:
+            raise ValueError("agent.policy.margin needs agent.n_step=1 (n-step transitions carry no expert mark)")
         nstep = NStepAccumulator(n_step, module.gamma, spec.num_envs) if n_step > 1 else None
         return cls(module, spec.n_actions, epsilon, device=spec.device, seed=spec.seed, expert=spec.expert,
                    nstep=nstep, obs_shape=spec.obs_shape, **hyperparameters)
@@ -171,7 +173,9 @@ class DQNAgent:
         if self.policy.replay is None:
             raise RuntimeError("this agent was built for acting only (no replay): it cannot learn")
         if self.nstep is None:
-            self.policy.replay.add_batch(obs, actions, rewards, next_obs, terminated)
+            # the expert's transitions are marked for the margin loss (DQNPolicy.margin)
+            expert = {"expert": self.supervised} if self.policy.margin > 0 else {}
+            self.policy.replay.add_batch(obs, actions, rewards, next_obs, terminated, **expert)
         else:
             truncated = np.zeros(len(actions), bool) if truncated is None else truncated
             for i in range(len(actions)):

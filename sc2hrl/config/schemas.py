@@ -119,6 +119,8 @@ class DQNPolicyConfig:
     loss: Loss = Loss.huber  # TD loss: huber or mse (the report's squared error)
     double_dqn: bool = True  # Double DQN target (the report: false)
     grad_clip: float = 10.0  # max grad norm, 0 disables
+    margin: float = 0.0  # DQfD's large margin on expert transitions (supervised episodes); 0 disables
+    margin_weight: float = 1.0  # weight of that loss beside the TD loss
 
 
 @dataclass

@@ -222,6 +222,9 @@ def validate_train(cfg: DictConfig) -> None:
     supervised = a.get("supervised_episodes", 0)
     _check(supervised == 0 or cfg.env.get("expert") is not None,
            "agent.supervised_episodes > 0 needs env.expert (a scripted expert for this env)")
+    margin = OmegaConf.select(a, "policy.margin", default=0) or 0
+    _check(margin == 0 or supervised > 0,
+           "agent.policy.margin > 0 needs agent.supervised_episodes > 0 (the demonstrations it imitates)")
     _check(not (cfg.train.save_replay and cfg.env.get("num_envs", 1) > 1),
            "train.save_replay=true needs env.num_envs=1: an exact resume would need every env's "
            "unfinished episode, and the other envs' are not in the checkpoint")

@@ -34,11 +34,15 @@ class DQNPolicy(nn.Module):
         loss: ``huber`` or ``mse`` on the TD error.
         double_dqn: evaluate the online argmax with the target network (van Hasselt 2016).
         grad_clip: max global grad norm (0 disables).
+        margin: DQfD's large-margin loss on the transitions a scripted expert acted in (Hester et
+            al. 2018): ``max_a [Q(s, a) + margin * (a != a_E)] - Q(s, a_E)``, averaged over the
+            expert rows of a batch and added with weight ``margin_weight``; it makes the greedy
+            action the expert's wherever the demonstrations reach (0 disables; DQfD: 0.8, 1.0).
     """
 
     def __init__(self, network: nn.Module, optimizer: Callable, replay: ReplayBuffer | None,
                  gamma: float = 0.99, loss: str = "huber", double_dqn: bool = False,
-                 grad_clip: float = 10.0):
+                 grad_clip: float = 10.0, margin: float = 0.0, margin_weight: float = 1.0):
         super().__init__()
         loss = str(getattr(loss, "value", loss))  # a config enum or a plain string
         if loss not in LOSSES:
@@ -59,6 +63,12 @@ class DQNPolicy(nn.Module):
         self.loss_fn = LOSSES[loss]
         self.double_dqn = bool(double_dqn)
         self.grad_clip = float(grad_clip)
+        if margin < 0 or margin_weight < 0:
+            raise ValueError(f"agent.policy.margin and margin_weight must be >= 0, got {margin}, {margin_weight}")
+        if margin > 0 and replay is not None and not hasattr(replay, "expert"):
+            raise ValueError(f"agent.policy.margin needs a replay that marks expert transitions (replay=uniform), "
+                             f"not {type(replay).__name__}")
+        self.margin, self.margin_weight = float(margin), float(margin_weight)
         self.updates = 0
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
@@ -105,13 +115,26 @@ class DQNPolicy(nn.Module):
     def optimise(self, batch: Batch) -> tuple[torch.Tensor, torch.Tensor]:
         """One gradient step on a batch; returns detached (loss, mean Q) without a host sync."""
         y = self.td_target(batch.reward, batch.next_obs, batch.terminated, batch.k, next_mask=batch.next_mask)
-        loss, q = self._step(batch.obs, batch.action, y)
+        loss, q = self._step(batch.obs, batch.action, y, batch.expert)
         return loss, q.mean()
 
-    def _step(self, obs: torch.Tensor, action: torch.Tensor, y: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """The gradient step towards TD targets ``y``; returns the detached loss and Q(s, a)."""
-        q = self.network(obs).gather(1, action.unsqueeze(1)).squeeze(1)
+    def margin_loss(self, q_all: torch.Tensor, action: torch.Tensor, expert: torch.Tensor) -> torch.Tensor:
+        """DQfD's supervised loss, the mean over the expert rows (0 in a batch without one)."""
+        q = q_all.gather(1, action.unsqueeze(1)).squeeze(1)
+        margins = torch.full_like(q_all, self.margin).scatter_(1, action.unsqueeze(1), 0.0)
+        per_row = (q_all + margins).max(dim=1).values - q
+        weight = expert.float()
+        return (per_row * weight).sum() / weight.sum().clamp(min=1.0)
+
+    def _step(self, obs: torch.Tensor, action: torch.Tensor, y: torch.Tensor,
+              expert: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """The gradient step towards TD targets ``y`` (plus the margin loss on ``expert`` rows);
+        returns the detached loss and Q(s, a)."""
+        q_all = self.network(obs)
+        q = q_all.gather(1, action.unsqueeze(1)).squeeze(1)
         loss = self.loss_fn(q, y)
+        if self.margin > 0 and expert is not None:
+            loss = loss + self.margin_weight * self.margin_loss(q_all, action, expert)
         for p in self.params:  # optimizer.zero_grad(set_to_none=True) without its per-call Python hooks
             p.grad = None
         loss.backward()
@@ -152,7 +175,8 @@ class DQNPolicy(nn.Module):
                                        q_next[rows], None if masks is None else masks[rows])
                 else:
                     y = y_all[rows]
-                loss, q = self._step(big.obs[rows], big.action[rows], y)
+                loss, q = self._step(big.obs[rows], big.action[rows], y,
+                                     None if big.expert is None else big.expert[rows])
                 losses.append(loss)
                 qs.append(q)
         # the sum of the n batch means of Q(s, a): all n * batch_size values summed, / batch_size

@@ -77,6 +77,7 @@ class FrameReplayBuffer:
         self.reward = torch.zeros(self.capacity, dtype=torch.float32, device=self.device)
         self.terminated = torch.zeros(self.capacity, dtype=torch.float32, device=self.device)
         self.k = torch.ones(self.capacity, dtype=torch.float32, device=self.device)
+        self.expert: torch.Tensor | None = None  # bool marks, allocated by the first add_batch with some
         self.floor = np.zeros(self.capacity, dtype=np.int64)  # host side: only eviction reads it
         self.recent: dict[int, deque] = {}  # stream -> deque of (global frame number, host frame)
         self.written = 0  # frames written so far (global numbering)
@@ -114,7 +115,8 @@ class FrameReplayBuffer:
 
     def nbytes(self) -> int:
         """Bytes held by the preallocated storage (frames, per-transition fields, host copies)."""
-        tensors = (self.frames, self.obs_slot, self.next_slot, self.action, self.reward, self.terminated, self.k)
+        tensors = [self.frames, self.obs_slot, self.next_slot, self.action, self.reward, self.terminated, self.k]
+        tensors += [] if self.expert is None else [self.expert]
         recent = sum(f.nbytes for q in self.recent.values() for _, f in q)
         return sum(t.element_size() * t.nelement() for t in tensors) + self.floor.nbytes + recent
 
@@ -136,8 +138,9 @@ class FrameReplayBuffer:
         self.add_batch(np.asarray(obs)[None], [action], [reward], np.asarray(next_obs)[None], [terminated],
                        [k], streams=[stream])
 
-    def add_batch(self, obs, action, reward, next_obs, terminated, k=None, streams=None) -> None:
-        """Store ``n`` transitions, row ``i`` from stream ``streams[i]`` (default ``i``)."""
+    def add_batch(self, obs, action, reward, next_obs, terminated, k=None, streams=None, expert=None) -> None:
+        """Store ``n`` transitions, row ``i`` from stream ``streams[i]`` (default ``i``); ``expert``
+        as for ``ReplayBuffer.add_batch`` (whether a scripted expert chose the actions)."""
         obs, next_obs = self._host(obs), self._host(next_obs)
         n = obs.shape[0]
         if n > self.capacity or 2 * n > self.frame_capacity - self.reuse_window:
@@ -165,6 +168,11 @@ class FrameReplayBuffer:
         self.reward[t] = torch.as_tensor(np.asarray(reward, dtype=np.float32), device=self.device)
         self.terminated[t] = torch.as_tensor(np.asarray(terminated, dtype=np.float32), device=self.device)
         self.k[t] = 1.0 if k is None else torch.as_tensor(np.asarray(k, dtype=np.float32), device=self.device)
+        if expert is not None and self.expert is None:
+            self.expert = torch.zeros(self.capacity, dtype=torch.bool, device=self.device)
+        if self.expert is not None:
+            flags = np.broadcast_to(np.asarray(False if expert is None else expert, bool), (n,)).copy()
+            self.expert[t] = torch.as_tensor(flags, device=self.device)
         self.floor[idx] = start - self.reuse_window
         self.added += n
         self.lo = max(self.lo, self.added - self.capacity)
@@ -177,7 +185,8 @@ class FrameReplayBuffer:
         """The transitions at positions ``idx`` (0 = the oldest live one), observations as float32."""
         t = (torch.as_tensor(idx, device=self.device) + self.lo) % self.capacity
         return Batch(self.frames[self.obs_slot[t].long()].float(), self.action[t], self.reward[t],
-                     self.frames[self.next_slot[t].long()].float(), self.terminated[t], self.k[t])
+                     self.frames[self.next_slot[t].long()].float(), self.terminated[t], self.k[t],
+                     expert=None if self.expert is None else self.expert[t])
 
     def sample(self, batch_size: int) -> Batch:
         """A uniform mini-batch (with replacement) of the live transitions."""
@@ -196,6 +205,8 @@ class FrameReplayBuffer:
         """Frames and per-transition fields written so far, cursors, stream memories, rng."""
         n, f = min(self.added, self.capacity), min(self.written, self.frame_capacity)
         state = {name: getattr(self, name)[:n].clone() for name in self.FIELDS}
+        if self.expert is not None:
+            state["expert"] = self.expert[:n].clone()
         recent = {s: (torch.tensor([g for g, _ in q]), torch.as_tensor(np.stack([f for _, f in q])))
                   for s, q in self.recent.items() if q}
         state.update(frames=self.frames[:f].clone(), floor=torch.from_numpy(self.floor[:n].copy()),
@@ -211,6 +222,10 @@ class FrameReplayBuffer:
         for name in self.FIELDS:
             getattr(self, name)[:n] = state[name].to(self.device)
         self.frames[:f] = state["frames"].to(self.device)
+        self.expert = None
+        if "expert" in state:
+            self.expert = torch.zeros(self.capacity, dtype=torch.bool, device=self.device)
+            self.expert[:n] = state["expert"].to(self.device)
         self.floor[:n] = state["floor"].numpy()
         self.written, self.added, self.lo = int(state["written"]), int(state["added"]), int(state["lo"])
         self.recent = {int(s): deque(zip(g.tolist(), f.numpy().copy()), maxlen=2 * self.lookback)

@@ -5,7 +5,8 @@ float32); they are cast to float32 on sampling. Transitions carry ``k``, the num
 steps they span (1 for primitive actions, the skill length for skill transitions), so the
 same buffer serves one-step DQN and the SMDP ``gamma**k`` target. A transition may also carry the
 mask of the actions allowed in its next state (``next_mask``: the options whose initiation set
-holds there), so that the target maximises only over what could really be chosen.
+holds there), so that the target maximises only over what could really be chosen, and whether a
+scripted expert chose its action (``expert``: the demonstrations a large-margin loss imitates).
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ class Batch(NamedTuple):
     terminated: torch.Tensor
     k: torch.Tensor
     next_mask: torch.Tensor | None = None  # bool (batch, n_actions): allowed in s' (None: all)
+    expert: torch.Tensor | None = None  # bool (batch,): the action was a scripted expert's (None: none)
 
 
 def storage_dtype(name: str) -> torch.dtype:
@@ -99,6 +101,7 @@ class ReplayBuffer:
         self.terminated = torch.zeros(self.capacity, dtype=torch.float32, device=self.device)
         self.k = torch.ones(self.capacity, dtype=torch.float32, device=self.device)
         self.next_mask: torch.Tensor | None = None  # allocated by the first add with a mask
+        self.expert: torch.Tensor | None = None  # allocated by the first add_batch with expert flags
         self.pos = 0
         self.size = 0
         self.generator = torch.Generator(device=self.device)
@@ -111,7 +114,8 @@ class ReplayBuffer:
 
     def nbytes(self) -> int:
         """Bytes held by the preallocated storage."""
-        tensors = [self.obs, self.next_obs, self.action, self.reward, self.terminated, self.k, self.next_mask]
+        tensors = [self.obs, self.next_obs, self.action, self.reward, self.terminated, self.k, self.next_mask,
+                   self.expert]
         return sum(t.element_size() * t.nelement() for t in tensors if t is not None)
 
     def add(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1,
@@ -127,6 +131,8 @@ class ReplayBuffer:
             self.next_mask[i] = next_mask
         elif self.next_mask is not None:
             self.next_mask[i] = True
+        if self.expert is not None:  # one transition at a time: the learner's own (skill) actions
+            self.expert[i] = False
         if self._host is not None:
             for view, value in zip(self._host, (obs, next_obs, action, reward, terminated, k)):
                 view[i] = value
@@ -140,8 +146,9 @@ class ReplayBuffer:
         self.pos = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
-    def add_batch(self, obs, action, reward, next_obs, terminated, k=None, streams=None) -> None:
-        """Store ``n`` transitions at once (one write per field, wrapping around)."""
+    def add_batch(self, obs, action, reward, next_obs, terminated, k=None, streams=None, expert=None) -> None:
+        """Store ``n`` transitions at once (one write per field, wrapping around); ``expert``: bool
+        (n,) or one bool, whether a scripted expert chose the actions (once set, None means no)."""
         n = len(action)
         if n > self.capacity:
             raise ValueError(f"cannot add {n} transitions to a replay of capacity {self.capacity}")
@@ -158,6 +165,11 @@ class ReplayBuffer:
                 t[idx] = torch.as_tensor(np.asarray(value), device=self.device).to(t.dtype)
         if self.next_mask is not None:  # transitions of a plain batch allow every action
             self.next_mask[torch.as_tensor(np.arange(start, start + n) % self.capacity, device=self.device)] = True
+        if expert is not None and self.expert is None:
+            self.expert = torch.zeros(self.capacity, dtype=torch.bool, device=self.device)
+        if self.expert is not None:
+            flags = np.broadcast_to(np.asarray(False if expert is None else expert, bool), (n,)).copy()
+            self.expert[slots] = torch.as_tensor(flags, device=self.device)
         self.pos = (start + n) % self.capacity
         self.size = min(self.size + n, self.capacity)
 
@@ -165,7 +177,8 @@ class ReplayBuffer:
         """The transitions at positions ``idx`` (0 = the oldest stored one), observations as float32."""
         i = (torch.as_tensor(idx, device=self.device) + self.pos - self.size) % self.capacity
         return Batch(self.obs[i].float(), self.action[i], self.reward[i], self.next_obs[i].float(),
-                     self.terminated[i], self.k[i], None if self.next_mask is None else self.next_mask[i])
+                     self.terminated[i], self.k[i], None if self.next_mask is None else self.next_mask[i],
+                     None if self.expert is None else self.expert[i])
 
     def sample(self, batch_size: int) -> Batch:
         """A uniform mini-batch (with replacement), observations as float32."""
@@ -174,7 +187,8 @@ class ReplayBuffer:
         idx = torch.randint(0, self.size, (batch_size,), generator=self.generator, device=self.device)
         return Batch(self.obs[idx].float(), self.action[idx], self.reward[idx],
                      self.next_obs[idx].float(), self.terminated[idx], self.k[idx],
-                     None if self.next_mask is None else self.next_mask[idx])
+                     None if self.next_mask is None else self.next_mask[idx],
+                     None if self.expert is None else self.expert[idx])
 
     def sample_many(self, batch_size: int, n: int) -> Batch:
         """``n`` mini-batches stacked along dim 0 (rows ``j * batch_size ...`` are batch ``j``): the
@@ -190,6 +204,8 @@ class ReplayBuffer:
                  "pos": self.pos, "size": n, "generator": self.generator.get_state()}
         if self.next_mask is not None:
             state["next_mask"] = self.next_mask[:n].clone()
+        if self.expert is not None:
+            state["expert"] = self.expert[:n].clone()
         return state
 
     def load_state_dict(self, state: dict) -> None:
@@ -204,5 +220,9 @@ class ReplayBuffer:
             self.next_mask[:n] = mask
         else:
             self.next_mask = None
+        self.expert = None
+        if "expert" in state:
+            self.expert = torch.zeros(self.capacity, dtype=torch.bool, device=self.device)
+            self.expert[:n] = state["expert"].to(self.device)
         self.pos, self.size = int(state["pos"]), n
         self.generator.set_state(state["generator"])

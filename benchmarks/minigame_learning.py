@@ -62,7 +62,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "dr_dqn_fast_combat_order_dqfd": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
                                                                "action_space.order_channel=true",
                                                                "agent.supervised_episodes=1280",
-                                                               "agent.policy.margin=0.8", "replay.capacity=500000"])}
+                                                               "agent.policy.margin=0.8", "replay.capacity=500000"]),
+             "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
+                                                         "agent.policy.margin=0.8", "replay.capacity=500000"])}
 TASKS.update({task: TASKS[base] for task, (base, _) in ABLATIONS.items()})
 # map -> (published FullyConv level, our scripted expert's level: FACTS section 4 and the README)
 LEVELS = {"mtb": ("MoveToBeacon", 26, 24.9), "cms": ("CollectMineralShards", 103, 98), "dr": ("DefeatRoaches", 100, 46)}

@@ -66,8 +66,8 @@ class DQNPolicy(nn.Module):
         if margin < 0 or margin_weight < 0:
             raise ValueError(f"agent.policy.margin and margin_weight must be >= 0, got {margin}, {margin_weight}")
         if margin > 0 and replay is not None and not hasattr(replay, "expert"):
-            raise ValueError(f"agent.policy.margin needs a replay that marks expert transitions (replay=uniform), "
-                             f"not {type(replay).__name__}")
+            raise ValueError(f"agent.policy.margin needs a replay that marks expert transitions (replay=uniform "
+                             f"or frames), not {type(replay).__name__}")
         self.margin, self.margin_weight = float(margin), float(margin_weight)
         self.updates = 0
 

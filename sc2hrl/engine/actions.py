@@ -107,7 +107,7 @@ def _command(world, w, func_id, args, s, m):
     point = camera.screen_to_world(*args[1], s) if screen else camera.minimap_to_world(*args[1], m)
     kind = _POINT_ORDERS[func_id]
     if screen and func_id in (12, 451):
-        t = world.unit_at(w, point, tolerance=_tolerance(s))
+        t = world.unit_at(w, point, tolerance=camera.click_tolerance(s))
         attackable = t >= 0 and units.COMBATANT[world.kind[w, t]]
         if attackable and (func_id == 12 or world.alliance[w, t] == units.ENEMY):
             sel = sel.copy()
@@ -116,13 +116,8 @@ def _command(world, w, func_id, args, s, m):
     world.issue(w, sel, kind, point, queued=queued)
 
 
-def _tolerance(s):
-    """Half a pixel's diagonal in world units: a click on a unit's centre pixel finds it."""
-    return 0.75 * camera.CAMERA_WIDTH / min(camera.wh(s))
-
-
 def _select_point(world, w, act, point, s):
-    t = world.unit_at(w, point, tolerance=_tolerance(s))
+    t = world.unit_at(w, point, tolerance=camera.click_tolerance(s))
     if t < 0:
         return
     sel = world.selected[w]

@@ -46,6 +46,12 @@ def screen_to_world(px, py, size, cam=CAMERA_CENTER, width=CAMERA_WIDTH):
             cam[1] - (np.asarray(py) + 0.5 - h / 2) * (width / h))
 
 
+def click_tolerance(size):
+    """Half a screen pixel's diagonal in world units: a click on a unit's centre pixel finds it
+    (the tolerance of every "unit under the cursor" lookup, façade and batched core alike)."""
+    return 0.75 * CAMERA_WIDTH / min(wh(size))
+
+
 def world_to_minimap(x, y, size):
     """Continuous minimap coordinates: the minimap shows the whole 64 x 64 map."""
     w, h = wh(size)

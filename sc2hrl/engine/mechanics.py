@@ -298,7 +298,8 @@ def apply_commands(world, commands):
     sel = world.selected & world.own_army() & live[:, None]
     s = world.screen_size
     wx, wy = camera.screen_to_world(commands[:, 1], commands[:, 2], s)
-    point = camera.clamp_to_playable(np.stack([wx, wy], axis=1), units.RADIUS[units.MARINE])
+    clicked = np.stack([wx, wy], axis=1)
+    point = camera.clamp_to_playable(clicked.copy(), units.RADIUS[units.MARINE])
     army = cmd == 3
     if army.any():
         world.select_army_all(army & live)
@@ -313,13 +314,14 @@ def apply_commands(world, commands):
         world.opos[m, 0] = np.broadcast_to(point[:, None, :], world.pos.shape)[m]
     att = (cmd == 2) & live
     if att.any():
-        _attack_units_under(world, att, point, sel)
+        _attack_units_under(world, att, clicked, sel, camera.click_tolerance(s))
 
 
-def _attack_units_under(world, att, point, sel):
-    """Turn attack-moves at a pixel holding a unit into attacks on that unit."""
+def _attack_units_under(world, att, point, sel, tolerance):
+    """Turn attack-moves at a pixel holding a unit into attacks on that unit: the unit whose disc,
+    widened by ``tolerance``, holds the clicked point (the façade's ``Attack_screen`` lookup)."""
     d = np.linalg.norm(world.pos - point[:, None, :], axis=2)
-    ok = world.alive & units.COMBATANT[world.kind] & (d <= units.RADIUS[world.kind])
+    ok = world.alive & units.COMBATANT[world.kind] & (d <= units.RADIUS[world.kind] + tolerance)
     cand = np.where(ok, d, np.inf)
     tgt = np.argmin(cand, axis=1)
     hit = att & np.isfinite(cand[np.arange(len(tgt)), tgt])

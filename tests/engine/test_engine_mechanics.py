@@ -294,3 +294,34 @@ def test_hold_position_fires_in_range_but_does_not_chase():
     w.issue(0, np.arange(w.map.max_units) == m, HOLD)
     w.advance(50)
     assert w.pos[0, m] == pytest.approx([30.0, 28.0]) and (w.hp[0, :2] == [45, 145]).all()
+
+
+def test_an_attack_click_finds_the_same_roach_on_the_facade_and_on_the_batched_core():
+    """A click whose pixel centre lies just outside a roach's disc, within the click tolerance:
+    pysc2's Attack_screen (the façade) and CMD_ATTACK (the batched core) both order an attack on
+    that roach, not an attack-move (the batched core once used no tolerance)."""
+    from sc2hrl.engine import actions, camera, mechanics
+    from sc2hrl.engine.core import ATTACK_MOVE
+
+    size, roach_xy = 64, (36.0, 28.0)
+    tol = camera.click_tolerance(size)
+    ring = [(px, py) for px in range(64) for py in range(64)
+            if units.RADIUS[units.ROACH] < math.dist(camera.screen_to_world(px, py, size), roach_xy)
+            <= units.RADIUS[units.ROACH] + tol]
+    far = [(px, py) for px in range(64) for py in range(64)
+           if 1.5 < math.dist(camera.screen_to_world(px, py, size), roach_xy) < 2.0]
+    assert ring and far
+    for pixel, want in ((ring[0], ATTACK_UNIT), (far[0], ATTACK_MOVE)):
+        orders = []
+        for path in ("facade", "batched"):
+            w = empty_world()
+            m = w.add_unit(0, units.MARINE, units.SELF, 30.0, 28.0)
+            r = w.add_unit(0, units.ROACH, units.ENEMY, *roach_xy)
+            w.selected[0, m] = True
+            if path == "facade":
+                actions.apply(w, 0, 12, [[0], list(pixel)], size, size)
+            else:
+                mechanics.apply_commands(w, np.array([[2, *pixel]]))
+            orders.append((int(w.okind[0, m, 0]), int(w.otgt[0, m, 0]) if w.okind[0, m, 0] == ATTACK_UNIT else None))
+        assert orders[0] == orders[1] and orders[0][0] == want, (pixel, orders)
+        assert want != ATTACK_UNIT or orders[0][1] == r

@@ -1,16 +1,16 @@
-"""Shared helpers: run the entry points in subprocesses into tmp_path."""
+"""Shared helpers: run the entry points in child processes into tmp_path (``tests/forked.py``)."""
 
 from __future__ import annotations
 
 import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import torch
 
 import sc2hrl  # noqa: F401 - pysc2 workarounds first
+from tests.forked import run_script
 
 # In-process tests use one torch thread, like the entry points' default (num_threads=1): on a
 # busy 2-core machine a second OpenMP thread makes small ops (softmax, log_softmax) 30x slower.
@@ -27,8 +27,7 @@ def run_entry(script: str, *overrides: str, check: bool = True, timeout: int = 2
               env: dict | None = None) -> subprocess.CompletedProcess:
     """Run ``python <script> <overrides>`` from the repo root; fail with its output if it fails."""
     full_env = {**os.environ, "HYDRA_FULL_ERROR": "0", **(env or {})}
-    proc = subprocess.run([sys.executable, str(ROOT / script), *overrides], cwd=ROOT, capture_output=True,
-                          text=True, timeout=timeout, env=full_env)
+    proc = run_script([str(ROOT / script), *overrides], ROOT, full_env, timeout)  # tests/forked.py
     if check and proc.returncode != 0:
         pytest.fail(f"{script} {' '.join(overrides)} exited {proc.returncode}\n{proc.stdout}\n{proc.stderr}")
     return proc

@@ -115,8 +115,10 @@ def test_vectorised_collection_counts_every_env(tmp_path):
 
     from sc2hrl.build.agents import build_agent
     from sc2hrl.build.envs import build_env, build_vector_env
+    from sc2hrl.config.schemas import register_configs
     from sc2hrl.loops.train import Trainer
 
+    register_configs()  # the schemas the agent options extend (train.py registers them at import)
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
         cfg = compose("train", overrides=[*TINY, "env.num_envs=4", "train.episodes=12"])
     run = tmp_path / "run"

@@ -4,7 +4,8 @@ Two wiring steps belong to the lead and may not have landed yet; until they do, 
 apply them locally (and do nothing once they are in place):
 
 1. ``register_minigame_configs`` is called from ``sc2hrl.config.schemas.register_configs``.
-   Here: called before composing, and by a shim around train.py in subprocesses.
+   Here: called before composing, and first thing in the child processes of train.py
+   (``tests.forked.minigame_configs``).
 2. ``conf/train.yaml`` lists ``agent`` after network/optim/action_space/reward, so that the
    agent presets can override those groups. Here: a copy of ``conf/`` with that order.
 """
@@ -13,8 +14,6 @@ from __future__ import annotations
 
 import os
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -24,6 +23,7 @@ from hydra.core.config_store import ConfigStore
 import sc2hrl  # noqa: F401 - pysc2 workarounds first
 from sc2hrl.config.schemas import register_configs
 from sc2hrl.envs.minigame_schema import register_minigame_configs
+from tests.forked import run_script
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = ["train.episodes=2", "agent.learning_starts=20", "agent.batch_size=8", "replay.capacity=1000",
@@ -71,22 +71,15 @@ def compose_train(conf_dir):
     return _compose
 
 
-SHIM = (
-    "import sys, runpy; import sc2hrl; from hydra.core.config_store import ConfigStore; "
-    "from sc2hrl.envs.minigame_schema import register_minigame_configs; "
-    "register_minigame_configs(ConfigStore.instance()); sys.argv = sys.argv[1:]; "
-    "runpy.run_path(sys.argv[0], run_name='__main__')"
-)
-
-
 @pytest.fixture
 def run_train(conf_dir):
-    """``run_train(*overrides)``: ``python train.py`` with the wiring above, checked for exit 0."""
+    """``run_train(*overrides)``: ``python train.py`` with the minigame schemas registered first
+    (``tests.forked.minigame_configs``), checked for exit 0."""
 
     def _run(*overrides: str, check: bool = True, timeout: int = 120, env: dict | None = None):
-        args = [sys.executable, "-c", SHIM, str(ROOT / "train.py"), f"--config-path={conf_dir}", *overrides]
-        proc = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, timeout=timeout,
-                              env={**os.environ, "HYDRA_FULL_ERROR": "0", **(env or {})})
+        args = [str(ROOT / "train.py"), f"--config-path={conf_dir}", *overrides]
+        proc = run_script(args, ROOT, {**os.environ, "HYDRA_FULL_ERROR": "0", **(env or {})}, timeout,
+                          prelude="minigame_configs")
         if check and proc.returncode != 0:
             pytest.fail(f"train.py {' '.join(overrides)} exited {proc.returncode}\n{proc.stdout}\n{proc.stderr}")
         return proc

@@ -34,7 +34,7 @@ from collections.abc import Sequence
 import numpy as np
 import torch
 
-from sc2hrl.learning.replay import Batch, check_fits, storage_dtype
+from sc2hrl.learning.replay import Batch, check_fits, mark_experts, storage_dtype
 
 META_BYTES = 8 + 4 + 4 + 4 + 4 + 4 + 8  # action, reward, terminated, k, obs slot, next slot, floor
 
@@ -168,11 +168,7 @@ class FrameReplayBuffer:
         self.reward[t] = torch.as_tensor(np.asarray(reward, dtype=np.float32), device=self.device)
         self.terminated[t] = torch.as_tensor(np.asarray(terminated, dtype=np.float32), device=self.device)
         self.k[t] = 1.0 if k is None else torch.as_tensor(np.asarray(k, dtype=np.float32), device=self.device)
-        if expert is not None and self.expert is None:
-            self.expert = torch.zeros(self.capacity, dtype=torch.bool, device=self.device)
-        if self.expert is not None:
-            flags = np.broadcast_to(np.asarray(False if expert is None else expert, bool), (n,)).copy()
-            self.expert[t] = torch.as_tensor(flags, device=self.device)
+        self.expert = mark_experts(self.expert, self.capacity, t, n, expert, self.device)
         self.floor[idx] = start - self.reuse_window
         self.added += n
         self.lo = max(self.lo, self.added - self.capacity)

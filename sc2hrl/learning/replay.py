@@ -34,6 +34,18 @@ class Batch(NamedTuple):
     expert: torch.Tensor | None = None  # bool (batch,): the action was a scripted expert's (None: none)
 
 
+def mark_experts(marks: torch.Tensor | None, capacity: int, slots, n: int, expert,
+                 device: torch.device) -> torch.Tensor | None:
+    """The expert marks after writing ``n`` transitions into ``slots``: allocated (all False) by
+    the first write with ``expert`` set; once allocated, ``expert=None`` writes False."""
+    if expert is not None and marks is None:
+        marks = torch.zeros(capacity, dtype=torch.bool, device=device)
+    if marks is not None:
+        flags = np.broadcast_to(np.asarray(False if expert is None else expert, bool), (n,)).copy()
+        marks[slots] = torch.as_tensor(flags, device=device)
+    return marks
+
+
 def storage_dtype(name: str) -> torch.dtype:
     """The torch dtype for a config string (``float32``, ``float16``, ``uint8``, ``int8``)."""
     if name not in DTYPES:
@@ -165,11 +177,7 @@ class ReplayBuffer:
                 t[idx] = torch.as_tensor(np.asarray(value), device=self.device).to(t.dtype)
         if self.next_mask is not None:  # transitions of a plain batch allow every action
             self.next_mask[torch.as_tensor(np.arange(start, start + n) % self.capacity, device=self.device)] = True
-        if expert is not None and self.expert is None:
-            self.expert = torch.zeros(self.capacity, dtype=torch.bool, device=self.device)
-        if self.expert is not None:
-            flags = np.broadcast_to(np.asarray(False if expert is None else expert, bool), (n,)).copy()
-            self.expert[slots] = torch.as_tensor(flags, device=self.device)
+        self.expert = mark_experts(self.expert, self.capacity, slots, n, expert, self.device)
         self.pos = (start + n) % self.capacity
         self.size = min(self.size + n, self.capacity)
 

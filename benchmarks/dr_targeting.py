@@ -32,7 +32,6 @@ import json
 from pathlib import Path
 
 import numpy as np
-import torch
 
 from sc2hrl.engine import camera, units
 from sc2hrl.envs.action_spaces import GridActions
@@ -91,17 +90,13 @@ def roach_cells(world, w: int, actions: GridActions) -> set[int]:
 
 def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
     """Score and click statistics of a grid run's greedy policy (best.pt), one world per episode."""
-    from sc2hrl.build.agents import build_agent
+    from sc2hrl.build.agents import load_acting_agent
     from sc2hrl.build.envs import build_batched_env
     from sc2hrl.config.run_config import load_run_config
-    from sc2hrl.runs import checkpoints as ckpt
 
     run_dir, cfg = load_run_config(run)
     envs = build_batched_env(cfg, episodes)
-    agent = build_agent(cfg, envs, torch.device("cpu"), acting_only=True)
-    path = ckpt.resolve(run_dir, "best", best_falls_back=True)
-    ckpt.restore_into(agent, ckpt.load(path)["agent"], path)
-    agent.eval()
+    agent, path = load_acting_agent(run_dir, cfg, envs, "best")
     world, actions = envs.unwrapped.world, envs.unwrapped.actions
     cells = actions.rows * actions.cols
     obs, info = envs.reset(seed=seed)

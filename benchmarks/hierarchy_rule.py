@@ -56,22 +56,17 @@ MODES = {"learned": "learned", "eps": "learned, epsilon 0.05", "rule": "rule"}
 
 def play(run_dir: Path, episodes: int, mode: str) -> dict:
     """Test episodes of ``run_dir``'s last checkpoint, its options chosen as ``mode`` says."""
-    import torch
 
     from sc2hrl.agents.base import epsilon_greedy
-    from sc2hrl.build.agents import build_agent
+    from sc2hrl.build.agents import load_acting_agent
     from sc2hrl.build.envs import build_batched_env, build_env
     from sc2hrl.config.run_config import load_run_config
     from sc2hrl.loops.rollout import rollout_vector
-    from sc2hrl.runs import checkpoints as ckpt
 
     _, cfg = load_run_config(run_dir)
     probe = build_env(cfg)
-    agent = build_agent(cfg, probe, torch.device("cpu"), acting_only=True)
+    agent, _ = load_acting_agent(run_dir, cfg, probe, "latest", best_falls_back=False)
     probe.close()
-    path = ckpt.resolve(run_dir, "latest")
-    ckpt.restore_into(agent, ckpt.load(path)["agent"], path)
-    agent.eval()
     if mode == "rule":  # the controller chooses greedily among what the rule allows (one option, or the moves)
         agent.initiation_sets = True
         agent._initiation = lambda avail: None if avail is None else rule_masks(agent, avail)

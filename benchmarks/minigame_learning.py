@@ -64,7 +64,11 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                "agent.supervised_episodes=1280",
                                                                "agent.policy.margin=0.8", "replay.capacity=500000"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
-                                                         "agent.policy.margin=0.8", "replay.capacity=500000"])}
+                                                         "agent.policy.margin=0.8", "replay.capacity=500000"]),
+             # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
+             # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
+             "cms_dqn_fast_dqfd": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
+                                                    "replay.capacity=500000"])}
 TASKS.update({task: TASKS[base] for task, (base, _) in ABLATIONS.items()})
 # map -> (published FullyConv level, our scripted expert's level: FACTS section 4 and the README)
 LEVELS = {"mtb": ("MoveToBeacon", 26, 24.9), "cms": ("CollectMineralShards", 103, 98), "dr": ("DefeatRoaches", 100, 46)}

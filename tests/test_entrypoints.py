@@ -48,6 +48,28 @@ def test_evaluate_smoke(tiny_run, tmp_path):
     assert "best.pt" in best.stdout
 
 
+def test_load_acting_agent_restores_the_chosen_checkpoint(tiny_run):
+    from sc2hrl.build.agents import load_acting_agent
+    from sc2hrl.build.envs import build_env
+    from sc2hrl.config.run_config import load_run_config
+
+    run_dir, cfg = load_run_config(tiny_run)
+    env = build_env(cfg)
+    for which, name in (("ep_000004.pt", "ep_000004.pt"), ("latest", "latest.pt")):
+        agent, path = load_acting_agent(run_dir, cfg, env, which)
+        assert path.name == name and not agent.learning and agent.policy.replay is None
+        saved = ckpt.load(path)["agent"]
+        assert agent.steps == saved["steps"] and agent.episodes == saved["episodes"]
+        weights = agent.policy.network.state_dict()
+        assert all(torch.equal(v, saved["policy"]["network"][k]) for k, v in weights.items())
+    (run_dir / "checkpoints" / "best.pt").unlink(missing_ok=True)
+    _, path = load_acting_agent(run_dir, cfg, env, "best")  # best falls back to latest
+    assert path.name == "latest.pt"
+    with pytest.raises(FileNotFoundError):
+        load_acting_agent(run_dir, cfg, env, "best", best_falls_back=False)
+    env.close()
+
+
 def test_evaluate_batched_needs_a_minigame_run(tiny_run, tmp_path):
     proc = run_entry("evaluate.py", f"run={tiny_run}", "batched=true", f"hydra.run.dir={tmp_path / 'e'}", check=False)
     assert proc.returncode == 2 and "batched=true" in proc.stderr and "Traceback" not in proc.stderr

@@ -11,6 +11,7 @@ takes them. A group set for an agent that takes no such argument is an error nam
 from __future__ import annotations
 
 import inspect
+from pathlib import Path
 
 import gymnasium as gym
 import torch
@@ -21,6 +22,7 @@ from omegaconf import DictConfig
 from sc2hrl.agents.base import Agent, AgentSpec
 from sc2hrl.build.envs import build_expert, first_env, spaces_of
 from sc2hrl.config.validate import ConfigError
+from sc2hrl.runs import checkpoints as ckpt
 
 SHARED_GROUPS = {"replay": "replay", "schedule": "epsilon"}  # config group -> from_spec argument
 
@@ -63,3 +65,17 @@ def build_agent(cfg: DictConfig, env: gym.Env, device: torch.device, acting_only
         raise ConfigError(f"agent: {e}") from e
     except ValueError as e:  # the constructors' one-line messages name the key
         raise ConfigError(str(e)) from e
+
+
+def load_acting_agent(run_dir: Path, cfg: DictConfig, env: gym.Env, checkpoint: str = "best",
+                      device: torch.device | str = "cpu", best_falls_back: bool = True) -> tuple[Agent, Path]:
+    """The trained agent of a run directory, ready to act: built from the run's config ``cfg`` for
+    ``env`` with no replay (:func:`build_agent`'s ``acting_only``), the weights of ``checkpoint``
+    (``best``, ``latest``, a file name: :func:`sc2hrl.runs.checkpoints.resolve`) restored, in test
+    mode. Returns the agent and the checkpoint's path."""
+    device = torch.device(device)
+    agent = build_agent(cfg, env, device, acting_only=True)
+    path = ckpt.resolve(Path(run_dir), checkpoint, best_falls_back=best_falls_back)
+    ckpt.restore_into(agent, ckpt.load(path, map_location=device)["agent"], path)
+    agent.eval()
+    return agent, path

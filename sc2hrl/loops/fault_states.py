@@ -26,13 +26,11 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-import torch
 
-from sc2hrl.build.agents import build_agent
+from sc2hrl.build.agents import load_acting_agent
 from sc2hrl.build.envs import build_env
 from sc2hrl.config.run_config import load_run_config
 from sc2hrl.loops.rollout import rollout
-from sc2hrl.runs import checkpoints as ckpt
 
 KINDS = ("edge", "stuck", "oscillation")
 
@@ -102,10 +100,8 @@ def count_fault_states(run: str | Path, episodes: int = 50, checkpoint: str = "b
     finished: list = []
     probe = build_env(cfg)
     box = probe.unwrapped.geometry.edges
-    agent = build_agent(cfg, probe, torch.device("cpu"), acting_only=True)
+    agent, _ = load_acting_agent(run_dir, cfg, probe, checkpoint)
     probe.close()
-    path = ckpt.resolve(run_dir, checkpoint, best_falls_back=True)
-    ckpt.restore_into(agent, ckpt.load(path, map_location="cpu")["agent"], path)
     rollout(agent, lambda: _Tracks(build_env(cfg), finished), episodes, num_envs=num_envs, seed=seed)
     kinds = [classify(track, scores, box, **thresholds) for track, scores, _ in finished[:episodes]]
     counts: dict = {k: sum(k in found for found in kinds) for k in KINDS}

@@ -24,12 +24,11 @@ from pysc2.agents import base_agent  # noqa: E402
 from pysc2.lib import actions  # noqa: E402
 
 from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
-from sc2hrl.build.agents import build_agent  # noqa: E402
+from sc2hrl.build.agents import load_acting_agent  # noqa: E402
 from sc2hrl.build.envs import build_env  # noqa: E402
 from sc2hrl.config.run_config import load_run_config  # noqa: E402
 from sc2hrl.config.validate import ConfigError, resolve_device  # noqa: E402
 from sc2hrl.envs.order_channel import OrderChannel  # noqa: E402
-from sc2hrl.runs import checkpoints as ckpt  # noqa: E402
 
 NO_OP, SELECT_ARMY = 0, 7
 
@@ -48,10 +47,8 @@ class TrainedAgent(base_agent.BaseAgent):
         # action_space.order_channel: the observation ends with the mark of the last command sent
         self.marks = env.marks if isinstance(env, OrderChannel) else None
         self.order = None if self.marks is None else np.zeros(self.marks.shape, np.uint8)
-        self.actor = build_agent(cfg, env, resolve_device(device), acting_only=True)
-        path = ckpt.resolve(run_dir, checkpoint)
-        ckpt.restore_into(self.actor, ckpt.load(path)["agent"], path)
-        self.actor.eval()
+        self.actor, _ = load_acting_agent(run_dir, cfg, env, checkpoint, resolve_device(device),
+                                          best_falls_back=False)
         self.map_name = str(cfg.env.map_name)
 
     def reset(self):

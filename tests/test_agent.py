@@ -149,7 +149,7 @@ def test_supervised_transitions_are_marked_for_the_margin_loss():
     assert policy.replay.expert[:10].tolist() == [True] * 6 + [False] * 4 and policy.updates > 0
 
 
-def test_a_margin_without_demonstrations_or_with_n_step_returns_is_refused():
+def test_a_margin_without_demonstrations_is_refused_and_with_n_step_returns_builds():
     from hydra import compose, initialize_config_dir
 
     from sc2hrl.build.agents import build_agent
@@ -166,5 +166,21 @@ def test_a_margin_without_demonstrations_or_with_n_step_returns_is_refused():
     with pytest.raises(ConfigError, match="supervised_episodes"):
         validate_train(alone)
     validate_train(nstep)
-    with pytest.raises(ConfigError, match="n_step=1"):
-        build_agent(nstep, build_env(nstep), torch.device("cpu"))
+    agent = build_agent(nstep, build_env(nstep), torch.device("cpu"))
+    assert agent.n_step == 3 and agent.policy.margin == 0.8
+
+
+def test_n_step_transitions_carry_the_expert_mark_of_their_first_step():
+    torch.manual_seed(0)
+    policy = DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p, lr=1e-3), ReplayBuffer(100, (3,), seed=0),
+                       margin=0.8)
+    agent = DQNAgent(policy, 2, ExponentialEpsilon(1.0, 0.0, 1e9), batch_size=4, learning_starts=5,
+                     target_update_period=2, seed=0, expert=lambda obs, info: 1, supervised_episodes=1,
+                     nstep=NStepAccumulator(3, policy.gamma, 1))
+    feed(agent, 3)
+    feed(agent, 1, terminated=True)  # the expert's episode: 1 full 3-step transition, then 3 flushed tails
+    agent.end_episode()
+    feed(agent, 4)  # the learner's: 2 complete 3-step transitions, their tails still queued
+    assert policy.replay.size == 6
+    assert policy.replay.expert[:6].tolist() == [True] * 4 + [False] * 2
+    assert policy.replay.k[:6].tolist() == [3.0, 3.0, 2.0, 1.0, 3.0, 3.0]

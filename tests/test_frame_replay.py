@@ -50,8 +50,8 @@ def feed(fb, plain, n_envs, steps, seed, n_step=1, check_every=1):
         else:
             for i in range(n_envs):
                 for tr in acc.push(i, o[i], a[i], r[i], no[i], term[i], trunc[i]):
-                    fb.add(*tr, stream=i)
-                    plain.add(*tr)
+                    fb.add(*tr[:6], stream=i)
+                    plain.add(*tr[:6])
         if t % check_every == 0 and len(plain):
             assert_same_live(fb, plain)
 
@@ -173,3 +173,18 @@ def test_frame_replay_marks_expert_transitions_like_the_plain_buffer():
     clone = FrameReplayBuffer(5, (2,), obs_dtype="float32", seed=0)
     clone.load_state_dict(frames.state_dict())
     assert torch.equal(clone.gather(torch.arange(5)).expert, frames.gather(torch.arange(5)).expert)
+
+
+def test_one_transition_at_a_time_carries_its_expert_mark_in_both_buffers():
+    """``add(..., expert=)``: the path of n-step transitions (one at a time, per stream)."""
+    from sc2hrl.learning.replay import ReplayBuffer
+
+    for buf in (ReplayBuffer(4, (2,), seed=0), FrameReplayBuffer(4, (2,), obs_dtype="float32", seed=0)):
+        buf.add(np.zeros(2), 0, 0.0, np.ones(2), False)
+        assert buf.expert is None  # nobody marked anything yet
+        buf.add(np.ones(2), 1, 1.0, np.ones(2), False, 3, expert=True)
+        buf.add(np.ones(2), 0, 2.0, np.ones(2), False, 2, expert=False)
+        buf.add(np.ones(2), 1, 3.0, np.ones(2), False)  # unmarked once allocated: the learner's
+        batch = buf.gather(torch.arange(4))
+        assert batch.reward.tolist() == [0.0, 1.0, 2.0, 3.0]
+        assert batch.expert.tolist() == [False, True, False, False]

@@ -87,8 +87,6 @@ class DQNAgent:
         memory = None if replay is None else replay(obs_shape=spec.obs_shape, device=spec.device, seed=spec.seed,
                                                     streams=spec.num_envs, lookback=n_step)
         module = policy(network=network, optimizer=spec.optimizer, replay=memory)
-        if n_step > 1 and module.margin > 0:
-            raise ValueError("agent.policy.margin needs agent.n_step=1 (n-step transitions carry no expert mark)")
         nstep = NStepAccumulator(n_step, module.gamma, spec.num_envs) if n_step > 1 else None
         return cls(module, spec.n_actions, epsilon, device=spec.device, seed=spec.seed, expert=spec.expert,
                    nstep=nstep, obs_shape=spec.obs_shape, **hyperparameters)
@@ -178,9 +176,12 @@ class DQNAgent:
             self.policy.replay.add_batch(obs, actions, rewards, next_obs, terminated, **expert)
         else:
             truncated = np.zeros(len(actions), bool) if truncated is None else truncated
+            expert, marked = self.supervised, self.policy.margin > 0  # each n-step transition: its first step's mark
             for i in range(len(actions)):
-                for tr in self.nstep.push(i, obs[i], actions[i], rewards[i], next_obs[i], terminated[i], truncated[i]):
-                    self.policy.store(tr.obs, tr.action, tr.reward, tr.next_obs, tr.terminated, tr.k, stream=i)
+                for tr in self.nstep.push(i, obs[i], actions[i], rewards[i], next_obs[i], terminated[i], truncated[i],
+                                          expert):
+                    self.policy.store(tr.obs, tr.action, tr.reward, tr.next_obs, tr.terminated, tr.k, stream=i,
+                                      expert=tr.expert if marked else None)
         self.advance(len(actions))
 
     @property

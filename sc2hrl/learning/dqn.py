@@ -76,10 +76,13 @@ class DQNPolicy(nn.Module):
         return self.network(obs)
 
     def store(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1,
-              stream: int = 0, next_mask=None) -> None:
+              stream: int = 0, next_mask=None, expert: bool | None = None) -> None:
         """Store one (possibly k-step) transition of env ``stream`` in the replay (``next_mask``:
-        the actions allowed in ``next_obs``, for a target that maximises over those only)."""
+        the actions allowed in ``next_obs``, for a target that maximises over those only;
+        ``expert``: whether a scripted expert chose ``action``, for the margin loss)."""
         masked = {} if next_mask is None else {"next_mask": next_mask}
+        if expert is not None:
+            masked["expert"] = expert
         if masked and not hasattr(self.replay, "next_mask"):
             raise ValueError(f"{type(self.replay).__name__} keeps no action masks: use replay=uniform "
                              "with agent.initiation_sets=true")

@@ -133,10 +133,11 @@ class FrameReplayBuffer:
         return None
 
     def add(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1,
-            stream: int = 0) -> None:
-        """Store one transition of env ``stream``, evicting the oldest as needed."""
+            stream: int = 0, expert: bool | None = None) -> None:
+        """Store one transition of env ``stream``, evicting the oldest as needed (``expert`` as
+        for :meth:`add_batch`)."""
         self.add_batch(np.asarray(obs)[None], [action], [reward], np.asarray(next_obs)[None], [terminated],
-                       [k], streams=[stream])
+                       [k], streams=[stream], expert=None if expert is None else [bool(expert)])
 
     def add_batch(self, obs, action, reward, next_obs, terminated, k=None, streams=None, expert=None) -> None:
         """Store ``n`` transitions, row ``i`` from stream ``streams[i]`` (default ``i``); ``expert``

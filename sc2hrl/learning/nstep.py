@@ -1,9 +1,10 @@
 """n-step transition accumulator (one stream per env), in the manner of Dopamine's replay.
 
-From one-step transitions it emits ``(s_t, a_t, R, s_{t+k}, terminated, k)`` with
+From one-step transitions it emits ``(s_t, a_t, R, s_{t+k}, terminated, k, expert)`` with
 ``R = sum_{i<k} gamma**i r_{t+i}`` and ``k = n``; at an episode end the remaining shorter tails
 are flushed (``k < n``). A time-limit truncation is not terminal: its tails still bootstrap from
-the last observation, with ``gamma**k``.
+the last observation, with ``gamma**k``. ``expert`` is the mark of the first step (whether a
+scripted expert chose ``a_t``: the action DQfD's margin loss imitates).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ class Transition(NamedTuple):
     next_obs: np.ndarray
     terminated: bool
     k: int
+    expert: bool = False
 
 
 class NStepAccumulator:
@@ -34,17 +36,18 @@ class NStepAccumulator:
 
     def _emit(self, queue: deque, next_obs, terminated: bool) -> Transition:
         ret, discount = 0.0, 1.0
-        for _, _, r in queue:
+        for _, _, r, _ in queue:
             ret += discount * r
             discount *= self.gamma
-        obs, action, _ = queue[0]
-        return Transition(obs, action, ret, next_obs, terminated, len(queue))
+        obs, action, _, expert = queue[0]
+        return Transition(obs, action, ret, next_obs, terminated, len(queue), expert)
 
     def push(self, env: int, obs, action: int, reward: float, next_obs, terminated: bool,
-             truncated: bool) -> list[Transition]:
-        """Add one step of env ``env``; returns the transitions that became complete."""
+             truncated: bool, expert: bool = False) -> list[Transition]:
+        """Add one step of env ``env`` (``expert``: a scripted expert chose ``action``); returns the
+        transitions that became complete."""
         queue = self.queues[env]
-        queue.append((obs, int(action), float(reward)))
+        queue.append((obs, int(action), float(reward), bool(expert)))
         out = []
         if terminated or truncated:
             while queue:

@@ -131,10 +131,11 @@ class ReplayBuffer:
         return sum(t.element_size() * t.nelement() for t in tensors if t is not None)
 
     def add(self, obs, action: int, reward: float, next_obs, terminated: bool, k: int = 1,
-            stream: int = 0, next_mask=None) -> None:
+            stream: int = 0, next_mask=None, expert: bool | None = None) -> None:
         """Store one transition, overwriting the oldest once full (``stream`` is not needed here;
         ``next_mask``: bool (n_actions,), the actions allowed in ``next_obs``; once one transition
-        has a mask, those stored without one allow every action)."""
+        has a mask, those stored without one allow every action; ``expert`` as for
+        :meth:`add_batch`)."""
         i = self.pos
         if next_mask is not None:
             next_mask = torch.as_tensor(np.asarray(next_mask, bool), device=self.device)
@@ -143,8 +144,7 @@ class ReplayBuffer:
             self.next_mask[i] = next_mask
         elif self.next_mask is not None:
             self.next_mask[i] = True
-        if self.expert is not None:  # one transition at a time: the learner's own (skill) actions
-            self.expert[i] = False
+        self.expert = mark_experts(self.expert, self.capacity, [i], 1, expert, self.device)
         if self._host is not None:
             for view, value in zip(self._host, (obs, next_obs, action, reward, terminated, k)):
                 view[i] = value

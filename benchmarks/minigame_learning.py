@@ -69,6 +69,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
              "cms_dqn_fast_dqfd": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
                                                     "replay.capacity=500000"]),
+             # the same with 3-step returns (DQfD itself mixes 1- and 10-step TD; here n-step alone)
+             "cms_dqn_fast_dqfd_n3": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
+                                                       "replay.capacity=500000", "agent.n_step=3"]),
              # DQfD on MoveToBeacon: MoveToBeaconExpert (25-28 through the grid) plays 320 episodes (5 per
              # world, 76,800 env steps), against the oscillating greedy policies of mtb_dqn_fast
              "mtb_dqn_fast_dqfd": ("mtb_dqn_fast", ["agent.supervised_episodes=320", "agent.policy.margin=0.8",

@@ -120,3 +120,25 @@ def test_minigame_experiment_files_compose_and_build(compose_train, name):
     n = small.action_space.get("directions", 4) if kind == "compass" else \
         small.action_space.get("rows", 0) * small.action_space.get("cols", 0)
     assert env.action_space.n == n
+
+
+@pytest.mark.parametrize("preset, task, max_steps", [
+    ("dqfd_dr", "dr_dqn_fast_combat_order_dqfd", 500_000),
+    ("dqfd_m2b", "mtb_dqn_fast_dqfd", 300_000),
+    ("dqfd_cms", "cms_dqn_fast_dqfd", 1_000_000),
+    ("skill_roaches_dqfd", "dr_dqn_fast_combat_dqfd", 500_000),
+])
+def test_dqfd_presets_are_the_benchmark_tasks_they_quote(compose_train, monkeypatch, preset, task, max_steps):
+    """Each preset's header quotes a benchmarks/minigame_learning.py task: it must compose to the
+    very config that task trains (its experiment, its overrides, the --max-steps of its rows)."""
+    import importlib
+
+    from tests.conftest import ROOT
+
+    monkeypatch.syspath_prepend(str(ROOT / "benchmarks"))
+    bench = importlib.import_module("minigame_learning")
+    experiment = bench.TASKS[task][0]
+    overrides = bench.ABLATIONS[task][1]
+    want = compose_train(f"experiment={experiment}", *overrides, f"train.max_steps={max_steps}")
+    got = compose_train(f"experiment={preset}")
+    assert OmegaConf.to_container(got, resolve=True) == OmegaConf.to_container(want, resolve=True)

@@ -32,6 +32,10 @@ that ablation's overrides, on each seed's existing skills and student, into
 ``runs/hierarchy/s<s>/hdrln_<kind>_<NAME>``; it writes ``hierarchy_ablations.md`` (each run beside
 the same seed's and kind's run of ``hierarchy.md``, with its option statistics) and
 ``hierarchy_ablations.json``.
+
+``--tag NAME`` keeps a second series apart (other skills, say): its runs go under
+``runs/hierarchy_<NAME>/`` and its files are ``hierarchy_<NAME>.md/.png/.json`` (and
+``hierarchy_<NAME>_ablations.*``); the untagged series is left as it is.
 """
 
 from __future__ import annotations
@@ -47,7 +51,8 @@ from _entry import read_rows, run_entry
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
-RUNS = OUT / "runs" / "hierarchy"
+RUNS = OUT / "runs" / "hierarchy"  # runs/hierarchy_<tag> with --tag
+STEM = "hierarchy"  # the results files' stem: hierarchy_<tag> with --tag
 DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")
 KINDS = {"flat": "flat DQN (4 compass attack-moves)", "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
@@ -320,7 +325,7 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
             f"Each seed trains its own skills and student. Complex-domain runs: the last checkpoint, {episodes} "
             "greedy episodes, seeds 20000+; '/ flat' divides by the flat DQN of the same seed. Scores are the "
             "game's own (beacon +1, shard +1, roach +10, marine lost -1; at most 27 per cycle).\n\n"
-            + "\n".join(lines) + "\n\n![learning curves](hierarchy.png)\n\n"
+            + "\n".join(lines) + f"\n\n![learning curves]({STEM}.png)\n\n"
             "Does the controller learn? The game score per training episode (exploring), the first tenth of "
             "the training episodes against the last tenth, per seed:\n\n" + curve_table(saved, seeds) + "\n\n"
             f"## The skills (on their own minigames, {skill_episodes} greedy episodes, best checkpoint)\n\n"
@@ -333,6 +338,7 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", default="0,1,2")
+    parser.add_argument("--tag", default="", help="a separate series: runs/hierarchy_<tag>/, hierarchy_<tag>.md/.png/.json")
     parser.add_argument("--max-steps", type=int, default=200000, help="env steps per complex-domain run")
     parser.add_argument("--episodes", type=int, default=50, help="greedy test episodes per complex-domain run")
     parser.add_argument("--skill-episodes", type=int, default=100,
@@ -350,6 +356,12 @@ def main() -> None:
     parser.add_argument("--growth", action="store_true",
                         help="only the growth experiment (needs seed 0's skills): writes distill_growth.md")
     args = parser.parse_args()
+    if args.tag:
+        if not args.tag.replace("_", "").isalnum():
+            parser.error(f"--tag takes letters, digits and _, got {args.tag!r}")
+        global RUNS, STEM
+        STEM = f"hierarchy_{args.tag}"
+        RUNS = OUT / "runs" / STEM
     names = tuple(args.skills.split(","))
     if len(names) != 3:
         parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")
@@ -359,7 +371,7 @@ def main() -> None:
         print(text)
         return
     seeds, kinds, extra = [int(s) for s in args.seeds.split(",")], args.only.split(","), args.train_extra.split()
-    store = OUT / "hierarchy.json"
+    store = OUT / f"{STEM}.json"
     saved = json.loads(store.read_text()) if store.exists() else {}
     saved = {k: v for k, v in saved.items() if k.isdigit()}  # the layout before per-seed skills is dropped
     if args.ablation:
@@ -375,6 +387,7 @@ def main() -> None:
         result["command"] = (f"python benchmarks/hierarchy.py --seeds {seed} --max-steps {args.max_steps} "
                              f"--episodes {args.episodes} --skill-episodes {args.skill_episodes} --only {args.only}"
                              + (f" --skills {args.skills}" if names != DEFAULT_SKILLS else "")
+                             + (f" --tag {args.tag}" if args.tag else "")
                              + (f' --train-extra "{args.train_extra}"' if extra else "")
                              + (f' --distill-extra "{args.distill_extra}"' if args.distill_extra else ""))
         old = saved.get(str(seed), {}).get("runs", {})
@@ -386,16 +399,16 @@ def main() -> None:
     for s in sorted(saved, key=int):
         for kind, r in saved[s]["runs"].items():
             by_kind.setdefault(kind, []).append(r)
-    plot(by_kind, OUT / "hierarchy.png", args.max_steps)
+    plot(by_kind, OUT / f"{STEM}.png", args.max_steps)
     text = tables(saved, args.episodes, args.skill_episodes)
-    (OUT / "hierarchy.md").write_text(text)
+    (OUT / f"{STEM}.md").write_text(text)
     print(text)
 
 
 def ablate(name: str, names: tuple, seeds: list[int], kinds: list[str], args, extra: list[str], saved: dict) -> None:
     """The complex-domain runs of ``kinds`` with ablation ``name``'s overrides, on each seed's
     skills and student; accumulates ``hierarchy_ablations.json`` and rewrites its Markdown."""
-    store = OUT / "hierarchy_ablations.json"
+    store = OUT / f"{STEM}_ablations.json"
     ablations = json.loads(store.read_text()) if store.exists() else {}
     for seed in seeds:
         if "array" in kinds and not (RUNS / f"s{seed}" / names[0] / "checkpoints").exists():
@@ -406,7 +419,7 @@ def ablate(name: str, names: tuple, seeds: list[int], kinds: list[str], args, ex
         ablations.setdefault(name, {}).setdefault(str(seed), {}).update(runs)
         store.write_text(json.dumps(ablations, indent=1))
     text = ablation_table(ablations, saved)
-    (OUT / "hierarchy_ablations.md").write_text(text)
+    (OUT / f"{STEM}_ablations.md").write_text(text)
     print(text)
 
 

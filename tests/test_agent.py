@@ -170,10 +170,14 @@ def test_a_margin_without_demonstrations_is_refused_and_with_n_step_returns_buil
     assert agent.n_step == 3 and agent.policy.margin == 0.8
 
 
-def test_n_step_transitions_carry_the_expert_mark_of_their_first_step():
+@pytest.mark.parametrize("frames", [False, True])
+def test_n_step_transitions_carry_the_expert_mark_of_their_first_step(frames):
+    from sc2hrl.learning.frame_replay import FrameReplayBuffer
+
     torch.manual_seed(0)
-    policy = DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p, lr=1e-3), ReplayBuffer(100, (3,), seed=0),
-                       margin=0.8)
+    replay = (FrameReplayBuffer(100, (3,), obs_dtype="float32", seed=0, lookback=3) if frames
+              else ReplayBuffer(100, (3,), seed=0))
+    policy = DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p, lr=1e-3), replay, margin=0.8)
     agent = DQNAgent(policy, 2, ExponentialEpsilon(1.0, 0.0, 1e9), batch_size=4, learning_starts=5,
                      target_update_period=2, seed=0, expert=lambda obs, info: 1, supervised_episodes=1,
                      nstep=NStepAccumulator(3, policy.gamma, 1))
@@ -181,6 +185,7 @@ def test_n_step_transitions_carry_the_expert_mark_of_their_first_step():
     feed(agent, 1, terminated=True)  # the expert's episode: 1 full 3-step transition, then 3 flushed tails
     agent.end_episode()
     feed(agent, 4)  # the learner's: 2 complete 3-step transitions, their tails still queued
-    assert policy.replay.size == 6
-    assert policy.replay.expert[:6].tolist() == [True] * 4 + [False] * 2
-    assert policy.replay.k[:6].tolist() == [3.0, 3.0, 2.0, 1.0, 3.0, 3.0]
+    batch = policy.replay.gather(torch.arange(6))
+    assert len(policy.replay) == 6
+    assert batch.expert.tolist() == [True] * 4 + [False] * 2
+    assert batch.k.tolist() == [3.0, 3.0, 2.0, 1.0, 3.0, 3.0]

@@ -80,13 +80,13 @@ class DQNPolicy(nn.Module):
         """Store one (possibly k-step) transition of env ``stream`` in the replay (``next_mask``:
         the actions allowed in ``next_obs``, for a target that maximises over those only;
         ``expert``: whether a scripted expert chose ``action``, for the margin loss)."""
-        masked = {} if next_mask is None else {"next_mask": next_mask}
-        if expert is not None:
-            masked["expert"] = expert
-        if masked and not hasattr(self.replay, "next_mask"):
+        extra = {} if next_mask is None else {"next_mask": next_mask}
+        if extra and not hasattr(self.replay, "next_mask"):
             raise ValueError(f"{type(self.replay).__name__} keeps no action masks: use replay=uniform "
                              "with agent.initiation_sets=true")
-        self.replay.add(obs, action, reward, next_obs, terminated, k, stream=stream, **masked)
+        if expert is not None:
+            extra["expert"] = expert
+        self.replay.add(obs, action, reward, next_obs, terminated, k, stream=stream, **extra)
 
     def sample(self, batch_size: int) -> Batch:
         """A uniform mini-batch from the replay."""

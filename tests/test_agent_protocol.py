@@ -150,6 +150,14 @@ def test_epsilon_greedy_is_the_greedy_choice_at_zero_and_uniform_at_one():
     assert abs(np.mean(mixed == 2) - (0.5 + 0.5 / 5)) < 0.03
 
 
+def test_epsilon_greedy_random_actions_are_uniform_at_a_small_epsilon():
+    """The random action comes from the same draw as the decision to explore: still uniform."""
+    picks = epsilon_greedy(np.random.default_rng(3), lambda o: np.full(len(o), -1), np.zeros((60000, 1)), 0.1, 5)
+    explored = picks[picks >= 0]
+    assert abs(len(explored) / len(picks) - 0.1) < 0.005
+    assert np.abs(np.bincount(explored, minlength=5) / len(explored) - 0.2).max() < 0.02
+
+
 def test_agent_spec_builds_the_network_for_its_sizes():
     made = []
     spec = AgentSpec((3,), 4, network=lambda shape, n: made.append((tuple(shape), n)) or torch.nn.Linear(3, n))

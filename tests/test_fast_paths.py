@@ -133,3 +133,102 @@ def test_add_scalars_writes_one_event_tensorboard_reads_as_scalars(tmp_path):
     events.Reload()
     assert set(events.Tags()["scalars"]) == {"episode/return", "train/loss"}
     assert [(e.step, e.value) for e in events.Scalars("episode/return")] == [(7, 3.0), (9, 4.0)]
+
+
+@pytest.mark.parametrize("loss", ["huber", "mse"])
+@pytest.mark.parametrize("hidden", [[16, 16], [8], []])
+def test_written_out_mlp_step_is_autograds_step(loss, hidden):
+    """relu_mlp_q_grads (the DQN step of a ReLU MLP without autograd) gives autograd's losses and
+    weights, step after step (Adam, grad clipping and large TD errors, on both sides of Huber's 1)."""
+    def make():
+        torch.manual_seed(1)
+        replay = filled(ReplayBuffer(500, (3,), seed=3))
+        replay.reward *= 5.0
+        return DQNPolicy(MLP([3], 2, hidden=hidden), functools.partial(torch.optim.Adam, lr=1e-2, fused=True),
+                         replay, gamma=0.9, loss=loss, grad_clip=0.5)
+    autograd, written = make(), make()
+    autograd.fast_step = False
+    assert written._relu_linears() is not None and autograd._relu_linears() is None
+    for _ in range(5):
+        la, qa = autograd.optimise_many(8, 16)
+        lw, qw = written.optimise_many(8, 16)
+        autograd.update_target()
+        written.update_target()
+        assert torch.allclose(la, lw, rtol=1e-6) and torch.allclose(qa, qw, rtol=1e-6)
+    for a, b in zip(autograd.params, written.params):
+        assert torch.allclose(a, b, rtol=1e-5, atol=1e-7)
+
+
+def test_written_out_step_leaves_other_nets_and_the_margin_to_autograd():
+    def make(net, **kw):
+        return DQNPolicy(net, functools.partial(torch.optim.Adam, lr=1e-2), filled(ReplayBuffer(500, (3,), seed=3)),
+                         **kw)
+    assert make(MLP([3], 2, hidden=[8], activation="tanh"))._relu_linears() is None
+    assert make(nn.Sequential(nn.Linear(3, 8), nn.ReLU(), nn.Linear(8, 2)))._relu_linears() is None
+    frozen = make(MLP([3], 2, hidden=[8]))
+    frozen.network.net[1].bias.requires_grad_(False)
+    assert frozen._relu_linears() is None
+    hooked = make(MLP([3], 2, hidden=[8]))
+    hooked.params[0].register_hook(lambda g: g)
+    assert hooked._relu_linears() is None
+    # the margin loss goes through autograd: it still moves the weights when TD alone would not
+    margin = make(MLP([3], 2, hidden=[8]), margin=0.8)
+    margin.replay.expert = torch.ones(500, dtype=torch.bool)
+    margin.replay.reward.zero_()
+    before = [p.clone() for p in margin.params]
+    margin.optimise_many(3, 16)
+    assert any(not torch.equal(a, b) for a, b in zip(before, margin.params))
+
+
+def test_mlp_forward_is_the_sequential_and_hooks_still_fire():
+    torch.manual_seed(0)
+    net = MLP([2, 3], 4, hidden=[16, 8])
+    x = torch.randn(5, 2, 3)
+    assert torch.equal(net(x), net.net(x))
+    seen = []
+    net.net[1].register_forward_hook(lambda m, i, o: seen.append(o.shape))
+    assert net.relu_linears() is None
+    assert torch.equal(net(x), net.net(x)) and seen == [(5, 16), (5, 16)]
+
+
+def test_numpy_forward_matches_torch_and_follows_the_optimiser():
+    torch.manual_seed(0)
+    net = MLP([2, 3], 4, hidden=[32, 16])
+    x = np.random.default_rng(0).normal(size=(6, 2, 3)).astype(np.float32)
+    assert np.allclose(net.numpy_q(x), net(torch.from_numpy(x)).detach().numpy(), atol=1e-5)
+    opt = torch.optim.Adam(net.parameters(), lr=0.1)
+    net(torch.from_numpy(x)).sum().backward()
+    opt.step()
+    net.load_state_dict({k: v * 2 for k, v in net.state_dict().items()})  # in place, as a checkpoint restore
+    assert np.allclose(net.numpy_q(x), net(torch.from_numpy(x)).detach().numpy(), atol=1e-4)
+    net.net[3].weight.data = torch.zeros(16, 32)  # new storage (what .to() does): the views are rebuilt
+    assert np.allclose(net.numpy_q(x), net(torch.from_numpy(x)).detach().numpy(), atol=1e-5)
+    assert MLP([3], 2, activation="tanh").numpy_q(np.zeros((1, 3), np.float32)) is None
+    net.double()
+    assert net.numpy_q(x) is None
+
+
+def test_agent_greedy_through_numpy_is_the_torch_argmax():
+    from sc2hrl.agents.dqn import NUMPY_ACTING_ROWS, DQNAgent
+    from sc2hrl.learning import LinearEpsilon
+
+    torch.manual_seed(0)
+    pol = DQNPolicy(MLP([4], 3, hidden=[32, 32]), functools.partial(torch.optim.Adam, lr=1e-3), ReplayBuffer(10, (4,)))
+    agent = DQNAgent(pol, 3, LinearEpsilon(0.1, 0.1, 1), batch_size=4, learning_starts=10, seed=0)
+    assert agent._numpy_q is not None
+    obs = np.random.default_rng(1).normal(size=(NUMPY_ACTING_ROWS + 3, 4)).astype(np.float32)
+    with torch.no_grad():
+        expected = pol(torch.from_numpy(obs)).argmax(1).numpy()
+    assert np.array_equal(agent.greedy(obs), expected)  # above the row limit: torch
+    for i in range(NUMPY_ACTING_ROWS):
+        assert agent.greedy(obs[i]).tolist() == [expected[i]]  # one unbatched observation
+    assert np.array_equal(agent.greedy(obs[:NUMPY_ACTING_ROWS]), expected[:NUMPY_ACTING_ROWS])
+
+
+def test_keep_freed_memory_applies_once_on_linux():
+    import sys
+
+    from sc2hrl.build.runtime import keep_freed_memory
+
+    assert keep_freed_memory() is keep_freed_memory()
+    assert keep_freed_memory() == sys.platform.startswith("linux")

@@ -140,9 +140,10 @@ def epsilon_greedy(rng: np.random.Generator, greedy: Callable[[np.ndarray], np.n
     n = len(obs)
     if epsilon <= 0.0:
         return greedy(obs)
-    explore = rng.random(n) < epsilon
-    if mask is None:
-        randoms = rng.integers(n_actions, size=n)
+    u = rng.random(n)
+    explore = u < epsilon
+    if mask is None:  # u / epsilon is uniform on [0, 1) where u < epsilon: the random action from the same draw
+        randoms = np.minimum((u * (n_actions / epsilon)).astype(np.int64), n_actions - 1)
     else:  # the largest of uniform draws over the allowed actions: a uniform choice among them
         randoms = (rng.random((n, n_actions)) * np.asarray(mask, bool)).argmax(axis=1)
     if explore.all():

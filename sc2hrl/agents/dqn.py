@@ -12,6 +12,10 @@ from sc2hrl.agents.base import AgentSpec, check_diverged, epsilon_greedy
 from sc2hrl.learning.dqn import DQNPolicy
 from sc2hrl.learning.nstep import NStepAccumulator
 
+# Greedy actions for up to this many observations go through the network's numpy forward pass
+# where it has one (MLP.numpy_q: a few microseconds of numpy instead of torch's per-op dispatch).
+NUMPY_ACTING_ROWS = 8
+
 Expert = Callable[[Any, dict], int]
 
 
@@ -68,6 +72,8 @@ class DQNAgent:
         self.steps = 0
         self.episodes = 0
         self._loss_sum = torch.zeros((), device=self.device)
+        # the network's numpy forward pass for small CPU batches (None: always torch)
+        self._numpy_q = getattr(policy.network, "numpy_q", None) if self.device.type == "cpu" else None
         self._q_sum = torch.zeros((), device=self.device)
         self._n_losses = 0
         self._stats_since = 0  # env step of the last pop_stats
@@ -110,14 +116,20 @@ class DQNAgent:
         t = torch.as_tensor(np.asarray(obs), device=self.device).float()
         return t.unsqueeze(0) if t.dim() == len(self.obs_shape) else t
 
-    @torch.inference_mode()
     def greedy(self, obs, mask: np.ndarray | None = None) -> np.ndarray:
         """Greedy actions for a batch of observations; ``mask`` (bool (n, n_actions)): only among
         the allowed actions of each row."""
-        q = self.policy(self.to_tensor(obs))
-        if mask is not None:
-            q = q.masked_fill(~torch.as_tensor(np.asarray(mask, bool), device=q.device), float("-inf"))
-        return q.argmax(dim=1).cpu().numpy()
+        if self._numpy_q is not None and mask is None:
+            x = np.asarray(obs, dtype=np.float32)
+            x = x[None] if x.ndim == len(self.obs_shape) else x
+            q = self._numpy_q(x) if len(x) <= NUMPY_ACTING_ROWS else None
+            if q is not None:
+                return q.argmax(axis=1)
+        with torch.inference_mode():
+            q = self.policy(self.to_tensor(obs))
+            if mask is not None:
+                q = q.masked_fill(~torch.as_tensor(np.asarray(mask, bool), device=q.device), float("-inf"))
+            return q.argmax(dim=1).cpu().numpy()
 
     @property
     def current_epsilon(self) -> float:

@@ -1,19 +1,51 @@
-"""Process-wide settings of a run: torch threads and the global seeds."""
+"""Process-wide settings of a run: torch threads, the C allocator and the global seeds."""
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import functools
 import random
+import sys
 
 import numpy as np
 import torch
 
+# glibc mallopt parameters (malloc.h)
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
+KEEP_BELOW = 64 << 20  # blocks up to 64 MiB come from (and return to) the heap; larger ones are mmap'ed
+
 
 def set_threads(num_threads: int) -> None:
-    """``torch.set_num_threads`` (0 keeps torch's default)."""
+    """``torch.set_num_threads`` (0 keeps torch's default), and :func:`keep_freed_memory`."""
     if num_threads < 0:
         raise ValueError(f"num_threads must be >= 0, got {num_threads}")
     if num_threads > 0:
         torch.set_num_threads(num_threads)
+    keep_freed_memory()
+
+
+@functools.cache
+def keep_freed_memory() -> bool:
+    """Let glibc keep freed blocks of up to 64 MiB for reuse instead of unmapping them.
+
+    A gradient step allocates and frees the same activation tensors over and over. glibc serves
+    blocks above its (adaptive) mmap threshold with fresh mappings, and every first touch of a
+    fresh page is a page fault: in the chunked target forward of a CartPole DQN burst (1024 rows x
+    256 floats) a ReLU and a bias copy took ~0.7 ms each instead of ~0.05 ms, ~14% of the step
+    (``benchmarks/update_step.py``). PyTorch's CPU tuning guide recommends another allocator
+    (jemalloc, tcmalloc) for the same reason; raising glibc's thresholds does it in process. Only
+    on glibc (Linux); elsewhere, or if the call fails, nothing changes. Returns whether it applied.
+    """
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        mallopt = libc.mallopt
+    except (OSError, AttributeError):
+        return False
+    mallopt.argtypes, mallopt.restype = [ctypes.c_int, ctypes.c_int], ctypes.c_int
+    return bool(mallopt(M_MMAP_THRESHOLD, KEEP_BELOW)) and bool(mallopt(M_TRIM_THRESHOLD, 2 * KEEP_BELOW))
 
 
 def seed_everything(seed: int) -> None:

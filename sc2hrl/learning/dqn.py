@@ -14,6 +14,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from sc2hrl.learning.mlp_step import relu_mlp_q_grads
 from sc2hrl.learning.optim import OptimizerStep, clip_grad_norm, make_optimizer
 from sc2hrl.learning.replay import Batch, ReplayBuffer
 
@@ -69,6 +70,7 @@ class DQNPolicy(nn.Module):
             raise ValueError(f"agent.policy.margin needs a replay that marks expert transitions (replay=uniform "
                              f"or frames), not {type(replay).__name__}")
         self.margin, self.margin_weight = float(margin), float(margin_weight)
+        self.fast_step = True  # False: every gradient step through autograd (tests compare the two)
         self.updates = 0
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
@@ -129,18 +131,36 @@ class DQNPolicy(nn.Module):
         weight = expert.float()
         return (per_row * weight).sum() / weight.sum().clamp(min=1.0)
 
+    def _relu_linears(self) -> list[nn.Linear] | None:
+        """The layers of a ReLU MLP whose gradient step ``relu_mlp_q_grads`` can write out: every
+        parameter one of theirs, float32, trainable, with no gradient hooks (else None: autograd)."""
+        get = getattr(self.network, "relu_linears", None)
+        linears = get() if get is not None else None
+        if linears is None or self.fast_step is False:
+            return None
+        if len(self.params) != 2 * len(linears) or any(
+                p.dtype != torch.float32 or not p.requires_grad or p._backward_hooks
+                or getattr(p, "_post_accumulate_grad_hooks", None) for p in self.params):
+            return None
+        return linears
+
     def _step(self, obs: torch.Tensor, action: torch.Tensor, y: torch.Tensor,
               expert: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
         """The gradient step towards TD targets ``y`` (plus the margin loss on ``expert`` rows);
         returns the detached loss and Q(s, a)."""
-        q_all = self.network(obs)
-        q = q_all.gather(1, action.unsqueeze(1)).squeeze(1)
-        loss = self.loss_fn(q, y)
-        if self.margin > 0 and expert is not None:
-            loss = loss + self.margin_weight * self.margin_loss(q_all, action, expert)
-        for p in self.params:  # optimizer.zero_grad(set_to_none=True) without its per-call Python hooks
-            p.grad = None
-        loss.backward()
+        margin = self.margin > 0 and expert is not None
+        linears = None if margin else self._relu_linears()
+        if linears is not None:  # a ReLU MLP on the TD loss alone: the backward pass written out
+            loss, q = relu_mlp_q_grads(linears, obs, action, y, self.loss_name)
+        else:
+            q_all = self.network(obs)
+            q = q_all.gather(1, action.unsqueeze(1)).squeeze(1)
+            loss = self.loss_fn(q, y)
+            if margin:
+                loss = loss + self.margin_weight * self.margin_loss(q_all, action, expert)
+            for p in self.params:  # optimizer.zero_grad(set_to_none=True) without its per-call Python hooks
+                p.grad = None
+            loss.backward()
         if self.grad_clip > 0:
             grads = [p.grad for p in self.params if p.grad is not None]
             if grads:

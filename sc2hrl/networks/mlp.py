@@ -5,6 +5,9 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numpy as np
+import torch
+import torch.nn.functional as F
 from torch import nn
 
 ACTIVATIONS = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU}
@@ -24,13 +27,68 @@ def mlp_trunk(in_shape: Sequence[int], hidden: Sequence[int], activation: str = 
 
 
 class MLP(nn.Module):
-    """``obs (batch, *in_shape) -> Q (batch, n_actions)`` through ``hidden`` fully connected layers."""
+    """``obs (batch, *in_shape) -> Q (batch, n_actions)`` through ``hidden`` fully connected layers.
+
+    With ReLU the forward pass calls the layers' functions directly (``F.linear``, ``relu``)
+    instead of going through ``nn.Sequential``: the same ops, so the same numbers, without seven
+    module calls per pass, which on a CartPole-sized net cost as much as the arithmetic of acting
+    on one observation (``benchmarks/update_step.py``). Forward hooks on the inner layers turn
+    that off (the Sequential runs, so the hooks fire)."""
 
     def __init__(self, in_shape: Sequence[int], n_actions: int, hidden: Sequence[int] = (128, 128),
                  activation: str = "relu"):
         super().__init__()
         trunk, width = mlp_trunk(in_shape, hidden, activation)
         self.net = nn.Sequential(*trunk, nn.Linear(width, n_actions))  # one Sequential: checkpoint keys net.N
+        self.activation = activation
+        self._numpy_views: tuple | None = None  # (data pointers, [(weight, bias) arrays]) of numpy_q
+
+    def relu_linears(self) -> list[nn.Linear] | None:
+        """The Linear layers, input first, when the net is Flatten, (Linear, ReLU)*, Linear with no
+        hooks on its layers (the layout the fast paths of ``forward`` and the DQN step know), else
+        None."""
+        if self.activation != "relu":
+            return None
+        for m in self.net:
+            if m._forward_hooks or m._forward_pre_hooks or m._backward_hooks:
+                return None
+        return [m for m in self.net if isinstance(m, nn.Linear)]
+
+    def numpy_q(self, x: np.ndarray) -> np.ndarray | None:
+        """``forward`` on a float32 numpy batch with numpy's own matrix products, on arrays that
+        share the parameters' memory (so they follow every optimiser step), or None where that
+        does not apply (not a hook-free ReLU MLP, or parameters not float32 on the CPU).
+
+        Acting on one observation costs ~20 us this way and ~85 us through torch's dispatcher on a
+        CartPole-sized net (``benchmarks/update_step.py``). The two BLAS libraries may round the
+        last bit differently, so an exact tie between two actions can break the other way."""
+        linears = self.relu_linears()
+        if linears is None or self._forward_hooks or self._forward_pre_hooks:
+            return None
+        params = [t for lin in linears for t in (lin.weight, lin.bias)]
+        ptrs = tuple(t.data_ptr() for t in params)
+        if self._numpy_views is None or self._numpy_views[0] != ptrs:
+            if any(t.device.type != "cpu" or t.dtype != torch.float32 for t in params):
+                return None
+            arrays = [t.detach().numpy() for t in params]
+            self._numpy_views = (ptrs, [(w.T, b) for w, b in zip(arrays[::2], arrays[1::2])])
+        layers = self._numpy_views[1]
+        h = x.reshape(len(x), -1)
+        for w_t, b in layers[:-1]:
+            h = h @ w_t
+            h += b
+            np.maximum(h, 0.0, out=h)
+        w_t, b = layers[-1]
+        out = h @ w_t
+        out += b
+        return out
 
     def forward(self, x):
-        return self.net(x)
+        linears = self.relu_linears()
+        if linears is None:
+            return self.net(x)
+        x = x.flatten(1)
+        for lin in linears[:-1]:
+            x = torch.relu(F.linear(x, lin.weight, lin.bias))
+        last = linears[-1]
+        return F.linear(x, last.weight, last.bias)

@@ -38,20 +38,25 @@ ZOO = {
                        target=250, train_freq=4, gradient_steps=4, expl_fraction=0.12, final_eps=0.1,
                        net=[256, 256], threshold=-100.0),
 }
-# Our best settings for wall time to the threshold: overrides on top of the zoo's and a budget as a
-# multiple of the zoo's (the linear exploration stretches with it). CartPole: 4 envs per batched
-# forward pass, a quarter of the gradient steps on twice the batch, a [128, 128] net, twice the steps.
+# Our best settings for wall time to the threshold, with a budget as a multiple of the zoo's: a
+# preset of the package (conf/experiment, which sets everything itself) or overrides on top of the
+# zoo's settings (the linear exploration stretches with the budget). CartPole-v1: best_cartpole_v1
+# (4 envs, 2 steps of batch 512 per 16 env steps, 3-step returns, a [128, 128] net), 40k steps.
 OURS_BEST = {
-    "CartPole-v1": (["env.num_envs=4", "agent.batch_size=128", "agent.gradient_steps=64", "network.hidden=[128,128]"],
-                    2.0),
-    "Acrobot-v1": (["env.num_envs=8"], 1.0),
+    "CartPole-v1": {"preset": "best_cartpole_v1", "scale": 0.8},
+    "Acrobot-v1": {"overrides": ["env.num_envs=8"], "scale": 1.0},
 }
+
+
+def best_label(env_id: str) -> str:
+    best = OURS_BEST[env_id]
+    what = f"experiment={best['preset']}" if "preset" in best else " ".join(best["overrides"])
+    return f"{env_id}: {what}, {best['scale']:g}x the steps"
 
 
 def ours_overrides(env_id: str, hp: dict, steps: int, seed: int) -> list[str]:
     return [
-        "env=gym", f"env.id={env_id}", f"seed={seed}", f"train.max_steps={steps}", "train.episodes=100000000",
-        "train.model_save_period=100000000", "train.progress=false", "schedule=linear",
+        "env=gym", f"env.id={env_id}", *budget_overrides(steps, seed), "schedule=linear",
         "schedule.start=1.0", f"schedule.end={hp['final_eps']}", f"schedule.decay={hp['expl_fraction'] * steps}",
         f"agent.batch_size={hp['batch']}", f"replay.capacity={hp['buffer']}",
         f"agent.learning_starts={max(hp['learning_starts'], hp['batch'])}", f"agent.policy.gamma={hp['gamma']}",
@@ -62,10 +67,21 @@ def ours_overrides(env_id: str, hp: dict, steps: int, seed: int) -> list[str]:
     ]
 
 
-def run_ours(env_id: str, hp: dict, steps: int, seed: int, extra: list[str], work: Path) -> dict:
-    run = work / f"ours-{env_id}-{seed}-{len(extra)}"
-    subprocess.run([sys.executable, str(ROOT / "train.py"), *ours_overrides(env_id, hp, steps, seed), *extra,
-                    f"hydra.run.dir={run}"], cwd=ROOT, check=True, capture_output=True)
+def budget_overrides(steps: int, seed: int) -> list[str]:
+    return [f"seed={seed}", f"train.max_steps={steps}", "train.episodes=100000000",
+            "train.model_save_period=100000000", "train.progress=false"]
+
+
+def run_ours(env_id: str, hp: dict, steps: int, seed: int, best: dict | None, work: Path) -> dict:
+    """Our DQN with the zoo's settings (``best=None``), or with ``OURS_BEST``'s preset or overrides."""
+    if best is not None and "preset" in best:
+        overrides, tag = [f"experiment={best['preset']}", *budget_overrides(steps, seed)], "best"
+    else:
+        extra = [] if best is None else best["overrides"]
+        overrides, tag = [*ours_overrides(env_id, hp, steps, seed), *extra], "best" if best else "zoo"
+    run = work / f"ours-{env_id}-{seed}-{tag}"
+    subprocess.run([sys.executable, str(ROOT / "train.py"), *overrides, f"hydra.run.dir={run}"], cwd=ROOT, check=True,
+                   capture_output=True)
     with open(run / "results" / "episodes.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     subprocess.run([sys.executable, str(ROOT / "evaluate.py"), f"run={run}", "episodes=20", "progress=false",
@@ -138,6 +154,10 @@ def fmt(values: list[float], digits: int = 0) -> str:
     return text + (f" ({len(ok)}/{len(v)} reached)" if len(ok) < len(v) else "")
 
 
+def per_seed(values: list[float]) -> str:
+    return ", ".join("-" if np.isnan(v) else f"{v:.1f}" for v in values)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, default=3)
@@ -150,8 +170,8 @@ def main() -> None:
         env_id, steps, seed, out = args.worker
         sb3_worker(env_id, int(steps), int(seed), Path(out))
         return
-    lines = ["| env | peer | env steps/s | wall s | steps to threshold | seconds to threshold | final greedy "
-             "| steps/s ratio vs SB3 |", "|" + "---|" * 8]
+    lines = ["| env | peer | env steps/s | wall s | steps to threshold | seconds to threshold | seconds to threshold, "
+             "per seed | final greedy | steps/s ratio vs SB3 |", "|" + "---|" * 9]
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         for env_id in args.envs.split(","):
@@ -160,15 +180,16 @@ def main() -> None:
             res = {"SB3 DQN": [], "ours (same hp)": [], "ours (best)": []}
             for seed in range(args.seeds):  # alternate peers so machine noise hits both alike
                 res["SB3 DQN"].append(summarise(run_sb3(env_id, steps, seed, work), hp["threshold"]))
-                res["ours (same hp)"].append(summarise(run_ours(env_id, hp, steps, seed, [], work), hp["threshold"]))
-                best, mult = OURS_BEST[env_id]
-                res["ours (best)"].append(summarise(run_ours(env_id, hp, int(steps * mult), seed, best, work),
+                res["ours (same hp)"].append(summarise(run_ours(env_id, hp, steps, seed, None, work), hp["threshold"]))
+                best = OURS_BEST[env_id]
+                res["ours (best)"].append(summarise(run_ours(env_id, hp, int(steps * best["scale"]), seed, best, work),
                                                     hp["threshold"]))
             base = np.mean([r["sps"] for r in res["SB3 DQN"]])
             for peer, rows in res.items():
                 sps = [r["sps"] for r in rows]
                 lines.append(f"| {env_id} | {peer} | {fmt(sps)} | {fmt([r['wall'] for r in rows], 1)} | "
                              f"{fmt([r['to_steps'] for r in rows])} | {fmt([r['to_s'] for r in rows], 1)} | "
+                             f"{per_seed([r['to_s'] for r in rows])} | "
                              f"{fmt([r['final'] for r in rows], 1)} | {np.mean(sps) / base:.2f}x |")
     table = "\n".join(lines)
     print(table)
@@ -180,7 +201,7 @@ def main() -> None:
         "2-core CPU, one torch thread each, runs alternated. Threshold: rolling mean of 20 episodes "
         "(475 CartPole, -100 Acrobot). Final greedy: 20 deterministic episodes after training. "
         "'ours (best)' is `OURS_BEST` in the script, with its own budget: "
-        + "; ".join(f"{e}: {' '.join(o)}, {m:g}x the steps" for e, (o, m) in OURS_BEST.items() if e in args.envs)
+        + "; ".join(best_label(e) for e in OURS_BEST if e in args.envs)
         + ".\n\n" + table + "\n")
 
 

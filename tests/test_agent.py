@@ -189,3 +189,38 @@ def test_n_step_transitions_carry_the_expert_mark_of_their_first_step(frames):
     assert len(policy.replay) == 6
     assert batch.expert.tolist() == [True] * 4 + [False] * 2
     assert batch.k.tolist() == [3.0, 3.0, 2.0, 1.0, 3.0, 3.0]
+
+
+@pytest.mark.parametrize("marked", [False, True])
+def test_n_step_transitions_of_several_envs_are_written_together_as_one_at_a_time(marked):
+    """With several envs the plain replay takes a step's finished n-step transitions in one
+    add_batch: the same rows in the same order as storing them one by one (forced here through a
+    subclass, which the batched write leaves alone)."""
+    class OneByOne(ReplayBuffer):
+        pass
+
+    def run(replay_cls):
+        torch.manual_seed(0)
+        policy = DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p, lr=1e-3),
+                           replay_cls(200, (3,), seed=0), margin=0.8 if marked else 0.0)
+        agent = DQNAgent(policy, 2, ExponentialEpsilon(1.0, 0.0, 1e9), batch_size=4, learning_starts=10**6, seed=0,
+                         expert=lambda obs, info: 1, supervised_episodes=1 if marked else 0,
+                         nstep=NStepAccumulator(3, policy.gamma, 4))
+        rng = np.random.default_rng(5)
+        for t in range(40):
+            obs = rng.normal(size=(4, 3)).astype(np.float32)
+            done = rng.random(4) < 0.15
+            agent.observe_batch(obs, rng.integers(2, size=4), rng.normal(size=4), obs + 1, done & (rng.random(4) < 0.5),
+                                done)
+            if t == 20:
+                agent.end_episode()
+        return policy.replay
+
+    together, alone = run(ReplayBuffer), run(OneByOne)
+    assert len(together) == len(alone) > 100
+    a, b = together.gather(torch.arange(len(alone))), alone.gather(torch.arange(len(alone)))
+    for x, y in zip(a, b):
+        assert (x is None and y is None) or torch.equal(x, y)
+    assert a.k.unique().tolist() == [1.0, 2.0, 3.0]
+    if marked:
+        assert a.expert.any() and not a.expert.all()

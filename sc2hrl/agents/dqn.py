@@ -11,6 +11,7 @@ import torch
 from sc2hrl.agents.base import AgentSpec, check_diverged, epsilon_greedy
 from sc2hrl.learning.dqn import DQNPolicy
 from sc2hrl.learning.nstep import NStepAccumulator
+from sc2hrl.learning.replay import ReplayBuffer
 
 # Greedy actions for up to this many observations go through the network's numpy forward pass
 # where it has one (MLP.numpy_q: a few microseconds of numpy instead of torch's per-op dispatch).
@@ -189,9 +190,20 @@ class DQNAgent:
         else:
             truncated = np.zeros(len(actions), bool) if truncated is None else truncated
             expert, marked = self.supervised, self.policy.margin > 0  # each n-step transition: its first step's mark
-            for i in range(len(actions)):
-                for tr in self.nstep.push(i, obs[i], actions[i], rewards[i], next_obs[i], terminated[i], truncated[i],
-                                          expert):
+            done = [(i, tr) for i in range(len(actions))
+                    for tr in self.nstep.push(i, obs[i], actions[i], rewards[i], next_obs[i], terminated[i],
+                                              truncated[i], expert)]
+            replay = self.policy.replay
+            if type(replay) is ReplayBuffer and replay.next_mask is None and len(done) > 1:
+                # one write of the step's transitions, in the order single stores would make (a
+                # frame replay keeps them one at a time: it links each to its stream's last frame)
+                trs = [tr for _, tr in done]
+                replay.add_batch(np.stack([tr.obs for tr in trs]), np.array([tr.action for tr in trs]),
+                                 np.array([tr.reward for tr in trs]), np.stack([tr.next_obs for tr in trs]),
+                                 np.array([tr.terminated for tr in trs]), k=np.array([tr.k for tr in trs]),
+                                 expert=np.array([tr.expert for tr in trs]) if marked else None)
+            else:
+                for i, tr in done:
                     self.policy.store(tr.obs, tr.action, tr.reward, tr.next_obs, tr.terminated, tr.k, stream=i,
                                       expert=tr.expert if marked else None)
         self.advance(len(actions))

@@ -47,7 +47,10 @@ def relu_mlp_q_grads(linears: list[nn.Linear], obs: torch.Tensor, action: torch.
         lin = linears[i]
         if i < len(linears) - 1:  # through the ReLU that produced acts[i + 1]
             grad = torch.ops.aten.threshold_backward(grad, acts[i + 1], 0)
-        lin.weight.grad = grad.t().mm(acts[i])
+        if lin.in_features < lin.out_features:  # autograd's order (input^T grad, then transposed): far
+            lin.weight.grad = acts[i].t().mm(grad).t().contiguous()  # faster for a narrow input layer
+        else:
+            lin.weight.grad = grad.t().mm(acts[i])
         lin.bias.grad = grad.sum(0)
         if i > 0:
             grad = grad.mm(lin.weight)

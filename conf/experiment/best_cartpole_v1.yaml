@@ -1,0 +1,44 @@
+# @package _global_
+# Gymnasium's CartPole-v1 (2 actions, 500 steps) at its fastest in wall time: the rolling mean of
+# 20 training episodes reaches 475 in about 8-14 s of training on one CPU core
+# (benchmarks/dqn_speed.py, 'ours (best)'). Four envs per batched forward pass, a few large
+# mini-batches per 16 env steps (replay ratio 1/8 of rl-zoo's rows per step, 1/32 of its updates),
+# 3-step returns, Double DQN, a short exploration and a target copy every 250 steps.
+# Tried and worse (5 of 8 seeds or fewer): a [64, 64] net, lr 1e-3 with 4 steps per 16, gamma
+# 0.98, 8 envs, rl-zoo's own settings (never within 40k steps).
+defaults:
+  - override /env: gym
+  - override /agent: dqn
+  - override /network: mlp
+  - override /optim: adam
+  - override /schedule: linear
+env:
+  id: CartPole-v1
+  num_envs: 4
+agent:
+  batch_size: 512
+  train_frequency: 16
+  gradient_steps: 2
+  n_step: 3
+  learning_starts: 1000
+  target_update_period: 250
+  target_update_unit: steps
+  policy:
+    double_dqn: true
+    loss: huber
+    grad_clip: 10
+    gamma: 0.99
+schedule:
+  start: 1.0
+  end: 0.001
+  decay: 5000
+replay:
+  capacity: 100000
+optim:
+  lr: 3.0e-3
+  eps: 1.0e-8
+network:
+  hidden: [128, 128]
+train:
+  episodes: 100000
+  max_steps: 40000

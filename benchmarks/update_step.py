@@ -6,9 +6,10 @@ timed in the same process, alternating round by round, reported as ratios to the
 The gradient step uses rl-zoo's CartPole hyperparameters (MLP [256, 256], batch 64, Huber loss,
 grad clip 10, Adam) and bursts of 128 steps as ``train_freq=256, gradient_steps=128`` runs them.
 "before" is a copy of the update as it was (a ``sample`` + ``optimise`` per step, foreach Adam,
-``clip_grad_norm_``, ``load_state_dict`` target copies); the other rows change one thing at a time
-up to the package's current ``optimise_many`` (which also zeroes grads without ``zero_grad``'s
-hooks and sums Q once per burst). The env-step rows time ``act_batch`` + ``env.step`` +
+``clip_grad_norm_``, ``load_state_dict`` target copies, the MLP through ``nn.Sequential`` and
+autograd); the other rows change one thing at a time up to the package's current path
+(``optimise_many``, which also zeroes grads without ``zero_grad``'s hooks and sums Q once per burst,
+then the ReLU MLP's step written out and its functional forward). The env-step rows time ``act_batch`` + ``env.step`` +
 ``observe_batch`` below ``learning_starts`` (no updates); the last rows one episode's TensorBoard
 scalars.
 Writes ``benchmarks/results/update_step.md``. Absolute times depend on the machine and its load;
@@ -38,14 +39,22 @@ OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "update_s
 BATCH, BURST, OBS, ACTIONS = 64, 128, 4, 2
 
 
-def make_policy(optim: dict, double: bool = False, seed: int = 0) -> DQNPolicy:
+class SequentialMLP(MLP):
+    """The MLP as it was before the fast paths: forward through ``nn.Sequential`` and, with no
+    ``relu_linears``, autograd for the gradient step and torch for acting."""
+
+    def relu_linears(self):
+        return None
+
+
+def make_policy(optim: dict, double: bool = False, seed: int = 0, net_cls: type = SequentialMLP) -> DQNPolicy:
     torch.manual_seed(seed)
     replay = ReplayBuffer(100_000, (OBS,), seed=seed)
     rng = np.random.default_rng(seed)
     n = 20_000
     replay.add_batch(rng.normal(size=(n, OBS)), rng.integers(ACTIONS, size=n), np.ones(n), rng.normal(size=(n, OBS)),
                      rng.random(n) < 0.02)
-    return DQNPolicy(MLP([OBS], ACTIONS, hidden=[256, 256]), functools.partial(torch.optim.Adam, lr=2.3e-3, **optim),
+    return DQNPolicy(net_cls([OBS], ACTIONS, hidden=[256, 256]), functools.partial(torch.optim.Adam, lr=2.3e-3, **optim),
                      replay, gamma=0.99, loss="huber", double_dqn=double, grad_clip=10.0)
 
 
@@ -128,8 +137,8 @@ def old_add_batch(replay: ReplayBuffer, obs, action, reward, next_obs, terminate
     replay.size = min(replay.size + n, replay.capacity)
 
 
-def env_variant(old: bool, num_envs: int = 1):
-    policy = make_policy({"fused": True})
+def env_variant(old: bool, num_envs: int = 1, net_cls: type = MLP):
+    policy = make_policy({"fused": True}, net_cls=SequentialMLP if old else net_cls)
     agent = DQNAgent(policy, ACTIONS, LinearEpsilon(0.04, 0.04, 1), batch_size=BATCH, learning_starts=10**12,
                      seed=0)
     env = gym.vector.SyncVectorEnv([lambda: gym.make("CartPole-v1") for _ in range(num_envs)],
@@ -216,16 +225,18 @@ def main() -> None:
                                                     ("fused", {"fused": True}, False),
                                                     ("lean", {"fused": True}, False),
                                                     ("direct", {"fused": True}, False),
-                                                    ("new", {"fused": True}, False),
-                                                    ("before_dd", {"foreach": True}, True),
-                                                    ("new_dd", {"fused": True}, True)]}
+                                                    ("many", {"fused": True}, False),
+                                                    ("before_dd", {"foreach": True}, True)]}
+    p["new"] = make_policy({"fused": True}, False, net_cls=MLP)
+    p["new_dd"] = make_policy({"fused": True}, True, net_cls=MLP)
     grad = {
         "before (foreach Adam, clip_grad_norm_)": lambda n: burst_old(p["before"], n),
         "+ fused Adam": lambda n: burst_old(p["fused"], n),
         "+ lean clip, foreach target copy": lambda n: burst_old(p["lean"], n, lean_clip=True, old_target=False),
         "+ direct fused-Adam kernel call": lambda n: burst_old(p["direct"], n, lean_clip=True, old_target=False,
                                                                direct_adam=True),
-        "now: optimise_many (one sample, one target forward per burst)": lambda n: burst_new(p["new"], n),
+        "+ optimise_many (one sample, one target forward per burst)": lambda n: burst_new(p["many"], n),
+        "now: + written-out ReLU-MLP step (relu_mlp_q_grads), functional forward": lambda n: burst_new(p["new"], n),
         "Double DQN before": lambda n: burst_old(p["before_dd"], n),
         "Double DQN now": lambda n: burst_new(p["new_dd"], n),
     }
@@ -242,7 +253,8 @@ def main() -> None:
     lines.append(f"| Double DQN: now over before | | {med['Double DQN before'] / med['Double DQN now']:.2f}x |")
     with tempfile.TemporaryDirectory() as tmp:
         env = {"env step before (no_grad greedy, torch add_batch)": env_variant(True),
-               "env step now (inference_mode, numpy add_batch)": env_variant(False),
+               "+ inference_mode torch greedy, numpy add_batch": env_variant(False, net_cls=SequentialMLP),
+               "env step now (+ numpy greedy, one draw per epsilon decision)": env_variant(False),
                "8 envs before, per env step": env_variant(True, 8), "8 envs now, per env step": env_variant(False, 8)}
         env_med = measure(env, args.rounds, 500)
         for k in ("8 envs before, per env step", "8 envs now, per env step"):

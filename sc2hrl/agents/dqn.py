@@ -194,7 +194,7 @@ class DQNAgent:
                     for tr in self.nstep.push(i, obs[i], actions[i], rewards[i], next_obs[i], terminated[i],
                                               truncated[i], expert)]
             replay = self.policy.replay
-            if type(replay) is ReplayBuffer and replay.next_mask is None and len(done) > 1:
+            if type(replay) is ReplayBuffer and replay.next_mask is None and 1 < len(done) <= replay.capacity:
                 # one write of the step's transitions, in the order single stores would make (a
                 # frame replay keeps them one at a time: it links each to its stream's last frame)
                 trs = [tr for _, tr in done]

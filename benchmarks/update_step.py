@@ -9,9 +9,9 @@ grad clip 10, Adam) and bursts of 128 steps as ``train_freq=256, gradient_steps=
 ``clip_grad_norm_``, ``load_state_dict`` target copies, the MLP through ``nn.Sequential`` and
 autograd); the other rows change one thing at a time up to the package's current path
 (``optimise_many``, which also zeroes grads without ``zero_grad``'s hooks and sums Q once per burst,
-then the ReLU MLP's step written out and its functional forward). The env-step rows time ``act_batch`` + ``env.step`` +
-``observe_batch`` below ``learning_starts`` (no updates); the last rows one episode's TensorBoard
-scalars.
+then the ReLU MLP's step written out and its functional forward). The env-step rows time
+``act_batch`` + ``env.step`` + ``observe_batch`` below ``learning_starts`` (no updates); the last
+rows one episode's TensorBoard scalars.
 Writes ``benchmarks/results/update_step.md``. Absolute times depend on the machine and its load;
 only the ratios of one run are meant to be compared.
 """

@@ -33,7 +33,8 @@ def keep_freed_memory() -> bool:
     blocks above its (adaptive) mmap threshold with fresh mappings, and every first touch of a
     fresh page is a page fault: in the chunked target forward of a CartPole DQN burst (1024 rows x
     256 floats) a ReLU and a bias copy took ~0.7 ms each instead of ~0.05 ms, ~14% of the step
-    (``benchmarks/update_step.py``). PyTorch's CPU tuning guide recommends another allocator
+    (torch.profiler over ``optimise_many`` bursts; the setting is process-wide, so
+    ``benchmarks/update_step.py`` cannot show it side by side, ``benchmarks/dqn_speed.py`` runs with it). PyTorch's CPU tuning guide recommends another allocator
     (jemalloc, tcmalloc) for the same reason; raising glibc's thresholds does it in process. Only
     on glibc (Linux); elsewhere, or if the call fails, nothing changes. Returns whether it applied.
     """

@@ -135,8 +135,8 @@ class DQNPolicy(nn.Module):
         """The layers of a ReLU MLP whose gradient step ``relu_mlp_q_grads`` can write out: every
         parameter one of theirs, float32, trainable, with no gradient hooks (else None: autograd)."""
         get = getattr(self.network, "relu_linears", None)
-        linears = get() if get is not None else None
-        if linears is None or self.fast_step is False:
+        linears = get() if self.fast_step and get is not None else None
+        if linears is None:
             return None
         if len(self.params) != 2 * len(linears) or any(
                 p.dtype != torch.float32 or not p.requires_grad or p._backward_hooks

@@ -4,8 +4,8 @@ On a CartPole-sized net (``MLP [256, 256]``, batch 64) a gradient step is about 
 products; autograd's graph building and engine add a good part of that again on a CPU
 (``benchmarks/update_step.py``). ``relu_mlp_q_grads`` computes the same gradients with the same
 kernels autograd calls (``mm`` for the weight and input gradients, ``sum`` for the biases,
-``threshold_backward`` for ReLU), so they match autograd's (bit for bit in the tests), and sets
-``param.grad``. It covers the TD loss on ``Q(s, a)`` only; anything else (another network, the
+``threshold_backward`` for ReLU), so they match autograd's up to float rounding (the tests compare
+losses and weights over 40 steps within 1e-5), and sets ``param.grad``. It covers the TD loss on ``Q(s, a)`` only; anything else (another network, the
 margin loss) goes through autograd.
 """
 
@@ -47,8 +47,9 @@ def relu_mlp_q_grads(linears: list[nn.Linear], obs: torch.Tensor, action: torch.
         lin = linears[i]
         if i < len(linears) - 1:  # through the ReLU that produced acts[i + 1]
             grad = torch.ops.aten.threshold_backward(grad, acts[i + 1], 0)
-        if lin.in_features < lin.out_features:  # autograd's order (input^T grad, then transposed): far
-            lin.weight.grad = acts[i].t().mm(grad).t().contiguous()  # faster for a narrow input layer
+        if lin.in_features < lin.out_features:
+            # autograd's order (input^T grad, then transposed): far faster for a narrow input layer
+            lin.weight.grad = acts[i].t().mm(grad).t().contiguous()
         else:
             lin.weight.grad = grad.t().mm(acts[i])
         lin.bias.grad = grad.sum(0)

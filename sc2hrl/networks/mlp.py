@@ -59,8 +59,8 @@ class MLP(nn.Module):
         share the parameters' memory (so they follow every optimiser step), or None where that
         does not apply (not a hook-free ReLU MLP, or parameters not float32 on the CPU).
 
-        Acting on one observation costs ~20 us this way and ~85 us through torch's dispatcher on a
-        CartPole-sized net (``benchmarks/update_step.py``). The two BLAS libraries may round the
+        On a CartPole-sized net it takes an env step of the loop from ~249 us to ~156 us
+        (``benchmarks/update_step.py``, torch greedy against this). The two BLAS libraries may round the
         last bit differently, so an exact tie between two actions can break the other way."""
         linears = self.relu_linears()
         if linears is None or self._forward_hooks or self._forward_pre_hooks:

@@ -5,9 +5,10 @@
 # Four envs per batched forward pass; 2 steps of batch 512 per 16 env steps (twice rl-zoo's
 # sampled rows per env step in a quarter of its gradient steps); 3-step returns, Double DQN, a
 # short exploration and a target copy every 250 steps.
-# Tried and worse in tuning on seeds 0-7 (train.py runs, not a committed benchmark): a [64, 64] net (5-7 of 8 reach it, by lr, Double DQN and final
-# epsilon), lr 1e-3 with 4 steps per 16 (5 of 8, slower), gamma 0.98 (3 of 8), 8 envs (3 of 8),
-# batch 64-256 with more steps (slower in wall time), rl-zoo's own settings (never in 40k steps).
+# Tried and worse in tuning on seeds 0-7 (train.py runs, not a committed benchmark): a [64, 64]
+# net (5-7 of 8 reach it, by lr, Double DQN and final epsilon), lr 1e-3 with 4 steps per 16 (5 of
+# 8, slower), gamma 0.98 (3 of 8), 8 envs (3 of 8), batch 64-256 with more steps (slower in wall
+# time), rl-zoo's own settings (never in 40k steps).
 defaults:
   - override /env: gym
   - override /agent: dqn

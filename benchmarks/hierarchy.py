@@ -66,6 +66,11 @@ ABLATIONS = {  # name -> (what changes, the train.py overrides)
                       ["env.observation._target_=sc2hrl.envs.objectives.ObjectiveMap"]),
     "objective_map_sets": ("both of the above",
                            ["env.observation._target_=sc2hrl.envs.objectives.ObjectiveMap", "agent.initiation_sets=true"]),
+    "explore_initiation": ("the controller's random choices only are drawn among the options that may start (a skill "
+                           "where its objective is on screen); greedy choices and targets stay free",
+                           ["agent.explore_initiation=true"]),
+    "clip_rewards": ("each env reward enters the controller's return clipped to [-1, 1], so a roach's +10 counts as "
+                     "a beacon's +1 (the test score stays the game's)", ["agent.clip_rewards=true"]),
 }
 WINDOW = 50  # episodes per point of the learning curves (32 worlds finish ~1,000-1,500 episodes per run)
 

@@ -133,9 +133,9 @@ class TapeController(DQNAgent):
         super().__init__(policy, n_actions, lambda n: 0.0, learning_starts=10_000, **kw)
         self.choices, self.tape = list(choices), tape
 
-    def act_batch(self, obs, infos=None, streams=None, masks=None):
+    def act_batch(self, obs, infos=None, streams=None, masks=None, explore_masks=None):
         self.tape.append(("controller", len(obs)))
-        self.masks = masks
+        self.masks, self.explore_masks = masks, explore_masks
         return np.array([self.choices.pop(0) for _ in range(len(obs))])
 
 
@@ -402,6 +402,57 @@ def test_hdrln_offers_only_the_skills_whose_objective_is_on_screen():
     plain = HDRLNAgent(TapeController([0], []), options, TargetActions().bind(GEOMETRY))
     plain.act_batch(np.zeros((1, 2), np.float32), [info()])
     assert plain.controller.masks is None  # initiation_sets off: every option may start
+
+
+def test_explore_masks_restrict_only_the_random_choices():
+    """DQNAgent.act_batch(explore_masks=): exploring rows draw among the allowed actions, greedy
+    rows keep the unmasked argmax even where it is not allowed."""
+    controller = TapeController([], [])
+    obs = np.tile(np.array([[0.3, 1.0]], np.float32), (4000, 1))
+    with torch.no_grad():
+        best = int(controller.policy(controller.to_tensor(obs[:1])).argmax())
+    only_other = np.zeros((len(obs), 2), bool)
+    only_other[:, 1 - best] = True
+    controller.epsilon = lambda n: 0.5
+    picks = DQNAgent.act_batch(controller.train(), obs, explore_masks=only_other)
+    # half explore (all of them pick the allowed action), half are greedy (the disallowed best)
+    assert abs((picks == best).mean() - 0.5) < 0.04 and abs((picks == 1 - best).mean() - 0.5) < 0.04
+    masked = DQNAgent.act_batch(controller, obs, masks=only_other)
+    assert (masked == 1 - best).all()  # masks bind the greedy choice as well
+
+
+def test_hdrln_explores_only_options_that_may_start_when_asked():
+    options = [FixedSkill("always", 1), ScriptedSkill("beacon", geometry=GEOMETRY)]
+    zero = np.zeros((1, 2), np.float32)
+    for flag in (True, False):
+        controller = TapeController([0, 0], [])
+        agent = HDRLNAgent(controller, options, TargetActions().bind(GEOMETRY), explore_initiation=flag).train()
+        agent.act_batch(zero, [info()])  # no beacon on screen
+        assert controller.masks is None  # greedy choices stay free
+        assert (controller.explore_masks.tolist() if flag else controller.explore_masks) == (
+            [[True, False]] if flag else None)
+        agent.observe_batch(zero, [0], [0.0], zero, [False], [False])
+        agent.act_batch(zero, [info(beacon=(30, 30))])
+        if flag:
+            assert controller.explore_masks.tolist() == [[True, True]]
+    controller = TapeController([0], [])
+    agent = HDRLNAgent(controller, options, TargetActions().bind(GEOMETRY), explore_initiation=True).eval()
+    agent.act_batch(zero, [info()])
+    assert controller.explore_masks is None  # testing mode does not explore
+
+
+def test_hdrln_clips_the_controllers_rewards_when_asked():
+    """clip_rewards: each env reward enters the option's return clipped to [-1, 1]."""
+    rewards = [10.0, -3.0, 0.5, 0.0]  # the 4th step's decision ends the 3-step option
+    for clip, expected in ((False, 10.0 - 3.0 * 0.9 + 0.5 * 0.81), (True, 1.0 - 1.0 * 0.9 + 0.5 * 0.81)):
+        tape = []
+        controller = TapeController([0, 0], tape, n_actions=1)
+        agent = HDRLNAgent(controller, [FixedSkill("three", 3)], TargetActions().bind(GEOMETRY),
+                           clip_rewards=clip).train()
+        run_steps(agent, rewards, tape)
+        replay = controller.policy.replay
+        assert len(replay) == 1 and float(replay.reward[0]) == pytest.approx(expected)
+        assert float(replay.k[0]) == 3
 
 
 def test_hdrln_stores_the_next_states_initiation_sets_with_each_skill_transition():

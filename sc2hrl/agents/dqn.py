@@ -153,18 +153,21 @@ class DQNAgent:
     def reset_streams(self, streams) -> None:
         """New episodes begin in these env streams (a flat agent keeps no per-stream state)."""
 
-    def act_batch(self, obs, infos: list[dict] | None = None, streams=None, masks=None) -> np.ndarray:
+    def act_batch(self, obs, infos: list[dict] | None = None, streams=None, masks=None,
+                  explore_masks=None) -> np.ndarray:
         """Actions for a batch of observations (one per env): the expert's during supervised
         episodes, else epsilon-greedy with one batched forward pass. ``streams`` (which env each
         row is) matters only to agents with per-env state; ``masks`` (bool (n, n_actions), each
-        row with at least one allowed action) restricts greedy and random choices alike."""
+        row with at least one allowed action) restricts greedy and random choices alike;
+        ``explore_masks`` (same form) restricts only the random ones (in place of ``masks``)."""
         if self.supervised:
             infos = infos or [{}] * len(obs)
             return np.array([self.expert(o, i) for o, i in zip(obs, infos)], dtype=np.int64)
         greedy = self.greedy if masks is None else (lambda x: self.greedy(x, masks))
         if not self.learning:
             return greedy(obs)
-        return epsilon_greedy(self.rng, greedy, obs, self.epsilon(self.steps), self.n_actions, masks)
+        return epsilon_greedy(self.rng, greedy, obs, self.epsilon(self.steps), self.n_actions,
+                              masks if explore_masks is None else explore_masks)
 
     # -- learning ------------------------------------------------------------------------
     def observe(self, obs, action: int, reward: float, next_obs, terminated: bool) -> None:

@@ -50,12 +50,20 @@ class HDRLNAgent:
         env_actions: the env's action space part, which every option's command is mapped into
             (None on a toy problem: the options answer env action indices).
         num_envs: the training env streams.
+        initiation_sets: a skill may start only where its objective is on screen (greedy and
+            random choices, and the TD target's max over the options of ``s'``).
+        explore_initiation: only the random choices are drawn from the options that may start
+            (a skill where its objective is on screen, a primitive anywhere); greedy choices and
+            targets stay free.
+        clip_rewards: each env reward enters the controller's return clipped to [-1, 1] (DQN's
+            Atari clipping: a roach's +10 counts as a beacon's +1); the game's score is unchanged.
     """
 
     needs_infos = True  # options act from the env's info (raw screen, army position)
 
     def __init__(self, controller: DQNAgent, options: Sequence[Skill], env_actions: TargetActions | None,
-                 num_envs: int = 1, initiation_sets: bool = False):
+                 num_envs: int = 1, initiation_sets: bool = False, explore_initiation: bool = False,
+                 clip_rewards: bool = False):
         if controller.n_step != 1:
             raise ValueError("agent.n_step must be 1 for agent=hdrln: skill transitions already span k steps")
         if controller.n_actions != len(options):
@@ -69,6 +77,8 @@ class HDRLNAgent:
         self.gamma = controller.policy.gamma  # the SMDP return's discount is the controller's
         self.num_envs = int(num_envs)
         self.initiation_sets = bool(initiation_sets)
+        self.explore_initiation = bool(explore_initiation)
+        self.clip_rewards = bool(clip_rewards)
         self._streams: dict[bool, dict[int, _Running]] = {True: {}, False: {}}  # by learning mode
         self._chosen = np.zeros(len(self.options), dtype=np.int64)
         self._present = np.zeros(len(self.options), dtype=np.int64)  # decisions at which it could start
@@ -79,7 +89,8 @@ class HDRLNAgent:
     @classmethod
     def from_spec(cls, spec: AgentSpec, skills: Callable[..., list[Skill]], primitives: Mapping,
                   policy: Callable, epsilon: Callable[[int], float], replay: Callable | None = None,
-                  n_step: int = 1, initiation_sets: bool = False, **hyperparameters) -> HDRLNAgent:
+                  n_step: int = 1, initiation_sets: bool = False, explore_initiation: bool = False,
+                  clip_rewards: bool = False, **hyperparameters) -> HDRLNAgent:
         """Options (``primitives``: compass moves; ``skills``: the ``agent.skills`` partial, given the
         env's screen geometry), then a DQN controller over them built by
         :meth:`DQNAgent.from_spec` with the same hyperparameters as ``agent=dqn``."""
@@ -104,7 +115,8 @@ class HDRLNAgent:
             raise ValueError("agent=hdrln has no options: set agent.primitives.directions or agent.skills")
         controller = DQNAgent.from_spec(spec.replace(n_actions=len(options), expert=None), policy, epsilon,
                                         replay, n_step, **hyperparameters)
-        return cls(controller, options, env_actions, num_envs=spec.num_envs, initiation_sets=initiation_sets)
+        return cls(controller, options, env_actions, num_envs=spec.num_envs, initiation_sets=initiation_sets,
+                   explore_initiation=explore_initiation, clip_rewards=clip_rewards)
 
     # -- the controller's counters, modes and state ---------------------------------------
     steps = property(lambda self: self.controller.steps)
@@ -194,7 +206,12 @@ class HDRLNAgent:
             if row in ending:  # the next state's initiation sets bound the target's max (None: all options)
                 self._finish(streams[row], obs[row], terminated=False, next_mask=None if masks is None else masks[i])
         if free:
-            chosen = self.controller.act_batch(obs[free], masks=masks)
+            if self.explore_initiation and avail is not None and masks is None:
+                explore = avail.copy()
+                explore[~explore.any(axis=1)] = True
+                chosen = self.controller.act_batch(obs[free], masks=None, explore_masks=explore)
+            else:
+                chosen = self.controller.act_batch(obs[free], masks=masks)
             for i, (row, option) in enumerate(zip(free, chosen)):
                 table[streams[row]] = _Running(int(option), obs[row].copy())
                 if self.learning:
@@ -250,7 +267,10 @@ class HDRLNAgent:
         table = self._streams[True]
         for s in range(len(actions)):
             run = table[s]
-            run.ret += self.gamma ** run.k * float(rewards[s])
+            reward = float(rewards[s])
+            if self.clip_rewards:
+                reward = min(1.0, max(-1.0, reward))
+            run.ret += self.gamma ** run.k * reward
             run.k += 1
             if terminated[s] or truncated[s]:
                 self._finish(s, next_obs[s], terminated=bool(terminated[s]))

@@ -174,8 +174,15 @@ class HDRLNAgentConfig(DQNAgentConfig):
     skills: SkillsConfig = field(default_factory=SkillsConfig)
     primitives: PrimitivesConfig = field(default_factory=PrimitivesConfig)
     # the report's initiation sets: a skill whose objective is not on screen cannot be chosen (the
-    # controller's greedy and random choices alike); the TD target still maximises over all options
+    # controller's greedy and random choices alike), and the TD target maximises over the options
+    # that may start in s'
     initiation_sets: bool = False
+    # exploration only: the controller's random choices are drawn among the options that may start
+    # (a skill where its objective is on screen); greedy choices and targets stay free
+    explore_initiation: bool = False
+    # each env reward enters the controller's return clipped to [-1, 1] (a roach's +10 counts as a
+    # beacon's +1); the reported score stays the game's
+    clip_rewards: bool = False
 
 
 @dataclass

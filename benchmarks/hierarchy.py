@@ -114,26 +114,33 @@ def distill(names: tuple, seed: int, retrain: bool, test_episodes: int, extra: l
             for r in read_rows(student / "results" / "distill.csv")]
 
 
-def growth(names: tuple, retrain: bool) -> str:
-    """Distil beacon + shards, then add the roach skill with a frozen and with a free trunk;
-    returns the Markdown of ``distill_growth.md`` (old heads before and after)."""
+def growth(names: tuple, retrain: bool, episodes: int, tag: str = "") -> str:
+    """Distil beacon + shards, then add the roach skill with a frozen trunk, a free trunk, and a
+    free trunk that keeps distilling the old teachers (``distill.rehearse``); returns the Markdown
+    of ``distill_growth[_<tag>].md`` (old heads before and after, ``episodes`` test episodes each)."""
     skill = [RUNS / "s0" / name for name in names]  # seed 0's skills
     base = RUNS / "s0" / "student_2"
+    tests = f"distill.test_episodes={episodes}"
     if retrain or not (base / "checkpoints" / "student.pt").exists():
         shutil.rmtree(base, ignore_errors=True)
-        run_entry("distill.py", f"skills=[{skill[0]},{skill[1]}]", "progress=false", f"hydra.run.dir={base}")
+        run_entry("distill.py", f"skills=[{skill[0]},{skill[1]}]", tests, "progress=false", f"hydra.run.dir={base}")
+    command = ("python benchmarks/hierarchy.py --growth" + (f" --tag {tag}" if tag else "")
+               + (f" --skills {','.join(names)}" if names != DEFAULT_SKILLS else ""))
     parts = ["# Growing a distilled student by one skill\n",
-             "`python benchmarks/hierarchy.py --growth`: `distill.py skills=[skill_beacon,skill_shards]`, then "
-             "`distill.py student=<it> skills=[skill_roaches]` with `distill.freeze_trunk=true` and `false`. "
+             f"`{command} --skill-episodes {episodes}`: `distill.py skills=[{names[0]},{names[1]}]` (seed 0's skills), "
+             f"then `distill.py student=<it> skills=[{names[2]}]` with `distill.freeze_trunk=true`, with `false`, "
+             "and with `false` plus `distill.rehearse=true` (the old teachers distilled beside the new one). "
              "'before growing': the old heads measured in the same run before the new training, on the same "
              "held-out states and test seeds.\n"]
-    for frozen in ("true", "false"):
-        grown = RUNS / "s0" / f"student_grown_frozen_{frozen}"
+    for label, overrides in (("freeze_trunk=true", ["distill.freeze_trunk=true"]),
+                             ("freeze_trunk=false", ["distill.freeze_trunk=false"]),
+                             ("freeze_trunk=false rehearse=true", ["distill.freeze_trunk=false", "distill.rehearse=true"])):
+        grown = RUNS / "s0" / ("student_grown_" + label.replace("=", "_").replace(" ", "_"))
         shutil.rmtree(grown, ignore_errors=True)
-        run_entry("distill.py", f"student={base}", f"skills=[{skill[2]}]", f"distill.freeze_trunk={frozen}",
-            "progress=false", f"hydra.run.dir={grown}")
+        run_entry("distill.py", f"student={base}", f"skills=[{skill[2]}]", *overrides, tests,
+                  "progress=false", f"hydra.run.dir={grown}")
         table = (grown / "results" / "distill.md").read_text().lstrip("# ")
-        parts.append(f"## freeze_trunk={frozen}\n{table}")
+        parts.append(f"## {label}\n{table}")
     return "\n".join(parts)
 
 
@@ -359,7 +366,7 @@ def main() -> None:
     parser.add_argument("--ablation", choices=sorted(ABLATIONS),
                         help="only the complex-domain runs of --only, with this ablation's overrides")
     parser.add_argument("--growth", action="store_true",
-                        help="only the growth experiment (needs seed 0's skills): writes distill_growth.md")
+                        help="only the growth experiment (needs seed 0's skills): writes distill_growth[_<tag>].md")
     args = parser.parse_args()
     if args.tag:
         if not args.tag.replace("_", "").isalnum():
@@ -371,8 +378,8 @@ def main() -> None:
     if len(names) != 3:
         parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")
     if args.growth:
-        text = growth(names, args.retrain_skills)
-        (OUT / "distill_growth.md").write_text(text)
+        text = growth(names, args.retrain_skills, args.skill_episodes, args.tag)
+        (OUT / (f"distill_growth_{args.tag}.md" if args.tag else "distill_growth.md")).write_text(text)
         print(text)
         return
     seeds, kinds, extra = [int(s) for s in args.seeds.split(",")], args.only.split(","), args.train_extra.split()

@@ -270,6 +270,43 @@ def test_added_head_leaves_old_heads_unchanged_with_a_frozen_trunk():
     assert drift > 1e-4  # an unfrozen trunk moves the old heads (distill.py measures by how much)
 
 
+def test_growing_with_rehearsal_keeps_the_old_head_a_free_trunk_alone_forgets():
+    """distill.rehearse: a grown student with a free trunk keeps distilling the old teacher, so the
+    old head keeps its teacher's greedy actions; trained on the new teacher alone it loses them."""
+    from types import SimpleNamespace
+
+    from sc2hrl.loops.distill import train_student, trainable
+
+    def make_teacher(seed, n_actions):
+        g = torch.Generator().manual_seed(seed)
+        obs = torch.rand(3000, 6, generator=g)
+        w = torch.randn(6, n_actions, generator=g)
+        return Teacher(f"t{seed}", OmegaConf.create({"network": {}}), None, obs, (obs - 0.5) @ w * 10, 2500)
+
+    cfg = OmegaConf.create({"distill": {"steps": 1500, "switch_every": 1, "batch_size": 64, "loss": "kl",
+                                        "tau": 0.01, "save_every": 10_000},
+                            "optim": {"_target_": "torch.optim.Adam", "_partial_": True, "lr": 3e-3}, "seed": 0})
+    old, new_teacher = make_teacher(1, 4), make_teacher(2, 4)
+    bar = SimpleNamespace(update=lambda n: None)
+    tb = SimpleNamespace(add_scalar=lambda *a: None)
+    held = {}
+    for rehearse in (False, True):
+        torch.manual_seed(0)
+        student = MultiHeadNet((6,), [{"n_actions": 4}], kind="mlp", hidden=[32])
+        train_student(student, [old], [0], cfg, tb, list(student.parameters()), bar)
+        first = agreement(student(old.obs[2500:], 0), old.q[2500:])
+        new = student.add_head(4)
+        params, train_on, heads = trainable(student, [old, new_teacher], 1, [new], False, rehearse)
+        assert heads == ([0, new] if rehearse else [new]) and len(train_on) == (2 if rehearse else 1)
+        train_student(student, train_on, heads, cfg, tb, params, bar)
+        held[rehearse] = agreement(student(old.obs[2500:], 0), old.q[2500:])
+        assert agreement(student(new_teacher.obs[2500:], new), new_teacher.q[2500:]) >= 0.85
+    # measured: 0.97 before growing; 0.97 with rehearsal, 0.82 without
+    assert first >= 0.9 and held[True] >= first - 0.03 and held[False] < held[True] - 0.1, (first, held)
+    with pytest.raises(ValueError, match="freeze_trunk=false"):
+        trainable(student, [old, new_teacher], 1, [new], True, True)
+
+
 def test_multihead_spec_rebuilds_and_counts():
     net = MultiHeadNet((2, 20, 20), [{"n_actions": 400, "grid": [20, 20]}] * 3, channels=[16, 32])
     clone = MultiHeadNet(**net.spec())

@@ -28,6 +28,7 @@ class DistillSection:
     save_every: int = 1000  # gradient steps between checkpoints of the student in training (a killed run resumes)
     primitive_head: bool = False  # the report's primitive-action head beside the skill heads, trained on every teacher
     freeze_trunk: bool = False  # growing a student: train only the new heads (old heads stay exact)
+    rehearse: bool = False  # growing with a free trunk: keep distilling the old teachers beside the new ones
     test_episodes: int = 20  # greedy test episodes per head and per teacher
     batched_tests: bool = True  # embedded minigames: one test episode per world of the batched core (2-12x faster)
     agreement_states: int = 2000  # held-out teacher states for the greedy-action agreement

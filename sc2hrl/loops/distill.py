@@ -13,7 +13,8 @@ space) and tested in every teacher's env (rows ``primitive`` of the table).
 
 Growing a student (``student=<distill run>``) adds one head per new skill; with
 ``distill.freeze_trunk`` only the new heads train and the old heads' outputs stay exactly as they
-were, otherwise the trunk adapts too and the old heads drift (measured on the old teachers' states).
+were, otherwise the trunk adapts too and the old heads drift (measured on the old teachers' states),
+unless ``distill.rehearse`` keeps distilling the old teachers beside the new ones.
 Outputs: ``checkpoints/student.pt``, ``tb/``, ``results/distill.csv`` and ``results/distill.md``.
 """
 
@@ -195,7 +196,7 @@ def run_distill(cfg: DictConfig, run_dir: Path, device) -> list[dict]:
         student.add_primitive_head(**primitive_head_spec(teachers))
     if unfinished:
         student.load_state_dict(unfinished["network"])
-    params, train_on, heads = trainable(student, teachers, n_old, new_heads, d.freeze_trunk)
+    params, train_on, heads = trainable(student, teachers, n_old, new_heads, d.freeze_trunk, d.rehearse)
     heads_state = [{"run": h["run"], "config": h["config"]} for h in old_heads]
     heads_state += [{"run": t.run, "config": OmegaConf.to_container(t.cfg, resolve=True)} for t in teachers[n_old:]]
 
@@ -261,11 +262,19 @@ def primitive_head_spec(teachers: list[Teacher]) -> dict:
     return {"n_actions": n, "grid": None if grid is None else list(grid)}
 
 
-def trainable(student: MultiHeadNet, teachers: list[Teacher], n_old: int, new_heads: list[int], freeze_trunk: bool):
+def trainable(student: MultiHeadNet, teachers: list[Teacher], n_old: int, new_heads: list[int], freeze_trunk: bool,
+              rehearse: bool = False):
     """(parameters, teachers, heads) to train: all of a new student; a grown one's new heads, with the
-    trunk unless ``freeze_trunk`` (then the old heads stay exact; else they drift, as measured)."""
+    trunk unless ``freeze_trunk`` (then the old heads stay exact; else they drift, as measured);
+    with ``rehearse`` every head and the trunk, on the old teachers' states as well as the new ones'
+    (the old heads keep being distilled while the trunk learns the new skills)."""
     if not n_old:
         return list(student.parameters()), teachers, list(range(len(teachers)))
+    if rehearse:
+        if freeze_trunk:
+            raise ValueError("distill.rehearse=true trains the trunk on every teacher: it needs "
+                             "distill.freeze_trunk=false")
+        return list(student.parameters()), teachers, list(range(n_old)) + list(new_heads)
     params = [p for h in new_heads for p in student.heads[h].parameters()]
     if not freeze_trunk:  # the trunk and the primitive-action head (which also learns the new teachers)
         params = list(student.trunk.parameters()) + params

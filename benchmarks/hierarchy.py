@@ -44,6 +44,7 @@ import argparse
 import json
 import shutil
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -262,7 +263,9 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
             steps = np.asarray(r["steps"][len(s) - len(smooth):])
             curves.append(np.interp(grid, steps, smooth, left=np.nan))
         c = np.array(curves)
-        mean = np.nanmean(c, axis=0)
+        with warnings.catch_warnings():  # grid points before every run's first full window are all NaN
+            warnings.simplefilter("ignore", RuntimeWarning)
+            mean = np.nanmean(c, axis=0)
         ax.plot(grid, mean, label=KINDS[kind])
         if len(runs) > 1:
             ax.fill_between(grid, np.nanmin(c, axis=0), np.nanmax(c, axis=0), alpha=0.2)

@@ -1,6 +1,6 @@
 """Would choosing skills where they apply pay? The learned HDRLN controllers against a fixed rule.
 
-    python benchmarks/hierarchy_rule.py [--seeds 0,1,2] [--kinds array,distilled,scripted] [--episodes 50]
+    python benchmarks/hierarchy_rule.py [--seeds 0,1,2] [--kinds array,distilled,scripted] [--episodes 50] [--tag NAME]
 
 The controllers of ``benchmarks/hierarchy.py`` do not pick a skill more often where its objective
 is on screen (``hierarchy.md``, option table). This asks whether they should: each seed's trained
@@ -18,7 +18,8 @@ with its options chosen by a rule instead of by its controller:
 
 Writes ``benchmarks/results/hierarchy_rule.md`` and ``hierarchy_rule.json`` (runs not repeated are
 kept from the JSON, so kinds and seeds can run in separate commands; ``--kinds flat`` gives the
-flat DQN's epsilon row, its rule being its own greedy choice).
+flat DQN's epsilon row, its rule being its own greedy choice). ``--tag NAME`` reads the series of
+``hierarchy.py --tag NAME`` (``runs/hierarchy_<NAME>/``) and writes ``hierarchy_<NAME>_rule.*``.
 """
 
 from __future__ import annotations
@@ -31,7 +32,6 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
-RUNS = OUT / "runs" / "hierarchy"
 PRIORITY = ("enemies", "shards", "beacon")  # by reward: +10 per roach, +1 per shard, +1 per beacon
 
 
@@ -72,7 +72,7 @@ def play(run_dir: Path, episodes: int, mode: str) -> dict:
         agent._initiation = lambda avail: None if avail is None else rule_masks(agent, avail)
     elif mode == "eps":
         controller, rng = agent.controller, np.random.default_rng(20000)
-        controller.act_batch = lambda obs, infos=None, streams=None, masks=None: epsilon_greedy(
+        controller.act_batch = lambda obs, infos=None, streams=None, masks=None, **_: epsilon_greedy(
             rng, controller.greedy, obs, 0.05, controller.n_actions)
     res = rollout_vector(agent, build_batched_env(cfg, episodes), seed=20000)
     return {"mean": float(res.scores.mean()), "std": float(res.scores.std()), "episodes": len(res.scores)}
@@ -83,24 +83,31 @@ def main() -> None:
     parser.add_argument("--seeds", default="0,1,2")
     parser.add_argument("--kinds", default="array,distilled,scripted")
     parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--tag", default="", help="the series of hierarchy.py --tag NAME")
     args = parser.parse_args()
+    if args.tag and not args.tag.replace("_", "").isalnum():
+        parser.error(f"--tag takes letters, digits and _, got {args.tag!r}")
+    stem = f"hierarchy_{args.tag}" if args.tag else "hierarchy"
+    runs = OUT / "runs" / stem
     import torch
 
     torch.set_num_threads(1)
-    store = OUT / "hierarchy_rule.json"
+    store = OUT / f"{stem}_rule.json"
     out: dict = json.loads(store.read_text()) if store.exists() else {}
     for seed in args.seeds.split(","):
         for kind in args.kinds.split(","):
-            run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}"
+            run_dir = runs / f"s{seed}" / f"hdrln_{kind}"
             if not (run_dir / "checkpoints").exists():
-                raise SystemExit(f"no run {run_dir}: run benchmarks/hierarchy.py --seeds {seed} first")
+                raise SystemExit(f"no run {run_dir}: run benchmarks/hierarchy.py --seeds {seed}"
+                                 + (f" --tag {args.tag}" if args.tag else "") + " first")
             out.setdefault(kind, {})[seed] = {mode: play(run_dir, args.episodes, mode) for mode in MODES}
             print(kind, seed, out[kind][seed], flush=True)
     store.write_text(json.dumps(out, indent=1))
     seeds = sorted({s for by_seed in out.values() for s in by_seed}, key=int)
     lines = ["# Learned controllers against a fixed rule (complex domain)\n",
              f"`python benchmarks/hierarchy_rule.py --seeds {','.join(seeds)} --kinds {','.join(out)} --episodes "
-             f"{args.episodes}`: each seed's HDRLN run of `hierarchy.md` (last checkpoint), {args.episodes} greedy "
+             f"{args.episodes}" + (f" --tag {args.tag}" if args.tag else "")
+             + f"`: each seed's HDRLN run of `{stem}.md` (last checkpoint), {args.episodes} greedy "
              "episodes on the batched engine core (seeds 20000+, one per world), its options chosen by its own "
              "controller ('learned'), by it with a random option 5% of the time ('learned, epsilon 0.05', the last "
              "training epsilon) or by the rule: the skill of an objective on screen, roaches before shards "
@@ -114,7 +121,7 @@ def main() -> None:
                                                                for c in cells)
                          + f" | {np.mean([c['mean'] for c in cells if c]):.2f} |")
     text = "\n".join(lines) + "\n"
-    (OUT / "hierarchy_rule.md").write_text(text)
+    (OUT / f"{stem}_rule.md").write_text(text)
     print(text)
 
 

@@ -182,16 +182,17 @@ def option_stats(run_dir: Path, last: float = 0.2) -> dict[str, float]:
 def ablation_table(ablations: dict, saved: dict) -> str:
     """The Markdown of ``hierarchy_ablations.md``: each ablation run beside the same seed's and
     kind's run of ``hierarchy.md``, with its training curve's ends and option statistics."""
+    tag = f" --tag {STEM[len('hierarchy_'):]}" if STEM != "hierarchy" else ""
     lines = ["# HDRLN ablations on the complex domain (embedded engine, 2-core CPU)\n",
-             "`python benchmarks/hierarchy.py --ablation <name> --seeds <s> --only <kinds>`: the complex-domain runs "
-             "of `hierarchy.md` again (same skills, student, budget and test), with the ablation's overrides. "
+             f"`python benchmarks/hierarchy.py{tag} --ablation <name> --seeds <s> --only <kinds>`: the complex-domain "
+             f"runs of `{STEM}.md` again (same skills, student, budget and test), with the ablation's overrides. "
              "Option statistics: the last fifth of training; per skill (beacon, shards, roaches): its share of the "
              "decisions, the share of its choices made with its objective on screen, and the share of all "
              "decisions that had it on screen.\n"]
     for name, (what, overrides) in ABLATIONS.items():
         if name in ablations:
             lines.append(f"- `{name}` ({' '.join(overrides)}): {what}.")
-    lines += ["", "| ablation | seed | agent | greedy test | hierarchy.md's run | training, first -> last tenth | "
+    lines += ["", f"| ablation | seed | agent | greedy test | {STEM}.md's run | training, first -> last tenth | "
               "skill choices | with the objective on screen | decisions with it on screen | choice rate with / "
               "without it on screen |", "|" + "---|" * 10]
     for name, by_seed in ablations.items():

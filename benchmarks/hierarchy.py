@@ -73,6 +73,14 @@ ABLATIONS = {  # name -> (what changes, the train.py overrides)
     "clip_rewards": ("each env reward enters the controller's return clipped to [-1, 1], so a roach's +10 counts as "
                      "a beacon's +1 (the test score stays the game's)", ["agent.clip_rewards=true"]),
 }
+def series(tag: str) -> str:
+    """The results stem of a series: ``hierarchy``, or ``hierarchy_<tag>`` for ``--tag`` (letters,
+    digits and _; its runs are ``runs/<stem>/``)."""
+    if tag and not tag.replace("_", "").isalnum():
+        raise ValueError(f"--tag takes letters, digits and _, got {tag!r}")
+    return f"hierarchy_{tag}" if tag else "hierarchy"
+
+
 WINDOW = 50  # episodes per point of the learning curves (32 worlds finish ~1,000-1,500 episodes per run)
 
 
@@ -266,10 +274,10 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
         c = np.array(curves)
         with warnings.catch_warnings():  # grid points before every run's first full window are all NaN
             warnings.simplefilter("ignore", RuntimeWarning)
-            mean = np.nanmean(c, axis=0)
+            mean, low, high = np.nanmean(c, axis=0), np.nanmin(c, axis=0), np.nanmax(c, axis=0)
         ax.plot(grid, mean, label=KINDS[kind])
         if len(runs) > 1:
-            ax.fill_between(grid, np.nanmin(c, axis=0), np.nanmax(c, axis=0), alpha=0.2)
+            ax.fill_between(grid, low, high, alpha=0.2)
     ax.set_xlabel("env steps")
     ax.set_ylabel(f"game score per training episode (rolling mean of {WINDOW})")
     ax.set_title("ComplexDomain: flat DQN vs HDRLN (mean over seeds; band: min-max)")
@@ -372,12 +380,12 @@ def main() -> None:
     parser.add_argument("--growth", action="store_true",
                         help="only the growth experiment (needs seed 0's skills): writes distill_growth[_<tag>].md")
     args = parser.parse_args()
-    if args.tag:
-        if not args.tag.replace("_", "").isalnum():
-            parser.error(f"--tag takes letters, digits and _, got {args.tag!r}")
-        global RUNS, STEM
-        STEM = f"hierarchy_{args.tag}"
-        RUNS = OUT / "runs" / STEM
+    global RUNS, STEM
+    try:
+        STEM = series(args.tag)
+    except ValueError as e:
+        parser.error(str(e))
+    RUNS = OUT / "runs" / STEM
     names = tuple(args.skills.split(","))
     if len(names) != 3:
         parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")

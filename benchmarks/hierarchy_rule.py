@@ -29,6 +29,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from hierarchy import series
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
@@ -85,9 +86,10 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=50)
     parser.add_argument("--tag", default="", help="the series of hierarchy.py --tag NAME")
     args = parser.parse_args()
-    if args.tag and not args.tag.replace("_", "").isalnum():
-        parser.error(f"--tag takes letters, digits and _, got {args.tag!r}")
-    stem = f"hierarchy_{args.tag}" if args.tag else "hierarchy"
+    try:
+        stem = series(args.tag)
+    except ValueError as e:
+        parser.error(str(e))
     runs = OUT / "runs" / stem
     import torch
 

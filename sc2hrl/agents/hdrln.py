@@ -40,6 +40,13 @@ class _Running:
     acted: int = 0  # env steps acted (training and testing)
 
 
+def _allowed(avail: np.ndarray) -> np.ndarray:
+    """The options that may start per row (``avail``); a row with none allows all."""
+    allowed = avail.copy()
+    allowed[~allowed.any(axis=1)] = True
+    return allowed
+
+
 class HDRLNAgent:
     """A controller choosing among ``options``; skills run until they terminate.
 
@@ -205,13 +212,9 @@ class HDRLNAgent:
         for i, row in enumerate(free):
             if row in ending:  # the next state's initiation sets bound the target's max (None: all options)
                 self._finish(streams[row], obs[row], terminated=False, next_mask=None if masks is None else masks[i])
-        if free:
-            if self.explore_initiation and avail is not None and masks is None:
-                explore = avail.copy()
-                explore[~explore.any(axis=1)] = True
-                chosen = self.controller.act_batch(obs[free], masks=None, explore_masks=explore)
-            else:
-                chosen = self.controller.act_batch(obs[free], masks=masks)
+        if free:  # initiation sets bound exploration already; explore_initiation bounds it alone
+            explore = _allowed(avail) if self.explore_initiation and masks is None and avail is not None else None
+            chosen = self.controller.act_batch(obs[free], masks=masks, explore_masks=explore)
             for i, (row, option) in enumerate(zip(free, chosen)):
                 table[streams[row]] = _Running(int(option), obs[row].copy())
                 if self.learning:
@@ -239,11 +242,7 @@ class HDRLNAgent:
     def _initiation(self, avail: np.ndarray | None) -> np.ndarray | None:
         """With ``initiation_sets``: the options that may start in each env (``avail``); a row
         with none allows all."""
-        if not self.initiation_sets or avail is None:
-            return None
-        masks = avail.copy()
-        masks[~masks.any(axis=1)] = True
-        return masks
+        return _allowed(avail) if self.initiation_sets and avail is not None else None
 
     def _index(self, command, info) -> int:
         """The env action of a command; without one (no goal, no army): move to where the army is."""

@@ -72,6 +72,11 @@ ABLATIONS = {  # name -> (what changes, the train.py overrides)
                            ["agent.explore_initiation=true"]),
     "clip_rewards": ("each env reward enters the controller's return clipped to [-1, 1], so a roach's +10 counts as "
                      "a beacon's +1 (the test score stays the game's)", ["agent.clip_rewards=true"]),
+    "deliberation_cost": ("each decision costs 0.1 in the controller's option return (Harb et al. 2018): a skill that "
+                          "runs k steps pays it once, k primitive moves k times (the test score stays the game's)",
+                          ["agent.deliberation_cost=0.1"]),
+    "deliberation_sets": ("deliberation_cost and initiation_sets together",
+                          ["agent.deliberation_cost=0.1", "agent.initiation_sets=true"]),
 }
 def series(tag: str) -> str:
     """The results stem of a series: ``hierarchy``, or ``hierarchy_<tag>`` for ``--tag`` (letters,

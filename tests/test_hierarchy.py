@@ -492,6 +492,23 @@ def test_hdrln_clips_the_controllers_rewards_when_asked():
         assert float(replay.k[0]) == 3
 
 
+def test_hdrln_charges_the_deliberation_cost_once_per_decision():
+    """deliberation_cost: each stored option return is less the cost, once per option (a 3-step
+    skill pays it once, three one-step primitives three times); a negative cost is refused."""
+    rewards = [1.0, 0.0, 2.0, 0.0]  # the 4th step's decision ends the first option
+    for options, expected in (([FixedSkill("three", 3)], [1.0 + 2.0 * 0.81 - 0.25]),
+                              ([FixedSkill("one", 1)], [1.0 - 0.25, 0.0 - 0.25, 2.0 - 0.25])):
+        tape = []
+        controller = TapeController([0] * 4, tape, n_actions=1)
+        agent = HDRLNAgent(controller, options, TargetActions().bind(GEOMETRY), deliberation_cost=0.25).train()
+        run_steps(agent, rewards, tape)
+        replay = controller.policy.replay
+        assert replay.reward[:len(replay)].tolist() == pytest.approx(expected)
+    with pytest.raises(ValueError, match="deliberation_cost"):
+        HDRLNAgent(TapeController([0], [], n_actions=1), [FixedSkill("one", 1)], TargetActions().bind(GEOMETRY),
+                   deliberation_cost=-1.0)
+
+
 def test_hdrln_stores_the_next_states_initiation_sets_with_each_skill_transition():
     """With initiation_sets, a finished option's transition carries the options that may start in
     its s' (the target's max runs over those); without, none is stored."""

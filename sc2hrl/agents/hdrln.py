@@ -64,13 +64,17 @@ class HDRLNAgent:
             targets stay free.
         clip_rewards: each env reward enters the controller's return clipped to [-1, 1] (DQN's
             Atari clipping: a roach's +10 counts as a beacon's +1); the game's score is unchanged.
+        deliberation_cost: subtracted from each stored option return, once per decision (Harb et
+            al. 2018, "When Waiting is Not an Option"): a skill that runs k steps pays it once, k
+            primitive moves pay it k times, so the controller is taught to prefer the options that
+            run; the game's score is unchanged.
     """
 
     needs_infos = True  # options act from the env's info (raw screen, army position)
 
     def __init__(self, controller: DQNAgent, options: Sequence[Skill], env_actions: TargetActions | None,
                  num_envs: int = 1, initiation_sets: bool = False, explore_initiation: bool = False,
-                 clip_rewards: bool = False):
+                 clip_rewards: bool = False, deliberation_cost: float = 0.0):
         if controller.n_step != 1:
             raise ValueError("agent.n_step must be 1 for agent=hdrln: skill transitions already span k steps")
         if controller.n_actions != len(options):
@@ -86,6 +90,9 @@ class HDRLNAgent:
         self.initiation_sets = bool(initiation_sets)
         self.explore_initiation = bool(explore_initiation)
         self.clip_rewards = bool(clip_rewards)
+        if not deliberation_cost >= 0:
+            raise ValueError(f"agent.deliberation_cost must be >= 0, got {deliberation_cost}")
+        self.deliberation_cost = float(deliberation_cost)
         self._streams: dict[bool, dict[int, _Running]] = {True: {}, False: {}}  # by learning mode
         self._chosen = np.zeros(len(self.options), dtype=np.int64)
         self._present = np.zeros(len(self.options), dtype=np.int64)  # decisions at which it could start
@@ -97,7 +104,7 @@ class HDRLNAgent:
     def from_spec(cls, spec: AgentSpec, skills: Callable[..., list[Skill]], primitives: Mapping,
                   policy: Callable, epsilon: Callable[[int], float], replay: Callable | None = None,
                   n_step: int = 1, initiation_sets: bool = False, explore_initiation: bool = False,
-                  clip_rewards: bool = False, **hyperparameters) -> HDRLNAgent:
+                  clip_rewards: bool = False, deliberation_cost: float = 0.0, **hyperparameters) -> HDRLNAgent:
         """Options (``primitives``: compass moves; ``skills``: the ``agent.skills`` partial, given the
         env's screen geometry), then a DQN controller over them built by
         :meth:`DQNAgent.from_spec` with the same hyperparameters as ``agent=dqn``."""
@@ -123,7 +130,8 @@ class HDRLNAgent:
         controller = DQNAgent.from_spec(spec.replace(n_actions=len(options), expert=None), policy, epsilon,
                                         replay, n_step, **hyperparameters)
         return cls(controller, options, env_actions, num_envs=spec.num_envs, initiation_sets=initiation_sets,
-                   explore_initiation=explore_initiation, clip_rewards=clip_rewards)
+                   explore_initiation=explore_initiation, clip_rewards=clip_rewards,
+                   deliberation_cost=deliberation_cost)
 
     # -- the controller's counters, modes and state ---------------------------------------
     steps = property(lambda self: self.controller.steps)
@@ -283,7 +291,8 @@ class HDRLNAgent:
         after a time limit, maximises over every option, since no info of ``s'`` is seen)."""
         run = self._streams[self.learning].pop(stream)
         if self.learning and run.k > 0:
-            self.controller.store(run.start_obs, run.option, run.ret, obs_now, terminated, run.k, stream=stream,
-                                  next_mask=next_mask)
+            # the decision's cost falls at its first step: undiscounted, once per option
+            self.controller.store(run.start_obs, run.option, run.ret - self.deliberation_cost, obs_now, terminated,
+                                  run.k, stream=stream, next_mask=next_mask)
             self._length_sum[run.option] += run.k
             self._finished[run.option] += 1

@@ -183,6 +183,9 @@ class HDRLNAgentConfig(DQNAgentConfig):
     # each env reward enters the controller's return clipped to [-1, 1] (a roach's +10 counts as a
     # beacon's +1); the reported score stays the game's
     clip_rewards: bool = False
+    # subtracted from each option's return once per decision (Harb et al. 2018's deliberation
+    # cost): a skill of k steps pays it once, k primitive moves k times; the score stays the game's
+    deliberation_cost: float = 0.0
 
 
 @dataclass

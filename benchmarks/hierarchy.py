@@ -77,6 +77,8 @@ ABLATIONS = {  # name -> (what changes, the train.py overrides)
                           ["agent.deliberation_cost=0.1"]),
     "deliberation_sets": ("deliberation_cost and initiation_sets together",
                           ["agent.deliberation_cost=0.1", "agent.initiation_sets=true"]),
+    "deliberation_sets_0.3": ("deliberation_sets with a cost of 0.3 per decision",
+                              ["agent.deliberation_cost=0.3", "agent.initiation_sets=true"]),
 }
 def series(tag: str) -> str:
     """The results stem of a series: ``hierarchy``, or ``hierarchy_<tag>`` for ``--tag`` (letters,

@@ -207,20 +207,23 @@ def ablation_table(ablations: dict, saved: dict) -> str:
     for name, (what, overrides) in ABLATIONS.items():
         if name in ablations:
             lines.append(f"- `{name}` ({' '.join(overrides)}): {what}.")
-    lines += ["", f"| ablation | seed | agent | greedy test | {STEM}.md's run | training, first -> last tenth | "
-              "skill choices | with the objective on screen | decisions with it on screen | choice rate with / "
-              "without it on screen |", "|" + "---|" * 10]
+    lines += ["", f"| ablation | seed | agent | greedy test | {STEM}.md's run | / the seed's flat DQN | training, first "
+              "-> last tenth | skill choices | with the objective on screen | decisions with it on screen | choice "
+              "rate with / without it on screen |", "|" + "---|" * 11]
     for name, by_seed in ablations.items():
         for seed, runs in sorted(by_seed.items(), key=lambda kv: int(kv[0])):
             for kind, r in runs.items():
                 base = saved.get(seed, {}).get("runs", {}).get(kind)
+                flat = saved.get(seed, {}).get("runs", {}).get("flat")
                 stats = r.get("options", {})
                 skills = [k[len("choice_"):] for k in stats if k.startswith("choice_") and not k.startswith("choice_move")]
                 cells = [", ".join(f"{stats.get(key + n, float('nan')):.2f}" for n in skills)
                          for key in ("choice_", "chosen_present_", "present_")]
                 cells.append(", ".join(f"{lift(stats, n):.2f}" for n in skills))
                 lines.append(f"| {name} | {seed} | {kind} | {r['mean']:.2f} +- {r['std']:.1f} | "
-                             + (f"{base['mean']:.2f}" if base else "") + f" | {first_last_tenth(r['scores'])} | "
+                             + (f"{base['mean']:.2f}" if base else "") + " | "
+                             + (f"{r['mean'] / flat['mean']:.2f}x" if flat and flat["mean"] > 0 else "")
+                             + f" | {first_last_tenth(r['scores'])} | "
                              + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -229,7 +232,8 @@ def lift(stats: dict, name: str) -> float:
     """P(the controller chooses skill ``name`` | its objective on screen) / P(... | not on screen),
     from its share of choices c, the share of those made with the objective on screen q and the
     share of decisions that had it there p: ``(c q / p) / (c (1 - q) / (1 - p))``. Above 1: the
-    skill is chosen more where it applies; nan where undefined."""
+    skill is chosen more where it applies; inf where it is chosen only there (initiation sets); nan
+    where undefined."""
     q, p = stats.get(f"chosen_present_{name}"), stats.get(f"present_{name}")
     if q is None or p is None:
         return float("nan")

@@ -213,8 +213,8 @@ def ablation_table(ablations: dict, saved: dict) -> str:
     for name, by_seed in ablations.items():
         for seed, runs in sorted(by_seed.items(), key=lambda kv: int(kv[0])):
             for kind, r in runs.items():
-                base = saved.get(seed, {}).get("runs", {}).get(kind)
-                flat = saved.get(seed, {}).get("runs", {}).get("flat")
+                series_runs = saved.get(seed, {}).get("runs", {})
+                base, flat = series_runs.get(kind), series_runs.get("flat")
                 stats = r.get("options", {})
                 skills = [k[len("choice_"):] for k in stats if k.startswith("choice_") and not k.startswith("choice_move")]
                 cells = [", ".join(f"{stats.get(key + n, float('nan')):.2f}" for n in skills)

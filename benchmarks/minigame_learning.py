@@ -69,6 +69,10 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
              "cms_dqn_fast_dqfd": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
                                                     "replay.capacity=500000"]),
+             # the same with the demonstrations never overwritten (replay.keep_expert): at 1M env steps a
+             # FIFO of 500,000 evicts them from step 500,000 on (the plain run's evaluations fall then)
+             "cms_dqn_fast_dqfd_keep": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
+                                                         "replay.capacity=500000", "replay.keep_expert=true"]),
              # the same with 3-step returns (DQfD itself mixes 1- and 10-step TD; here n-step alone)
              "cms_dqn_fast_dqfd_n3": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
                                                        "replay.capacity=500000", "agent.n_step=3"]),

@@ -149,6 +149,17 @@ def test_supervised_transitions_are_marked_for_the_margin_loss():
     assert policy.replay.expert[:10].tolist() == [True] * 6 + [False] * 4 and policy.updates > 0
 
 
+def test_a_replay_that_keeps_demonstrations_gets_them_marked_without_a_margin():
+    policy = DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p, lr=1e-3),
+                       ReplayBuffer(8, (3,), seed=0, keep_expert=True))
+    agent = DQNAgent(policy, 2, ExponentialEpsilon(1.0, 0.0, 1e9), batch_size=4, learning_starts=5,
+                     target_update_period=2, seed=0, expert=lambda obs, info: 1, supervised_episodes=1)
+    feed(agent, 3)
+    agent.end_episode()
+    feed(agent, 12)
+    assert policy.replay.floor == 3 and policy.replay.expert[:3].all() and not policy.replay.expert[3:].any()
+
+
 def test_a_margin_without_demonstrations_is_refused_and_with_n_step_returns_builds():
     from hydra import compose, initialize_config_dir
 

@@ -208,6 +208,65 @@ def test_replay_marks_expert_transitions_through_sampling_and_state():
     assert buf.nbytes() == 6 * (4 + 4 + 8 + 4 + 4 + 4) + 6  # the bool marks are in the storage
 
 
+def _rows(buf, values, expert):
+    """Write one transition per value (reward and observation = the value), marked ``expert``."""
+    v = np.asarray(values, float)
+    buf.add_batch(v[:, None], np.zeros(len(v), int), v, v[:, None], np.zeros(len(v), bool), expert=expert)
+
+
+def test_replay_keeps_the_demonstrations_written_first_and_cycles_over_the_rest():
+    kept, plain = ReplayBuffer(6, (1,), seed=0, keep_expert=True), ReplayBuffer(6, (1,), seed=0)
+    for buf in (kept, plain):
+        _rows(buf, [1, 2], True)  # the supervised episodes
+        _rows(buf, [3, 10, 11], [True, False, False])  # the last demonstration, then the learner's own
+        for v in range(12, 20):
+            _rows(buf, [v], False)
+    assert (kept.floor, kept.sealed) == (3, True)
+    assert kept.reward.tolist() == [1, 2, 3, 19, 17, 18] and kept.pos == 4  # the FIFO cycled over slots 3-5 only
+    assert sorted(plain.reward.tolist()) == [14, 15, 16, 17, 18, 19]  # a plain FIFO evicted them
+    assert kept.expert.tolist() == [True] * 3 + [False] * 3
+    assert kept.gather(torch.arange(6)).reward.tolist() == [1, 2, 3, 17, 18, 19]  # kept ones oldest, then FIFO order
+    _rows(kept, [20, 21, 22], False)  # a write across the end wraps to slot 3, not 0
+    assert kept.reward.tolist() == [1, 2, 3, 22, 20, 21] and kept.pos == 4
+    assert kept.gather(torch.arange(6)).reward.tolist() == [1, 2, 3, 20, 21, 22]
+    with pytest.raises(ValueError, match="3 kept demonstrations"):
+        _rows(kept, [23, 24, 25, 26], False)  # more than the FIFO's slots at once
+    later = ReplayBuffer(6, (1,), seed=0, keep_expert=True)
+    _rows(later, [5], False)  # demonstrations after the learner's own are not set apart
+    _rows(later, [6], True)
+    assert later.floor == 0 and later.sealed
+
+
+def test_one_transition_at_a_time_keeps_the_demonstrations_like_a_batch():
+    one, many = ReplayBuffer(5, (1,), seed=0, keep_expert=True), ReplayBuffer(5, (1,), seed=0, keep_expert=True)
+    marks = [True, True, False, False, False, False, False, True]
+    for v, e in enumerate(marks):
+        one.add(np.full(1, v), 0, float(v), np.full(1, v), False, expert=e)
+    _rows(many, [0, 1], True)
+    _rows(many, [2, 3, 4], marks[2:5])
+    _rows(many, [5, 6, 7], marks[5:])
+    assert one.reward.tolist() == many.reward.tolist() == [0, 1, 5, 6, 7]
+    assert (one.pos, one.floor, one.expert.tolist()) == (many.pos, many.floor, many.expert.tolist())
+    clone = ReplayBuffer(5, (1,), seed=0, keep_expert=True)
+    clone.load_state_dict(one.state_dict())
+    for buf in (one, clone):
+        _rows(buf, [8], False)
+    assert clone.reward.tolist() == one.reward.tolist() == [0, 1, 8, 6, 7]  # the cursor resumed past the kept ones
+
+
+def test_demonstrations_that_fill_the_replay_are_refused_with_the_keys_to_change():
+    from sc2hrl.learning.frame_replay import FrameReplayBuffer
+
+    buf = ReplayBuffer(3, (1,), keep_expert=True)
+    _rows(buf, [1, 2, 3], True)
+    with pytest.raises(ValueError, match="replay.capacity"):
+        _rows(buf, [4], False)
+    with pytest.raises(ValueError, match="replay.capacity"):
+        _rows(ReplayBuffer(3, (1,), keep_expert=True), [1, 2, 3, 4], True)
+    with pytest.raises(ValueError, match="replay=uniform"):
+        FrameReplayBuffer(8, (1,), keep_expert=True)
+
+
 def test_margin_loss_exact_value():
     policy = DQNPolicy(MLP([1], 3, hidden=[4]), lambda p: torch.optim.SGD(p, lr=0.1), ReplayBuffer(8, (1,)),
                        margin=0.8)

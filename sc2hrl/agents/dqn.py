@@ -187,12 +187,13 @@ class DQNAgent:
         if self.policy.replay is None:
             raise RuntimeError("this agent was built for acting only (no replay): it cannot learn")
         if self.nstep is None:
-            # the expert's transitions are marked for the margin loss (DQNPolicy.margin)
-            expert = {"expert": self.supervised} if self.policy.margin > 0 else {}
+            # the expert's transitions are marked for the margin loss (DQNPolicy.margin) and for a
+            # replay that keeps them (replay.keep_expert)
+            expert = {"expert": self.supervised} if self.marks_experts else {}
             self.policy.replay.add_batch(obs, actions, rewards, next_obs, terminated, **expert)
         else:
             truncated = np.zeros(len(actions), bool) if truncated is None else truncated
-            expert, marked = self.supervised, self.policy.margin > 0  # each n-step transition: its first step's mark
+            expert, marked = self.supervised, self.marks_experts  # each n-step transition: its first step's mark
             done = [(i, tr) for i in range(len(actions))
                     for tr in self.nstep.push(i, obs[i], actions[i], rewards[i], next_obs[i], terminated[i],
                                               truncated[i], expert)]
@@ -210,6 +211,12 @@ class DQNAgent:
                     self.policy.store(tr.obs, tr.action, tr.reward, tr.next_obs, tr.terminated, tr.k, stream=i,
                                       expert=tr.expert if marked else None)
         self.advance(len(actions))
+
+    @property
+    def marks_experts(self) -> bool:
+        """Whether stored transitions say if the expert chose them: for the margin loss, or for a
+        replay that keeps the demonstrations."""
+        return self.policy.margin > 0 or getattr(self.policy.replay, "keep_expert", False)
 
     @property
     def n_step(self) -> int:

@@ -57,6 +57,7 @@ class UniformReplayConfig:
     _partial_: bool = True  # completed with obs_shape, device, seed, streams, lookback at build time
     capacity: int = 100000  # transitions, preallocated
     obs_dtype: str = "float32"  # storage dtype of observations (uint8 for screens: 4x smaller)
+    keep_expert: bool = False  # never overwrite the supervised episodes' demonstrations (DQfD)
 
 
 @dataclass

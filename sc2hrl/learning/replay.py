@@ -7,6 +7,10 @@ same buffer serves one-step DQN and the SMDP ``gamma**k`` target. A transition m
 mask of the actions allowed in its next state (``next_mask``: the options whose initiation set
 holds there), so that the target maximises only over what could really be chosen, and whether a
 scripted expert chose its action (``expert``: the demonstrations a large-margin loss imitates).
+With ``keep_expert`` the demonstrations written first (the supervised episodes) are never
+overwritten: the FIFO then cycles over the slots after them, as DQfD keeps its demonstration data
+for the whole run (Hester et al. 2018), instead of evicting them once ``capacity`` newer
+transitions arrived.
 """
 
 from __future__ import annotations
@@ -96,12 +100,17 @@ class ReplayBuffer:
     """
 
     def __init__(self, capacity: int, obs_shape: Sequence[int], obs_dtype: str = "float32",
-                 device: str | torch.device = "cpu", seed: int = 0, streams: int = 1, lookback: int = 1):
+                 device: str | torch.device = "cpu", seed: int = 0, streams: int = 1, lookback: int = 1,
+                 keep_expert: bool = False):
         # streams, lookback: the common replay constructor (FrameReplayBuffer lays frames out per
         # stream); a buffer that stores whole transitions needs neither
         if capacity <= 0:
             raise ValueError(f"replay.capacity must be > 0, got {capacity}")
         self.capacity = int(capacity)
+        self.keep_expert = bool(keep_expert)
+        # slots [0, floor) hold the kept demonstrations: the expert transitions written before the
+        # first other one (sealed then); the FIFO cycles over [floor, capacity)
+        self.floor, self.sealed = 0, False
         self.obs_shape = tuple(obs_shape)
         self.device = torch.device(device)
         dt = storage_dtype(obs_dtype)
@@ -137,6 +146,7 @@ class ReplayBuffer:
         has a mask, those stored without one allow every action; ``expert`` as for
         :meth:`add_batch`)."""
         i = self.pos
+        self._keep(1, expert)
         if next_mask is not None:
             next_mask = torch.as_tensor(np.asarray(next_mask, bool), device=self.device)
             if self.next_mask is None:
@@ -155,35 +165,65 @@ class ReplayBuffer:
             self.reward[i] = float(reward)
             self.terminated[i] = float(terminated)
             self.k[i] = float(k)
-        self.pos = (i + 1) % self.capacity
+        self.pos = i + 1 if i + 1 < self.capacity else self.floor
         self.size = min(self.size + 1, self.capacity)
 
     def add_batch(self, obs, action, reward, next_obs, terminated, k=None, streams=None, expert=None) -> None:
         """Store ``n`` transitions at once (one write per field, wrapping around); ``expert``: bool
         (n,) or one bool, whether a scripted expert chose the actions (once set, None means no)."""
         n = len(action)
-        if n > self.capacity:
-            raise ValueError(f"cannot add {n} transitions to a replay of capacity {self.capacity}")
         start = self.pos
-        slots = slice(start, start + n) if start + n <= self.capacity else np.arange(start, start + n) % self.capacity
+        if n - self._keep(n, expert) > self.capacity - self.floor:
+            raise ValueError(f"cannot add {n} transitions to a replay of capacity {self.capacity}"
+                             + (f" ({self.floor} kept demonstrations)" if self.floor else ""))
+        ring = np.arange(start, start + n)
+        slots = slice(start, start + n) if start + n <= self.capacity else self._slot(ring)
         values = (obs, next_obs, action, reward, terminated, 1.0 if k is None else k)
         if self._host is not None:  # CPU storage: numpy writes into the tensors' memory, no torch dispatch
             for view, value in zip(self._host, values):
                 view[slots] = value
         else:
-            idx = torch.as_tensor(np.arange(start, start + n) % self.capacity, device=self.device)
+            idx = torch.as_tensor(self._slot(ring), device=self.device)
             for field, value in zip(FIELDS, values):
                 t = getattr(self, field)
                 t[idx] = torch.as_tensor(np.asarray(value), device=self.device).to(t.dtype)
         if self.next_mask is not None:  # transitions of a plain batch allow every action
-            self.next_mask[torch.as_tensor(np.arange(start, start + n) % self.capacity, device=self.device)] = True
+            self.next_mask[torch.as_tensor(self._slot(ring), device=self.device)] = True
         self.expert = mark_experts(self.expert, self.capacity, slots, n, expert, self.device)
-        self.pos = (start + n) % self.capacity
+        end = start + n
+        self.pos = end if end < self.capacity else int(self._wrap(end))
         self.size = min(self.size + n, self.capacity)
 
+    def _slot(self, ring):
+        """The storage slot of write position ``ring`` (an int or an array): itself below ``capacity``,
+        past it wrapped to ``floor``, the first slot after the kept demonstrations."""
+        return np.where(ring < self.capacity, ring, self._wrap(ring))
+
+    def _wrap(self, ring):
+        """``ring`` taken modulo the FIFO's slots ``[floor, capacity)``."""
+        return self.floor + (ring - self.floor) % (self.capacity - self.floor)
+
+    def _keep(self, n: int, expert) -> int:
+        """Before writing ``n`` transitions at ``pos``: with ``keep_expert``, the leading expert rows
+        of an unsealed buffer join the kept demonstrations and the first other row seals them (until
+        then nothing has wrapped: ``pos == size``). Returns how many rows were kept."""
+        if not self.keep_expert or self.sealed:
+            return 0
+        flags = np.broadcast_to(np.asarray(False if expert is None else expert, bool), (n,))
+        lead = n if flags.all() else int(np.argmin(flags))
+        if self.size + lead > self.capacity or (lead < n and self.size + lead >= self.capacity):
+            raise ValueError(f"replay.keep_expert: the demonstrations fill the whole replay (capacity "
+                             f"{self.capacity}): raise replay.capacity or supervise fewer episodes")
+        if lead < n:
+            self.floor, self.sealed = self.size + lead, True
+        return lead
+
     def gather(self, idx: torch.Tensor) -> Batch:
-        """The transitions at positions ``idx`` (0 = the oldest stored one), observations as float32."""
-        i = (torch.as_tensor(idx, device=self.device) + self.pos - self.size) % self.capacity
+        """The transitions at positions ``idx`` (0 = the oldest stored one; the kept demonstrations
+        are the oldest), observations as float32."""
+        idx = torch.as_tensor(idx, device=self.device)
+        ring = self.size - self.floor  # transitions in the FIFO after the kept demonstrations
+        i = torch.where(idx < self.floor, idx, self._wrap(idx - self.floor + self.pos - ring))
         return Batch(self.obs[i].float(), self.action[i], self.reward[i], self.next_obs[i].float(),
                      self.terminated[i], self.k[i], None if self.next_mask is None else self.next_mask[i],
                      None if self.expert is None else self.expert[i])
@@ -209,7 +249,8 @@ class ReplayBuffer:
         state = {"obs": self.obs[:n].clone(), "next_obs": self.next_obs[:n].clone(),
                  "action": self.action[:n].clone(), "reward": self.reward[:n].clone(),
                  "terminated": self.terminated[:n].clone(), "k": self.k[:n].clone(),
-                 "pos": self.pos, "size": n, "generator": self.generator.get_state()}
+                 "pos": self.pos, "size": n, "generator": self.generator.get_state(),
+                 "floor": self.floor, "sealed": self.sealed}
         if self.next_mask is not None:
             state["next_mask"] = self.next_mask[:n].clone()
         if self.expert is not None:
@@ -233,4 +274,5 @@ class ReplayBuffer:
             self.expert = torch.zeros(self.capacity, dtype=torch.bool, device=self.device)
             self.expert[:n] = state["expert"].to(self.device)
         self.pos, self.size = int(state["pos"]), n
+        self.floor, self.sealed = int(state.get("floor", 0)), bool(state.get("sealed", False))
         self.generator.set_state(state["generator"])

@@ -63,15 +63,27 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                "action_space.order_channel=true",
                                                                "agent.supervised_episodes=1280",
                                                                "agent.policy.margin=0.8", "replay.capacity=500000"]),
+             # the same with the demonstrations kept apart and half of every batch drawn from them: the
+             # plain run's evaluations peak at ~200k env steps, when they are half of the replay, and
+             # fall as they thin out to a fifth
+             "dr_dqn_fast_combat_order_dqfd_half": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
+                                                                    "action_space.order_channel=true",
+                                                                    "agent.supervised_episodes=1280",
+                                                                    "agent.policy.margin=0.8", "replay=uniform",
+                                                                    "replay.obs_dtype=uint8", "replay.capacity=500000",
+                                                                    "replay.keep_expert=true",
+                                                                    "replay.expert_fraction=0.5"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
              "cms_dqn_fast_dqfd": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
                                                     "replay.capacity=500000"]),
-             # the same with the demonstrations never overwritten (replay.keep_expert): at 1M env steps a
-             # FIFO of 500,000 evicts them from step 500,000 on (the plain run's evaluations fall then)
+             # the same with the demonstrations never overwritten (replay.keep_expert, which the whole-
+             # transition buffer implements): at 1M env steps a FIFO of 500,000 evicts them from step
+             # 500,000 on (the plain run's evaluations fall then)
              "cms_dqn_fast_dqfd_keep": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
+                                                         "replay=uniform", "replay.obs_dtype=uint8",
                                                          "replay.capacity=500000", "replay.keep_expert=true"]),
              # the same with 3-step returns (DQfD itself mixes 1- and 10-step TD; here n-step alone)
              "cms_dqn_fast_dqfd_n3": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",

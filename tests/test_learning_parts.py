@@ -254,6 +254,25 @@ def test_one_transition_at_a_time_keeps_the_demonstrations_like_a_batch():
     assert clone.reward.tolist() == one.reward.tolist() == [0, 1, 8, 6, 7]  # the cursor resumed past the kept ones
 
 
+def test_expert_fraction_draws_that_share_of_every_batch_from_the_kept_demonstrations():
+    buf = ReplayBuffer(100, (1,), seed=0, keep_expert=True, expert_fraction=0.25)
+    _rows(buf, [1.0] * 10, True)
+    assert buf.sample(8).expert.all()  # before the seal every row is a demonstration
+    _rows(buf, [0.0] * 90, False)
+    batches = buf.sample_many(8, 50)
+    per_batch = batches.expert.view(50, 8).sum(1)
+    assert per_batch.eq(2).all()  # round(0.25 * 8) in each batch, not 10% of the buffer on average
+    assert torch.equal(batches.expert, batches.reward == 1.0)
+    plain = ReplayBuffer(100, (1,), seed=0, keep_expert=True)
+    _rows(plain, [1.0] * 10, True)
+    _rows(plain, [0.0] * 90, False)
+    assert plain.sample(4000).expert.float().mean().item() == pytest.approx(0.1, abs=0.02)
+    with pytest.raises(ValueError, match="keep_expert=true"):
+        ReplayBuffer(10, (1,), expert_fraction=0.5)
+    with pytest.raises(ValueError, match=r"\[0, 1\]"):
+        ReplayBuffer(10, (1,), keep_expert=True, expert_fraction=1.5)
+
+
 def test_demonstrations_that_fill_the_replay_are_refused_with_the_keys_to_change():
     from sc2hrl.learning.frame_replay import FrameReplayBuffer
 

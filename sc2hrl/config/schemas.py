@@ -58,6 +58,7 @@ class UniformReplayConfig:
     capacity: int = 100000  # transitions, preallocated
     obs_dtype: str = "float32"  # storage dtype of observations (uint8 for screens: 4x smaller)
     keep_expert: bool = False  # never overwrite the supervised episodes' demonstrations (DQfD)
+    expert_fraction: float | None = None  # share of each batch drawn from them (None: their share)
 
 
 @dataclass

@@ -53,15 +53,17 @@ class FrameReplayBuffer:
         lookback: recent frames per stream a new observation is compared with (``n_step``).
         frame_margin: extra frames, as a fraction of ``capacity``, for episode starts.
         reuse_window: max age (in frames) of a reused frame; None sizes it from streams/lookback.
-        keep_expert: must be False (``ReplayBuffer`` keeps demonstrations; the config key is shared).
+        keep_expert, expert_fraction: must be unset (``ReplayBuffer`` keeps demonstrations; the config
+            keys are shared).
     """
 
     def __init__(self, capacity: int, obs_shape: Sequence[int], obs_dtype: str = "uint8",
                  device: str | torch.device = "cpu", seed: int = 0, streams: int = 1, lookback: int = 1,
-                 frame_margin: float = 0.02, reuse_window: int | None = None, keep_expert: bool = False):
+                 frame_margin: float = 0.02, reuse_window: int | None = None, keep_expert: bool = False,
+                 expert_fraction: float | None = None):
         if capacity <= 0:
             raise ValueError(f"replay.capacity must be > 0, got {capacity}")
-        if keep_expert:  # its FIFO evicts by frame age: no slots can be set apart
+        if keep_expert or expert_fraction is not None:  # its FIFO evicts by frame age: no slots can be set apart
             raise ValueError("replay.keep_expert needs replay=uniform: replay=frames cannot keep demonstrations apart")
         self.keep_expert = False
         self.capacity = int(capacity)

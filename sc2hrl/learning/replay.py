@@ -10,7 +10,8 @@ scripted expert chose its action (``expert``: the demonstrations a large-margin 
 With ``keep_expert`` the demonstrations written first (the supervised episodes) are never
 overwritten: the FIFO then cycles over the slots after them, as DQfD keeps its demonstration data
 for the whole run (Hester et al. 2018), instead of evicting them once ``capacity`` newer
-transitions arrived.
+transitions arrived; ``expert_fraction`` then draws that share of every mini-batch from them
+(Ape-X DQfD's fixed demonstration ratio, Pohlen et al. 2018) instead of their share of the buffer.
 """
 
 from __future__ import annotations
@@ -101,13 +102,17 @@ class ReplayBuffer:
 
     def __init__(self, capacity: int, obs_shape: Sequence[int], obs_dtype: str = "float32",
                  device: str | torch.device = "cpu", seed: int = 0, streams: int = 1, lookback: int = 1,
-                 keep_expert: bool = False):
+                 keep_expert: bool = False, expert_fraction: float | None = None):
         # streams, lookback: the common replay constructor (FrameReplayBuffer lays frames out per
         # stream); a buffer that stores whole transitions needs neither
         if capacity <= 0:
             raise ValueError(f"replay.capacity must be > 0, got {capacity}")
+        if expert_fraction is not None and not (keep_expert and 0.0 <= expert_fraction <= 1.0):
+            raise ValueError(f"replay.expert_fraction needs replay.keep_expert=true and a value in [0, 1], "
+                             f"got {expert_fraction} with keep_expert={keep_expert}")
         self.capacity = int(capacity)
         self.keep_expert = bool(keep_expert)
+        self.expert_fraction = expert_fraction
         # slots [0, floor) hold the kept demonstrations: the expert transitions written before the
         # first other one (sealed then); the FIFO cycles over [floor, capacity)
         self.floor, self.sealed = 0, False
@@ -229,19 +234,27 @@ class ReplayBuffer:
                      None if self.expert is None else self.expert[i])
 
     def sample(self, batch_size: int) -> Batch:
-        """A uniform mini-batch (with replacement), observations as float32."""
-        if self.size == 0:
-            raise RuntimeError("cannot sample from an empty replay buffer")
-        idx = torch.randint(0, self.size, (batch_size,), generator=self.generator, device=self.device)
-        return Batch(self.obs[idx].float(), self.action[idx], self.reward[idx],
-                     self.next_obs[idx].float(), self.terminated[idx], self.k[idx],
-                     None if self.next_mask is None else self.next_mask[idx],
-                     None if self.expert is None else self.expert[idx])
+        """A uniform mini-batch (with replacement), observations as float32; with ``expert_fraction``
+        (once the kept demonstrations are sealed) that share of it uniform over them, the rest
+        uniform over the learner's own transitions."""
+        return self.sample_many(batch_size, 1)
 
     def sample_many(self, batch_size: int, n: int) -> Batch:
         """``n`` mini-batches stacked along dim 0 (rows ``j * batch_size ...`` are batch ``j``): the
         same transitions and generator state as ``n`` successive :meth:`sample` calls."""
-        return self.sample(n * batch_size)
+        if self.size == 0:
+            raise RuntimeError("cannot sample from an empty replay buffer")
+        if self.expert_fraction is None or not self.sealed or self.floor == 0 or self.size == self.floor:
+            idx = torch.randint(0, self.size, (n * batch_size,), generator=self.generator, device=self.device)
+        else:
+            m = round(self.expert_fraction * batch_size)
+            kept = torch.randint(0, self.floor, (n, m), generator=self.generator, device=self.device)
+            own = torch.randint(self.floor, self.size, (n, batch_size - m), generator=self.generator, device=self.device)
+            idx = torch.cat([kept, own], dim=1).reshape(-1)
+        return Batch(self.obs[idx].float(), self.action[idx], self.reward[idx],
+                     self.next_obs[idx].float(), self.terminated[idx], self.k[idx],
+                     None if self.next_mask is None else self.next_mask[idx],
+                     None if self.expert is None else self.expert[idx])
 
     def state_dict(self) -> dict:
         """The filled part of the buffer and its cursor (for resumable checkpoints)."""

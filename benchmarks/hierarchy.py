@@ -58,6 +58,10 @@ DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")
 KINDS = {"flat": "flat DQN (4 compass attack-moves)", "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
          "scripted": "HDRLN, scripted skills (reference)"}
+# The controller the ablations vary: as the series ran before experiment=hdrln_array|distilled took
+# initiation sets and a deliberation cost of 0.3 as defaults (from deliberation_sets_0.3 below), so
+# every ablation keeps measuring what it measured; each run's overrides are these, then its own.
+ABLATION_BASE = ["agent.initiation_sets=false", "agent.deliberation_cost=0"]
 ABLATIONS = {  # name -> (what changes, the train.py overrides)
     "initiation_sets": ("a skill may start only where its objective is on screen; the target's max runs over "
                         "the options that may start in s'", ["agent.initiation_sets=true"]),
@@ -448,7 +452,8 @@ def ablate(name: str, names: tuple, seeds: list[int], kinds: list[str], args, ex
     for seed in seeds:
         if "array" in kinds and not (RUNS / f"s{seed}" / names[0] / "checkpoints").exists():
             raise SystemExit(f"--ablation needs seed {seed}'s skills: run benchmarks/hierarchy.py --seeds {seed} first")
-        runs = hierarchy(names, kinds, seed, args.max_steps, args.episodes, extra + ABLATIONS[name][1], suffix=f"_{name}")
+        runs = hierarchy(names, kinds, seed, args.max_steps, args.episodes, extra + ABLATION_BASE + ABLATIONS[name][1],
+                         suffix=f"_{name}")
         for kind, r in runs.items():
             r["options"] = option_stats(RUNS / f"s{seed}" / f"hdrln_{kind}_{name}")
         ablations.setdefault(name, {}).setdefault(str(seed), {}).update(runs)

@@ -73,6 +73,12 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                     "replay.obs_dtype=uint8", "replay.capacity=500000",
                                                                     "replay.keep_expert=true",
                                                                     "replay.expert_fraction=0.5"]),
+             # DQfD's n-step part (it mixes 1- and 10-step TD; here 3-step alone) on the dqfd_dr agent
+             "dr_dqn_fast_combat_order_dqfd_n3": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
+                                                                  "action_space.order_channel=true",
+                                                                  "agent.supervised_episodes=1280",
+                                                                  "agent.policy.margin=0.8", "replay.capacity=500000",
+                                                                  "agent.n_step=3"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first

@@ -327,6 +327,15 @@ def curve_table(saved: dict, seeds: list[str]) -> str:
     return "\n".join(lines)
 
 
+def made_by(seed_result: dict) -> dict[str, list[str]]:
+    """The commands behind one seed's runs, each with the kinds it ran (the seed's last command
+    first; a run without its own command is the seed's)."""
+    out = {seed_result["command"]: []}
+    for kind, run in seed_result["runs"].items():
+        out.setdefault(run.get("command", seed_result["command"]), []).append(kind)
+    return {c: kinds for c, kinds in out.items() if kinds} or {seed_result["command"]: ["skills"]}
+
+
 def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
     """The Markdown of ``hierarchy.md`` from every seed in ``saved`` (seed -> its results)."""
     seeds = sorted(saved, key=int)
@@ -359,7 +368,9 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
         dist_lines.append(f"| {j} ({head['map']}) | " + " | ".join(
             f"{r['student']:.2f} / {r['teacher']:.2f} = {r['ratio']:.2f}" if r else "" for r in rows)
             + f" | {min(ratios):.2f} |")
-    commands = "\n".join(f"- seed {s}: `{saved[s]['command']}` ({saved[s]['minutes']:.0f} min)" for s in seeds)
+    commands = "\n".join(f"- seed {s}: `{command}` ({', '.join(kinds)}"
+                         + (f"; {saved[s]['minutes']:.0f} min)" if command == saved[s]["command"] else ")")
+                         for s in seeds for command, kinds in made_by(saved[s]).items())
     return ("# Hierarchy on the complex domain (embedded engine, 2-core CPU)\n\n" + commands + "\n\n"
             f"Each seed trains its own skills and student. Complex-domain runs: the last checkpoint, {episodes} "
             "greedy episodes, seeds 20000+; '/ flat' divides by the flat DQN of the same seed. Scores are the "
@@ -429,7 +440,10 @@ def main() -> None:
                              + (f" --tag {args.tag}" if args.tag else "")
                              + (f' --train-extra "{args.train_extra}"' if extra else "")
                              + (f' --distill-extra "{args.distill_extra}"' if args.distill_extra else ""))
-        old = saved.get(str(seed), {}).get("runs", {})
+        for run in result["runs"].values():  # each run keeps the command that made it
+            run["command"] = result["command"]
+        before = saved.get(str(seed), {})
+        old = {k: {**v, "command": v.get("command", before.get("command"))} for k, v in before.get("runs", {}).items()}
         result["runs"] = {**{k: v for k, v in old.items() if k not in result["runs"]}, **result["runs"]}
         saved[str(seed)] = result
         OUT.mkdir(parents=True, exist_ok=True)

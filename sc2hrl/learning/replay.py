@@ -244,7 +244,7 @@ class ReplayBuffer:
         same transitions and generator state as ``n`` successive :meth:`sample` calls."""
         if self.size == 0:
             raise RuntimeError("cannot sample from an empty replay buffer")
-        if self.expert_fraction is None or not self.sealed or self.floor == 0 or self.size == self.floor:
+        if self.expert_fraction is None or not self.sealed or self.floor == 0:  # sealed: own rows exist
             idx = torch.randint(0, self.size, (n * batch_size,), generator=self.generator, device=self.device)
         else:
             m = round(self.expert_fraction * batch_size)

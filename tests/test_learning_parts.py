@@ -263,6 +263,13 @@ def test_expert_fraction_draws_that_share_of_every_batch_from_the_kept_demonstra
     per_batch = batches.expert.view(50, 8).sum(1)
     assert per_batch.eq(2).all()  # round(0.25 * 8) in each batch, not 10% of the buffer on average
     assert torch.equal(batches.expert, batches.reward == 1.0)
+    distinct = ReplayBuffer(100, (1,), seed=0, keep_expert=True, expert_fraction=0.25)
+    _rows(distinct, list(range(1, 11)), True)
+    _rows(distinct, list(range(100, 190)), False)
+    state = distinct.generator.get_state()
+    one_by_one = torch.cat([distinct.sample(8).reward for _ in range(3)])
+    distinct.generator.set_state(state)
+    assert torch.equal(distinct.sample_many(8, 3).reward, one_by_one)  # the same rows as 3 sample calls
     plain = ReplayBuffer(100, (1,), seed=0, keep_expert=True)
     _rows(plain, [1.0] * 10, True)
     _rows(plain, [0.0] * 90, False)

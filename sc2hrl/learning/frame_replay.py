@@ -66,7 +66,6 @@ class FrameReplayBuffer:
         if keep_expert or expert_fraction is not None:  # its FIFO evicts by frame age: no slots can be set apart
             raise ValueError("replay.keep_expert and replay.expert_fraction need replay=uniform: replay=frames "
                              "cannot keep demonstrations apart")
-        self.keep_expert = False
         self.capacity = int(capacity)
         self.obs_shape = tuple(obs_shape)
         self.device = torch.device(device)

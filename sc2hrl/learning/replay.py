@@ -181,19 +181,19 @@ class ReplayBuffer:
         if n - self._keep(n, expert) > self.capacity - self.floor:
             raise ValueError(f"cannot add {n} transitions to a replay of capacity {self.capacity}"
                              + (f" ({self.floor} kept demonstrations)" if self.floor else ""))
-        ring = np.arange(start, start + n)
-        slots = slice(start, start + n) if start + n <= self.capacity else self._slot(ring)
+        at = self._slot(np.arange(start, start + n))  # storage slots, wrapped past the kept demonstrations
+        slots = slice(start, start + n) if start + n <= self.capacity else at
         values = (obs, next_obs, action, reward, terminated, 1.0 if k is None else k)
         if self._host is not None:  # CPU storage: numpy writes into the tensors' memory, no torch dispatch
             for view, value in zip(self._host, values):
                 view[slots] = value
         else:
-            idx = torch.as_tensor(self._slot(ring), device=self.device)
+            idx = torch.as_tensor(at, device=self.device)
             for field, value in zip(FIELDS, values):
                 t = getattr(self, field)
                 t[idx] = torch.as_tensor(np.asarray(value), device=self.device).to(t.dtype)
         if self.next_mask is not None:  # transitions of a plain batch allow every action
-            self.next_mask[torch.as_tensor(self._slot(ring), device=self.device)] = True
+            self.next_mask[torch.as_tensor(at, device=self.device)] = True
         self.expert = mark_experts(self.expert, self.capacity, slots, n, expert, self.device)
         end = start + n
         self.pos = end if end < self.capacity else int(self._wrap(end))
@@ -247,10 +247,11 @@ class ReplayBuffer:
         if self.expert_fraction is None or not self.sealed or self.floor == 0:  # sealed: own rows exist
             idx = torch.randint(0, self.size, (n * batch_size,), generator=self.generator, device=self.device)
         else:
-            m = round(self.expert_fraction * batch_size)
-            kept = torch.randint(0, self.floor, (n, m), generator=self.generator, device=self.device)
-            own = torch.randint(self.floor, self.size, (n, batch_size - m), generator=self.generator, device=self.device)
-            idx = torch.cat([kept, own], dim=1).reshape(-1)
+            m, g, dev = round(self.expert_fraction * batch_size), self.generator, self.device
+            idx = torch.cat([part for _ in range(n)  # batch by batch, as n sample calls draw them
+                             for part in (torch.randint(0, self.floor, (m,), generator=g, device=dev),
+                                          torch.randint(self.floor, self.size, (batch_size - m,), generator=g,
+                                                        device=dev))])
         return Batch(self.obs[idx].float(), self.action[idx], self.reward[idx],
                      self.next_obs[idx].float(), self.terminated[idx], self.k[idx],
                      None if self.next_mask is None else self.next_mask[idx],

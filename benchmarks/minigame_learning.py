@@ -94,6 +94,14 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # the same with 3-step returns (DQfD itself mixes 1- and 10-step TD; here n-step alone)
              "cms_dqn_fast_dqfd_n3": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
                                                        "replay.capacity=500000", "agent.n_step=3"]),
+             # per-unit control (action_space.per_unit): each step commands one marine, the two in turn,
+             # marked in one more channel; the expert sends the marine in turn to the nearest shard the
+             # other marine is not nearer to (env.target=unclaimed_neutral: 122-129 through this grid,
+             # against NearestShardExpert's 80-94 moving both marines as one)
+             "cms_dqn_fast_dqfd_units": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
+                                                          "replay.capacity=500000", "action_space.per_unit=true",
+                                                          "env.use_feature_units=true",
+                                                          "env.target=unclaimed_neutral"]),
              # DQfD on MoveToBeacon: MoveToBeaconExpert (25-28 through the grid) plays 320 episodes (5 per
              # world, 76,800 env steps), against the oscillating greedy policies of mtb_dqn_fast
              "mtb_dqn_fast_dqfd": ("mtb_dqn_fast", ["agent.supervised_episodes=320", "agent.policy.margin=0.8",

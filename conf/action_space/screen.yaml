@@ -3,3 +3,4 @@ _target_: sc2hrl.envs.action_spaces.screen
 _partial_: true
 function: Move_screen
 order_channel: false    # true: one more observation channel, the pixel of the last command sent
+per_unit: false         # true: the own units take turns, one command each (env.use_feature_units=true off the batched core)

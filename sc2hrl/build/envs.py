@@ -63,7 +63,9 @@ def build_batched_env(cfg: DictConfig, n: int) -> gym.vector.VectorEnv:
         raise ConfigError("env.batched=true needs a minigame env (env=move2beacon, ...)")
     defaults = OmegaConf.structured(MinigameEnvConfig)
     for key in cfg.env:
-        if key in BATCHED_KEYS or key in LOOP_KEYS or key == "_target_":
+        # use_feature_units: the batched core reads its own units (action_space.per_unit); the
+        # façades that evaluate the same run need it
+        if key in BATCHED_KEYS or key in LOOP_KEYS or key in ("_target_", "use_feature_units"):
             continue
         if OmegaConf.select(cfg.env, key) != OmegaConf.select(defaults, key):
             raise ConfigError(f"env.{key} does not apply with env.batched=true (the batched engine core "

@@ -34,6 +34,9 @@ def minigame_parts(cfg: DictConfig, what: str = "a skill"):
         # a skill acts on its observation part alone, which has no mark of the last command
         raise ConfigError(f"{what} cannot be a run with action_space.order_channel=true (its network "
                           "reads the mark of the last command, which a skill's observation does not have)")
+    if OmegaConf.select(cfg, "action_space.per_unit", default=False):
+        raise ConfigError(f"{what} cannot be a run with action_space.per_unit=true (its network reads the "
+                          "mark of the unit in turn, and a skill commands the whole army)")
     return build_env(cfg).unwrapped
 
 

@@ -76,6 +76,7 @@ def feature_units(world, w, size):
     for i, col in enumerate((FU.order_id_0, FU.order_id_1, FU.order_id_2, FU.order_id_3)):
         out[:, col] = np.where(own, _ORDER_FUNC[ok[:, i]], 0)
     out[:, FU.is_on_screen] = 1
+    out[:, FU.tag] = world.tag[w, slots]
     return _named(out, [None, FU])
 
 

@@ -27,6 +27,7 @@ import numpy as np
 from sc2hrl.envs.observations import ScreenGeometry
 from sc2hrl.envs.order_channel import add_order_channel
 from sc2hrl.envs.parts import install_part
+from sc2hrl.envs.per_unit import add_per_unit
 
 FUNCTION_IDS = {"Move_screen": 331, "Attack_screen": 12}  # pysc2 4.0.0 function ids
 DIRECTIONS = ((0, -1), (1, 0), (0, 1), (-1, 0))  # up, right, down, left (screen y grows down)
@@ -174,24 +175,32 @@ def install(env, part: ActionSpace):
     return install_part(env, "set_action_space", "action_space", part)
 
 
-def compass(env, length: float = 8.0, function: str = "Move_screen", directions: int = 4):
-    """``action_space=compass``: :class:`CompassActions` (``directions`` 4 or 8)."""
-    return install(env, CompassActions(length, function, directions))
+def compass(env, length: float = 8.0, function: str = "Move_screen", directions: int = 4,
+            per_unit: bool = False):
+    """``action_space=compass``: :class:`CompassActions` (``directions`` 4 or 8; ``per_unit``: the
+    own units take turns, each move from the unit in turn, ``sc2hrl.envs.per_unit``)."""
+    return _with_channels(install(env, CompassActions(length, function, directions)), False, per_unit)
 
 
 def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noop: bool = False,
-         order_channel: bool = False):
+         order_channel: bool = False, per_unit: bool = False):
     """``action_space=grid`` / ``grid20``: :class:`GridActions` (``noop``: one more action, no command;
-    ``order_channel``: the observation gains the mark of the last command, ``sc2hrl.envs.order_channel``)."""
-    return _with_orders(install(env, GridActions(rows, cols, function, noop)), order_channel)
+    ``order_channel``: the observation gains the mark of the last command, ``sc2hrl.envs.order_channel``;
+    ``per_unit``: each step commands one own unit in turn, marked in one more channel,
+    ``sc2hrl.envs.per_unit``)."""
+    return _with_channels(install(env, GridActions(rows, cols, function, noop)), order_channel, per_unit)
 
 
-def screen(env, function: str = "Move_screen", order_channel: bool = False):
+def screen(env, function: str = "Move_screen", order_channel: bool = False, per_unit: bool = False):
     """``action_space=screen``: :class:`ScreenActions`."""
-    return _with_orders(install(env, ScreenActions(function)), order_channel)
+    return _with_channels(install(env, ScreenActions(function)), order_channel, per_unit)
 
 
-def _with_orders(env, order_channel: bool):
-    if not order_channel:
-        return env
-    return add_order_channel(env)  # after install: it reads the parts installed here
+def _with_channels(env, order_channel: bool, per_unit: bool):
+    """The wrappers that add observation channels, after install: they read the parts installed
+    here. The order channel comes first, the turn channel last."""
+    if order_channel:
+        env = add_order_channel(env)
+    if per_unit:
+        env = add_per_unit(env)
+    return env

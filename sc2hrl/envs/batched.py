@@ -25,6 +25,7 @@ from pysc2.lib import features  # noqa: E402
 from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
 from sc2hrl.engine import (
     BatchedWorld,  # noqa: E402
+    camera,  # noqa: E402
     core,  # noqa: E402
 )
 from sc2hrl.engine.render_features import unit_layers_batch  # noqa: E402
@@ -57,6 +58,8 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         self._screens = np.zeros((self.num_envs, len(SCREEN_NAMES), screen_size, screen_size), np.int32)
         self._scenes = [{"army_xy": None, "target_xy": None} for _ in range(self.num_envs)]
         self._drawn = False  # no screen yet: the setters have no scene to locate
+        self.per_unit, self.select_step_mul = False, 1  # action_space.per_unit (MinigameEnv.set_per_unit)
+        self._turns = np.zeros(self.num_envs, np.int64)
         self.set_observation(observation or ob.UnitLayer())
         self.set_action_space(action_space or CompassActions())
         self.set_reward(reward or Sparse())
@@ -84,6 +87,17 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         if self._drawn:
             self._locate()
 
+    def set_per_unit(self, on: bool = True, select_step_mul: int = 1) -> None:
+        """``action_space.per_unit``, as :meth:`MinigameEnv.set_per_unit`: each step selects the own
+        unit in turn alone (``select_step_mul`` game loops, as the façade's ``select_point``), then
+        commands it; the army is no longer selected as a whole before every step."""
+        self.per_unit, self.select_step_mul = bool(on), int(select_step_mul)
+        self.world.auto_select = not self.per_unit
+        if self.per_unit:
+            self.world.selected[:] = False
+        if self._drawn:
+            self._locate()
+
     # -- vector env API ------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         mask = (options or {}).get("reset_mask")
@@ -91,6 +105,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
             self.world.rngs = [np.random.default_rng([int(seed), i]) for i in range(self.num_envs)]
         worlds = np.arange(self.num_envs) if mask is None else np.flatnonzero(mask)
         self.world.reset(worlds)
+        self._turns[worlds] = 0
         drawn = np.zeros(self.num_envs, bool)
         drawn[worlds] = True
         self._render(drawn)
@@ -104,7 +119,10 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
             if target is not None:
                 commands[w] = (COMMANDS[self.actions.function_of(int(a))], *target)
         before = list(self._scenes)
+        selected = self._select_turns(commands) if self.per_unit else 0.0
         scores, dones = self.world.step(commands)
+        scores = scores + selected
+        self._turns += 1
         self._render()
         if self.reward.uses_scene or self.reward.uses_damage:
             rewards = np.array([self.reward(float(scores[w]), before[w], self._scenes[w], self.geometry.diagonal)
@@ -121,6 +139,33 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         pass
 
     # -- helpers -------------------------------------------------------------------------
+    def _turn_slots(self) -> np.ndarray:
+        """Per world, the unit slot whose turn it is (own army in the order of their tags), -1: none."""
+        army, slots = self.world.own_army(), np.full(self.num_envs, -1, np.int64)
+        for w in range(self.num_envs):
+            own = np.flatnonzero(army[w])
+            if own.size:
+                own = own[np.argsort(self.world.tag[w, own], kind="stable")]
+                slots[w] = own[self._turns[w] % own.size]
+        return slots
+
+    def _select_turns(self, commands: np.ndarray) -> np.ndarray:
+        """Select each commanding world's unit in turn alone and spend ``select_step_mul`` loops,
+        as the façade's ``select_point`` does; returns the score those loops earned."""
+        slots = self._turn_slots()
+        sel = (slots >= 0) & (commands[:, 0] != core.NOOP) & ~self.world.done
+        if not sel.any():
+            return np.zeros(self.num_envs, np.float32)
+        self.world.selected[sel] = False
+        self.world.selected[np.flatnonzero(sel), slots[sel]] = True
+        before, done = self.world.score.copy(), self.world.done.copy()
+        # only the worlds that select spend the loops (a no-op issues no select_point on the façade):
+        # the others are held as if done, and keep their own done flags
+        self.world.done |= ~sel
+        self.world.advance(self.select_step_mul)
+        self.world.done = done | (self.world.done & sel)
+        return (self.world.score - before).astype(np.float32)
+
     def _infos(self, scores: np.ndarray) -> dict:
         """The vector info: the game's score per world, and with ``info_screen`` the raw screens
         and army positions the façades' infos carry."""
@@ -144,17 +189,35 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
     def _locate(self, worlds: np.ndarray | None = None) -> None:
         """The scenes (army and target pixels) of ``worlds``, where a part reads them."""
         target_needed = self.reward.uses_scene or self.info_scene
-        army_needed = self.actions.needs_army or target_needed or self.info_screen
+        army_needed = self.actions.needs_army or target_needed or self.info_screen or self.per_unit
         damage = self.world.damage if self.reward.uses_damage else None
         if not (army_needed or self.reward.uses_damage):
             return
+        turn = self._turn_pixels() if self.per_unit else None
         for w in range(self.num_envs) if worlds is None else np.flatnonzero(worlds):
             screen = self._screens[w]
-            army = ob.army_position(screen) if army_needed else None
+            if turn is not None:
+                army = turn[w]
+            else:
+                army = ob.army_position(screen) if army_needed else None
             target = self.target_rule(screen, army) if target_needed else None
             self._scenes[w] = {"army_xy": None if army is None else tuple(map(float, army)),
                                "target_xy": None if target is None else tuple(map(float, target)),
                                "damage": None if damage is None else (float(damage[w, 0]), float(damage[w, 1]))}
+
+    def army_pixels(self) -> list:
+        """Per world, the army's pixel (continuous; per unit: the unit in turn), None: no army."""
+        return [scene["army_xy"] for scene in self._scenes]
+
+    def _turn_pixels(self) -> list:
+        """Per world, the centre of the pixel of the unit whose turn is next (None: no unit), as
+        the façade reads it from ``feature_units``."""
+        slots = self._turn_slots()
+        out = [None] * self.num_envs
+        for w in np.flatnonzero(slots >= 0):
+            px, py = camera.world_to_screen_px(*self.world.pos[w, slots[w]], self.geometry.size)
+            out[w] = np.array([px + 0.5, py + 0.5])
+        return out
 
     def _observations(self, worlds: np.ndarray | None = None) -> np.ndarray:
         """The observations of all worlds, reducing again only the screens of ``worlds`` (bool

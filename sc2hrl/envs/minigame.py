@@ -22,7 +22,7 @@ from sc2hrl.envs.maps import MINIGAMES, default_target
 from sc2hrl.envs.rewards import Reward, Sparse
 from sc2hrl.envs.sc2_backend import BACKENDS
 
-NO_OP, SELECT_ARMY = 0, 7
+NO_OP, SELECT_POINT, SELECT_ARMY = 0, 2, 7
 PALETTE = np.array([[15, 15, 20], [80, 200, 80], [80, 80, 200], [230, 200, 60], [220, 60, 60]], np.uint8)
 
 
@@ -81,6 +81,8 @@ class MinigameEnv(gym.Env):
         self._timestep = None
         self._scene = {"army_xy": None, "target_xy": None}
         self._had_army = False
+        self.per_unit = False  # action_space.per_unit: one own unit in turn takes each command
+        self._turn = 0
 
     # -- parts ---------------------------------------------------------------------------
     def set_observation(self, part: ob.Observation) -> None:
@@ -96,6 +98,13 @@ class MinigameEnv(gym.Env):
     def set_reward(self, part: Reward) -> None:
         """Use this reward."""
         self.reward = part
+
+    def set_per_unit(self, on: bool = True) -> None:
+        """``action_space.per_unit``: each step commands one own unit, the units taking turns in
+        the order of their tags (``sc2hrl.envs.per_unit``); ``info["army_xy"]`` is then the pixel of
+        the unit whose turn is next. Needs ``env.use_feature_units=true`` (the units' tags and
+        pixels come from pysc2's ``feature_units``)."""
+        self.per_unit = bool(on)
 
     @property
     def sc2_env(self):
@@ -113,6 +122,7 @@ class MinigameEnv(gym.Env):
             if spec_size != self.geometry.size:
                 raise ValueError(f"env.screen_size is {self.geometry.size} but the env renders {spec_size}")
         self._timestep = self._env.reset()[0]
+        self._turn = 0
         self._scene = self._read_scene(self._timestep)
         self._had_army = self._scene["army_xy"] is not None
         return self.observation(self._timestep.observation), self._info(0.0, None, False)
@@ -126,7 +136,9 @@ class MinigameEnv(gym.Env):
         target = self.actions.target(int(action), before["army_xy"])
         function_id = self.actions.function_of(int(action))
         ts = self._timestep
-        if target is not None and function_id not in ts.observation["available_actions"]:
+        if self.per_unit and target is not None:
+            ts, score, selected = self._select_turn(ts)
+        elif target is not None and function_id not in ts.observation["available_actions"]:
             if SELECT_ARMY in ts.observation["available_actions"]:
                 ts = self._env.step([_call(SELECT_ARMY, [0])], step_mul=self.select_step_mul)[0]
                 score += float(ts.reward)
@@ -137,6 +149,7 @@ class MinigameEnv(gym.Env):
             ts = self._env.step([call])[0]
             score += float(ts.reward)
         self._timestep = ts
+        self._turn += 1
         self._scene = self._read_scene(ts)
         army = self._scene["army_xy"] is not None
         self._had_army |= army
@@ -170,9 +183,41 @@ class MinigameEnv(gym.Env):
         return self.observation(timestep.observation), self._info(float(timestep.reward or 0.0), None, False)
 
     # -- helpers -------------------------------------------------------------------------
+    def _own_units(self, ts) -> np.ndarray:
+        """(n, 3) int rows ``(x, y, is_selected)`` of the own units in ``feature_units``, by tag."""
+        from pysc2.lib.features import FeatureUnit as FU
+
+        units = ts.observation.get("feature_units")
+        if units is None:
+            raise ValueError("action_space.per_unit=true needs env.use_feature_units=true (the env finds "
+                             "each unit's pixel and tag in pysc2's feature_units)")
+        units = np.asarray(units).reshape(-1, len(FU))
+        own = units[units[:, FU.alliance] == ob.SELF]
+        own = own[np.argsort(own[:, FU.tag], kind="stable")]
+        return own[:, [FU.x, FU.y, FU.is_selected]]
+
+    def _turn_unit(self, ts) -> np.ndarray | None:
+        """``(x, y, is_selected)`` of the own unit whose turn it is, None when there is none."""
+        own = self._own_units(ts)
+        return own[self._turn % len(own)] if len(own) else None
+
+    def _select_turn(self, ts):
+        """Select the unit in turn alone (pysc2's ``select_point``, ``select_step_mul`` game loops,
+        every turn, so that a step lasts the same on every map and in the batched core)."""
+        unit = self._turn_unit(ts)
+        if unit is None or ts.step_type == _last():
+            return ts, 0.0, False
+        ts = self._env.step([_call(SELECT_POINT, [0], [int(unit[0]), int(unit[1])])],
+                            step_mul=self.select_step_mul)[0]
+        return ts, float(ts.reward), True
+
     def _read_scene(self, ts) -> dict:
         screen = np.asarray(ts.observation["feature_screen"])
-        army = ob.army_position(screen)
+        if self.per_unit:  # the unit whose turn is next, at its pixel's centre
+            unit = self._turn_unit(ts)
+            army = None if unit is None else unit[:2] + 0.5
+        else:
+            army = ob.army_position(screen)
         target = self.target_rule(screen, army)
         vital = ts.observation.get("score_by_vital")  # (dealt, taken, healed) x (life, shields, energy)
         damage = None if vital is None else (float(vital[0][0]), float(vital[1][0]))
@@ -189,6 +234,12 @@ class MinigameEnv(gym.Env):
         if self.info_screen:  # a copy: pysc2 envs may reuse their observation arrays
             info["screen"] = np.array(self._timestep.observation["feature_screen"])
         return info
+
+
+def _last():
+    from pysc2.env.environment import StepType
+
+    return StepType.LAST
 
 
 def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 64, minimap_size: int = 64,

@@ -23,6 +23,7 @@ class Backend(str, Enum):
 class Target(str, Enum):
     centroid_neutral = "centroid_neutral"  # the beacon's centre
     nearest_neutral = "nearest_neutral"  # the nearest mineral shard
+    unclaimed_neutral = "unclaimed_neutral"  # the nearest shard no other own unit is nearer to (per unit)
     weakest_enemy = "weakest_enemy"  # the roach with the fewest hit points
     nearest_other = "nearest_other"  # the nearest neutral or enemy pixel
 

@@ -305,6 +305,27 @@ def target_nearest_neutral(screen, origin):
     return _nearest_blob(screen[PLAYER_RELATIVE] == NEUTRAL, origin)
 
 
+def target_unclaimed_neutral(screen, origin):
+    """The nearest neutral unit that no other own unit is nearer to (per-unit control: the marine
+    in turn at ``origin`` leaves a shard to the marine that is closer to it); the nearest one when
+    every shard is nearer to another unit. Other own units: the own pixels over 2 pixels away."""
+    pr = screen[PLAYER_RELATIVE]
+    pts = _pixels(pr == NEUTRAL)
+    if not len(pts) or origin is None:
+        return _nearest_blob(pr == NEUTRAL, origin)
+    origin = np.asarray(origin, float)
+    mine = np.linalg.norm(pts - origin, axis=1)
+    own = _pixels(pr == SELF)
+    others = own[np.linalg.norm(own - origin, axis=1) > 2.0]
+    if len(others):
+        theirs = np.linalg.norm(pts[:, None] - others[None], axis=2).min(axis=1)
+        free = mine <= theirs
+        if free.any():
+            mine = np.where(free, mine, np.inf)
+    near = pts[np.argmin(mine)]
+    return pts[np.linalg.norm(pts - near, axis=1) <= 2.0].mean(axis=0)
+
+
 def target_weakest_enemy(screen, origin):
     """The enemy with the fewest hit points, nearest among equals: focus fire's target."""
     mask = screen[PLAYER_RELATIVE] == ENEMY
@@ -321,6 +342,7 @@ def target_nearest_other(screen, origin):
 
 
 TARGETS = {"centroid_neutral": target_centroid_neutral, "nearest_neutral": target_nearest_neutral,
+           "unclaimed_neutral": target_unclaimed_neutral,
            "weakest_enemy": target_weakest_enemy, "nearest_other": target_nearest_other}
 
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from omegaconf import OmegaConf
 from pysc2.agents import base_agent  # noqa: E402
 from pysc2.lib import actions  # noqa: E402
 
@@ -42,6 +43,9 @@ class TrainedAgent(base_agent.BaseAgent):
         run_dir, cfg = load_run_config(run)
         if "map_name" not in cfg.env:
             raise ConfigError(f"run: {run_dir} is not a minigame run (env has no map_name)")
+        if OmegaConf.select(cfg, "action_space.per_unit", default=False):
+            raise ConfigError(f"run: {run_dir} has action_space.per_unit=true: each of its steps is a "
+                              "select_point and a command, two pysc2 actions; play it with evaluate.py")
         env = build_env(cfg)  # built lazily: only its parts are used here, no game starts
         self.minigame = env.unwrapped
         # action_space.order_channel: the observation ends with the mark of the last command sent

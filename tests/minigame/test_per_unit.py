@@ -1,0 +1,173 @@
+"""action_space.per_unit: the own units take turns, one command each, the unit in turn marked."""
+
+import csv
+
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+
+from sc2hrl.agents.minigame_experts import NearestShardExpert
+from sc2hrl.build.envs import build_env
+from sc2hrl.build.skills import minigame_parts
+from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.validate import ConfigError
+from sc2hrl.engine import camera, make_env
+from sc2hrl.envs import observations as ob
+from sc2hrl.envs.action_spaces import GridActions
+from sc2hrl.envs.batched import BatchedMinigameEnv
+from sc2hrl.envs.minigame import make_minigame
+from sc2hrl.envs.objectives import ObjectiveChannels
+from sc2hrl.envs.per_unit import TurnChannel, VectorTurnChannel
+from tests.conftest import ROOT, SKILL_TINY, run_entry
+
+register_configs()
+CMS = ["experiment=best_grid_cms", "action_space.per_unit=true", "env.use_feature_units=true"]
+
+
+def compose_train(*overrides):
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        return compose("train", overrides=list(overrides))
+
+
+def batched_cms(n=2, seed=4, noop=False):
+    env = BatchedMinigameEnv("CollectMineralShards", n, action_space=GridActions(20, 20, noop=noop),
+                             observation=ObjectiveChannels("shards", 20, 20), seed=seed, info_scene=True)
+    return VectorTurnChannel(env)
+
+
+def facade_cms(target="nearest_neutral"):
+    env = make_minigame("CollectMineralShards", use_feature_units=True, action_space=GridActions(20, 20),
+                        observation=ObjectiveChannels("shards", 20, 20), target=target)
+    return TurnChannel(env)
+
+
+def marines(world, w=0):
+    """Slots of world w's marines in the order of their tags."""
+    own = np.flatnonzero(world.own_army()[w])
+    return own[np.argsort(world.tag[w, own])]
+
+
+def test_the_marines_take_turns_and_only_the_one_in_turn_is_commanded():
+    env = batched_cms(n=1)
+    obs, _ = env.reset(seed=4)
+    world = env.unwrapped.world
+    first, second = marines(world)
+    assert obs.shape == (1, 3, 20, 20) and env.observation_space.contains(obs)
+
+    def mark_of(slot):  # the turn channel marks exactly that marine's cell
+        px, py = camera.world_to_screen_px(*world.pos[0, slot], 64)
+        return env.marks((px + 0.5, py + 0.5))
+
+    assert np.array_equal(obs[0, 2], mark_of(first)) and obs[0, 2].sum() == 1
+    for step in range(4):
+        mover = (first, second)[step % 2]
+        other = (second, first)[step % 2]
+        other_order = world.okind[0, other].copy(), world.opos[0, other].copy()
+        obs, *_ = env.step(np.array([0 if step < 2 else 399]))  # top-left cell, then bottom-right
+        assert world.selected[0].tolist() == [s == mover for s in range(world.selected.shape[1])]
+        assert world.okind[0, mover, 0] != 0  # the one in turn got the move
+        assert np.array_equal(world.okind[0, other], other_order[0]) and np.array_equal(world.opos[0, other], other_order[1])
+        assert np.array_equal(obs[0, 2], mark_of(other))  # and the other one is next
+    assert world.game_loop[0] == 4 * (8 + 1)  # each step: select_point (1 loop) and the move (8)
+
+
+def test_a_world_that_issues_no_command_spends_no_select_loop():
+    env = batched_cms(n=2, noop=True)
+    env.reset(seed=1)
+    env.step(np.array([400, 37]))  # world 0 the no-op, world 1 a move
+    assert env.unwrapped.world.game_loop.tolist() == [8, 9]
+
+
+def test_the_facade_and_the_batched_core_play_the_same_per_unit_episode():
+    """Same seed, same actions: the same observations, scores and game loops, step by step."""
+    facade, batched = facade_cms(), batched_cms(n=1, seed=7)
+    obs_f, info_f = facade.reset(seed=7)
+    obs_b, info_b = batched.reset(seed=7)
+    expert, total = NearestShardExpert(), 0.0
+    for _ in range(60):
+        assert np.array_equal(obs_f, obs_b[0])
+        assert np.allclose(info_f["army_xy"], info_b["army_xy"][0])
+        action = expert(obs_f, info_f)
+        obs_f, _, _, _, info_f = facade.step(action)
+        obs_b, _, _, _, info_b = batched.step(np.array([action]))
+        assert info_f["score"] == info_b["score"][0]
+        assert info_f["game_loop"] == batched.unwrapped.world.game_loop[0]
+        total += info_f["score"]
+    assert total > 10  # the expert collects shards with the marines in turn
+
+
+def test_the_unclaimed_shard_is_left_to_the_marine_nearer_to_it():
+    screen = np.zeros((27, 64, 64), np.int32)
+    pr = screen[ob.PLAYER_RELATIVE]
+    pr[30, 20] = pr[30, 40] = ob.SELF  # marines at x 20 (in turn) and x 40
+    pr[30, 35] = ob.NEUTRAL  # shard A: 15 px from the one in turn, 5 from the other
+    pr[50, 20] = ob.NEUTRAL  # shard B: 20 px from the one in turn, 28 from the other
+    assert np.allclose(ob.target_nearest_neutral(screen, (20.5, 30.5)), (35.5, 30.5))
+    assert np.allclose(ob.target_unclaimed_neutral(screen, (20.5, 30.5)), (20.5, 50.5))
+    pr[50, 20] = 0  # every shard nearer to the other marine: the nearest one after all
+    assert np.allclose(ob.target_unclaimed_neutral(screen, (20.5, 30.5)), (35.5, 30.5))
+
+
+def test_the_unclaimed_expert_beats_the_one_that_moves_the_army_as_one():
+    """NearestShardExpert in per-unit mode, sending the marine in turn to the unclaimed shard,
+    against the same expert moving both marines to one cell (16 batched episodes each)."""
+
+    def play(env):
+        obs, infos = env.reset(seed=11)
+        expert, total, done = NearestShardExpert(), np.zeros(env.num_envs), np.zeros(env.num_envs, bool)
+        while not done.all():
+            actions = [expert(obs[w], {k: infos[k][w] for k in ("army_xy", "target_xy", "action_space")})
+                       for w in range(env.num_envs)]
+            obs, _, terminated, truncated, infos = env.step(np.array(actions))
+            total += np.where(done, 0, infos["score"])
+            done |= terminated | truncated
+        return total.mean()
+
+    parts = dict(action_space=GridActions(20, 20), observation=ObjectiveChannels("shards", 20, 20), seed=11,
+                 info_scene=True)
+    together = play(BatchedMinigameEnv("CollectMineralShards", 16, **parts))
+    in_turn = play(VectorTurnChannel(BatchedMinigameEnv("CollectMineralShards", 16, target="unclaimed_neutral",
+                                                        **parts)))
+    assert in_turn > together + 15, (in_turn, together)
+
+
+def test_feature_units_carry_the_units_tags():
+    env = make_env("CollectMineralShards", random_seed=2, use_feature_units=True)
+    from pysc2.lib.features import FeatureUnit as FU
+
+    units = np.asarray(env.reset()[0].observation["feature_units"])
+    world = env._world
+    alive = np.flatnonzero(world.alive[0])
+    assert sorted(units[:, FU.tag].tolist()) == sorted(world.tag[0, alive].tolist())
+    assert len(set(units[:, FU.tag].tolist())) == len(units) > 2
+    env.close()
+
+
+def test_per_unit_on_the_facade_needs_feature_units():
+    env = TurnChannel(make_minigame("CollectMineralShards", action_space=GridActions(20, 20),
+                                    observation=ObjectiveChannels("shards", 20, 20)))
+    with pytest.raises(ValueError, match="env.use_feature_units=true"):
+        env.reset(seed=0)
+
+
+def test_per_unit_runs_are_refused_as_skills_and_the_config_builds_the_channel():
+    cfg = compose_train(*CMS)
+    assert build_env(cfg).observation_space.shape == (3, 20, 20)
+    with pytest.raises(ConfigError, match="per_unit"):
+        minigame_parts(cfg)
+
+
+def test_train_on_the_batched_core_then_evaluate_on_the_facade(tmp_path):
+    """The per-unit run trains on the batched core (use_feature_units allowed there) and tests on façades."""
+    run = tmp_path / "run"
+    run_entry("train.py", *CMS, *SKILL_TINY, "env.num_envs=2", "env.batched=true", "agent.supervised_episodes=2",
+              f"hydra.run.dir={run}")
+    assert (run / "checkpoints" / "latest.pt").exists()
+    run_entry("evaluate.py", f"run={run}", "episodes=1", "progress=false", f"hydra.run.dir={run}/eval")
+    with open(run / "results" / "evaluations.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 1 and float(rows[0]["score"]) >= 0
+    from sc2hrl.loops.pysc2_agent import TrainedAgent
+
+    with pytest.raises(ConfigError, match="per_unit=true"):  # one pysc2 action a step cannot select and move
+        TrainedAgent(run)

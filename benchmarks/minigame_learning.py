@@ -102,6 +102,13 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                           "replay.capacity=500000", "action_space.per_unit=true",
                                                           "env.use_feature_units=true",
                                                           "env.target=unclaimed_neutral"]),
+             # the same with action_space.turn_channels=distance: every cell's closeness to the marine in turn and
+             # to the other one, so that a 7 x 7 receptive field can tell the expert's shard anywhere on the grid
+             "cms_dqn_fast_dqfd_units_dist": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
+                                                               "replay.capacity=500000", "action_space.per_unit=true",
+                                                               "action_space.turn_channels=distance",
+                                                               "env.use_feature_units=true",
+                                                               "env.target=unclaimed_neutral"]),
              # DQfD on MoveToBeacon: MoveToBeaconExpert (25-28 through the grid) plays 320 episodes (5 per
              # world, 76,800 env steps), against the oscillating greedy policies of mtb_dqn_fast
              "mtb_dqn_fast_dqfd": ("mtb_dqn_fast", ["agent.supervised_episodes=320", "agent.policy.margin=0.8",

@@ -6,3 +6,4 @@ length: 8              # pixels (8 px = 3 world units at screen 64)
 function: Move_screen
 directions: 4          # 4 (the report's) or 8 (adds the diagonals, same length)
 per_unit: false        # true: the own units take turns, each move from the unit in turn (sc2hrl.envs.per_unit)
+turn_channels: mark      # per_unit: mark (one 0/1 channel, the unit in turn) or distance (closeness to it and to the others)

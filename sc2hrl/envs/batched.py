@@ -193,7 +193,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         damage = self.world.damage if self.reward.uses_damage else None
         if not (army_needed or self.reward.uses_damage):
             return
-        turn = self._turn_pixels() if self.per_unit else None
+        turn, others = self._turn_pixels() if self.per_unit else (None, None)
         for w in range(self.num_envs) if worlds is None else np.flatnonzero(worlds):
             screen = self._screens[w]
             if turn is not None:
@@ -204,20 +204,31 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
             self._scenes[w] = {"army_xy": None if army is None else tuple(map(float, army)),
                                "target_xy": None if target is None else tuple(map(float, target)),
                                "damage": None if damage is None else (float(damage[w, 0]), float(damage[w, 1]))}
+            if others is not None:
+                self._scenes[w]["others_xy"] = others[w]
 
     def army_pixels(self) -> list:
         """Per world, the army's pixel (continuous; per unit: the unit in turn), None: no army."""
         return [scene["army_xy"] for scene in self._scenes]
 
-    def _turn_pixels(self) -> list:
-        """Per world, the centre of the pixel of the unit whose turn is next (None: no unit), as
-        the façade reads it from ``feature_units``."""
-        slots = self._turn_slots()
-        out = [None] * self.num_envs
+    def other_pixels(self) -> list:
+        """Per world, the pixels of the own units whose turn it is not (per unit; else empty)."""
+        return [scene.get("others_xy", []) for scene in self._scenes]
+
+    def _turn_pixels(self) -> tuple[list, list]:
+        """Per world, the centre of the pixel of the unit whose turn is next (None: no unit) and those
+        of the other own units, as the façade reads them from ``feature_units``."""
+        slots, army = self._turn_slots(), self.world.own_army()
+        turn, others = [None] * self.num_envs, [[] for _ in range(self.num_envs)]
+        size = self.geometry.size
         for w in np.flatnonzero(slots >= 0):
-            px, py = camera.world_to_screen_px(*self.world.pos[w, slots[w]], self.geometry.size)
-            out[w] = np.array([px + 0.5, py + 0.5])
-        return out
+            px, py = camera.world_to_screen_px(self.world.pos[w, army[w], 0], self.world.pos[w, army[w], 1], size)
+            for slot, x, y in zip(np.flatnonzero(army[w]), px, py):
+                if slot == slots[w]:
+                    turn[w] = np.array([x + 0.5, y + 0.5])
+                else:
+                    others[w].append((float(x) + 0.5, float(y) + 0.5))
+        return turn, others
 
     def _observations(self, worlds: np.ndarray | None = None) -> np.ndarray:
         """The observations of all worlds, reducing again only the screens of ``worlds`` (bool

@@ -102,7 +102,7 @@ class MinigameEnv(gym.Env):
     def set_per_unit(self, on: bool = True) -> None:
         """``action_space.per_unit``: each step commands one own unit, the units taking turns in
         the order of their tags (``sc2hrl.envs.per_unit``); ``info["army_xy"]`` is then the pixel of
-        the unit whose turn is next. Needs ``env.use_feature_units=true`` (the units' tags and
+        the unit whose turn is next, ``info["others_xy"]`` those of the other own units. Needs ``env.use_feature_units=true`` (the units' tags and
         pixels come from pysc2's ``feature_units``)."""
         self.per_unit = bool(on)
 
@@ -213,16 +213,22 @@ class MinigameEnv(gym.Env):
 
     def _read_scene(self, ts) -> dict:
         screen = np.asarray(ts.observation["feature_screen"])
-        if self.per_unit:  # the unit whose turn is next, at its pixel's centre
-            unit = self._turn_unit(ts)
-            army = None if unit is None else unit[:2] + 0.5
+        others = None
+        if self.per_unit:  # the unit whose turn is next, at its pixel's centre, and the others'
+            own = self._own_units(ts)
+            turn = self._turn % len(own) if len(own) else -1
+            army = None if turn < 0 else own[turn, :2] + 0.5
+            others = [tuple(map(float, u[:2] + 0.5)) for i, u in enumerate(own) if i != turn]
         else:
             army = ob.army_position(screen)
         target = self.target_rule(screen, army)
         vital = ts.observation.get("score_by_vital")  # (dealt, taken, healed) x (life, shields, energy)
         damage = None if vital is None else (float(vital[0][0]), float(vital[1][0]))
-        return {"army_xy": None if army is None else tuple(map(float, army)),
-                "target_xy": None if target is None else tuple(map(float, target)), "damage": damage}
+        scene = {"army_xy": None if army is None else tuple(map(float, army)),
+                 "target_xy": None if target is None else tuple(map(float, target)), "damage": damage}
+        if others is not None:
+            scene["others_xy"] = others
+        return scene
 
     def _info(self, score: float, target_pixel, selected: bool) -> dict:
         a, t = self._scene["army_xy"], self._scene["target_xy"]
@@ -231,6 +237,8 @@ class MinigameEnv(gym.Env):
                 "target_pixel": target_pixel, "selected_first": selected,
                 "game_loop": int(np.asarray(self._timestep.observation["game_loop"]).reshape(-1)[0]),
                 "action_space": self.actions}
+        if self.per_unit:  # the pixels of the own units whose turn it is not
+            info["others_xy"] = self._scene.get("others_xy", [])
         if self.info_screen:  # a copy: pysc2 envs may reuse their observation arrays
             info["screen"] = np.array(self._timestep.observation["feature_screen"])
         return info

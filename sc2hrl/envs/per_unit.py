@@ -5,9 +5,10 @@ same shard: the scripted experts that beat it command each marine alone (pysc2's
 ``CollectMineralShardsFeatureUnits``: select one marine, move it, select the other). In per-unit
 mode every step selects the own unit whose turn it is (pysc2's ``select_point``, ``select_step_mul``
 game loops, the same on the façade and in the batched core) and sends the action's command to it
-alone; the units take turns in the order of their tags. The observation gains one 0/1 channel that
-marks the unit whose turn is next (its pixel, cropped and resized by the env's observation part as a
-unit there would be), so the network knows whom its Q values command. ``info["army_xy"]`` is that
+alone; the units take turns in the order of their tags. The observation gains the channels of the unit
+whose turn is next (``action_space.turn_channels``: ``mark``, one 0/1 channel, its cell as the env's
+observation part draws a unit there; ``distance``, two channels, every cell's closeness to it and to
+the nearest other own unit), so the network knows whom its Q values command. ``info["army_xy"]`` is that
 unit's pixel centre, so the scripted experts steer it (NearestShardExpert: to the shard nearest to it).
 
 On the façade and the real game the units' pixels and tags come from ``feature_units``
@@ -19,44 +20,96 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
+from gymnasium import spaces
+
 from sc2hrl.envs.observations import resize_max
-from sc2hrl.envs.order_channel import with_order_channel
+
+
+CHANNELS = ("mark", "distance")
 
 
 class TurnMarks:
-    """The observation-sized 0/1 mark of a screen pixel (the unit in turn), cached per pixel."""
+    """The observation-sized channels of the unit in turn, cached per observation cell.
 
-    def __init__(self, base):
-        self.base = base
-        self._cache: dict[tuple[int, int], np.ndarray] = {}
+    ``mark``: one 0/1 channel, the cell of the unit in turn. ``distance``: two channels, the
+    closeness ``R - d`` (clipped at 0; ``d`` in observation cells, ``R`` the larger side) of every
+    cell to the unit in turn and to the nearest other own unit: what "the shard nearest to me that the
+    other marine is not nearer to" needs, readable at every cell by a network whose convolutions see
+    only a few cells around each (FullyConv [5, 3]: 7 x 7).
+    """
+
+    def __init__(self, base, channels: str = "mark"):
+        if channels not in CHANNELS:
+            raise ValueError(f"action_space.turn_channels: unknown {channels!r}, choose one of {list(CHANNELS)}")
+        self.base, self.kind = base, channels
+        self.n = 1 if channels == "mark" else 2
+        self._cells: dict[tuple[int, int], tuple[int, int]] = {}
+        self._fields: dict[tuple[int, int], np.ndarray] = {}
 
     @property
     def shape(self) -> tuple[int, int]:
         part = self.base.observation
         return part.height, part.width
 
-    def __call__(self, xy) -> np.ndarray:
-        if xy is None:
-            return np.zeros(self.shape, np.uint8)
+    @property
+    def high(self) -> int:
+        return 1 if self.kind == "mark" else max(self.shape)
+
+    def cell(self, xy) -> tuple[int, int]:
+        """The observation cell (row, col) a unit at screen pixel ``xy`` is drawn in."""
         part = self.base.observation
         size = part.geometry.size
         pixel = (min(size - 1, max(0, int(xy[0]))), min(size - 1, max(0, int(xy[1]))))
-        if pixel not in self._cache:
+        if pixel not in self._cells:
             screen = np.zeros((size, size), np.uint8)
             screen[pixel[1], pixel[0]] = 1  # arrays are (y, x), pixels (x, y)
-            self._cache[pixel] = resize_max(part.geometry.crop(screen), part.height, part.width)
-        return self._cache[pixel]
+            mark = resize_max(part.geometry.crop(screen), part.height, part.width)
+            r, c = np.unravel_index(int(np.argmax(mark)), mark.shape) if mark.any() else (-1, -1)
+            self._cells[pixel] = (int(r), int(c))
+        return self._cells[pixel]
+
+    def _field(self, cell) -> np.ndarray:
+        if cell not in self._fields:
+            if self.kind == "mark":
+                field = np.zeros(self.shape, np.uint8)
+                if cell[0] >= 0:
+                    field[cell] = 1
+            else:
+                rows, cols = np.indices(self.shape)
+                d = np.hypot(rows - cell[0], cols - cell[1])
+                field = np.clip(np.rint(self.high - d), 0, self.high).astype(np.uint8)
+            self._fields[cell] = field
+        return self._fields[cell]
+
+    def __call__(self, xy, others=()) -> np.ndarray:
+        """(n, H, W) uint8: the channels of the unit in turn at ``xy`` (None: no unit, zeros)."""
+        out = np.zeros((self.n, *self.shape), np.uint8)
+        if xy is None:
+            return out
+        out[0] = self._field(self.cell(xy))
+        if self.kind == "distance":
+            for other in others:
+                np.maximum(out[1], self._field(self.cell(other)), out=out[1])
+        return out
+
+
+def with_turn_channels(space: spaces.Box, marks: TurnMarks) -> spaces.Box:
+    """The observation space with the turn channels at the end."""
+    c, h, w = space.shape
+    low = np.concatenate([np.broadcast_to(space.low, space.shape), np.zeros((marks.n, h, w), space.dtype)])
+    high = np.concatenate([np.broadcast_to(space.high, space.shape), np.full((marks.n, h, w), marks.high, space.dtype)])
+    return spaces.Box(low, high, (c + marks.n, h, w), space.dtype)
 
 
 class TurnChannel(gym.Wrapper):
-    """One MinigameEnv in per-unit mode whose observations end with the mark of the unit in turn."""
+    """One MinigameEnv in per-unit mode whose observations end with the channels of the unit in turn."""
 
-    def __init__(self, env: gym.Env):
+    def __init__(self, env: gym.Env, channels: str = "mark"):
         super().__init__(env)
         base = env.unwrapped
         base.set_per_unit(True)
-        self.marks = TurnMarks(base)
-        self.observation_space = with_order_channel(env.observation_space)
+        self.marks = TurnMarks(base, channels)
+        self.observation_space = with_turn_channels(env.observation_space, self.marks)
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
@@ -67,21 +120,21 @@ class TurnChannel(gym.Wrapper):
         return self._stack(obs, info), reward, terminated, truncated, info
 
     def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
-        return np.concatenate([obs, self.marks(info["army_xy"])[None]], axis=0)
+        return np.concatenate([obs, self.marks(info["army_xy"], info.get("others_xy", ()))], axis=0)
 
 
 class VectorTurnChannel(gym.vector.VectorWrapper):
-    """The same for the batched engine core: every world's unit in turn, one mark per world."""
+    """The same for the batched engine core: every world's unit in turn, its channels per world."""
 
-    def __init__(self, envs: gym.vector.VectorEnv):
+    def __init__(self, envs: gym.vector.VectorEnv, channels: str = "mark"):
         super().__init__(envs)
         base = envs.unwrapped
         if not hasattr(base, "set_per_unit"):
             raise ValueError(f"action_space.per_unit=true needs minigame envs (env.batched=true or one "
                              f"env), not {type(base).__name__}")
         base.set_per_unit(True)
-        self.marks = TurnMarks(base)
-        self.single_observation_space = with_order_channel(envs.single_observation_space)
+        self.marks = TurnMarks(base, channels)
+        self.single_observation_space = with_turn_channels(envs.single_observation_space, self.marks)
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
 
     def reset(self, *, seed=None, options=None):
@@ -93,15 +146,16 @@ class VectorTurnChannel(gym.vector.VectorWrapper):
         return self._stack(obs), rewards, terminated, truncated, info
 
     def _stack(self, obs: np.ndarray) -> np.ndarray:
-        turn = self.env.unwrapped.army_pixels()
-        return np.concatenate([obs, np.stack([self.marks(xy) for xy in turn])[:, None]], axis=1)
+        base = self.env.unwrapped
+        turn = [self.marks(xy, others) for xy, others in zip(base.army_pixels(), base.other_pixels())]
+        return np.concatenate([obs, np.stack(turn)], axis=1)
 
 
-def add_per_unit(env):
-    """Put the MinigameEnv (or the batched core) under ``env`` in per-unit mode, with its turn channel."""
+def add_per_unit(env, channels: str = "mark"):
+    """Put the MinigameEnv (or the batched core) under ``env`` in per-unit mode, with its turn channels."""
     if isinstance(env, gym.vector.VectorEnv):
-        return VectorTurnChannel(env)
+        return VectorTurnChannel(env, channels)
     if not hasattr(env.unwrapped, "set_per_unit"):
         raise ValueError(f"action_space.per_unit=true needs a minigame env (env=collect_mineral_shards, ...), "
                          f"not {type(env.unwrapped).__name__}")
-    return TurnChannel(env)
+    return TurnChannel(env, channels)

@@ -29,16 +29,16 @@ def compose_train(*overrides):
         return compose("train", overrides=list(overrides))
 
 
-def batched_cms(n=2, seed=4, noop=False):
+def batched_cms(n=2, seed=4, noop=False, channels="mark"):
     env = BatchedMinigameEnv("CollectMineralShards", n, action_space=GridActions(20, 20, noop=noop),
                              observation=ObjectiveChannels("shards", 20, 20), seed=seed, info_scene=True)
-    return VectorTurnChannel(env)
+    return VectorTurnChannel(env, channels)
 
 
-def facade_cms(target="nearest_neutral"):
+def facade_cms(target="nearest_neutral", channels="mark"):
     env = make_minigame("CollectMineralShards", use_feature_units=True, action_space=GridActions(20, 20),
                         observation=ObjectiveChannels("shards", 20, 20), target=target)
-    return TurnChannel(env)
+    return TurnChannel(env, channels)
 
 
 def marines(world, w=0):
@@ -56,7 +56,7 @@ def test_the_marines_take_turns_and_only_the_one_in_turn_is_commanded():
 
     def mark_of(slot):  # the turn channel marks exactly that marine's cell
         px, py = camera.world_to_screen_px(*world.pos[0, slot], 64)
-        return env.marks((px + 0.5, py + 0.5))
+        return env.marks((px + 0.5, py + 0.5))[0]
 
     assert np.array_equal(obs[0, 2], mark_of(first)) and obs[0, 2].sum() == 1
     for step in range(4):
@@ -78,9 +78,10 @@ def test_a_world_that_issues_no_command_spends_no_select_loop():
     assert env.unwrapped.world.game_loop.tolist() == [8, 9]
 
 
-def test_the_facade_and_the_batched_core_play_the_same_per_unit_episode():
+@pytest.mark.parametrize("channels", ["mark", "distance"])
+def test_the_facade_and_the_batched_core_play_the_same_per_unit_episode(channels):
     """Same seed, same actions: the same observations, scores and game loops, step by step."""
-    facade, batched = facade_cms(), batched_cms(n=1, seed=7)
+    facade, batched = facade_cms(channels=channels), batched_cms(n=1, seed=7, channels=channels)
     obs_f, info_f = facade.reset(seed=7)
     obs_b, info_b = batched.reset(seed=7)
     expert, total = NearestShardExpert(), 0.0
@@ -94,6 +95,31 @@ def test_the_facade_and_the_batched_core_play_the_same_per_unit_episode():
         assert info_f["game_loop"] == batched.unwrapped.world.game_loop[0]
         total += info_f["score"]
     assert total > 10  # the expert collects shards with the marines in turn
+
+
+def test_distance_channels_hold_every_cells_closeness_to_the_unit_in_turn_and_to_the_other():
+    env = batched_cms(n=1, channels="distance")
+    obs, _ = env.reset(seed=4)
+    assert obs.shape == (1, 4, 20, 20) and env.observation_space.contains(obs)
+    world = env.unwrapped.world
+    first, second = marines(world)
+    for step in range(3):
+        in_turn, other = (first, second) if step % 2 == 0 else (second, first)
+        for channel, slot in ((2, in_turn), (3, other)):
+            px, py = camera.world_to_screen_px(*world.pos[0, slot], 64)
+            r, c = env.marks.cell((px + 0.5, py + 0.5))
+            field = obs[0, channel].astype(float)
+            assert field[r, c] == 20 and field.max() == 20  # the unit's own cell: R = 20
+            rows, cols = np.indices(field.shape)
+            assert np.array_equal(field, np.clip(np.rint(20 - np.hypot(rows - r, cols - c)), 0, 20))
+        obs, *_ = env.step(np.array([210]))
+
+
+def test_turn_channels_need_per_unit_and_a_known_kind():
+    with pytest.raises(ValueError, match="turn_channels applies only with action_space.per_unit=true"):
+        build_env(compose_train("experiment=best_grid_cms", "action_space.turn_channels=distance"))
+    with pytest.raises(ValueError, match="unknown 'fields'"):
+        batched_cms(channels="fields")
 
 
 def test_the_unclaimed_shard_is_left_to_the_marine_nearer_to_it():

@@ -19,11 +19,9 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
-
 from gymnasium import spaces
 
 from sc2hrl.envs.observations import resize_max
-
 
 CHANNELS = ("mark", "distance")
 

@@ -1,0 +1,21 @@
+# @package _global_
+# CollectMineralShards with per-unit control, learned from demonstrations: experiment=dqfd_cms with
+# action_space.per_unit=true (each step commands one marine, the two in turn; the façade reads them from
+# feature_units) and action_space.turn_channels=distance (two more channels: every cell's closeness to
+# the marine in turn and to the other), the expert sending the marine in turn to the nearest shard the
+# other marine is not nearer to (env.target=unclaimed_neutral: 124 through this grid, against 88 for
+# NearestShardExpert moving both as one; benchmarks/results/cms_experts.md). 500,000 env steps, so the
+# 640 demonstration episodes (136,960 steps) stay in the replay for the whole run.
+# Same as benchmarks/minigame_learning.py's task cms_dqn_fast_dqfd_units_dist (docs/minigames.md).
+#   python train.py experiment=dqfd_cms_units
+defaults:
+  - dqfd_cms
+  - _self_
+env:
+  use_feature_units: true
+  target: unclaimed_neutral
+action_space:
+  per_unit: true
+  turn_channels: distance
+train:
+  max_steps: 500000

@@ -109,6 +109,16 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                "action_space.turn_channels=distance",
                                                                "env.use_feature_units=true",
                                                                "env.target=unclaimed_neutral"]),
+             # the same with the closeness reaching over the whole grid (turn_reach 29 > its diagonal of 26.9 cells):
+             # with the default reach of 20, a marine in a corner sees the last shard in the far corner at 0,
+             # as every cell there, and the seed-0 test's stuck episodes stand in a corner with it there
+             "cms_dqn_fast_dqfd_units_reach29": ("cms_dqn_fast", ["agent.supervised_episodes=640",
+                                                                  "agent.policy.margin=0.8", "replay.capacity=500000",
+                                                                  "action_space.per_unit=true",
+                                                                  "action_space.turn_channels=distance",
+                                                                  "action_space.turn_reach=29",
+                                                                  "env.use_feature_units=true",
+                                                                  "env.target=unclaimed_neutral"]),
              # DQfD on MoveToBeacon: MoveToBeaconExpert (25-28 through the grid) plays 320 episodes (5 per
              # world, 76,800 env steps), against the oscillating greedy policies of mtb_dqn_fast
              "mtb_dqn_fast_dqfd": ("mtb_dqn_fast", ["agent.supervised_episodes=320", "agent.policy.margin=0.8",

@@ -7,3 +7,4 @@ function: Move_screen
 directions: 4          # 4 (the report's) or 8 (adds the diagonals, same length)
 per_unit: false        # true: the own units take turns, each move from the unit in turn (sc2hrl.envs.per_unit)
 turn_channels: mark      # per_unit: mark (one 0/1 channel, the unit in turn) or distance (closeness to it and to the others)
+turn_reach: null        # distance: the cells over which the closeness falls to 0 (null: the larger side)

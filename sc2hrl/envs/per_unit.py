@@ -30,16 +30,19 @@ class TurnMarks:
     """The observation-sized channels of the unit in turn, cached per observation cell.
 
     ``mark``: one 0/1 channel, the cell of the unit in turn. ``distance``: two channels, the
-    closeness ``R - d`` (clipped at 0; ``d`` in observation cells, ``R`` the larger side) of every
-    cell to the unit in turn and to the nearest other own unit: what "the shard nearest to me that the
-    other marine is not nearer to" needs, readable at every cell by a network whose convolutions see
-    only a few cells around each (FullyConv [5, 3]: 7 x 7).
+    closeness ``R - d`` (clipped at 0; ``d`` in observation cells, ``R`` = ``reach``, by default the
+    larger side) of every cell to the unit in turn and to the nearest other own unit: what "the shard
+    nearest to me that the other marine is not nearer to" needs, readable at every cell by a network
+    whose convolutions see only a few cells around each (FullyConv [5, 3]: 7 x 7). A reach under the
+    grid's diagonal leaves the far corners at 0, where no cell is nearer than another.
     """
 
-    def __init__(self, base, channels: str = "mark"):
+    def __init__(self, base, channels: str = "mark", reach: int | None = None):
         if channels not in CHANNELS:
             raise ValueError(f"action_space.turn_channels: unknown {channels!r}, choose one of {list(CHANNELS)}")
-        self.base, self.kind = base, channels
+        if reach is not None and not 1 <= int(reach) <= 255:
+            raise ValueError(f"action_space.turn_reach must be in [1, 255] cells (uint8), got {reach}")
+        self.base, self.kind, self.reach = base, channels, None if reach is None else int(reach)
         self.n = 1 if channels == "mark" else 2
         self._cells: dict[tuple[int, int], tuple[int, int]] = {}
         self._fields: dict[tuple[int, int], np.ndarray] = {}
@@ -51,7 +54,7 @@ class TurnMarks:
 
     @property
     def high(self) -> int:
-        return 1 if self.kind == "mark" else max(self.shape)
+        return 1 if self.kind == "mark" else (self.reach or max(self.shape))
 
     def cell(self, xy) -> tuple[int, int]:
         """The observation cell (row, col) a unit at screen pixel ``xy`` is drawn in."""
@@ -102,11 +105,11 @@ def with_turn_channels(space: spaces.Box, marks: TurnMarks) -> spaces.Box:
 class TurnChannel(gym.Wrapper):
     """One MinigameEnv in per-unit mode whose observations end with the channels of the unit in turn."""
 
-    def __init__(self, env: gym.Env, channels: str = "mark"):
+    def __init__(self, env: gym.Env, channels: str = "mark", reach: int | None = None):
         super().__init__(env)
         base = env.unwrapped
         base.set_per_unit(True)
-        self.marks = TurnMarks(base, channels)
+        self.marks = TurnMarks(base, channels, reach)
         self.observation_space = with_turn_channels(env.observation_space, self.marks)
 
     def reset(self, **kwargs):
@@ -124,14 +127,14 @@ class TurnChannel(gym.Wrapper):
 class VectorTurnChannel(gym.vector.VectorWrapper):
     """The same for the batched engine core: every world's unit in turn, its channels per world."""
 
-    def __init__(self, envs: gym.vector.VectorEnv, channels: str = "mark"):
+    def __init__(self, envs: gym.vector.VectorEnv, channels: str = "mark", reach: int | None = None):
         super().__init__(envs)
         base = envs.unwrapped
         if not hasattr(base, "set_per_unit"):
             raise ValueError(f"action_space.per_unit=true needs minigame envs (env.batched=true or one "
                              f"env), not {type(base).__name__}")
         base.set_per_unit(True)
-        self.marks = TurnMarks(base, channels)
+        self.marks = TurnMarks(base, channels, reach)
         self.single_observation_space = with_turn_channels(envs.single_observation_space, self.marks)
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
 
@@ -149,11 +152,11 @@ class VectorTurnChannel(gym.vector.VectorWrapper):
         return np.concatenate([obs, np.stack(turn)], axis=1)
 
 
-def add_per_unit(env, channels: str = "mark"):
+def add_per_unit(env, channels: str = "mark", reach: int | None = None):
     """Put the MinigameEnv (or the batched core) under ``env`` in per-unit mode, with its turn channels."""
     if isinstance(env, gym.vector.VectorEnv):
-        return VectorTurnChannel(env, channels)
+        return VectorTurnChannel(env, channels, reach)
     if not hasattr(env.unwrapped, "set_per_unit"):
         raise ValueError(f"action_space.per_unit=true needs a minigame env (env=collect_mineral_shards, ...), "
                          f"not {type(env.unwrapped).__name__}")
-    return TurnChannel(env, channels)
+    return TurnChannel(env, channels, reach)

@@ -115,9 +115,21 @@ def test_distance_channels_hold_every_cells_closeness_to_the_unit_in_turn_and_to
         obs, *_ = env.step(np.array([210]))
 
 
+def test_a_reach_over_the_diagonal_leaves_no_cell_at_zero():
+    env = VectorTurnChannel(BatchedMinigameEnv("CollectMineralShards", 1, action_space=GridActions(20, 20),
+                                               observation=ObjectiveChannels("shards", 20, 20)),
+                            "distance", reach=29)  # the grid's diagonal is 26.9 cells
+    obs, _ = env.reset(seed=4)
+    assert obs[0, 2].max() == 29 and obs[0, 2].min() >= 2 and obs[0, 3].min() >= 2
+    assert env.observation_space.contains(obs)
+
+
 def test_turn_channels_need_per_unit_and_a_known_kind():
-    with pytest.raises(ValueError, match="turn_channels applies only with action_space.per_unit=true"):
-        build_env(compose_train("experiment=best_grid_cms", "action_space.turn_channels=distance"))
+    for key in ("action_space.turn_channels=distance", "action_space.turn_reach=29"):
+        with pytest.raises(ValueError, match="apply only with action_space.per_unit=true"):
+            build_env(compose_train("experiment=best_grid_cms", key))
+    with pytest.raises(ValueError, match="turn_reach must be in"):
+        VectorTurnChannel(BatchedMinigameEnv("CollectMineralShards", 1), "distance", reach=0)
     with pytest.raises(ValueError, match="unknown 'fields'"):
         batched_cms(channels="fields")
 

@@ -235,3 +235,30 @@ def test_n_step_transitions_of_several_envs_are_written_together_as_one_at_a_tim
     assert a.k.unique().tolist() == [1.0, 2.0, 3.0]
     if marked:
         assert a.expert.any() and not a.expert.all()
+
+
+def test_test_epsilon_replaces_the_actors_action_with_that_probability():
+    from sc2hrl.agents.greedy import TestEpsilon
+
+    class Fixed:  # an actor that always answers action 3 and counts what it saw
+        learning, needs_infos, seen = False, False, 0
+
+        def eval(self):
+            return self
+
+        def reset_streams(self, streams):
+            pass
+
+        def act_batch(self, obs, infos=None, streams=None):
+            Fixed.seen += len(obs)
+            return np.full(len(obs), 3)
+
+    obs = np.zeros((20000, 2))
+    assert (TestEpsilon(Fixed(), 0.0, 5).act_batch(obs) == 3).all()
+    actions = TestEpsilon(Fixed(), 0.25, 5, seed=1).act_batch(obs)
+    changed = (actions != 3).mean()  # a uniform draw lands on 3 one time in five
+    assert abs(changed - 0.25 * 4 / 5) < 0.01 and set(np.unique(actions)) == {0, 1, 2, 3, 4}
+    assert Fixed.seen == 40000  # the actor sees every observation, explored or not
+    with pytest.raises(ValueError, match=r"epsilon must be in \[0, 1\]"):
+        TestEpsilon(Fixed(), 1.5, 5)
+

@@ -181,3 +181,11 @@ def test_resume_refuses_to_switch_a_config_group(tiny_run, tmp_path):
     proc = run_entry("train.py", f"resume={tiny_run}", "env=acrobot", f"hydra.run.dir={tmp_path / 'r'}", check=False)
     assert proc.returncode == 2 and "cannot switch config group 'env'" in proc.stderr
     assert "ToyCartPole" in (tiny_run / ".hydra" / "config.yaml").read_text()  # the run is left as it was
+
+
+def test_evaluate_with_a_test_epsilon(tiny_run):
+    out = tiny_run / "eval_eps"
+    run_entry("evaluate.py", f"run={tiny_run}", "episodes=3", "epsilon=1.0", "progress=false", f"hydra.run.dir={out}")
+    with open(out / "evaluations.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 3 and all(float(r["return"]) < 200 for r in rows)  # uniform actions topple CartPole soon

@@ -50,3 +50,36 @@ class GreedyAgent:
 
     def act_batch(self, obs, infos=None, streams=None) -> np.ndarray:
         return epsilon_greedy(self.rng, self.greedy, np.asarray(obs), self.epsilon, self.n_actions or 0)
+
+
+class TestEpsilon:
+    """Any :class:`~sc2hrl.agents.base.Actor` in testing mode, with a uniform action instead of its own
+    with probability ``epsilon`` per row (``evaluate.py epsilon=0.05``: the DQN Atari protocol's test
+    epsilon, Mnih et al. 2015, which breaks the endless loops a deterministic greedy policy can fall
+    into). The wrapped actor still sees every observation (agents that keep per-stream state)."""
+
+    def __init__(self, actor, epsilon: float, n_actions: int, seed: int = 0):
+        if not 0.0 <= float(epsilon) <= 1.0:
+            raise ValueError(f"epsilon must be in [0, 1], got {epsilon}")
+        self.actor, self.epsilon, self.n_actions = actor, float(epsilon), int(n_actions)
+        self.rng = np.random.default_rng([int(seed), 7])
+
+    learning = False
+
+    @property
+    def needs_infos(self) -> bool:
+        return self.actor.needs_infos
+
+    def train(self) -> TestEpsilon:
+        raise RuntimeError("TestEpsilon is for testing: it never learns")
+
+    def eval(self) -> TestEpsilon:
+        self.actor.eval()
+        return self
+
+    def reset_streams(self, streams) -> None:
+        self.actor.reset_streams(streams)
+
+    def act_batch(self, obs, infos=None, streams=None) -> np.ndarray:
+        own = np.asarray(self.actor.act_batch(obs, infos, streams=streams))
+        return epsilon_greedy(self.rng, lambda _: own, np.asarray(obs), self.epsilon, self.n_actions)

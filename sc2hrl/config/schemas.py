@@ -262,6 +262,7 @@ class EvaluateConfig:
     reset_options: dict[str, Any] = field(default_factory=dict)
     progress: bool | None = None  # null: a progress bar only when stderr is a terminal
     gif: int = 0  # also save the first N test episodes of the last checkpoint as animated GIFs
+    epsilon: float = 0.0  # a uniform action with this probability per step (0: greedy; DQN's Atari tests: 0.05)
 
 
 def register_configs() -> None:

@@ -9,6 +9,7 @@ from omegaconf import DictConfig
 from tqdm.auto import tqdm
 
 from sc2hrl.agents.base import Actor
+from sc2hrl.agents.greedy import TestEpsilon
 from sc2hrl.build.agents import build_agent
 from sc2hrl.build.envs import build_batched_env, build_env
 from sc2hrl.build.runtime import seed_everything, set_threads
@@ -36,6 +37,9 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     probe.close()
     first = ckpt.load(paths[0], map_location=device)  # a damaged or foreign checkpoint fails before any file
     ckpt.restore_into(agent, first["agent"], paths[0])
+    actor = agent
+    if cfg.epsilon:  # the same agent acts, a uniform action replaces its own with probability epsilon
+        actor = TestEpsilon(agent, cfg.epsilon, int(probe.action_space.n), seed=cfg.seed)
     results = run_dir / "results"
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "evaluations.csv").unlink(missing_ok=True)  # one evaluation per file, never appended
@@ -51,9 +55,9 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
                 continue
             ckpt.restore_into(agent, state["agent"], path)
             if cfg.batched:  # one world per test episode, all in one batched engine core
-                res = rollout_vector(agent, build_batched_env(train_cfg, cfg.episodes), seed=cfg.seed, progress=bar)
+                res = rollout_vector(actor, build_batched_env(train_cfg, cfg.episodes), seed=cfg.seed, progress=bar)
             else:
-                res = rollout(agent, make_env, cfg.episodes, cfg.num_envs, seed=cfg.seed,
+                res = rollout(actor, make_env, cfg.episodes, cfg.num_envs, seed=cfg.seed,
                               reset_options=dict(cfg.reset_options), progress=bar)
             a = state["agent"]
             for i, (r, n, s) in enumerate(zip(res.returns, res.lengths, res.scores)):

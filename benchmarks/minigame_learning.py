@@ -2,6 +2,7 @@
 
     python benchmarks/minigame_learning.py [--only mtb_grid,mtb_compass] [--seeds 0,1]
                                            [--episodes 100] [--train-episodes N] [--max-steps N]
+    python benchmarks/minigame_learning.py --only <task> --seeds 0,1 --retest-epsilon 0.05
 
 Each task runs ``train.py experiment=<its file> [its ABLATIONS overrides] seed=<s>`` for every training seed
 (``--train-episodes`` / ``--max-steps`` override its budget), then ``evaluate.py checkpoint=best|latest
@@ -11,7 +12,9 @@ seed, to ``benchmarks/results/minigame_learning.md`` beside the report's and the
 numbers (FACTS section 4). ``minigame_learning.png`` draws every run's evaluations during
 training (the game's score) against env steps and against wall time, with the published
 FullyConv level and our scripted expert as lines. Rows of runs not re-run are kept from their
-last run (``minigame_learning.json``), each with the command that made it.
+last run (``minigame_learning.json``), each with the command that made it. ``--retest-epsilon E``
+trains nothing: it tests those runs' checkpoints again acting epsilon-greedily (``evaluate.py
+epsilon=E``, the DQN Atari protocol's 0.05), beside their greedy score.
 """
 
 from __future__ import annotations
@@ -161,6 +164,38 @@ def bench(task: str, seed: int, episodes: int, train_episodes: int | None, max_s
                        + (f" --max-steps {max_steps}" if max_steps else "")}
 
 
+def retest(row: dict, episodes: int, epsilon: float) -> None:
+    """Test a benchmarked run's checkpoint again, acting epsilon-greedily (``evaluate.py epsilon=``):
+    how much of the greedy score the endless loops of a deterministic policy cost. Kept in the row."""
+    run_dir = OUT / "runs" / f"{row['task']}_s{row['seed']}"
+    if not (run_dir / "checkpoints").exists():
+        sys.exit(f"--retest-epsilon: no run directory {run_dir} (this checkout has not trained it)")
+    out = run_dir / f"eval_epsilon_{epsilon:g}"
+    run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={row['checkpoint']}", f"episodes={episodes}", "seed=20000",
+              f"epsilon={epsilon}", "progress=false", f"hydra.run.dir={out}")
+    scores = np.array([float(r["score"]) for r in read_rows(out / "evaluations.csv")])
+    greedy = np.array([float(r["score"]) for r in read_rows(run_dir / "eval" / "evaluations.csv")])
+    row.setdefault("test_epsilon", {})[f"{epsilon:g}"] = {
+        "mean": float(scores.mean()), "std": float(scores.std()), "median": float(np.median(scores)),
+        "episodes": len(scores), "greedy_median": float(np.median(greedy)),
+        "command": f"python benchmarks/minigame_learning.py --only {row['task']} --seeds {row['seed']} "
+                   f"--episodes {episodes} --retest-epsilon {epsilon:g}"}
+
+
+def epsilon_table(saved: dict) -> str:
+    """Greedy tests beside the epsilon-greedy retests of the same checkpoints."""
+    lines = ["| task | seed | greedy: mean (median) | test epsilon | mean +- std (median) | episodes | command |",
+             "|" + "---|" * 7]
+    for _, r in sorted(saved.items()):
+        for eps, t in sorted(r.get("test_epsilon", {}).items()):
+            lines.append(f"| {r['task']} | {r['seed']} | {r['mean']:.2f} ({t['greedy_median']:.1f}) | {eps} | "
+                         f"{t['mean']:.2f} +- {t['std']:.2f} ({t['median']:.1f}) | {t['episodes']} | `{t['command']}` |")
+    if len(lines) == 2:
+        return ""
+    return ("\n\nThe same checkpoints tested again acting epsilon-greedily (`--retest-epsilon`, "
+            "`evaluate.py epsilon=`; test seeds 20000+):\n\n" + "\n".join(lines))
+
+
 def plot(saved: dict, path: Path) -> None:
     """Score during training against env steps (left) and wall time (right), one row per map."""
     fig, axes = plt.subplots(len(LEVELS), 2, figsize=(11, 3.2 * len(LEVELS)), squeeze=False)
@@ -200,6 +235,8 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=100, help="greedy test episodes")
     parser.add_argument("--train-episodes", type=int, default=None, help="override the experiment's budget")
     parser.add_argument("--max-steps", type=int, default=None, help="override the experiment's env-step budget")
+    parser.add_argument("--retest-epsilon", type=float, default=None,
+                        help="no training: test the runs of --only/--seeds again with this test epsilon")
     args = parser.parse_args()
     store = OUT / "minigame_learning.json"
     saved = upgrade(json.loads(store.read_text())) if store.exists() else {}
@@ -208,7 +245,12 @@ def main() -> None:
         if task not in TASKS:
             sys.exit(f"unknown task {task!r}; choose from {', '.join(TASKS)}")
         for seed in seeds:
-            saved[f"{task}/s{seed}"] = bench(task, seed, args.episodes, args.train_episodes, args.max_steps)
+            if args.retest_epsilon is not None:
+                if f"{task}/s{seed}" not in saved:
+                    sys.exit(f"--retest-epsilon: {task} seed {seed} has no row to test again")
+                retest(saved[f"{task}/s{seed}"], args.episodes, args.retest_epsilon)
+            else:
+                saved[f"{task}/s{seed}"] = bench(task, seed, args.episodes, args.train_episodes, args.max_steps)
             OUT.mkdir(parents=True, exist_ok=True)
             store.write_text(json.dumps(saved, indent=1))
     lines = ["| task | seed | experiment | test score (mean +- std) | max | test episodes | train env steps "
@@ -228,7 +270,7 @@ def main() -> None:
             summary.append(f"| {task} | {len(means)} | {np.mean(means):.2f} | {min(means):.2f} | {target} | {report} "
                            f"| {published} |")
     table = "\n".join(summary) + "\n\nPer seed (train wall s includes start-up and evaluations during training):\n\n" \
-        + "\n".join(lines)
+        + "\n".join(lines) + epsilon_table(saved)
     print(table)
     plot(saved, OUT / "minigame_learning.png")
     commands = "\n".join(f"- {k}: `{r['command']}`" for k, r in sorted(saved.items()))

@@ -122,6 +122,15 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                   "action_space.turn_reach=29",
                                                                   "env.use_feature_units=true",
                                                                   "env.target=unclaimed_neutral"]),
+             # the same with twice the demonstrations (1280 episodes, 273,920 env steps): the stuck test episodes
+             # stand with the last shard of a set far away, a state each demonstration episode shows a few times
+             "cms_dqn_fast_dqfd_units_dist_demo1280": ("cms_dqn_fast", ["agent.supervised_episodes=1280",
+                                                                        "agent.policy.margin=0.8",
+                                                                        "replay.capacity=500000",
+                                                                        "action_space.per_unit=true",
+                                                                        "action_space.turn_channels=distance",
+                                                                        "env.use_feature_units=true",
+                                                                        "env.target=unclaimed_neutral"]),
              # DQfD on MoveToBeacon: MoveToBeaconExpert (25-28 through the grid) plays 320 episodes (5 per
              # world, 76,800 env steps), against the oscillating greedy policies of mtb_dqn_fast
              "mtb_dqn_fast_dqfd": ("mtb_dqn_fast", ["agent.supervised_episodes=320", "agent.policy.margin=0.8",

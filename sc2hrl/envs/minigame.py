@@ -102,8 +102,8 @@ class MinigameEnv(gym.Env):
     def set_per_unit(self, on: bool = True) -> None:
         """``action_space.per_unit``: each step commands one own unit, the units taking turns in
         the order of their tags (``sc2hrl.envs.per_unit``); ``info["army_xy"]`` is then the pixel of
-        the unit whose turn is next, ``info["others_xy"]`` those of the other own units. Needs ``env.use_feature_units=true`` (the units' tags and
-        pixels come from pysc2's ``feature_units``)."""
+        the unit whose turn is next, ``info["others_xy"]`` those of the other own units. Needs
+        ``env.use_feature_units=true`` (the units' tags and pixels come from pysc2's ``feature_units``)."""
         self.per_unit = bool(on)
 
     @property
@@ -184,7 +184,7 @@ class MinigameEnv(gym.Env):
 
     # -- helpers -------------------------------------------------------------------------
     def _own_units(self, ts) -> np.ndarray:
-        """(n, 3) int rows ``(x, y, is_selected)`` of the own units in ``feature_units``, by tag."""
+        """(n, 2) int pixels ``(x, y)`` of the own units in ``feature_units``, in the order of their tags."""
         from pysc2.lib.features import FeatureUnit as FU
 
         units = ts.observation.get("feature_units")
@@ -194,10 +194,10 @@ class MinigameEnv(gym.Env):
         units = np.asarray(units).reshape(-1, len(FU))
         own = units[units[:, FU.alliance] == ob.SELF]
         own = own[np.argsort(own[:, FU.tag], kind="stable")]
-        return own[:, [FU.x, FU.y, FU.is_selected]]
+        return own[:, [FU.x, FU.y]]
 
     def _turn_unit(self, ts) -> np.ndarray | None:
-        """``(x, y, is_selected)`` of the own unit whose turn it is, None when there is none."""
+        """``(x, y)`` of the own unit whose turn it is, None when there is none."""
         own = self._own_units(ts)
         return own[self._turn % len(own)] if len(own) else None
 
@@ -215,10 +215,10 @@ class MinigameEnv(gym.Env):
         screen = np.asarray(ts.observation["feature_screen"])
         others = None
         if self.per_unit:  # the unit whose turn is next, at its pixel's centre, and the others'
-            own = self._own_units(ts)
+            own = self._own_units(ts) + 0.5
             turn = self._turn % len(own) if len(own) else -1
-            army = None if turn < 0 else own[turn, :2] + 0.5
-            others = [tuple(map(float, u[:2] + 0.5)) for i, u in enumerate(own) if i != turn]
+            army = None if turn < 0 else own[turn]
+            others = [tuple(map(float, u)) for i, u in enumerate(own) if i != turn]
         else:
             army = ob.army_position(screen)
         target = self.target_rule(screen, army)

@@ -206,10 +206,11 @@ class BatchedWorld:
         return int(np.argmin(np.where(ok, d, np.inf)))
 
     # ------------------------------------------------------------------ time
-    def advance(self, n_loops):
-        """Advance every running world ``n_loops`` game loops (worlds that end stop there)."""
+    def advance(self, n_loops, worlds=None):
+        """Advance every running world (of ``worlds``, a bool mask; default all) ``n_loops`` game
+        loops (worlds that end stop there); the others keep their state and game loop."""
         end = min(self.episode_loops, self.map.episode_loops)
-        running = ~self.done
+        running = ~self.done if worlds is None else ~self.done & np.asarray(worlds, bool)
         i, n_loops, tried = 0, int(n_loops), False
         while i < n_loops:
             if not running.any():

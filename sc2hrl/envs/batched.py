@@ -158,12 +158,9 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
             return np.zeros(self.num_envs, np.float32)
         self.world.selected[sel] = False
         self.world.selected[np.flatnonzero(sel), slots[sel]] = True
-        before, done = self.world.score.copy(), self.world.done.copy()
-        # only the worlds that select spend the loops (a no-op issues no select_point on the façade):
-        # the others are held as if done, and keep their own done flags
-        self.world.done |= ~sel
-        self.world.advance(self.select_step_mul)
-        self.world.done = done | (self.world.done & sel)
+        before = self.world.score.copy()
+        # only the worlds that select spend the loops (a no-op issues no select_point on the façade)
+        self.world.advance(self.select_step_mul, worlds=sel)
         return (self.world.score - before).astype(np.float32)
 
     def _infos(self, scores: np.ndarray) -> dict:

@@ -204,8 +204,10 @@ class MinigameEnv(gym.Env):
     def _select_turn(self, ts):
         """Select the unit in turn alone (pysc2's ``select_point``, ``select_step_mul`` game loops,
         every turn, so that a step lasts the same on every map and in the batched core)."""
+        from pysc2.env.environment import StepType
+
         unit = self._turn_unit(ts)
-        if unit is None or ts.step_type == _last():
+        if unit is None or ts.step_type == StepType.LAST:
             return ts, 0.0, False
         ts = self._env.step([_call(SELECT_POINT, [0], [int(unit[0]), int(unit[1])])],
                             step_mul=self.select_step_mul)[0]
@@ -242,12 +244,6 @@ class MinigameEnv(gym.Env):
         if self.info_screen:  # a copy: pysc2 envs may reuse their observation arrays
             info["screen"] = np.array(self._timestep.observation["feature_screen"])
         return info
-
-
-def _last():
-    from pysc2.env.environment import StepType
-
-    return StepType.LAST
 
 
 def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 64, minimap_size: int = 64,

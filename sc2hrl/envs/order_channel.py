@@ -45,20 +45,28 @@ class OrderMarks:
         return self._cache[index]
 
     def _draw(self, pixel) -> np.ndarray | None:
-        if pixel is None:
-            return None
-        part = self.base.observation
-        screen = np.zeros((part.geometry.size, part.geometry.size), np.uint8)
-        screen[int(pixel[1]), int(pixel[0])] = 1  # arrays are (y, x), targets (x, y)
-        return resize_max(part.geometry.crop(screen), part.height, part.width)
+        return None if pixel is None else draw_pixel(self.base.observation, pixel)
+
+
+def draw_pixel(part, pixel) -> np.ndarray:
+    """The (H, W) 0/1 observation of one screen pixel ``(x, y)`` as observation ``part`` draws a unit
+    there: cropped to the playable area and resized by block maximum (all zeros outside it)."""
+    screen = np.zeros((part.geometry.size, part.geometry.size), np.uint8)
+    screen[int(pixel[1]), int(pixel[0])] = 1  # arrays are (y, x), pixels (x, y)
+    return resize_max(part.geometry.crop(screen), part.height, part.width)
+
+
+def with_channels(space: spaces.Box, n: int, high: int) -> spaces.Box:
+    """The observation space with ``n`` more channels in ``[0, high]`` at the end."""
+    c, h, w = space.shape
+    low = np.concatenate([np.broadcast_to(space.low, space.shape), np.zeros((n, h, w), space.dtype)])
+    top = np.concatenate([np.broadcast_to(space.high, space.shape), np.full((n, h, w), high, space.dtype)])
+    return spaces.Box(low, top, (c + n, h, w), space.dtype)
 
 
 def with_order_channel(space: spaces.Box) -> spaces.Box:
     """The observation space with one more 0/1 channel at the end."""
-    c, h, w = space.shape
-    low = np.concatenate([np.broadcast_to(space.low, space.shape), np.zeros((1, h, w), space.dtype)])
-    high = np.concatenate([np.broadcast_to(space.high, space.shape), np.ones((1, h, w), space.dtype)])
-    return spaces.Box(low, high, (c + 1, h, w), space.dtype)
+    return with_channels(space, 1, 1)
 
 
 class OrderChannel(gym.Wrapper):

@@ -19,9 +19,8 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
 
-from sc2hrl.envs.observations import resize_max
+from sc2hrl.envs.order_channel import draw_pixel, with_channels
 
 CHANNELS = ("mark", "distance")
 
@@ -62,9 +61,7 @@ class TurnMarks:
         size = part.geometry.size
         pixel = (min(size - 1, max(0, int(xy[0]))), min(size - 1, max(0, int(xy[1]))))
         if pixel not in self._cells:
-            screen = np.zeros((size, size), np.uint8)
-            screen[pixel[1], pixel[0]] = 1  # arrays are (y, x), pixels (x, y)
-            mark = resize_max(part.geometry.crop(screen), part.height, part.width)
+            mark = draw_pixel(part, pixel)
             r, c = np.unravel_index(int(np.argmax(mark)), mark.shape) if mark.any() else (-1, -1)
             self._cells[pixel] = (int(r), int(c))
         return self._cells[pixel]
@@ -94,14 +91,6 @@ class TurnMarks:
         return out
 
 
-def with_turn_channels(space: spaces.Box, marks: TurnMarks) -> spaces.Box:
-    """The observation space with the turn channels at the end."""
-    c, h, w = space.shape
-    low = np.concatenate([np.broadcast_to(space.low, space.shape), np.zeros((marks.n, h, w), space.dtype)])
-    high = np.concatenate([np.broadcast_to(space.high, space.shape), np.full((marks.n, h, w), marks.high, space.dtype)])
-    return spaces.Box(low, high, (c + marks.n, h, w), space.dtype)
-
-
 class TurnChannel(gym.Wrapper):
     """One MinigameEnv in per-unit mode whose observations end with the channels of the unit in turn."""
 
@@ -110,7 +99,7 @@ class TurnChannel(gym.Wrapper):
         base = env.unwrapped
         base.set_per_unit(True)
         self.marks = TurnMarks(base, channels, reach)
-        self.observation_space = with_turn_channels(env.observation_space, self.marks)
+        self.observation_space = with_channels(env.observation_space, self.marks.n, self.marks.high)
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
@@ -135,7 +124,7 @@ class VectorTurnChannel(gym.vector.VectorWrapper):
                              f"env), not {type(base).__name__}")
         base.set_per_unit(True)
         self.marks = TurnMarks(base, channels, reach)
-        self.single_observation_space = with_turn_channels(envs.single_observation_space, self.marks)
+        self.single_observation_space = with_channels(envs.single_observation_space, self.marks.n, self.marks.high)
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
 
     def reset(self, *, seed=None, options=None):

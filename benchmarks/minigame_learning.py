@@ -122,6 +122,15 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                   "action_space.turn_reach=29",
                                                                   "env.use_feature_units=true",
                                                                   "env.target=unclaimed_neutral"]),
+             # the same with action_space.mask_own_cell: the actions that send the marine in turn to its own cell
+             # are not allowed, in acting and in the TD target's max (the fault state: the greedy argmax there)
+             "cms_dqn_fast_dqfd_units_mask": ("cms_dqn_fast", ["agent.supervised_episodes=640",
+                                                               "agent.policy.margin=0.8", "replay.capacity=500000",
+                                                               "action_space.per_unit=true",
+                                                               "action_space.turn_channels=distance",
+                                                               "action_space.mask_own_cell=true",
+                                                               "env.use_feature_units=true",
+                                                               "env.target=unclaimed_neutral"]),
              # the same with twice the demonstrations (1280 episodes, 273,920 env steps): the stuck test episodes
              # stand with the last shard of a set far away, a state each demonstration episode shows a few times
              "cms_dqn_fast_dqfd_units_dist_demo1280": ("cms_dqn_fast", ["agent.supervised_episodes=1280",

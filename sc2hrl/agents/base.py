@@ -97,6 +97,8 @@ class AgentSpec:
         expert: the env's scripted expert ``(obs, info) -> action`` or None.
         env: one (sub-)env of the run, for agents that need more than sizes (with
             ``env.batched=true`` the batched vector env itself).
+        action_mask: the env's allowed actions as a function of the observation alone, ``float
+            obs batch (tensor) -> bool (batch, n_actions)`` (``action_space.mask_own_cell``), or None.
     """
 
     obs_shape: tuple[int, ...]
@@ -108,6 +110,12 @@ class AgentSpec:
     optimizer: Callable[..., torch.optim.Optimizer] | None = None
     expert: Callable[[Any, dict], int] | None = None
     env: Any = None
+    action_mask: Callable[[torch.Tensor], torch.Tensor] | None = None
+
+    def refuse_action_mask(self, agent: str) -> None:
+        """A clear error for an agent that does not read :attr:`action_mask`."""
+        if self.action_mask is not None:
+            raise ValueError(f"action_space.mask_own_cell: agent={agent} does not mask actions (agent=dqn does)")
 
     def replace(self, **changes) -> AgentSpec:
         """A copy with some fields changed (e.g. a controller's ``n_actions``)."""

@@ -39,6 +39,9 @@ class DQNAgent:
             (``episodes`` as in the report, or ``steps``).
         nstep: the n-step accumulator transitions pass through before the replay (None: one-step).
         obs_shape: shape of one observation (default: the replay's).
+        action_mask: the allowed actions as a function of the observation (``obs tensor -> bool
+            (batch, n_actions)``, the env's ``action_space.mask_own_cell``): greedy and random
+            actions keep to them, and the policy module's TD targets maximise over them.
 
     Built from config by :meth:`from_spec` (``conf/agent/dqn.yaml``).
     """
@@ -48,7 +51,7 @@ class DQNAgent:
                  target_update_period: int = 5, target_update_unit: str = "episodes",
                  device: str | torch.device = "cpu", seed: int = 0, expert: Expert | None = None,
                  supervised_episodes: int = 0, nstep: NStepAccumulator | None = None,
-                 obs_shape: tuple[int, ...] | None = None):
+                 obs_shape: tuple[int, ...] | None = None, action_mask: Callable | None = None):
         target_update_unit = str(getattr(target_update_unit, "value", target_update_unit))
         if target_update_unit not in ("episodes", "steps"):
             raise ValueError(f"agent.target_update_unit must be 'episodes' or 'steps', got {target_update_unit!r}")
@@ -68,6 +71,9 @@ class DQNAgent:
         self.supervised_episodes = int(supervised_episodes)
         self.nstep = nstep
         self.obs_shape = tuple(obs_shape if obs_shape is not None else policy.replay.obs_shape)
+        self.action_mask = action_mask
+        if action_mask is not None:
+            policy.action_mask = action_mask
         self.rng = np.random.default_rng(seed)
         self.learning = True
         self.steps = 0
@@ -96,7 +102,7 @@ class DQNAgent:
         module = policy(network=network, optimizer=spec.optimizer, replay=memory)
         nstep = NStepAccumulator(n_step, module.gamma, spec.num_envs) if n_step > 1 else None
         return cls(module, spec.n_actions, epsilon, device=spec.device, seed=spec.seed, expert=spec.expert,
-                   nstep=nstep, obs_shape=spec.obs_shape, **hyperparameters)
+                   nstep=nstep, obs_shape=spec.obs_shape, action_mask=spec.action_mask, **hyperparameters)
 
     # -- modes ---------------------------------------------------------------------------
     def train(self) -> DQNAgent:
@@ -119,7 +125,11 @@ class DQNAgent:
 
     def greedy(self, obs, mask: np.ndarray | None = None) -> np.ndarray:
         """Greedy actions for a batch of observations; ``mask`` (bool (n, n_actions)): only among
-        the allowed actions of each row."""
+        the allowed actions of each row (None: those of :attr:`action_mask`, where set)."""
+        if mask is None and self.action_mask is not None:  # the env's mask, read from the observations
+            with torch.inference_mode():
+                x = self.to_tensor(obs)
+                return self.policy(x).masked_fill(~self.action_mask(x), float("-inf")).argmax(dim=1).cpu().numpy()
         if self._numpy_q is not None and mask is None:
             x = np.asarray(obs, dtype=np.float32)
             x = x[None] if x.ndim == len(self.obs_shape) else x
@@ -163,6 +173,8 @@ class DQNAgent:
         if self.supervised:
             infos = infos or [{}] * len(obs)
             return np.array([self.expert(o, i) for o, i in zip(obs, infos)], dtype=np.int64)
+        if masks is None and self.action_mask is not None:
+            masks = self.action_mask(self.to_tensor(obs)).cpu().numpy()
         greedy = self.greedy if masks is None else (lambda x: self.greedy(x, masks))
         if not self.learning:
             return greedy(obs)

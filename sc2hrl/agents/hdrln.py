@@ -108,6 +108,7 @@ class HDRLNAgent:
         """Options (``primitives``: compass moves; ``skills``: the ``agent.skills`` partial, given the
         env's screen geometry), then a DQN controller over them built by
         :meth:`DQNAgent.from_spec` with the same hyperparameters as ``agent=dqn``."""
+        spec.refuse_action_mask("hdrln")
         if spec.env is None:
             raise ValueError("agent=hdrln needs its env in the AgentSpec (its options read each env's screen)")
         base = spec.env.unwrapped  # a MinigameEnv, the batched core (env.batched=true) or a toy problem

@@ -83,6 +83,7 @@ class PPOAgent:
     @classmethod
     def from_spec(cls, spec: AgentSpec, **hyperparameters) -> PPOAgent:
         """The ``network`` group's actor-critic for the spec's sizes, the ``optim`` group over it."""
+        spec.refuse_action_mask("ppo")
         network = spec.build_network()
         probe = network(torch.zeros((1, *spec.obs_shape), device=spec.device))
         if not (isinstance(probe, tuple) and len(probe) == 2):

@@ -20,7 +20,7 @@ from hydra.utils import get_method, instantiate
 from omegaconf import DictConfig
 
 from sc2hrl.agents.base import Agent, AgentSpec
-from sc2hrl.build.envs import build_expert, first_env, spaces_of
+from sc2hrl.build.envs import action_mask_of, build_expert, first_env, spaces_of
 from sc2hrl.config.validate import ConfigError
 from sc2hrl.runs import checkpoints as ckpt
 
@@ -36,7 +36,7 @@ def agent_spec(cfg: DictConfig, env: gym.Env, device: torch.device) -> AgentSpec
 
     return AgentSpec(obs_shape=obs_shape, n_actions=n_actions, num_envs=int(getattr(env, "num_envs", 1)),
                      device=device, seed=int(cfg.seed), network=network, optimizer=instantiate(cfg.optim),
-                     expert=build_expert(cfg, env), env=first_env(env))
+                     expert=build_expert(cfg, env), env=first_env(env), action_mask=action_mask_of(env))
 
 
 def build_agent(cfg: DictConfig, env: gym.Env, device: torch.device, acting_only: bool = False) -> Agent:

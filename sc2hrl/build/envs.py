@@ -84,6 +84,18 @@ def first_env(env: gym.Env) -> gym.Env:
     return env.envs[0] if hasattr(env, "envs") else env
 
 
+def action_mask_of(env: gym.Env):
+    """The allowed actions as a function of the observation (``obs batch -> bool (batch, n_actions)``)
+    that a wrapper of ``env`` (or of its first sub-env) offers as ``action_mask``, or None."""
+    e = first_env(env)
+    while isinstance(e, (gym.Wrapper, gym.vector.VectorWrapper)):
+        mask = e.__dict__.get("action_mask")
+        if mask is not None:
+            return mask
+        e = e.env
+    return None
+
+
 def spaces_of(env: gym.Env) -> tuple[tuple[int, ...], int]:
     """Observation shape and number of discrete actions, with a clear error for other spaces."""
     action_space = getattr(env, "single_action_space", env.action_space)

@@ -176,40 +176,43 @@ def install(env, part: ActionSpace):
 
 
 def compass(env, length: float = 8.0, function: str = "Move_screen", directions: int = 4,
-            per_unit: bool = False, turn_channels: str = "mark", turn_reach: int | None = None):
+            per_unit: bool = False, turn_channels: str = "mark", turn_reach: int | None = None,
+            mask_own_cell: bool = False):
     """``action_space=compass``: :class:`CompassActions` (``directions`` 4 or 8; ``per_unit``: the
     own units take turns, each move from the unit in turn, ``sc2hrl.envs.per_unit``)."""
     return _with_channels(install(env, CompassActions(length, function, directions)), False, per_unit,
-                          turn_channels, turn_reach)
+                          turn_channels, turn_reach, mask_own_cell)
 
 
 def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noop: bool = False,
          order_channel: bool = False, per_unit: bool = False, turn_channels: str = "mark",
-         turn_reach: int | None = None):
+         turn_reach: int | None = None, mask_own_cell: bool = False):
     """``action_space=grid`` / ``grid20``: :class:`GridActions` (``noop``: one more action, no command;
     ``order_channel``: the observation gains the mark of the last command, ``sc2hrl.envs.order_channel``;
     ``per_unit``: each step commands one own unit in turn, marked in one more channel,
     ``sc2hrl.envs.per_unit``; ``turn_channels``: ``mark`` or ``distance``, what marks that unit;
-    ``turn_reach``: the cells over which ``distance`` falls to 0, null: the larger side)."""
+    ``turn_reach``: the cells over which ``distance`` falls to 0, null: the larger side;
+    ``mask_own_cell``: the cell of the unit in turn is not an allowed action, ``OwnCellMask``)."""
     return _with_channels(install(env, GridActions(rows, cols, function, noop)), order_channel, per_unit,
-                          turn_channels, turn_reach)
+                          turn_channels, turn_reach, mask_own_cell)
 
 
 def screen(env, function: str = "Move_screen", order_channel: bool = False, per_unit: bool = False,
-           turn_channels: str = "mark", turn_reach: int | None = None):
+           turn_channels: str = "mark", turn_reach: int | None = None, mask_own_cell: bool = False):
     """``action_space=screen``: :class:`ScreenActions`."""
     return _with_channels(install(env, ScreenActions(function)), order_channel, per_unit, turn_channels,
-                          turn_reach)
+                          turn_reach, mask_own_cell)
 
 
 def _with_channels(env, order_channel: bool, per_unit: bool, turn_channels: str = "mark",
-                   turn_reach: int | None = None):
+                   turn_reach: int | None = None, mask_own_cell: bool = False):
     """The wrappers that add observation channels, after install: they read the parts installed
     here. The order channel comes first, the turn channel last."""
     if order_channel:
         env = add_order_channel(env)
     if per_unit:
-        env = add_per_unit(env, turn_channels, turn_reach)
-    elif turn_channels != "mark" or turn_reach is not None:
-        raise ValueError("action_space.turn_channels and turn_reach apply only with action_space.per_unit=true")
+        env = add_per_unit(env, turn_channels, turn_reach, mask_own_cell)
+    elif turn_channels != "mark" or turn_reach is not None or mask_own_cell:
+        raise ValueError("action_space.turn_channels, turn_reach and mask_own_cell apply only with "
+                         "action_space.per_unit=true")
     return env

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
+import torch
 
 from sc2hrl.envs.order_channel import draw_pixel, with_channels
 
@@ -91,15 +92,63 @@ class TurnMarks:
         return out
 
 
+class OwnCellMask:
+    """``action_space.mask_own_cell=true``: the actions that send the unit in turn to its own cell are
+    not allowed, a function of the observation alone (its turn channel), so acting and the TD target's
+    max read the same mask from the replay's observations with nothing stored beside them.
+
+    A per-unit grid agent whose greedy argmax falls on the unit's own cell commands it to stand where it
+    stands, and the next turns see the same screen: the report's fault state, the marines idle for the
+    rest of the episode (docs/minigames.md). Called on a float batch ``(B, C, H, W)`` of observations
+    whose last channels are the turn channels, it returns the allowed actions, bool ``(B, n_actions)``;
+    a row without a unit in turn allows every action. The observation's cells and the action grid's do
+    not share every edge (the screen's playable pixels are pooled into the one and the continuous area
+    is cut into the other), so the actions blocked for a unit are those of every action cell its
+    observation cell overlaps: one, or two along a shifted edge.
+    """
+
+    def __init__(self, marks: TurnMarks, actions):
+        if not hasattr(actions, "action_for") or getattr(actions, "needs_army", True):
+            raise ValueError(f"action_space.mask_own_cell applies to grid and screen actions (a cell per "
+                             f"action), not {type(actions).__name__}")
+        self.channel = -marks.n  # the channel of the unit in turn: the first turn channel
+        self.high = float(marks.high)  # its value at the unit's cell (mark 1, distance the reach)
+        blocked = self.cell_actions(marks, actions)
+        # one more row, allowing everything: observations without a unit in turn
+        self.allowed = torch.as_tensor(np.vstack([~blocked, np.ones((1, blocked.shape[1]), bool)]))
+
+    @staticmethod
+    def cell_actions(marks: TurnMarks, actions) -> np.ndarray:
+        """bool (H * W, n_actions): per observation cell (row-major), the actions whose cells hold one
+        of its playable pixels."""
+        h, w = marks.shape
+        blocked = np.zeros((h * w, int(actions.n)), bool)
+        x_min, y_min, x_max, y_max = marks.base.observation.geometry.pixel_box
+        for x in range(x_min, x_max + 1):
+            for y in range(y_min, y_max + 1):
+                r, c = marks.cell((x, y))
+                if r >= 0:
+                    blocked[r * w + c, actions.action_for(None, (x + 0.5, y + 0.5))] = True
+        return blocked
+
+    def __call__(self, obs: torch.Tensor) -> torch.Tensor:
+        turn = obs[:, self.channel].flatten(1)
+        value, cell = turn.max(dim=1)
+        if self.allowed.device != obs.device:
+            self.allowed = self.allowed.to(obs.device)
+        return self.allowed[torch.where(value >= self.high - 0.5, cell, len(self.allowed) - 1)]
+
+
 class TurnChannel(gym.Wrapper):
     """One MinigameEnv in per-unit mode whose observations end with the channels of the unit in turn."""
 
-    def __init__(self, env: gym.Env, channels: str = "mark", reach: int | None = None):
+    def __init__(self, env: gym.Env, channels: str = "mark", reach: int | None = None, mask_own_cell: bool = False):
         super().__init__(env)
         base = env.unwrapped
         base.set_per_unit(True)
         self.marks = TurnMarks(base, channels, reach)
         self.observation_space = with_channels(env.observation_space, self.marks.n, self.marks.high)
+        self.action_mask = OwnCellMask(self.marks, base.actions) if mask_own_cell else None
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
@@ -116,7 +165,8 @@ class TurnChannel(gym.Wrapper):
 class VectorTurnChannel(gym.vector.VectorWrapper):
     """The same for the batched engine core: every world's unit in turn, its channels per world."""
 
-    def __init__(self, envs: gym.vector.VectorEnv, channels: str = "mark", reach: int | None = None):
+    def __init__(self, envs: gym.vector.VectorEnv, channels: str = "mark", reach: int | None = None,
+                 mask_own_cell: bool = False):
         super().__init__(envs)
         base = envs.unwrapped
         if not hasattr(base, "set_per_unit"):
@@ -126,6 +176,7 @@ class VectorTurnChannel(gym.vector.VectorWrapper):
         self.marks = TurnMarks(base, channels, reach)
         self.single_observation_space = with_channels(envs.single_observation_space, self.marks.n, self.marks.high)
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
+        self.action_mask = OwnCellMask(self.marks, base.actions) if mask_own_cell else None
 
     def reset(self, *, seed=None, options=None):
         obs, info = self.env.reset(seed=seed, options=options)
@@ -141,11 +192,12 @@ class VectorTurnChannel(gym.vector.VectorWrapper):
         return np.concatenate([obs, np.stack(turn)], axis=1)
 
 
-def add_per_unit(env, channels: str = "mark", reach: int | None = None):
-    """Put the MinigameEnv (or the batched core) under ``env`` in per-unit mode, with its turn channels."""
+def add_per_unit(env, channels: str = "mark", reach: int | None = None, mask_own_cell: bool = False):
+    """Put the MinigameEnv (or the batched core) under ``env`` in per-unit mode, with its turn channels
+    (``mask_own_cell``: and the wrapper's ``action_mask``, an :class:`OwnCellMask`)."""
     if isinstance(env, gym.vector.VectorEnv):
-        return VectorTurnChannel(env, channels, reach)
+        return VectorTurnChannel(env, channels, reach, mask_own_cell)
     if not hasattr(env.unwrapped, "set_per_unit"):
         raise ValueError(f"action_space.per_unit=true needs a minigame env (env=collect_mineral_shards, ...), "
                          f"not {type(env.unwrapped).__name__}")
-    return TurnChannel(env, channels, reach)
+    return TurnChannel(env, channels, reach, mask_own_cell)

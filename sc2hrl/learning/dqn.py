@@ -70,6 +70,9 @@ class DQNPolicy(nn.Module):
             raise ValueError(f"agent.policy.margin needs a replay that marks expert transitions (replay=uniform "
                              f"or frames), not {type(replay).__name__}")
         self.margin, self.margin_weight = float(margin), float(margin_weight)
+        # obs batch -> bool (batch, n_actions), the allowed actions where the replay keeps no masks
+        # (DQNAgent sets it from action_space.mask_own_cell): the TD target maximises over them
+        self.action_mask: Callable[[torch.Tensor], torch.Tensor] | None = None
         self.fast_step = True  # False: every gradient step through autograd (tests compare the two)
         self.updates = 0
 
@@ -119,9 +122,17 @@ class DQNPolicy(nn.Module):
 
     def optimise(self, batch: Batch) -> tuple[torch.Tensor, torch.Tensor]:
         """One gradient step on a batch; returns detached (loss, mean Q) without a host sync."""
-        y = self.td_target(batch.reward, batch.next_obs, batch.terminated, batch.k, next_mask=batch.next_mask)
+        y = self.td_target(batch.reward, batch.next_obs, batch.terminated, batch.k,
+                           next_mask=self.next_masks(batch.next_obs, batch.next_mask))
         loss, q = self._step(batch.obs, batch.action, y, batch.expert)
         return loss, q.mean()
+
+    def next_masks(self, next_obs: torch.Tensor, stored: torch.Tensor | None) -> torch.Tensor | None:
+        """The allowed actions in ``next_obs``: the replay's masks where it keeps them, else
+        :attr:`action_mask` of the observations (None: all)."""
+        if stored is not None or self.action_mask is None:
+            return stored
+        return self.action_mask(next_obs)
 
     def margin_loss(self, q_all: torch.Tensor, action: torch.Tensor, expert: torch.Tensor) -> torch.Tensor:
         """DQfD's supervised loss, the mean over the expert rows (0 in a batch without one)."""
@@ -188,7 +199,7 @@ class DQNPolicy(nn.Module):
             big = sample_many(batch_size, m) if sample_many else self.sample(batch_size)
             with torch.no_grad():
                 q_next = self.target(big.next_obs)
-            masks = big.next_mask
+            masks = self.next_masks(big.next_obs, big.next_mask)
             if not self.double_dqn:
                 y_all = self.td_target(big.reward, big.next_obs, big.terminated, big.k, q_next, masks)
             for j in range(m):

@@ -209,3 +209,80 @@ def test_train_on_the_batched_core_then_evaluate_on_the_facade(tmp_path):
 
     with pytest.raises(ConfigError, match="per_unit=true"):  # one pysc2 action a step cannot select and move
         TrainedAgent(run)
+
+
+@pytest.mark.parametrize("channels", ["mark", "distance"])
+def test_the_own_cell_mask_blocks_the_cell_of_the_unit_in_turn(channels):
+    """Read from the observation alone, on the batched core and on the façade alike: the action cell the
+    unit in turn stands in is never allowed, and at most the cells its observation cell overlaps are not."""
+    import torch
+
+    rng = np.random.default_rng(0)
+    env = VectorTurnChannel(BatchedMinigameEnv("CollectMineralShards", 3, action_space=GridActions(20, 20),
+                                               observation=ObjectiveChannels("shards", 20, 20), seed=2),
+                            channels, mask_own_cell=True)
+    facade = TurnChannel(make_minigame("CollectMineralShards", use_feature_units=True, action_space=GridActions(20, 20),
+                                       observation=ObjectiveChannels("shards", 20, 20)), channels, mask_own_cell=True)
+    base = env.unwrapped
+    obs, _ = env.reset(seed=3)
+    f_obs, info = facade.reset(seed=5)
+    blocked_counts = set()
+    for _ in range(30):
+        allowed = env.action_mask(torch.as_tensor(obs).float()).numpy()
+        for w, xy in enumerate(base.army_pixels()):
+            assert not allowed[w, base.actions.action_for(None, xy)]
+            blocked_counts.add(int(400 - allowed[w].sum()))
+        f_allowed = facade.action_mask(torch.as_tensor(f_obs[None]).float())[0].numpy()
+        assert not f_allowed[facade.unwrapped.actions.action_for(None, info["army_xy"])]
+        obs, *_ = env.step(rng.integers(400, size=3))
+        f_obs, _, _, _, info = facade.step(int(rng.integers(400)))
+    assert blocked_counts <= {1, 2, 4} and 1 in blocked_counts
+    no_unit = np.zeros((1, *env.single_observation_space.shape), np.float32)
+    assert env.action_mask(torch.as_tensor(no_unit)).all()  # nobody in turn: every action allowed
+
+
+def test_the_own_cell_mask_needs_per_unit_and_a_grid():
+    with pytest.raises(ValueError, match="apply only with action_space.per_unit=true"):
+        build_env(compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true"))
+    with pytest.raises(ValueError, match="grid and screen actions"):
+        build_env(compose_train(*CMS, "action_space=compass", "action_space.per_unit=true",
+                                "action_space.mask_own_cell=true"))
+
+
+def test_the_dqn_agent_keeps_to_the_mask_in_acting_and_in_its_td_targets():
+    """The masked cell carries the largest Q value: greedy and random actions avoid it, and the TD
+    target maximises over the allowed actions only; PPO refuses the mask."""
+    import torch
+
+    from sc2hrl.build.agents import build_agent
+
+    cfg = compose_train(*CMS, "action_space.mask_own_cell=true", "agent.supervised_episodes=0")
+    env = build_env(cfg)
+    agent = build_agent(cfg, env, torch.device("cpu"))
+    mask = agent.action_mask
+    assert mask is not None and agent.policy.action_mask is mask
+    obs, _ = env.reset(seed=1)
+    x = torch.as_tensor(obs[None]).float()
+    own = int((~mask(x)[0]).nonzero()[0])
+    real_forward = agent.policy.network.forward
+
+    def forward(t):  # Q = 100 at the blocked cell, 1 at cell 7, 0 elsewhere
+        q = torch.zeros(len(t), 400)
+        q[:, own], q[:, 7 if own != 7 else 8] = 100.0, 1.0
+        return q + 0 * real_forward(t).sum()
+
+    agent.policy.network.forward = forward
+    agent.policy.target.forward = forward
+    agent.eval()
+    assert agent.act(obs) == (7 if own != 7 else 8)
+    agent.train()
+    agent.epsilon = lambda steps: 1.0  # every action random: never the blocked cell
+    actions = agent.act_batch(np.repeat(obs[None], 500, axis=0))
+    assert own not in set(actions.tolist()) and len(set(actions.tolist())) > 100
+    y = agent.policy.td_target(torch.zeros(1), x, torch.zeros(1), next_mask=agent.policy.next_masks(x, None))
+    assert y.item() == pytest.approx(agent.policy.gamma * 1.0)  # max over the allowed: 1, not 100
+    from sc2hrl.agents.base import AgentSpec
+    from sc2hrl.agents.ppo import PPOAgent
+
+    with pytest.raises(ValueError, match="agent=ppo does not mask actions"):
+        PPOAgent.from_spec(AgentSpec(obs_shape=(3, 20, 20), n_actions=400, action_mask=mask))

@@ -3,6 +3,7 @@
     python benchmarks/minigame_learning.py [--only mtb_grid,mtb_compass] [--seeds 0,1]
                                            [--episodes 100] [--train-episodes N] [--max-steps N]
     python benchmarks/minigame_learning.py --only <task> --seeds 0,1 --retest-epsilon 0.05
+    python benchmarks/minigame_learning.py --only <per-unit task> --seeds 0,1 --retest-mask
 
 Each task runs ``train.py experiment=<its file> [its ABLATIONS overrides] seed=<s>`` for every training seed
 (``--train-episodes`` / ``--max-steps`` override its budget), then ``evaluate.py checkpoint=best|latest
@@ -14,7 +15,8 @@ training (the game's score) against env steps and against wall time, with the pu
 FullyConv level and our scripted expert as lines. Rows of runs not re-run are kept from their
 last run (``minigame_learning.json``), each with the command that made it. ``--retest-epsilon E``
 trains nothing: it tests those runs' checkpoints again acting epsilon-greedily (``evaluate.py
-epsilon=E``, the DQN Atari protocol's 0.05), beside their greedy score.
+epsilon=E``, the DQN Atari protocol's 0.05), beside their greedy score; ``--retest-mask`` tests
+per-unit runs greedily with the own cell of the unit in turn masked (``evaluate.py mask_own_cell=true``).
 """
 
 from __future__ import annotations
@@ -191,36 +193,44 @@ def bench(task: str, seed: int, episodes: int, train_episodes: int | None, max_s
                        + (f" --max-steps {max_steps}" if max_steps else "")}
 
 
-def retest(row: dict, episodes: int, epsilon: float) -> None:
-    """Test a benchmarked run's checkpoint again, acting epsilon-greedily (``evaluate.py epsilon=``):
-    how much of the greedy score the endless loops of a deterministic policy cost. Kept in the row."""
+def retest(row: dict, episodes: int, epsilon: float = 0.0, mask_own_cell: bool = False) -> None:
+    """Test a benchmarked run's checkpoint again, acting epsilon-greedily (``evaluate.py epsilon=``) or
+    with the own-cell mask (``evaluate.py mask_own_cell=true``): how much of the greedy score the
+    endless loops of a deterministic policy cost. Kept in the row."""
+    flag = "--retest-mask" if mask_own_cell else "--retest-epsilon"
     run_dir = OUT / "runs" / f"{row['task']}_s{row['seed']}"
     if not (run_dir / "checkpoints").exists():
-        sys.exit(f"--retest-epsilon: no run directory {run_dir} (this checkout has not trained it)")
-    out = run_dir / f"eval_epsilon_{epsilon:g}"
+        sys.exit(f"{flag}: no run directory {run_dir} (this checkout has not trained it)")
+    label = "mask_own_cell=true" if mask_own_cell else f"epsilon={epsilon:g}"
+    out = run_dir / ("eval_mask_own_cell" if mask_own_cell else f"eval_epsilon_{epsilon:g}")
     run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={row['checkpoint']}", f"episodes={episodes}", "seed=20000",
-              f"epsilon={epsilon}", "progress=false", f"hydra.run.dir={out}")
+              f"epsilon={epsilon}", *(["mask_own_cell=true"] if mask_own_cell else []), "progress=false",
+              f"hydra.run.dir={out}")
     scores = np.array([float(r["score"]) for r in read_rows(out / "evaluations.csv")])
     greedy = np.array([float(r["score"]) for r in read_rows(run_dir / "eval" / "evaluations.csv")])
-    row.setdefault("test_epsilon", {})[f"{epsilon:g}"] = {
+    row.setdefault("retests", {})[label] = {
         "mean": float(scores.mean()), "std": float(scores.std()), "median": float(np.median(scores)),
-        "episodes": len(scores), "greedy_median": float(np.median(greedy)),
+        "episodes": len(scores), "greedy_median": float(np.median(greedy)), "stuck": int((scores < 50).sum()),
+        "greedy_stuck": int((greedy < 50).sum()),
         "command": f"python benchmarks/minigame_learning.py --only {row['task']} --seeds {row['seed']} "
-                   f"--episodes {episodes} --retest-epsilon {epsilon:g}"}
+                   f"--episodes {episodes} " + ("--retest-mask" if mask_own_cell else f"--retest-epsilon {epsilon:g}")}
 
 
-def epsilon_table(saved: dict) -> str:
-    """Greedy tests beside the epsilon-greedy retests of the same checkpoints."""
-    lines = ["| task | seed | greedy: mean (median) | test epsilon | mean +- std (median) | episodes | command |",
+def retest_table(saved: dict) -> str:
+    """Greedy tests beside the retests of the same checkpoints (epsilon-greedy, own-cell mask)."""
+    lines = ["| task | seed | greedy: mean (median) | tested with | mean +- std (median) | episodes | command |",
              "|" + "---|" * 7]
     for _, r in sorted(saved.items()):
-        for eps, t in sorted(r.get("test_epsilon", {}).items()):
-            lines.append(f"| {r['task']} | {r['seed']} | {r['mean']:.2f} ({t['greedy_median']:.1f}) | {eps} | "
+        tests = {f"epsilon={eps}": t for eps, t in r.get("test_epsilon", {}).items()}  # rows before "retests"
+        tests.update(r.get("retests", {}))
+        for label, t in sorted(tests.items()):
+            lines.append(f"| {r['task']} | {r['seed']} | {r['mean']:.2f} ({t['greedy_median']:.1f}) | {label} | "
                          f"{t['mean']:.2f} +- {t['std']:.2f} ({t['median']:.1f}) | {t['episodes']} | `{t['command']}` |")
     if len(lines) == 2:
         return ""
-    return ("\n\nThe same checkpoints tested again acting epsilon-greedily (`--retest-epsilon`, "
-            "`evaluate.py epsilon=`; test seeds 20000+):\n\n" + "\n".join(lines))
+    return ("\n\nThe same checkpoints tested again acting epsilon-greedily (`--retest-epsilon`, `evaluate.py "
+            "epsilon=`) or greedily with the own cell of the unit in turn masked (`--retest-mask`, `evaluate.py "
+            "mask_own_cell=true`); test seeds 20000+:\n\n" + "\n".join(lines))
 
 
 def plot(saved: dict, path: Path) -> None:
@@ -264,6 +274,8 @@ def main() -> None:
     parser.add_argument("--max-steps", type=int, default=None, help="override the experiment's env-step budget")
     parser.add_argument("--retest-epsilon", type=float, default=None,
                         help="no training: test the runs of --only/--seeds again with this test epsilon")
+    parser.add_argument("--retest-mask", action="store_true",
+                        help="no training: test the per-unit runs of --only/--seeds again with mask_own_cell=true")
     args = parser.parse_args()
     store = OUT / "minigame_learning.json"
     saved = upgrade(json.loads(store.read_text())) if store.exists() else {}
@@ -272,10 +284,10 @@ def main() -> None:
         if task not in TASKS:
             sys.exit(f"unknown task {task!r}; choose from {', '.join(TASKS)}")
         for seed in seeds:
-            if args.retest_epsilon is not None:
+            if args.retest_epsilon is not None or args.retest_mask:
                 if f"{task}/s{seed}" not in saved:
-                    sys.exit(f"--retest-epsilon: {task} seed {seed} has no row to test again")
-                retest(saved[f"{task}/s{seed}"], args.episodes, args.retest_epsilon)
+                    sys.exit(f"--retest: {task} seed {seed} has no row to test again")
+                retest(saved[f"{task}/s{seed}"], args.episodes, args.retest_epsilon or 0.0, args.retest_mask)
             else:
                 saved[f"{task}/s{seed}"] = bench(task, seed, args.episodes, args.train_episodes, args.max_steps)
             OUT.mkdir(parents=True, exist_ok=True)
@@ -297,7 +309,7 @@ def main() -> None:
             summary.append(f"| {task} | {len(means)} | {np.mean(means):.2f} | {min(means):.2f} | {target} | {report} "
                            f"| {published} |")
     table = "\n".join(summary) + "\n\nPer seed (train wall s includes start-up and evaluations during training):\n\n" \
-        + "\n".join(lines) + epsilon_table(saved)
+        + "\n".join(lines) + retest_table(saved)
     print(table)
     plot(saved, OUT / "minigame_learning.png")
     commands = "\n".join(f"- {k}: `{r['command']}`" for k, r in sorted(saved.items()))

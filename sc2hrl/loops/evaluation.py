@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, open_dict
 from tqdm.auto import tqdm
 
 from sc2hrl.agents.base import Actor
@@ -30,6 +30,12 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     if cfg.batched and ("map_name" not in train_cfg.env or cfg.reset_options):
         raise ConfigError("batched=true tests embedded minigame runs without reset_options "
                           f"(this run's env: {train_cfg.env.get('map_name') or train_cfg.env.get('id')})")
+    if cfg.get("mask_own_cell") is not None:  # the run's env with the own-cell mask set for this test
+        if not (train_cfg.get("action_space") or {}).get("per_unit"):
+            raise ConfigError("mask_own_cell= tests per-unit runs (action_space.per_unit=true); this run is not one")
+        train_cfg = train_cfg.copy()
+        with open_dict(train_cfg):
+            train_cfg.action_space.mask_own_cell = bool(cfg.mask_own_cell)
     make_env = lambda: build_env(train_cfg)  # noqa: E731
     paths = ckpt.select(run_dir, cfg.checkpoint)
     probe = make_env()

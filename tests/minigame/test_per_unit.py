@@ -205,6 +205,9 @@ def test_train_on_the_batched_core_then_evaluate_on_the_facade(tmp_path):
     with open(run / "results" / "evaluations.csv") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 1 and float(rows[0]["score"]) >= 0
+    run_entry("evaluate.py", f"run={run}", "episodes=1", "progress=false", "mask_own_cell=true",
+              f"hydra.run.dir={run}/eval_mask")  # a run trained without the mask, tested with it
+    assert (run / "eval_mask" / "evaluations.csv").exists()
     from sc2hrl.loops.pysc2_agent import TrainedAgent
 
     with pytest.raises(ConfigError, match="per_unit=true"):  # one pysc2 action a step cannot select and move

@@ -4,9 +4,10 @@
 # feature_units) and action_space.turn_channels=distance (two more channels: every cell's closeness to
 # the marine in turn and to the other), the expert sending the marine in turn to the nearest shard the
 # other marine is not nearer to (env.target=unclaimed_neutral: 124 through this grid, against 88 for
-# NearestShardExpert moving both as one; benchmarks/results/cms_experts.md). 500,000 env steps, so the
+# NearestShardExpert moving both as one; benchmarks/results/cms_experts.md), and 10-step returns
+# (agent.n_step=10, DQfD's n: 100.77 over 3 seeds against 93.83 one-step). 500,000 env steps, so the
 # 640 demonstration episodes (136,960 steps) stay in the replay for the whole run.
-# Same as benchmarks/minigame_learning.py's task cms_dqn_fast_dqfd_units_dist (docs/minigames.md).
+# Same as benchmarks/minigame_learning.py's task cms_dqn_fast_dqfd_units_n10 (docs/minigames.md).
 #   python train.py experiment=dqfd_cms_units
 defaults:
   - dqfd_cms
@@ -17,5 +18,7 @@ env:
 action_space:
   per_unit: true
   turn_channels: distance
+agent:
+  n_step: 10
 train:
   max_steps: 500000

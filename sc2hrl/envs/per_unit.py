@@ -104,7 +104,8 @@ class OwnCellMask:
     a row without a unit in turn allows every action. The observation's cells and the action grid's do
     not share every edge (the screen's playable pixels are pooled into the one and the continuous area
     is cut into the other), so the actions blocked for a unit are those of every action cell its
-    observation cell overlaps: one, or two along a shifted edge.
+    observation cell overlaps: one, or two or four where an edge is shifted (CollectMineralShards'
+    20 x 20 grids: 144, 192 and 64 of the 400 cells).
     """
 
     def __init__(self, marks: TurnMarks, actions):

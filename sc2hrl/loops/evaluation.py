@@ -3,6 +3,7 @@ write results and GIFs. The agent is built for acting only: no replay, no optimi
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
 from omegaconf import DictConfig, open_dict
@@ -33,7 +34,7 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     if cfg.get("mask_own_cell") is not None:  # the run's env with the own-cell mask set for this test
         if not (train_cfg.get("action_space") or {}).get("per_unit"):
             raise ConfigError("mask_own_cell= tests per-unit runs (action_space.per_unit=true); this run is not one")
-        train_cfg = train_cfg.copy()
+        train_cfg = copy.deepcopy(train_cfg)
         with open_dict(train_cfg):
             train_cfg.action_space.mask_own_cell = bool(cfg.mask_own_cell)
     make_env = lambda: build_env(train_cfg)  # noqa: E731

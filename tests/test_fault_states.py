@@ -38,3 +38,18 @@ def test_action_concentration():
     assert action_concentration([2, 2, 2, 2]) == (1.0, 1)
     assert action_concentration([0, 1, 2, 3]) == (0.25, 4)
     assert action_concentration([1, 1, 3]) == (2 / 3, 2)
+
+
+def test_per_unit_tracks_are_split_by_unit():
+    """Per unit the track alternates between the units in turn: one unit going back and forth and the
+    other standing still are two faults; two units walking across the map, none."""
+    from sc2hrl.loops.fault_states import classify_units
+
+    a = [(30.0 + 4 * (j % 2), 20.0) for j in range(12)]  # unit A, at its own turns: A, B, A, B, ...
+    b = [(10.0, 30.0)] * 12  # unit B stands still
+    track = [p for pair in zip(a, b) for p in pair]
+    assert classify_units(track, [0.0] * 24, [2] * 24, BOX) == {"oscillation", "stuck"}
+    assert classify_units(track, [0.0, 1.0] * 12, [2] * 24, BOX) == {"oscillation"}  # B's turns pay: no stuck
+    walk = [p for j in range(12) for p in ((5.0 + 3 * j, 20.0), (5.0 + 3 * j, 30.0))]
+    assert classify_units(walk, [0.0] * 24, [2] * 24, BOX) == set()
+    assert classify(track, [0.0] * 24, BOX) == set()  # classified whole, neither fault is seen

@@ -13,6 +13,10 @@ never found why. :func:`classify` reads one episode's track of the army's screen
 - ``oscillation``: for ``min_run`` consecutive steps the army moves (more than ``tol``) but comes
   back to within ``tol`` of where it was two steps before (A, B, A, B, ...).
 
+In per-unit mode (``action_space.per_unit``) ``army_xy`` is the unit in turn, so the track alternates
+between the units: it is split into one track per unit (every ``n``-th step, ``n`` own units, each
+step's score summed over the unit's turn) and an episode shows a fault when one unit's track does.
+
 Beside the counts, ``top_action_share``: the mean over episodes of the share of steps taking that
 episode's most frequent greedy action (1.0: one action whatever the state, a policy that ignores
 its input; 1 / n for a uniform spread over n actions) and ``distinct_actions``, their mean number.
@@ -61,16 +65,33 @@ def classify(track: Sequence[tuple[float, float] | None], scores: Sequence[float
     return found
 
 
+def classify_units(track: Sequence[tuple[float, float] | None], scores: Sequence[float], units: Sequence[int],
+                   box: tuple[float, float, float, float], **thresholds) -> set[str]:
+    """:func:`classify` for a per-unit episode: ``track[t]`` is the unit in turn after step t and
+    ``units[t]`` the number of own units then. With a constant ``n > 1`` the track is split into ``n``
+    tracks, one per unit (every ``n``-th step; a unit's score is that of the ``n`` steps up to its
+    turn), and the faults are those of any of them; otherwise the track is classified whole."""
+    n = units[0] if units else 1
+    if n <= 1 or any(u != n for u in units):
+        return classify(track, scores, box, **thresholds)
+    window = np.convolve(np.asarray(scores, float), np.ones(n))[:len(scores)]  # the n steps up to each
+    found: set[str] = set()
+    for k in range(n):
+        found |= classify(track[k::n], list(window[k::n]), box, **thresholds)
+    return found
+
+
 class _Tracks(gym.Wrapper):
-    """Records the army's position and the score of every step; finished episodes go to ``done``."""
+    """Records the army's position (per unit: the unit in turn, and the number of own units) and the
+    score of every step; finished episodes go to ``done``."""
 
     def __init__(self, env: gym.Env, done: list):
         super().__init__(env)
-        self.done, self.track, self.scores, self.actions = done, [], [], []
+        self.done, self.track, self.scores, self.actions, self.units = done, [], [], [], []
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
-        self.track, self.scores, self.actions = [], [], []
+        self.track, self.scores, self.actions, self.units = [], [], [], []
         return obs, info
 
     def step(self, action):
@@ -78,8 +99,9 @@ class _Tracks(gym.Wrapper):
         self.track.append(info.get("army_xy"))
         self.scores.append(float(info.get("score", 0.0)))
         self.actions.append(int(action))
+        self.units.append(1 + len(info["others_xy"]) if "others_xy" in info and info.get("army_xy") else 1)
         if terminated or truncated:
-            self.done.append((self.track, self.scores, self.actions))
+            self.done.append((self.track, self.scores, self.actions, self.units))
         return obs, reward, terminated, truncated, info
 
 
@@ -103,11 +125,11 @@ def count_fault_states(run: str | Path, episodes: int = 50, checkpoint: str = "b
     agent, _ = load_acting_agent(run_dir, cfg, probe, checkpoint)
     probe.close()
     rollout(agent, lambda: _Tracks(build_env(cfg), finished), episodes, num_envs=num_envs, seed=seed)
-    kinds = [classify(track, scores, box, **thresholds) for track, scores, _ in finished[:episodes]]
+    kinds = [classify_units(track, scores, units, box, **thresholds) for track, scores, _, units in finished[:episodes]]
     counts: dict = {k: sum(k in found for found in kinds) for k in KINDS}
     counts["any"] = sum(bool(found) for found in kinds)
     counts["episodes"] = len(kinds)
-    spread = [action_concentration(actions) for _, _, actions in finished[:episodes]]
+    spread = [action_concentration(actions) for _, _, actions, _ in finished[:episodes]]
     counts["top_action_share"] = float(np.mean([s for s, _ in spread]))
     counts["distinct_actions"] = float(np.mean([n for _, n in spread]))
     return counts

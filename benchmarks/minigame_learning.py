@@ -84,6 +84,12 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                   "agent.supervised_episodes=1280",
                                                                   "agent.policy.margin=0.8", "replay.capacity=500000",
                                                                   "agent.n_step=3"]),
+             # the same with 10-step returns (DQfD's n; the per-unit CMS agent gained 7 points from it)
+             "dr_dqn_fast_combat_order_dqfd_n10": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
+                                                                   "action_space.order_channel=true",
+                                                                   "agent.supervised_episodes=1280",
+                                                                   "agent.policy.margin=0.8", "replay.capacity=500000",
+                                                                   "agent.n_step=10"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
@@ -99,6 +105,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # the same with 3-step returns (DQfD itself mixes 1- and 10-step TD; here n-step alone)
              "cms_dqn_fast_dqfd_n3": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
                                                        "replay.capacity=500000", "agent.n_step=3"]),
+             # the same with 10-step returns, the n that lifted the per-unit agent (cms_dqn_fast_dqfd_units_n10)
+             "cms_dqn_fast_dqfd_n10": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
+                                                        "replay.capacity=500000", "agent.n_step=10"]),
              # per-unit control (action_space.per_unit): each step commands one marine, the two in turn,
              # marked in one more channel; the expert sends the marine in turn to the nearest shard the
              # other marine is not nearer to (env.target=unclaimed_neutral: 122-129 through this grid,

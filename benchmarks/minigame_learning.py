@@ -151,15 +151,6 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                               "agent.n_step=10",
                                                               "env.use_feature_units=true",
                                                               "env.target=unclaimed_neutral"]),
-             # the same, trained twice as long (run with --max-steps 1000000): at 500k its seed 0 is the one test
-             # under 100 (94.55)
-             "cms_dqn_fast_dqfd_units_n10_long": ("cms_dqn_fast", ["agent.supervised_episodes=640",
-                                                                   "agent.policy.margin=0.8", "replay.capacity=500000",
-                                                                   "action_space.per_unit=true",
-                                                                   "action_space.turn_channels=distance",
-                                                                   "agent.n_step=10",
-                                                                   "env.use_feature_units=true",
-                                                                   "env.target=unclaimed_neutral"]),
              # the same with twice the demonstrations (1280 episodes, 273,920 env steps): the stuck test episodes
              # stand with the last shard of a set far away, a state each demonstration episode shows a few times
              "cms_dqn_fast_dqfd_units_dist_demo1280": ("cms_dqn_fast", ["agent.supervised_episodes=1280",
@@ -173,6 +164,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # world, 76,800 env steps), against the oscillating greedy policies of mtb_dqn_fast
              "mtb_dqn_fast_dqfd": ("mtb_dqn_fast", ["agent.supervised_episodes=320", "agent.policy.margin=0.8",
                                                     "replay.capacity=300000"])}
+# the 10-step per-unit agent, trained twice as long (run with --max-steps 1000000): at 500k its seed 0 is the
+# one test under 100 (94.55)
+ABLATIONS["cms_dqn_fast_dqfd_units_n10_long"] = ABLATIONS["cms_dqn_fast_dqfd_units_n10"]
 TASKS.update({task: TASKS[base] for task, (base, _) in ABLATIONS.items()})
 # map -> (published FullyConv level, our scripted expert's level: FACTS section 4 and the README)
 LEVELS = {"mtb": ("MoveToBeacon", 26, 24.9), "cms": ("CollectMineralShards", 103, 98), "dr": ("DefeatRoaches", 100, 46)}

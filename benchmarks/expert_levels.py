@@ -1,0 +1,87 @@
+"""The scripted experts' levels: each map's expert through the learners' action spaces, 100 façade episodes.
+
+    python benchmarks/expert_levels.py [--episodes 100] [--maps MoveToBeacon,CollectMineralShards,DefeatRoaches]
+
+The experts play the DQfD agents' demonstrations and set the issue's "beats our own expert" bars, so
+their levels need the learning benchmark's protocol: ``--episodes`` façade episodes (pysc2 calls, as
+``evaluate.py`` plays) on the test seeds 20000+, one expert action per agent step, the game's score summed.
+docs/minigames.md's table of the experts has one episode per seed 0-2 (DefeatRoaches: 46, 46, 36),
+too few on a map whose episodes range from 11 to 56.
+
+Two action spaces per map: the 20 x 20 grid of the ``dqn_fast_*`` / ``dqfd_*`` agents and every
+playable pixel (``screen``), with Move_screen, or Attack_screen on DefeatRoaches. The army moves as
+one (the experts' and the hierarchy's mode; per-unit CollectMineralShards: ``cms_experts.py``).
+
+Writes ``benchmarks/results/expert_levels.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from sc2hrl.agents.minigame_experts import FocusFireExpert, MoveToBeaconExpert, NearestShardExpert
+from sc2hrl.envs.action_spaces import GridActions, ScreenActions
+from sc2hrl.envs.minigame import make_minigame
+
+OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+EXPERTS = {"MoveToBeacon": (MoveToBeaconExpert, "Move_screen"),
+           "CollectMineralShards": (NearestShardExpert, "Move_screen"),
+           "DefeatRoaches": (FocusFireExpert, "Attack_screen")}
+SPACES = {"grid 20 x 20": lambda function: GridActions(20, 20, function=function),
+          "screen": lambda function: ScreenActions(function=function)}
+
+
+def play(map_name: str, space: str, episodes: int, seed: int = 20000) -> np.ndarray:
+    """The game score of each of ``episodes`` façade episodes of ``map_name``'s expert through ``space``."""
+    expert_class, function = EXPERTS[map_name]
+    env = make_minigame(map_name, action_space=SPACES[space](function))
+    expert, totals = expert_class(), []
+    for e in tqdm(range(episodes), desc=f"{map_name}, {space}", leave=False):
+        obs, info = env.reset(seed=seed + e)
+        total, done = 0.0, False
+        while not done:
+            obs, _, terminated, truncated, info = env.step(expert(obs, info))
+            total += info["score"]
+            done = terminated or truncated
+        totals.append(total)
+    env.close()
+    return np.array(totals)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--maps", default=",".join(EXPERTS), help="comma-separated map names")
+    args = parser.parse_args()
+    maps = [m.strip() for m in args.maps.split(",") if m.strip()]
+    unknown = sorted(set(maps) - set(EXPERTS))
+    if unknown:
+        parser.error(f"--maps: unknown {unknown}, choose from {sorted(EXPERTS)}")
+    rows = []
+    for map_name in maps:
+        for space in SPACES:
+            start = time.perf_counter()
+            s = play(map_name, space, args.episodes)
+            half = 1.96 * s.std(ddof=1) / np.sqrt(len(s)) if len(s) > 1 else float("nan")
+            rows.append(f"| {map_name} | {EXPERTS[map_name][0].__name__} | {space} | {s.mean():.2f} +- {s.std():.2f} "
+                        f"| {s.mean() - half:.2f} - {s.mean() + half:.2f} | {s.min():.0f} | {s.max():.0f} "
+                        f"| {time.perf_counter() - start:.0f} |")
+            print(rows[-1], flush=True)
+    text = "\n".join([
+        "# The scripted experts' levels (façade, test seeds 20000+)", "",
+        f"`python benchmarks/expert_levels.py --episodes {args.episodes} --maps {','.join(maps)}`: "
+        f"{args.episodes} episodes per row, the army moved as one, the game's score. The interval is the "
+        "mean's 95% (1.96 standard errors).", "",
+        "| map | expert | action space | mean +- std | 95% interval of the mean | min | max | wall s |",
+        "|---|---|---|---|---|---|---|---|", *rows, ""])
+    (OUT / "expert_levels.md").write_text(text)
+    print(f"wrote {OUT / 'expert_levels.md'}")
+
+
+if __name__ == "__main__":
+    main()

@@ -168,8 +168,10 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
 # one test under 100 (94.55)
 ABLATIONS["cms_dqn_fast_dqfd_units_n10_long"] = ABLATIONS["cms_dqn_fast_dqfd_units_n10"]
 TASKS.update({task: TASKS[base] for task, (base, _) in ABLATIONS.items()})
-# map -> (published FullyConv level, our scripted expert's level: FACTS section 4 and the README)
-LEVELS = {"mtb": ("MoveToBeacon", 26, 24.9), "cms": ("CollectMineralShards", 103, 98), "dr": ("DefeatRoaches", 100, 46)}
+# map -> (published FullyConv level: FACTS section 4; our scripted expert's level through the 20 x 20 grid, army as
+# one, 100 façade test episodes: benchmarks/expert_levels.py, expert_levels.md)
+LEVELS = {"mtb": ("MoveToBeacon", 26, 26.26), "cms": ("CollectMineralShards", 103, 87.52),
+          "dr": ("DefeatRoaches", 100, 37.60)}
 
 
 def curve(run_dir: Path) -> list[list[float]]:

@@ -1,4 +1,5 @@
-"""What the benchmark scripts share: run an entry point of the project, read a run's CSV.
+"""What the benchmark scripts share: run an entry point of the project, read a run's CSV, play a scripted
+policy on façade episodes.
 
 The scripts run as ``python benchmarks/<name>.py``, so this folder is on ``sys.path`` and they
 import it as ``_entry``.
@@ -26,3 +27,21 @@ def read_rows(path: Path) -> list[dict]:
     """The rows of a results CSV as dicts."""
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
+
+
+def facade_scores(env, policy, episodes: int, seed: int = 20000, desc: str | None = None) -> list[float]:
+    """The game score of ``episodes`` episodes of ``policy(obs, info) -> action`` on the gymnasium
+    env ``env`` (seeds ``seed``, ``seed + 1``, ...), closing the env after them."""
+    from tqdm import tqdm
+
+    totals = []
+    for e in tqdm(range(episodes), desc=desc, leave=False, disable=desc is None):
+        obs, info = env.reset(seed=seed + e)
+        total, done = 0.0, False
+        while not done:
+            obs, _, terminated, truncated, info = env.step(policy(obs, info))
+            total += info["score"]
+            done = terminated or truncated
+        totals.append(total)
+    env.close()
+    return totals

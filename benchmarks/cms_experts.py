@@ -23,6 +23,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from _entry import facade_scores
 
 from sc2hrl.agents.minigame_experts import NearestShardExpert
 from sc2hrl.envs.action_spaces import GridActions
@@ -57,17 +58,7 @@ def batched(per_unit: bool, target: str, episodes: int) -> np.ndarray:
 def facade(per_unit: bool, target: str, episodes: int = 5) -> np.ndarray:
     env = make_minigame("CollectMineralShards", use_feature_units=per_unit, target=target, **parts())
     env = TurnChannel(env) if per_unit else env
-    expert, totals = NearestShardExpert(), []
-    for e in range(episodes):
-        obs, info = env.reset(seed=20000 + e)
-        total, done = 0.0, False
-        while not done:
-            obs, _, terminated, truncated, info = env.step(expert(obs, info))
-            total += info["score"]
-            done = terminated or truncated
-        totals.append(total)
-    env.close()
-    return np.array(totals)
+    return np.array(facade_scores(env, NearestShardExpert(), episodes))
 
 
 def main() -> None:

@@ -22,7 +22,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from tqdm import tqdm
+from _entry import facade_scores
 
 from sc2hrl.agents.minigame_experts import FocusFireExpert, MoveToBeaconExpert, NearestShardExpert
 from sc2hrl.envs.action_spaces import GridActions, ScreenActions
@@ -40,17 +40,7 @@ def play(map_name: str, space: str, episodes: int, seed: int = 20000) -> np.ndar
     """The game score of each of ``episodes`` façade episodes of ``map_name``'s expert through ``space``."""
     expert_class, function = EXPERTS[map_name]
     env = make_minigame(map_name, action_space=SPACES[space](function))
-    expert, totals = expert_class(), []
-    for e in tqdm(range(episodes), desc=f"{map_name}, {space}", leave=False):
-        obs, info = env.reset(seed=seed + e)
-        total, done = 0.0, False
-        while not done:
-            obs, _, terminated, truncated, info = env.step(expert(obs, info))
-            total += info["score"]
-            done = terminated or truncated
-        totals.append(total)
-    env.close()
-    return np.array(totals)
+    return np.array(facade_scores(env, expert_class(), episodes, seed, desc=f"{map_name}, {space}"))
 
 
 def main() -> None:

@@ -45,3 +45,10 @@ def facade_scores(env, policy, episodes: int, seed: int = 20000, desc: str | Non
         totals.append(total)
     env.close()
     return totals
+
+
+def write_table(path: Path, title: str, intro: str, header: list[str], rows: list[str]) -> None:
+    """A results file: ``# title``, the intro paragraph, a markdown table of ``header`` and ``rows``."""
+    lines = [f"# {title}", "", intro, "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header), *rows, ""]
+    path.write_text("\n".join(lines))
+    print(f"wrote {path}")

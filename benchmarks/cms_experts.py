@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _entry import facade_scores
+from _entry import facade_scores, write_table
 
 from sc2hrl.agents.minigame_experts import NearestShardExpert
 from sc2hrl.envs.action_spaces import GridActions
@@ -72,16 +72,12 @@ def main() -> None:
         rows.append(f"| {way} | {b.mean():.2f} +- {b.std():.2f} | {b.min():.0f} | {b.max():.0f} | "
                     f"{f.mean():.2f} ({', '.join(f'{x:.0f}' for x in f)}) | {time.perf_counter() - start:.0f} |")
         print(rows[-1], flush=True)
-    text = "\n".join([
-        "# CollectMineralShards: the scripted experts through the 20 x 20 grid", "",
-        f"`python benchmarks/cms_experts.py --episodes {args.episodes}`: NearestShardExpert, batched core "
-        f"({args.episodes} worlds, seeds 20000+) and 5 façade episodes (seeds 20000-20004). Published: "
-        "random 17, human 133, FullyConv 103; pysc2's CollectMineralShardsFeatureUnits (a select and a move, "
-        "two agent steps per command) 97.9 on this engine (`engine_fidelity.md`).", "",
-        "| way | batched mean +- std | min | max | façade mean (episodes) | wall s |",
-        "|---|---|---|---|---|---|", *rows, ""])
-    (OUT / "cms_experts.md").write_text(text)
-    print(f"wrote {OUT / 'cms_experts.md'}")
+    write_table(OUT / "cms_experts.md", "CollectMineralShards: the scripted experts through the 20 x 20 grid",
+                f"`python benchmarks/cms_experts.py --episodes {args.episodes}`: NearestShardExpert, batched core "
+                f"({args.episodes} worlds, seeds 20000+) and 5 façade episodes (seeds 20000-20004). Published: "
+                "random 17, human 133, FullyConv 103; pysc2's CollectMineralShardsFeatureUnits (a select and a move, "
+                "two agent steps per command) 97.9 on this engine (`engine_fidelity.md`).",
+                ["way", "batched mean +- std", "min", "max", "façade mean (episodes)", "wall s"], rows)
 
 
 if __name__ == "__main__":

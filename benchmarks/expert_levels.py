@@ -22,7 +22,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _entry import facade_scores
+from _entry import facade_scores, write_table
 
 from sc2hrl.agents.minigame_experts import FocusFireExpert, MoveToBeaconExpert, NearestShardExpert
 from sc2hrl.envs.action_spaces import GridActions, ScreenActions
@@ -62,15 +62,12 @@ def main() -> None:
                         f"| {s.mean() - half:.2f} - {s.mean() + half:.2f} | {s.min():.0f} | {s.max():.0f} "
                         f"| {time.perf_counter() - start:.0f} |")
             print(rows[-1], flush=True)
-    text = "\n".join([
-        "# The scripted experts' levels (façade, test seeds 20000+)", "",
-        f"`python benchmarks/expert_levels.py --episodes {args.episodes} --maps {','.join(maps)}`: "
-        f"{args.episodes} episodes per row, the army moved as one, the game's score. The interval is the "
-        "mean's 95% (1.96 standard errors).", "",
-        "| map | expert | action space | mean +- std | 95% interval of the mean | min | max | wall s |",
-        "|---|---|---|---|---|---|---|---|", *rows, ""])
-    (OUT / "expert_levels.md").write_text(text)
-    print(f"wrote {OUT / 'expert_levels.md'}")
+    write_table(OUT / "expert_levels.md", "The scripted experts' levels (façade, test seeds 20000+)",
+                f"`python benchmarks/expert_levels.py --episodes {args.episodes} --maps {','.join(maps)}`: "
+                f"{args.episodes} episodes per row, the army moved as one, the game's score. The interval is the "
+                "mean's 95% (1.96 standard errors).",
+                ["map", "expert", "action space", "mean +- std", "95% interval of the mean", "min", "max", "wall s"],
+                rows)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,12 @@ at the roach nearest to it. The rules read the true unit positions and hit point
 - ``nearest``: the roach nearest to the squad's centre;
 - ``random roach``: a uniformly drawn living roach, drawn again every step;
 - ``centroid``: the cell under the roaches' centre (mostly an attack-move);
-- ``random cell``: a uniformly drawn cell (the epsilon = 1 agent).
+- ``random cell``: a uniformly drawn cell (the epsilon = 1 agent);
+- ``kill time``: the roach with the fewest hit points per marine within 5.9 of it (the soonest kill);
+- ``most in range``: the roach the most marines are within 5.9 of (ties: the weakest);
+- ``line end``: the roach at an end of the roaches' line (farthest from its mean y; ties: the weakest).
+
+The last three ask whether a smarter squad-level choice than the weakest roach pays.
 
 Writes ``benchmarks/results/dr_targeting.md``.
 
@@ -39,7 +44,9 @@ from sc2hrl.envs.batched import BatchedMinigameEnv
 
 OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
 RUNS = OUT / "runs"
-RULES = ("weakest", "first", "nearest", "random roach", "centroid", "random cell")
+RULES = ("weakest", "first", "nearest", "random roach", "centroid", "random cell", "kill time", "most in range",
+         "line end")
+NEAR = 5.9  # a marine this close (centre to centre) to a roach has it in range (5 + the two radii 0.375 + 0.5)
 
 
 def choose(rule: str, world, w: int, actions: GridActions, rng: np.random.Generator) -> int:
@@ -57,6 +64,15 @@ def choose(rule: str, world, w: int, actions: GridActions, rng: np.random.Genera
         k = int(np.argmin(world.hp[w, enemy]))
     elif rule == "first":
         k = 0
+    elif rule in ("kill time", "most in range", "line end") and own.any():
+        epos, hp = world.pos[w, enemy, :2], world.hp[w, enemy]
+        near = (np.linalg.norm(epos[:, None] - world.pos[w, own, :2][None], axis=2) <= NEAR).sum(axis=1)
+        if rule == "kill time":
+            k = int(np.argmin(hp / np.maximum(near, 0.5)))
+        elif rule == "most in range":
+            k = int(np.lexsort((hp, -near))[0])
+        else:
+            k = int(np.lexsort((hp, -np.abs(epos[:, 1] - epos[:, 1].mean())))[0])
     elif rule == "nearest" and own.any():
         ax, ay = camera.world_to_screen(world.pos[w, own, 0].mean(), world.pos[w, own, 1].mean(),
                                         actions.geometry.size)

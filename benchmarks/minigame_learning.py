@@ -167,6 +167,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
 # the 10-step per-unit agent, trained twice as long (run with --max-steps 1000000): at 500k its seed 0 is the
 # one test under 100 (94.55)
 ABLATIONS["cms_dqn_fast_dqfd_units_n10_long"] = ABLATIONS["cms_dqn_fast_dqfd_units_n10"]
+# the same with 20-step returns: the stuck states that 10 steps left are the ones farthest from any shard
+ABLATIONS["cms_dqn_fast_dqfd_units_n20"] = ("cms_dqn_fast", [o.replace("agent.n_step=10", "agent.n_step=20")
+                                                             for o in ABLATIONS["cms_dqn_fast_dqfd_units_n10"][1]])
 TASKS.update({task: TASKS[base] for task, (base, _) in ABLATIONS.items()})
 # map -> (published FullyConv level: FACTS section 4; our scripted expert's level through the 20 x 20 grid, army as
 # one, 100 façade test episodes: benchmarks/expert_levels.py, expert_levels.md)

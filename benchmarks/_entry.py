@@ -13,6 +13,8 @@ import sys
 import time
 from pathlib import Path
 
+from tqdm import tqdm
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -32,8 +34,6 @@ def read_rows(path: Path) -> list[dict]:
 def facade_scores(env, policy, episodes: int, seed: int = 20000, desc: str | None = None) -> list[float]:
     """The game score of ``episodes`` episodes of ``policy(obs, info) -> action`` on the gymnasium
     env ``env`` (seeds ``seed``, ``seed + 1``, ...), closing the env after them."""
-    from tqdm import tqdm
-
     totals = []
     for e in tqdm(range(episodes), desc=desc, leave=False, disable=desc is None):
         obs, info = env.reset(seed=seed + e)

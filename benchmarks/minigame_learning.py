@@ -51,6 +51,10 @@ TASKS = {
     "dr_ppo": ("ppo_dr", ">= 100", "~30 mean (20x20 grid DQN)", "random 1, human 41, FullyConv 100, Reaver 72.5"),
 }
 # ablation task -> (the task it varies, its overrides); it takes that task's experiment and levels
+# the DQfD agents' overrides (expert episodes kept in the replay, the large-margin loss), which their variants extend
+DQFD_DR = ["reward=combat", "action_space.noop=true", "action_space.order_channel=true",
+           "agent.supervised_episodes=1280", "agent.policy.margin=0.8", "replay.capacity=500000"]
+DQFD_CMS = ["agent.supervised_episodes=640", "agent.policy.margin=0.8", "replay.capacity=500000"]
 ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "mtb_grid_lr": ("mtb_grid", ["optim.lr=2.5e-4", "train.episodes=80"]),  # the beacon skill, 4x lower lr
              "dr_dqn_fast_combat": ("dr_dqn_fast", ["reward=combat"]),
@@ -64,10 +68,7 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                  "action_space.order_channel=true",
                                                                  "agent.supervised_episodes=1280"]),
              # DQfD: the expert's episodes kept for the whole run, imitated through the large-margin loss
-             "dr_dqn_fast_combat_order_dqfd": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
-                                                               "action_space.order_channel=true",
-                                                               "agent.supervised_episodes=1280",
-                                                               "agent.policy.margin=0.8", "replay.capacity=500000"]),
+             "dr_dqn_fast_combat_order_dqfd": ("dr_dqn_fast", DQFD_DR),
              # the same with the demonstrations kept apart and half of every batch drawn from them: the
              # plain run's evaluations peak at ~200k env steps, when they are half of the replay, and
              # fall as they thin out to a fifth
@@ -79,23 +80,14 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                     "replay.keep_expert=true",
                                                                     "replay.expert_fraction=0.5"]),
              # DQfD's n-step part (it mixes 1- and 10-step TD; here 3-step alone) on the dqfd_dr agent
-             "dr_dqn_fast_combat_order_dqfd_n3": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
-                                                                  "action_space.order_channel=true",
-                                                                  "agent.supervised_episodes=1280",
-                                                                  "agent.policy.margin=0.8", "replay.capacity=500000",
-                                                                  "agent.n_step=3"]),
+             "dr_dqn_fast_combat_order_dqfd_n3": ("dr_dqn_fast", [*DQFD_DR, "agent.n_step=3"]),
              # the same with 10-step returns (DQfD's n; the per-unit CMS agent gained 7 points from it)
-             "dr_dqn_fast_combat_order_dqfd_n10": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
-                                                                   "action_space.order_channel=true",
-                                                                   "agent.supervised_episodes=1280",
-                                                                   "agent.policy.margin=0.8", "replay.capacity=500000",
-                                                                   "agent.n_step=10"]),
+             "dr_dqn_fast_combat_order_dqfd_n10": ("dr_dqn_fast", [*DQFD_DR, "agent.n_step=10"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
-             "cms_dqn_fast_dqfd": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
-                                                    "replay.capacity=500000"]),
+             "cms_dqn_fast_dqfd": ("cms_dqn_fast", DQFD_CMS),
              # the same with the demonstrations never overwritten (replay.keep_expert, which the whole-
              # transition buffer implements): at 1M env steps a FIFO of 500,000 evicts them from step
              # 500,000 on (the plain run's evaluations fall then)
@@ -103,11 +95,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                          "replay=uniform", "replay.obs_dtype=uint8",
                                                          "replay.capacity=500000", "replay.keep_expert=true"]),
              # the same with 3-step returns (DQfD itself mixes 1- and 10-step TD; here n-step alone)
-             "cms_dqn_fast_dqfd_n3": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
-                                                       "replay.capacity=500000", "agent.n_step=3"]),
+             "cms_dqn_fast_dqfd_n3": ("cms_dqn_fast", [*DQFD_CMS, "agent.n_step=3"]),
              # the same with 10-step returns, the n that lifted the per-unit agent (cms_dqn_fast_dqfd_units_n10)
-             "cms_dqn_fast_dqfd_n10": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
-                                                        "replay.capacity=500000", "agent.n_step=10"]),
+             "cms_dqn_fast_dqfd_n10": ("cms_dqn_fast", [*DQFD_CMS, "agent.n_step=10"]),
              # per-unit control (action_space.per_unit): each step commands one marine, the two in turn,
              # marked in one more channel; the expert sends the marine in turn to the nearest shard the
              # other marine is not nearer to (env.target=unclaimed_neutral: 122-129 through this grid,

@@ -16,9 +16,16 @@ at the roach nearest to it. The rules read the true unit positions and hit point
 - ``random cell``: a uniformly drawn cell (the epsilon = 1 agent);
 - ``kill time``: the roach with the fewest hit points per marine within 5.9 of it (the soonest kill);
 - ``most in range``: the roach the most marines are within 5.9 of (ties: the weakest);
-- ``line end``: the roach at an end of the roaches' line (farthest from its mean y; ties: the weakest).
+- ``line end``: the roach at an end of the roaches' line (farthest from its mean y; ties: the weakest);
+- ``kite``: stutter-step, the one rule that also clicks Move_screen (the same 20 x 20 cells, 800 actions
+  in all): while fewer than half of the marines have their weapon ready and a roach is within
+  ``KITE_NEAR`` of a marine, Move the squad to the cell ``KITE_BACK`` world units from its centre away
+  from the roaches' centre (along the wall when that point leaves the playable region); otherwise the
+  ``kill time`` click. Marines outrange roaches (5 against 4) at equal speed, so stepping back while
+  the weapons cool down keeps them out of reach, as far as one command per agent step can time it.
 
-The last three ask whether a smarter squad-level choice than the weakest roach pays.
+``kill time``, ``most in range`` and ``line end`` ask whether a smarter squad-level choice than the
+weakest roach pays; ``kite`` whether orders beside the choice of target do, and at which step_mul.
 
 Writes ``benchmarks/results/dr_targeting.md``.
 
@@ -41,16 +48,20 @@ import numpy as np
 from sc2hrl.engine import camera, units
 from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
+from sc2hrl.envs.target_actions import TargetActions
 
 OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
 RUNS = OUT / "runs"
 RULES = ("weakest", "first", "nearest", "random roach", "centroid", "random cell", "kill time", "most in range",
-         "line end")
+         "line end", "kite")
 NEAR = 5.9  # a marine this close (centre to centre) to a roach has it in range (5 + the two radii 0.375 + 0.5)
+KITE_NEAR = 5.5  # kite: step back only while a roach is this close (centre to centre) to a marine
+KITE_BACK = 3.0  # kite: world units from the squad's centre to the point it steps back to
+WALL = 0.5  # kite: how far inside the playable region's edge a step-back point stays
 
 
 def choose(rule: str, world, w: int, actions: GridActions, rng: np.random.Generator) -> int:
-    """The cell ``rule`` clicks in world ``w``."""
+    """The cell ``rule`` clicks in world ``w`` (for ``kite``: an index of :func:`kite_actions`)."""
     enemy = world.alive[w] & (world.alliance[w] == units.ENEMY)
     if rule == "random cell":
         return int(rng.integers(actions.n))
@@ -64,9 +75,12 @@ def choose(rule: str, world, w: int, actions: GridActions, rng: np.random.Genera
         k = int(np.argmin(world.hp[w, enemy]))
     elif rule == "first":
         k = 0
-    elif rule in ("kill time", "most in range", "line end") and own.any():
+    elif rule in ("kill time", "most in range", "line end", "kite") and own.any():
         epos, hp = world.pos[w, enemy, :2], world.hp[w, enemy]
         near = (np.linalg.norm(epos[:, None] - world.pos[w, own, :2][None], axis=2) <= NEAR).sum(axis=1)
+        if rule == "kite":
+            return kite(world, w, actions, epos, world.pos[w, own, :2], world.cd[w, own],
+                        int(np.argmin(hp / np.maximum(near, 0.5))))
         if rule == "kill time":
             k = int(np.argmin(hp / np.maximum(near, 0.5)))
         elif rule == "most in range":
@@ -82,10 +96,63 @@ def choose(rule: str, world, w: int, actions: GridActions, rng: np.random.Genera
     return actions.action_for(None, (ex[k], ey[k]))
 
 
+class KiteActions(TargetActions):
+    """The ``kite`` rule's space: Attack_screen at the centre of each ``rows x cols`` cell (indices
+    ``0 .. cells - 1``, those of the Attack_screen grid the other rules click), then Move_screen at
+    each (``cells .. 2 cells - 1``)."""
+
+    def __init__(self, rows: int, cols: int):
+        super().__init__(("Attack_screen", "Move_screen"))
+        self.grid = GridActions(rows, cols, function="Attack_screen")
+
+    def bind(self, geometry):
+        self.grid.bind(geometry)
+        return super().bind(geometry)
+
+    @property
+    def cells(self) -> int:
+        return self.grid.rows * self.grid.cols
+
+    @property
+    def n(self) -> int:
+        return 2 * self.cells
+
+    def function_of(self, index):
+        return self.function_ids[int(index) // self.cells]
+
+    def target(self, index, army_xy):
+        return self.grid.target(int(index) % self.cells, army_xy)
+
+    def action_for(self, army_xy, goal_xy):
+        return self.grid.action_for(army_xy, goal_xy)
+
+
+def kite(world, w: int, actions: KiteActions, epos, opos, cooldown, k: int) -> int:
+    """The ``kite`` rule's index: step back (Move_screen) while most weapons cool down with a roach
+    near, else Attack_screen on roach ``k``'s cell."""
+    size = actions.geometry.size
+    if (cooldown <= 0).mean() < 0.5 and np.linalg.norm(epos[:, None] - opos[None], axis=2).min() < KITE_NEAR:
+        centre = opos.mean(axis=0)
+        away = centre - epos.mean(axis=0)
+        away /= np.linalg.norm(away) + 1e-9
+        x0, y0, x1, y1 = camera.PLAYABLE
+        lo, hi = np.array([x0, y0]) + WALL, np.array([x1, y1]) - WALL
+        goal = centre + KITE_BACK * away
+        if np.any(goal < lo) or np.any(goal > hi):  # at the wall: slide along it, towards the open side
+            side = np.array([-away[1], away[0]])
+            if np.dot(side, (lo + hi) / 2 - centre) < 0:
+                side = -side
+            goal = centre + KITE_BACK * side
+        gx, gy = camera.world_to_screen(*np.clip(goal, lo, hi), size)
+        return actions.cells + actions.action_for(None, (gx, gy))
+    ex, ey = camera.world_to_screen(epos[k, 0], epos[k, 1], size)
+    return actions.action_for(None, (ex, ey))
+
+
 def play(rule: str, episodes: int, grid: int, step_mul: int = 8, seed: int = 20000) -> np.ndarray:
     """Game scores of ``episodes`` episodes of ``rule`` (all worlds stepped together)."""
-    env = BatchedMinigameEnv("DefeatRoaches", episodes, seed=seed, step_mul=step_mul,
-                             action_space=GridActions(grid, grid, function="Attack_screen"))
+    space = KiteActions(grid, grid) if rule == "kite" else GridActions(grid, grid, function="Attack_screen")
+    env = BatchedMinigameEnv("DefeatRoaches", episodes, seed=seed, step_mul=step_mul, action_space=space)
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
     scores, done = np.zeros(episodes), np.zeros(episodes, bool)
@@ -187,8 +254,9 @@ def main() -> None:
             f"`python benchmarks/dr_targeting.py --episodes {args.episodes} --grid {args.grid} "
             f"--step-mul {args.step_mul}`: "
             f"{args.episodes} episodes per rule on the batched engine core, test seeds {20000}+, one click of a "
-            f"{args.grid} x {args.grid} Attack_screen grid per agent step (the DQN grid agents' action space); "
-            "the rules read the true unit positions and hit points (see the script's docstring).\n\n"
+            f"{args.grid} x {args.grid} Attack_screen grid per agent step (the DQN grid agents' action space; `kite` "
+            "clicks the same cells with Move_screen too); the rules read the true unit positions, hit points "
+            "and weapon cooldowns (see the script's docstring).\n\n"
             + "\n".join(lines) + "\n")
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / "dr_targeting.md").write_text(text)

@@ -83,6 +83,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "dr_dqn_fast_combat_order_dqfd_n3": ("dr_dqn_fast", [*DQFD_DR, "agent.n_step=3"]),
              # the same with 10-step returns (DQfD's n; the per-unit CMS agent gained 7 points from it)
              "dr_dqn_fast_combat_order_dqfd_n10": ("dr_dqn_fast", [*DQFD_DR, "agent.n_step=10"]),
+             # the same with the roaches' hit points in a third channel (ObjectiveChannels' hp_levels): the
+             # expert it imitates clicks the weakest roach, which the two 0/1 channels alone do not show
+             "dr_dqn_fast_combat_order_dqfd_hp": ("dr_dqn_fast", [*DQFD_DR, "+env.observation.hp_levels=4"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first

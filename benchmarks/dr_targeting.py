@@ -61,7 +61,7 @@ WALL = 0.5  # kite: how far inside the playable region's edge a step-back point 
 
 
 def choose(rule: str, world, w: int, actions: GridActions, rng: np.random.Generator) -> int:
-    """The cell ``rule`` clicks in world ``w`` (for ``kite``: an index of :func:`kite_actions`)."""
+    """The cell ``rule`` clicks in world ``w`` (for ``kite``: an index of :class:`KiteActions`)."""
     enemy = world.alive[w] & (world.alliance[w] == units.ENEMY)
     if rule == "random cell":
         return int(rng.integers(actions.n))
@@ -78,11 +78,10 @@ def choose(rule: str, world, w: int, actions: GridActions, rng: np.random.Genera
     elif rule in ("kill time", "most in range", "line end", "kite") and own.any():
         epos, hp = world.pos[w, enemy, :2], world.hp[w, enemy]
         near = (np.linalg.norm(epos[:, None] - world.pos[w, own, :2][None], axis=2) <= NEAR).sum(axis=1)
-        if rule == "kite":
-            return kite(world, w, actions, epos, world.pos[w, own, :2], world.cd[w, own],
-                        int(np.argmin(hp / np.maximum(near, 0.5))))
-        if rule == "kill time":
+        if rule in ("kill time", "kite"):
             k = int(np.argmin(hp / np.maximum(near, 0.5)))
+            if rule == "kite":
+                return kite(actions, epos, world.pos[w, own, :2], world.cd[w, own], k)
         elif rule == "most in range":
             k = int(np.lexsort((hp, -near))[0])
         else:
@@ -127,9 +126,10 @@ class KiteActions(TargetActions):
         return self.grid.action_for(army_xy, goal_xy)
 
 
-def kite(world, w: int, actions: KiteActions, epos, opos, cooldown, k: int) -> int:
-    """The ``kite`` rule's index: step back (Move_screen) while most weapons cool down with a roach
-    near, else Attack_screen on roach ``k``'s cell."""
+def kite(actions: KiteActions, epos, opos, cooldown, k: int) -> int:
+    """The ``kite`` rule's index from the roaches' and marines' world positions ``epos``, ``opos``
+    and the marines' weapon ``cooldown`` (game loops): step back (Move_screen) while most weapons
+    cool down with a roach near, else Attack_screen on roach ``k``'s cell."""
     size = actions.geometry.size
     if (cooldown <= 0).mean() < 0.5 and np.linalg.norm(epos[:, None] - opos[None], axis=2).min() < KITE_NEAR:
         centre = opos.mean(axis=0)

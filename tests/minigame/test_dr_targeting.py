@@ -44,22 +44,22 @@ def test_kite_steps_back_away_from_the_roaches_while_the_weapons_cool_down(bench
     line = np.array([[3.0, dy] for dy in (0.5, -0.5, 1.5, -1.5)])
     epos = squad.mean(axis=0) + line  # roaches 3 units right of the squad
     cooling = np.full(len(squad), 5.0)
-    index = bench.kite(env.world, 0, env.actions, epos, squad, cooling, 0)
+    index = bench.kite(env.actions, epos, squad, cooling, 0)
     assert index >= env.actions.cells  # a Move_screen click
     px, py = env.actions.target(index, None)
     cx, cy = camera.world_to_screen(*squad.mean(axis=0), size)
     assert px < cx - 5 and abs(py - cy) <= 2  # left, away from the roaches
     wall = squad - [6.0, 0.0]  # x 24: 3 units back would leave the playable region (x >= 22.5)
     epos = wall.mean(axis=0) + line
-    px, py = env.actions.target(bench.kite(env.world, 0, env.actions, epos, wall, cooling, 0), None)
+    px, py = env.actions.target(bench.kite(env.actions, epos, wall, cooling, 0), None)
     cx, cy = camera.world_to_screen(*wall.mean(axis=0), size)
     assert abs(py - cy) > 5 and abs(px - cx) <= 2  # along the wall instead
     ready = np.zeros(len(squad))
-    index = bench.kite(env.world, 0, env.actions, epos, wall, ready, 2)
+    index = bench.kite(env.actions, epos, wall, ready, 2)
     ex, ey = camera.world_to_screen(*epos[2], size)
     assert index == env.actions.action_for(None, (ex, ey))  # ready: Attack_screen on roach 2's cell
     far = epos + 20.0  # no roach near: no reason to step back
-    assert bench.kite(env.world, 0, env.actions, far, wall, cooling, 1) < env.actions.cells
+    assert bench.kite(env.actions, far, wall, cooling, 1) < env.actions.cells
 
 
 def test_kite_rule_plays_whole_episodes(bench):

@@ -6,14 +6,20 @@
 #     the last command went), so a policy can keep one roach as its target and see which one;
 #   - the report's supervised mode: env.expert (FocusFireExpert, the weakest roach) plays the first
 #     1280 episodes (20 per world), and DQfD's large-margin loss on those transitions makes the greedy
-#     action the expert's where the demonstrations reach; a replay large enough to keep them all.
-# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_combat_order_dqfd (docs/minigames.md):
-# about 14 min for 500,000 env steps on 2 cores.
+#     action the expert's where the demonstrations reach; a replay large enough to keep them all;
+#   - the roaches' hit points in a third observation channel (env.observation.hp_levels: 4), so the
+#     weakest roach the expert clicks can be told from the others: 33.20 / worst 33.00 on 2 seeds
+#     against 30.48 / 30.30 without it.
+# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_combat_order_dqfd_hp (docs/minigames.md):
+# about 12 min for 500,000 env steps on 2 cores.
 #   python train.py experiment=dqfd_dr
 defaults:
   - dqn_fast_dr
   - override /reward: combat
   - _self_
+env:
+  observation:
+    hp_levels: 4
 action_space:
   noop: true
   order_channel: true

@@ -8,8 +8,8 @@
 #     1280 episodes (20 per world), and DQfD's large-margin loss on those transitions makes the greedy
 #     action the expert's where the demonstrations reach; a replay large enough to keep them all;
 #   - the roaches' hit points in a third observation channel (env.observation.hp_levels: 4), so the
-#     weakest roach the expert clicks can be told from the others: 33.20 / worst 33.00 on 2 seeds
-#     against 30.48 / 30.30 without it.
+#     weakest roach the expert clicks can be told from the others: 32.92 / worst 32.35 on 3 seeds
+#     against 30.48 / 30.30 on 2 without it.
 # Same as benchmarks/minigame_learning.py's task dr_dqn_fast_combat_order_dqfd_hp (docs/minigames.md):
 # about 12 min for 500,000 env steps on 2 cores.
 #   python train.py experiment=dqfd_dr

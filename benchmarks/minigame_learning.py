@@ -50,11 +50,29 @@ TASKS = {
     "dr_dqn_fast": ("dqn_fast_dr", ">= 100", "~30 mean, max 250", "random 1, human 41, FullyConv 100"),
     "dr_ppo": ("ppo_dr", ">= 100", "~30 mean (20x20 grid DQN)", "random 1, human 41, FullyConv 100, Reaver 72.5"),
 }
-# ablation task -> (the task it varies, its overrides); it takes that task's experiment and levels
 # the DQfD agents' overrides (expert episodes kept in the replay, the large-margin loss), which their variants extend
 DQFD_DR = ["reward=combat", "action_space.noop=true", "action_space.order_channel=true",
            "agent.supervised_episodes=1280", "agent.policy.margin=0.8", "replay.capacity=500000"]
-DQFD_CMS = ["agent.supervised_episodes=640", "agent.policy.margin=0.8", "replay.capacity=500000"]
+
+
+def dqfd_cms(episodes: int = 640) -> list[str]:
+    """CollectMineralShards's DQfD overrides: ``episodes`` expert episodes, the margin, a replay that keeps them."""
+    return [f"agent.supervised_episodes={episodes}", "agent.policy.margin=0.8", "replay.capacity=500000"]
+
+
+DQFD_CMS = dqfd_cms()
+DISTANCE = "action_space.turn_channels=distance"
+
+
+def dqfd_units(*extra: str, episodes: int = 640) -> list[str]:
+    """The per-unit DQfD CollectMineralShards task's overrides with ``extra`` (``episodes`` expert episodes):
+    one marine commanded per step, read from feature_units, the expert's target the shard nearest to the
+    marine in turn that the other is not nearer to."""
+    return [*dqfd_cms(episodes), "action_space.per_unit=true", *extra,
+            "env.use_feature_units=true", "env.target=unclaimed_neutral"]
+
+
+# ablation task -> (the task it varies, its overrides); it takes that task's experiment and levels
 ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "mtb_grid_lr": ("mtb_grid", ["optim.lr=2.5e-4", "train.episodes=80"]),  # the beacon skill, 4x lower lr
              "dr_dqn_fast_combat": ("dr_dqn_fast", ["reward=combat"]),
@@ -105,54 +123,23 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # marked in one more channel; the expert sends the marine in turn to the nearest shard the
              # other marine is not nearer to (env.target=unclaimed_neutral: 122-129 through this grid,
              # against NearestShardExpert's 80-94 moving both marines as one)
-             "cms_dqn_fast_dqfd_units": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
-                                                          "replay.capacity=500000", "action_space.per_unit=true",
-                                                          "env.use_feature_units=true",
-                                                          "env.target=unclaimed_neutral"]),
+             "cms_dqn_fast_dqfd_units": ("cms_dqn_fast", dqfd_units()),
              # the same with action_space.turn_channels=distance: every cell's closeness to the marine in turn and
              # to the other one, so that a 7 x 7 receptive field can tell the expert's shard anywhere on the grid
-             "cms_dqn_fast_dqfd_units_dist": ("cms_dqn_fast", ["agent.supervised_episodes=640", "agent.policy.margin=0.8",
-                                                               "replay.capacity=500000", "action_space.per_unit=true",
-                                                               "action_space.turn_channels=distance",
-                                                               "env.use_feature_units=true",
-                                                               "env.target=unclaimed_neutral"]),
+             "cms_dqn_fast_dqfd_units_dist": ("cms_dqn_fast", dqfd_units(DISTANCE)),
              # the same with the closeness reaching over the whole grid (turn_reach 29 > its diagonal of 26.9 cells):
              # with the default reach of 20, a marine in a corner sees the last shard in the far corner at 0,
              # as every cell there, and the seed-0 test's stuck episodes stand in a corner with it there
-             "cms_dqn_fast_dqfd_units_reach29": ("cms_dqn_fast", ["agent.supervised_episodes=640",
-                                                                  "agent.policy.margin=0.8", "replay.capacity=500000",
-                                                                  "action_space.per_unit=true",
-                                                                  "action_space.turn_channels=distance",
-                                                                  "action_space.turn_reach=29",
-                                                                  "env.use_feature_units=true",
-                                                                  "env.target=unclaimed_neutral"]),
+             "cms_dqn_fast_dqfd_units_reach29": ("cms_dqn_fast", dqfd_units(DISTANCE, "action_space.turn_reach=29")),
              # the same with action_space.mask_own_cell: the actions that send the marine in turn to its own cell
              # are not allowed, in acting and in the TD target's max (the fault state: the greedy argmax there)
-             "cms_dqn_fast_dqfd_units_mask": ("cms_dqn_fast", ["agent.supervised_episodes=640",
-                                                               "agent.policy.margin=0.8", "replay.capacity=500000",
-                                                               "action_space.per_unit=true",
-                                                               "action_space.turn_channels=distance",
-                                                               "action_space.mask_own_cell=true",
-                                                               "env.use_feature_units=true",
-                                                               "env.target=unclaimed_neutral"]),
+             "cms_dqn_fast_dqfd_units_mask": ("cms_dqn_fast", dqfd_units(DISTANCE, "action_space.mask_own_cell=true")),
              # the same (no mask) with 10-step returns, DQfD's n: the stuck states are far from every shard, where
              # a one-step target has the next shard's reward many discounted bootstraps away
-             "cms_dqn_fast_dqfd_units_n10": ("cms_dqn_fast", ["agent.supervised_episodes=640",
-                                                              "agent.policy.margin=0.8", "replay.capacity=500000",
-                                                              "action_space.per_unit=true",
-                                                              "action_space.turn_channels=distance",
-                                                              "agent.n_step=10",
-                                                              "env.use_feature_units=true",
-                                                              "env.target=unclaimed_neutral"]),
+             "cms_dqn_fast_dqfd_units_n10": ("cms_dqn_fast", dqfd_units(DISTANCE, "agent.n_step=10")),
              # the same with twice the demonstrations (1280 episodes, 273,920 env steps): the stuck test episodes
              # stand with the last shard of a set far away, a state each demonstration episode shows a few times
-             "cms_dqn_fast_dqfd_units_dist_demo1280": ("cms_dqn_fast", ["agent.supervised_episodes=1280",
-                                                                        "agent.policy.margin=0.8",
-                                                                        "replay.capacity=500000",
-                                                                        "action_space.per_unit=true",
-                                                                        "action_space.turn_channels=distance",
-                                                                        "env.use_feature_units=true",
-                                                                        "env.target=unclaimed_neutral"]),
+             "cms_dqn_fast_dqfd_units_dist_demo1280": ("cms_dqn_fast", dqfd_units(DISTANCE, episodes=1280)),
              # DQfD on MoveToBeacon: MoveToBeaconExpert (25-28 through the grid) plays 320 episodes (5 per
              # world, 76,800 env steps), against the oscillating greedy policies of mtb_dqn_fast
              "mtb_dqn_fast_dqfd": ("mtb_dqn_fast", ["agent.supervised_episodes=320", "agent.policy.margin=0.8",
@@ -161,8 +148,7 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
 # one test under 100 (94.55)
 ABLATIONS["cms_dqn_fast_dqfd_units_n10_long"] = ABLATIONS["cms_dqn_fast_dqfd_units_n10"]
 # the same with 20-step returns: the stuck states that 10 steps left are the ones farthest from any shard
-ABLATIONS["cms_dqn_fast_dqfd_units_n20"] = ("cms_dqn_fast", [o.replace("agent.n_step=10", "agent.n_step=20")
-                                                             for o in ABLATIONS["cms_dqn_fast_dqfd_units_n10"][1]])
+ABLATIONS["cms_dqn_fast_dqfd_units_n20"] = ("cms_dqn_fast", dqfd_units(DISTANCE, "agent.n_step=20"))
 TASKS.update({task: TASKS[base] for task, (base, _) in ABLATIONS.items()})
 # map -> (published FullyConv level: FACTS section 4; our scripted expert's level through the 20 x 20 grid, army as
 # one, 100 façade test episodes: benchmarks/expert_levels.py, expert_levels.md)

@@ -46,9 +46,8 @@ from pathlib import Path
 import numpy as np
 
 from sc2hrl.engine import camera, units
-from sc2hrl.envs.action_spaces import GridActions
+from sc2hrl.envs.action_spaces import FUNCTION_IDS, GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
-from sc2hrl.envs.target_actions import TargetActions
 
 OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
 RUNS = OUT / "runs"
@@ -76,12 +75,12 @@ def choose(rule: str, world, w: int, actions: GridActions, rng: np.random.Genera
     elif rule == "first":
         k = 0
     elif rule in ("kill time", "most in range", "line end", "kite") and own.any():
-        epos, hp = world.pos[w, enemy, :2], world.hp[w, enemy]
-        near = (np.linalg.norm(epos[:, None] - world.pos[w, own, :2][None], axis=2) <= NEAR).sum(axis=1)
+        epos, opos, hp = world.pos[w, enemy, :2], world.pos[w, own, :2], world.hp[w, enemy]
+        near = (np.linalg.norm(epos[:, None] - opos[None], axis=2) <= NEAR).sum(axis=1)
         if rule in ("kill time", "kite"):
             k = int(np.argmin(hp / np.maximum(near, 0.5)))
             if rule == "kite":
-                return kite(actions, epos, world.pos[w, own, :2], world.cd[w, own], k)
+                return kite(actions, epos, opos, world.cd[w, own], k)
         elif rule == "most in range":
             k = int(np.lexsort((hp, -near))[0])
         else:
@@ -95,35 +94,27 @@ def choose(rule: str, world, w: int, actions: GridActions, rng: np.random.Genera
     return actions.action_for(None, (ex[k], ey[k]))
 
 
-class KiteActions(TargetActions):
-    """The ``kite`` rule's space: Attack_screen at the centre of each ``rows x cols`` cell (indices
-    ``0 .. cells - 1``, those of the Attack_screen grid the other rules click), then Move_screen at
-    each (``cells .. 2 cells - 1``)."""
+class KiteActions(GridActions):
+    """The ``kite`` rule's space: the Attack_screen grid the other rules click (indices ``0 .. cells - 1``),
+    then Move_screen at the same cells (``cells .. 2 cells - 1``)."""
 
     def __init__(self, rows: int, cols: int):
-        super().__init__(("Attack_screen", "Move_screen"))
-        self.grid = GridActions(rows, cols, function="Attack_screen")
-
-    def bind(self, geometry):
-        self.grid.bind(geometry)
-        return super().bind(geometry)
+        super().__init__(rows, cols, function="Attack_screen")
+        self.move_id = FUNCTION_IDS["Move_screen"]
 
     @property
     def cells(self) -> int:
-        return self.grid.rows * self.grid.cols
+        return self.rows * self.cols
 
     @property
     def n(self) -> int:
         return 2 * self.cells
 
     def function_of(self, index):
-        return self.function_ids[int(index) // self.cells]
+        return self.function_id if int(index) < self.cells else self.move_id
 
     def target(self, index, army_xy):
-        return self.grid.target(int(index) % self.cells, army_xy)
-
-    def action_for(self, army_xy, goal_xy):
-        return self.grid.action_for(army_xy, goal_xy)
+        return super().target(int(index) % self.cells, army_xy)
 
 
 def kite(actions: KiteActions, epos, opos, cooldown, k: int) -> int:

@@ -19,9 +19,8 @@ def bench(monkeypatch):
     return importlib.import_module("dr_targeting")
 
 
-def world_of(bench, rule="kite", seed=3):
-    space = bench.KiteActions(20, 20) if rule == "kite" else GridActions(20, 20, function="Attack_screen")
-    env = BatchedMinigameEnv("DefeatRoaches", 1, seed=seed, action_space=space)
+def world_of(bench, seed=3):
+    env = BatchedMinigameEnv("DefeatRoaches", 1, seed=seed, action_space=bench.KiteActions(20, 20))
     env.reset(seed=seed)
     return env
 

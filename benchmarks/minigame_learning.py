@@ -55,6 +55,15 @@ DQFD_DR = ["reward=combat", "action_space.noop=true", "action_space.order_channe
            "agent.supervised_episodes=1280", "agent.policy.margin=0.8", "replay.capacity=500000"]
 
 
+# DefeatRoaches kited: DQFD_DR's agent (with the hit points channel) at step_mul 2, with the grid's retreat, the
+# weapon-ready channel and KiteExpert's demonstrations; evaluations every 128 episodes (122,880 env steps)
+KITE_DR = ["reward=combat", "env.step_mul=2", "action_space.noop=true", "action_space.order_channel=true",
+           "action_space.retreat=true", "action_space.weapon_channel=true", "env.use_feature_units=true",
+           "env.expert._target_=sc2hrl.agents.minigame_experts.KiteExpert", "+env.observation.hp_levels=4",
+           "agent.supervised_episodes=192", "agent.policy.margin=0.8", "replay.capacity=500000",
+           "eval.every_episodes=128", "train.model_save_period=128"]
+
+
 def dqfd_cms(episodes: int = 640) -> list[str]:
     """CollectMineralShards's DQfD overrides: ``episodes`` expert episodes, the margin, a replay that keeps them."""
     return [f"agent.supervised_episodes={episodes}", "agent.policy.margin=0.8", "replay.capacity=500000"]
@@ -104,6 +113,11 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # the same with the roaches' hit points in a third channel (ObjectiveChannels' hp_levels): the
              # expert it imitates clicks the weakest roach, which the two 0/1 channels alone do not show
              "dr_dqn_fast_combat_order_dqfd_hp": ("dr_dqn_fast", [*DQFD_DR, "+env.observation.hp_levels=4"]),
+             # stutter-step at 4x the action rate (env.step_mul=2): the grid gains a retreat (Move_screen away
+             # from the roaches) and the observation the weapons' readiness; KiteExpert (the kite rule of
+             # benchmarks/dr_targeting.py, 68 through this space) plays the first 192 episodes (3 per world:
+             # 184,320 env steps, an episode being 960 steps at step_mul 2)
+             "dr_dqn_fast_kite_dqfd": ("dr_dqn_fast", KITE_DR),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first

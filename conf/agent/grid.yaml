@@ -30,7 +30,8 @@ optim:
   lr: 1.0e-4
 network:
   grid: ["${action_space.rows}", "${action_space.cols}"]   # one Q value per action cell
-  extra_actions: "${oc.select:action_space.noop,0}"       # the grid's no-op, if any: one more Q value
+  # the grid's no-op and retreat, if any: one more Q value each
+  extra_actions: "${sc2hrl.sum:${oc.select:action_space.noop,0},${oc.select:action_space.retreat,0}}"
 env:
   observation:
     height: 64

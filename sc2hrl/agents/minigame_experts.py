@@ -9,6 +9,8 @@ differ in how they read it and in what they do without one.
 
 from __future__ import annotations
 
+import numpy as np
+
 
 class _MinigameExpert:
     """Move the army towards ``info["target_xy"]``; without a goal, the action space's default."""
@@ -43,3 +45,36 @@ class NearestObjectiveExpert(_MinigameExpert):
 
     def goal(self, info):
         return info.get("target_xy") or info.get("army_xy")
+
+
+class KiteExpert(_MinigameExpert):
+    """Stutter-step on DefeatRoaches: ``benchmarks/dr_targeting.py``'s ``kite`` rule through a grid with
+    ``retreat=true``, read from ``info["units"]`` (``action_space.weapon_channel=true``).
+
+    While fewer than half of the marines have their weapon ready and a roach is within ``kite_near``
+    world units (centre to centre) of a marine, the grid's retreat (Move_screen away from the roaches);
+    otherwise Attack_screen on the roach killed soonest: the fewest hit points per marine within
+    ``near`` of it (weapon range 5 plus the two radii). Without roaches or marines it keeps the army
+    where it is, as :class:`FocusFireExpert`."""
+
+    def __init__(self, near: float = 5.9, kite_near: float = 5.5):
+        self.near, self.kite_near = float(near), float(kite_near)
+
+    def __call__(self, obs, info: dict) -> int:
+        from sc2hrl.envs import weapon_channel as wc
+
+        actions, units = info["action_space"], info.get("units")
+        if units is None or getattr(actions, "retreat_index", None) is None:
+            raise ValueError("KiteExpert needs action_space.retreat=true and action_space.weapon_channel=true "
+                             "(it reads the weapons' cooldowns from info['units'])")
+        own = units[units[:, wc.ALLIANCE] == wc.SELF]
+        enemy = units[units[:, wc.ALLIANCE] == 4]  # pysc2's alliance of the enemies
+        if not len(own) or not len(enemy):
+            return int(actions.action_for(info.get("army_xy"), info.get("army_xy")))
+        per_unit = actions.geometry.size / actions.geometry.width  # pixels per world unit
+        xy = [wc.X, wc.Y]
+        d = np.linalg.norm(enemy[:, None, xy] - own[None, :, xy], axis=2) / per_unit
+        if np.mean(own[:, wc.COOLDOWN] <= 0) < 0.5 and d.min() < self.kite_near:
+            return int(actions.retreat_index)
+        k = int(np.argmin(enemy[:, wc.HEALTH] / np.maximum((d <= self.near).sum(axis=1), 0.5)))
+        return int(actions.action_for(None, (enemy[k, wc.X] + 0.5, enemy[k, wc.Y] + 0.5)))

@@ -33,6 +33,8 @@ def register_resolvers() -> None:
       ``.hydra/resume_<n>.yaml``, once they passed validation);
     - ``${sc2hrl.eval_dir:${run},<subdir>}``: evaluate.py's own files go under the run it tests
       (nowhere when ``run`` is no run directory: it fails with one line and leaves nothing).
+    - ``${sc2hrl.sum:a,b,...}``: the integer sum (booleans count 1), e.g. a grid's Q values that are
+      no cell, its no-op and its retreat.
     """
     def run_dir(resume, default):
         return str(resume) if resume else default
@@ -48,8 +50,11 @@ def register_resolvers() -> None:
     def eval_subdir(run):
         return ".hydra" if _is_run(run) else None
 
+    def total(*values):
+        return sum(int(v) for v in values)
+
     for name, fn in (("sc2hrl.run_dir", run_dir), ("sc2hrl.hydra_subdir", hydra_subdir),
-                     ("sc2hrl.eval_dir", eval_dir), ("sc2hrl.eval_subdir", eval_subdir)):
+                     ("sc2hrl.eval_dir", eval_dir), ("sc2hrl.eval_subdir", eval_subdir), ("sc2hrl.sum", total)):
         OmegaConf.register_new_resolver(name, fn, replace=True)
 
 

@@ -11,7 +11,10 @@ issues ``select_army`` first whenever the function is not available, so every in
 - :class:`GridActions`: ``rows x cols`` cells over the playable area, the target is the cell's
   centre (the report's grid agent: 84 x 64 and 20 x 20). Index ``r * cols + c``, row 0 on top;
   with ``noop=true`` one more action, index ``rows * cols``, issues nothing, so the army keeps its
-  current order (on DefeatRoaches: keeps firing at the roach it was sent at).
+  current order (on DefeatRoaches: keeps firing at the roach it was sent at); with ``retreat=true``
+  one more after it, a Move_screen of ``retreat_length`` pixels from the army's centre away from the
+  enemies' centre (along the wall where that leaves the playable area): the step back of a
+  stutter-stepping squad (``sc2hrl.envs.weapon_channel`` shows when its weapons are ready).
 - :class:`ScreenActions`: every playable pixel (a grid of the playable pixel rectangle).
 
 The ``compass``, ``grid`` and ``screen`` functions below are the ``action_space`` config
@@ -28,6 +31,7 @@ from sc2hrl.envs.observations import ScreenGeometry
 from sc2hrl.envs.order_channel import add_order_channel
 from sc2hrl.envs.parts import install_part
 from sc2hrl.envs.per_unit import add_per_unit
+from sc2hrl.envs.weapon_channel import add_weapon_channel
 
 FUNCTION_IDS = {"Move_screen": 331, "Attack_screen": 12}  # pysc2 4.0.0 function ids
 DIRECTIONS = ((0, -1), (1, 0), (0, 1), (-1, 0))  # up, right, down, left (screen y grows down)
@@ -39,10 +43,12 @@ class ActionSpace:
     """Base: ``bind(geometry)``, then ``n`` actions and ``target(index, army_xy) -> (x, y) | None``.
 
     ``needs_army``: whether :meth:`target` reads ``army_xy`` (the batched env finds the army on
-    screen only for the parts that need it).
+    screen only for the parts that need it); ``needs_enemies``: whether it reads ``enemy_xy``, the
+    centre of the enemies on screen (the envs find it only then; it is None otherwise).
     """
 
     needs_army = True
+    needs_enemies = False
 
     def __init__(self, function: str = "Move_screen"):
         if function not in FUNCTION_IDS:
@@ -60,7 +66,7 @@ class ActionSpace:
     def n(self) -> int:
         raise NotImplementedError
 
-    def target(self, index: int, army_xy) -> tuple[int, int] | None:
+    def target(self, index: int, army_xy, enemy_xy=None) -> tuple[int, int] | None:
         """The playable pixel the action aims at, or None (no-op: no army on screen)."""
         raise NotImplementedError
 
@@ -96,7 +102,7 @@ class CompassActions(ActionSpace):
     def n(self) -> int:
         return len(self.directions)
 
-    def target(self, index, army_xy):
+    def target(self, index, army_xy, enemy_xy=None):
         if army_xy is None:
             return None
         dx, dy = self.directions[int(index)]
@@ -111,16 +117,23 @@ class CompassActions(ActionSpace):
 
 class GridActions(ActionSpace):
     """``rows x cols`` Move_screen (or Attack_screen) targets, the centres of grid cells; with
-    ``noop`` a last action that issues no command (pysc2's ``no_op``: the current order goes on)."""
+    ``noop`` one more action that issues no command (pysc2's ``no_op``: the current order goes on);
+    with ``retreat`` a last one, Move_screen ``retreat_length`` pixels away from the enemies."""
 
     needs_army = False  # a cell is a fixed pixel wherever the army stands
 
-    def __init__(self, rows: int = 20, cols: int = 20, function: str = "Move_screen", noop: bool = False):
+    def __init__(self, rows: int = 20, cols: int = 20, function: str = "Move_screen", noop: bool = False,
+                 retreat: bool = False, retreat_length: float = 8.0):
         super().__init__(function)
         if rows < 1 or cols < 1:
             raise ValueError(f"action_space: rows and cols must be >= 1, got {rows}x{cols}")
+        if retreat and retreat_length <= 0:
+            raise ValueError(f"action_space.retreat_length must be > 0 pixels, got {retreat_length}")
         self.rows, self.cols = int(rows), int(cols)
-        self.noop = bool(noop)
+        self.noop, self.retreat, self.retreat_length = bool(noop), bool(retreat), float(retreat_length)
+        # the retreat's target moves with the army and away from the enemies: the envs find both
+        self.needs_enemies = self.retreat
+        self.retreat_index = self.rows * self.cols + self.noop if self.retreat else None
         self._targets: list[tuple[int, int]] | None = None
 
     def bind(self, geometry: ScreenGeometry) -> GridActions:
@@ -129,7 +142,10 @@ class GridActions(ActionSpace):
 
     @property
     def n(self) -> int:
-        return self.rows * self.cols + self.noop
+        return self.rows * self.cols + self.noop + self.retreat
+
+    def function_of(self, index):
+        return FUNCTION_IDS["Move_screen"] if int(index) == self.retreat_index else self.function_id
 
     def cell_center(self, index: int) -> tuple[float, float]:
         """Continuous screen point at the centre of cell ``index`` (row-major, row 0 on top)."""
@@ -142,11 +158,43 @@ class GridActions(ActionSpace):
         x_min, y_min, x_max, y_max = self.geometry.pixel_box
         return x_min, y_min, x_max + 1, y_max + 1
 
-    def target(self, index, army_xy):
+    def target(self, index, army_xy, enemy_xy=None):
+        if int(index) == self.retreat_index:
+            return self.retreat_target(army_xy, enemy_xy)
         if self._targets is None:  # one table per geometry: the batched env asks 64 times a step
             cells = [self.geometry.clamp(*self.cell_center(i)) for i in range(self.rows * self.cols)]
-            self._targets = cells + [None] * self.noop  # None: the env sends no_op
+            self._targets = cells + [None] * (self.noop + self.retreat)  # None: the env sends no_op
         return self._targets[int(index)]
+
+    def retreat_target(self, army_xy, enemy_xy) -> tuple[int, int] | None:
+        """The pixel ``retreat_length`` from the army's centre straight away from the enemies' centre;
+        where that leaves the playable area (less half a world unit), the same length along the wall in
+        the direction of the part of "away" that stays inside (its full length on that side when little
+        does; out of a corner towards the area's centre). None (no command) without an army or an enemy on screen."""
+        if army_xy is None or enemy_xy is None:
+            return None
+        army = np.asarray(army_xy, float)
+        away = army - np.asarray(enemy_xy, float)
+        norm = float(np.hypot(*away))
+        if norm < 1e-9:
+            return None
+        away /= norm
+        x0, y0, x1, y1 = self.geometry.edges
+        wall = 0.5 * self.geometry.size / self.geometry.width  # half a world unit, in pixels
+        lo, hi = np.array([x0 + wall, y0 + wall]), np.array([x1 - wall, y1 - wall])
+        goal = army + self.retreat_length * away
+        out = (goal < lo) | (goal > hi)
+        if out.any():  # at the wall: along it, keeping the part of "away" that stays inside
+            along = np.where(out, 0.0, away)
+            if np.hypot(*along) < 0.3:  # almost straight at the wall: along it, on the side "away" leans to
+                toward = (lo + hi) / 2 - army  # (towards the area's centre where it leans to neither)
+                side = np.where(np.abs(away) > 1e-3, np.sign(away), np.where(toward < 0, -1.0, 1.0))
+                along = np.where(out, 0.0, side)
+                if not along.any():  # a corner: along the wall of the smaller part of "away"
+                    k = int(np.argmin(np.abs(away)))
+                    along[k] = -1.0 if toward[k] < 0 else 1.0
+            goal = army + self.retreat_length * along / np.hypot(*along)
+        return self.geometry.clamp(*np.clip(goal, lo, hi))
 
     def action_for(self, army_xy, goal_xy):
         if goal_xy is None:
@@ -186,15 +234,20 @@ def compass(env, length: float = 8.0, function: str = "Move_screen", directions:
 
 def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noop: bool = False,
          order_channel: bool = False, per_unit: bool = False, turn_channels: str = "mark",
-         turn_reach: int | None = None, mask_own_cell: bool = False):
+         turn_reach: int | None = None, mask_own_cell: bool = False, retreat: bool = False,
+         retreat_length: float = 8.0, weapon_channel: bool = False):
     """``action_space=grid`` / ``grid20``: :class:`GridActions` (``noop``: one more action, no command;
+    ``retreat``: one more, the step back away from the enemies, ``retreat_length`` pixels;
+    ``weapon_channel``: the observation gains the share of the own units whose weapon is ready,
+    ``sc2hrl.envs.weapon_channel``;
     ``order_channel``: the observation gains the mark of the last command, ``sc2hrl.envs.order_channel``;
     ``per_unit``: each step commands one own unit in turn, marked in one more channel,
     ``sc2hrl.envs.per_unit``; ``turn_channels``: ``mark`` or ``distance``, what marks that unit;
     ``turn_reach``: the cells over which ``distance`` falls to 0, null: the larger side;
     ``mask_own_cell``: the cell of the unit in turn is not an allowed action, ``OwnCellMask``)."""
-    return _with_channels(install(env, GridActions(rows, cols, function, noop)), order_channel, per_unit,
-                          turn_channels, turn_reach, mask_own_cell)
+    env = _with_channels(install(env, GridActions(rows, cols, function, noop, retreat, retreat_length)),
+                         order_channel, per_unit, turn_channels, turn_reach, mask_own_cell)
+    return add_weapon_channel(env) if weapon_channel else env
 
 
 def screen(env, function: str = "Move_screen", order_channel: bool = False, per_unit: bool = False,

@@ -28,6 +28,7 @@ from sc2hrl.engine import (
     camera,  # noqa: E402
     core,  # noqa: E402
 )
+from sc2hrl.engine import observation as engine_observation  # noqa: E402
 from sc2hrl.engine.render_features import unit_layers_batch  # noqa: E402
 from sc2hrl.envs import observations as ob  # noqa: E402
 from sc2hrl.envs.action_spaces import FUNCTION_IDS, ActionSpace, CompassActions  # noqa: E402
@@ -115,7 +116,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         actions = np.asarray(actions, dtype=np.int64)
         commands = np.zeros((self.num_envs, 3), np.int64)
         for w, a in enumerate(actions):
-            target = self.actions.target(int(a), self._scenes[w]["army_xy"])
+            target = self.actions.target(int(a), self._scenes[w]["army_xy"], self._scenes[w].get("enemy_xy"))
             if target is not None:
                 commands[w] = (COMMANDS[self.actions.function_of(int(a))], *target)
         before = list(self._scenes)
@@ -186,7 +187,8 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
     def _locate(self, worlds: np.ndarray | None = None) -> None:
         """The scenes (army and target pixels) of ``worlds``, where a part reads them."""
         target_needed = self.reward.uses_scene or self.info_scene
-        army_needed = self.actions.needs_army or target_needed or self.info_screen or self.per_unit
+        enemy_needed = self.actions.needs_enemies
+        army_needed = self.actions.needs_army or enemy_needed or target_needed or self.info_screen or self.per_unit
         damage = self.world.damage if self.reward.uses_damage else None
         if not (army_needed or self.reward.uses_damage):
             return
@@ -201,8 +203,15 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
             self._scenes[w] = {"army_xy": None if army is None else tuple(map(float, army)),
                                "target_xy": None if target is None else tuple(map(float, target)),
                                "damage": None if damage is None else (float(damage[w, 0]), float(damage[w, 1]))}
+            if enemy_needed:
+                enemy = ob.enemy_position(screen)
+                self._scenes[w]["enemy_xy"] = None if enemy is None else tuple(map(float, enemy))
             if others is not None:
                 self._scenes[w]["others_xy"] = others[w]
+
+    def feature_units(self, w: int) -> np.ndarray:
+        """World ``w``'s units as pysc2's ``feature_units`` lists them (what a façade's observation holds)."""
+        return engine_observation.feature_units(self.world, w, self.geometry.size)
 
     def army_pixels(self) -> list:
         """Per world, the army's pixel (continuous; per unit: the unit in turn), None: no army."""

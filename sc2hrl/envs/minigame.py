@@ -133,7 +133,7 @@ class MinigameEnv(gym.Env):
         if self._timestep is None:
             raise RuntimeError("MinigameEnv.step() before reset()")
         before, score, selected = self._scene, 0.0, False
-        target = self.actions.target(int(action), before["army_xy"])
+        target = self.actions.target(int(action), before["army_xy"], before.get("enemy_xy"))
         function_id = self.actions.function_of(int(action))
         ts = self._timestep
         if self.per_unit and target is not None:
@@ -196,6 +196,14 @@ class MinigameEnv(gym.Env):
         own = own[np.argsort(own[:, FU.tag], kind="stable")]
         return own[:, [FU.x, FU.y]]
 
+    def feature_units(self) -> np.ndarray:
+        """pysc2's ``feature_units`` of the latest observation (``env.use_feature_units=true``)."""
+        units = None if self._timestep is None else self._timestep.observation.get("feature_units")
+        if units is None:
+            raise ValueError("action_space.weapon_channel=true needs env.use_feature_units=true (the weapons' "
+                             "cooldowns come from pysc2's feature_units)")
+        return np.asarray(units)
+
     def _turn_unit(self, ts) -> np.ndarray | None:
         """``(x, y)`` of the own unit whose turn it is, None when there is none."""
         own = self._own_units(ts)
@@ -224,10 +232,12 @@ class MinigameEnv(gym.Env):
         else:
             army = ob.army_position(screen)
         target = self.target_rule(screen, army)
+        enemy = ob.enemy_position(screen) if self.actions.needs_enemies else None
         vital = ts.observation.get("score_by_vital")  # (dealt, taken, healed) x (life, shields, energy)
         damage = None if vital is None else (float(vital[0][0]), float(vital[1][0]))
         scene = {"army_xy": None if army is None else tuple(map(float, army)),
-                 "target_xy": None if target is None else tuple(map(float, target)), "damage": damage}
+                 "target_xy": None if target is None else tuple(map(float, target)), "damage": damage,
+                 "enemy_xy": None if enemy is None else tuple(map(float, enemy))}
         if others is not None:
             scene["others_xy"] = others
         return scene
@@ -235,7 +245,8 @@ class MinigameEnv(gym.Env):
     def _info(self, score: float, target_pixel, selected: bool) -> dict:
         a, t = self._scene["army_xy"], self._scene["target_xy"]
         dist = float(np.hypot(a[0] - t[0], a[1] - t[1])) if a is not None and t is not None else None
-        info = {"score": float(score), "army_xy": a, "target_xy": t, "distance": dist,
+        info = {"score": float(score), "army_xy": a, "target_xy": t, "enemy_xy": self._scene.get("enemy_xy"),
+                "distance": dist,
                 "target_pixel": target_pixel, "selected_first": selected,
                 "game_loop": int(np.asarray(self._timestep.observation["game_loop"]).reshape(-1)[0]),
                 "action_space": self.actions}

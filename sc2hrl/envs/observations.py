@@ -349,3 +349,9 @@ TARGETS = {"centroid_neutral": target_centroid_neutral, "nearest_neutral": targe
 def army_position(screen: np.ndarray) -> np.ndarray | None:
     """Centre (continuous screen pixels) of the own units' pixels, None when none is visible."""
     return _centroid(screen[PLAYER_RELATIVE] == SELF)
+
+
+def enemy_position(screen: np.ndarray) -> np.ndarray | None:
+    """Centre (continuous screen pixels) of the enemies' pixels, None when none is visible (what a
+    grid's retreat steps away from)."""
+    return _centroid(screen[PLAYER_RELATIVE] == ENEMY)

@@ -46,6 +46,9 @@ class TrainedAgent(base_agent.BaseAgent):
         if OmegaConf.select(cfg, "action_space.per_unit", default=False):
             raise ConfigError(f"run: {run_dir} has action_space.per_unit=true: each of its steps is a "
                               "select_point and a command, two pysc2 actions; play it with evaluate.py")
+        if OmegaConf.select(cfg, "action_space.weapon_channel", default=False):
+            raise ConfigError(f"run: {run_dir} has action_space.weapon_channel=true: its observation reads "
+                              "feature_units beside the screen; play it with evaluate.py")
         env = build_env(cfg)  # built lazily: only its parts are used here, no game starts
         self.minigame = env.unwrapped
         # action_space.order_channel: the observation ends with the mark of the last command sent
@@ -71,7 +74,7 @@ class TrainedAgent(base_agent.BaseAgent):
         if self.marks is not None:
             observation = np.concatenate([observation, self.order[None]])
         index = int(self.actor.act_batch(observation[None], [info], streams=[0])[0])
-        function_id, target = parts.function_of(index), parts.target(index, info["army_xy"])
+        function_id, target = parts.function_of(index), parts.target(index, info["army_xy"], info.get("enemy_xy"))
         if target is None or function_id not in available:
             return actions.FunctionCall(NO_OP, [])
         if self.marks is not None:

@@ -61,6 +61,7 @@ def register_resolvers() -> None:
 def load_run_config(run: str | Path) -> tuple[Path, DictConfig]:
     """The run directory and its saved ``.hydra/config.yaml`` with the overrides of its resumes
     (``.hydra/resume_<n>.yaml``, in order) applied; one-line errors otherwise."""
+    register_resolvers()  # a saved config may name them (agent=grid's extra_actions: sc2hrl.sum)
     run_dir = Path(run).expanduser()
     if not run_dir.is_dir():
         raise ConfigError(f"run: {run_dir} is not a directory")

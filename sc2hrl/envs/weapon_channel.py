@@ -5,8 +5,11 @@ roaches at equal speed: the scripted ``kite`` rule scores 77.8 on DefeatRoaches 
 39 for the best rule that only chooses targets (``benchmarks/results/dr_targeting.md``). The feature
 screen does not show a weapon's cooldown; pysc2's ``feature_units`` does (``weapon_cooldown``, game
 loops, for the own units). This wrapper appends one channel, constant over the screen, of the share of
-the own units whose weapon is ready, quantised to ``0..LEVELS`` (0 without own units): constant, so a
-FullyConv reads it at every cell and in its pooled features (the grid's retreat and no-op Q values).
+the own units whose weapon is ready, ``floor(LEVELS * share)`` in ``0..LEVELS`` (0 without own units):
+constant, so a FullyConv reads it at every cell and in its pooled features (the grid's retreat and no-op
+Q values). The floor keeps a threshold at a multiple of ``1 / LEVELS`` readable: KiteExpert steps back
+below half, level < 2. (Rounding put 4 of 9 ready marines and 5 of 9 on the same level 2, one side of
+the expert's threshold each; the first kiting run, rounded, imitated the retreat where the expert fired.)
 
 Every step's info also carries ``info["units"]``: the living units as pysc2's ``feature_units`` lists
 them, the columns :data:`COLUMNS` only (alliance, pixel x and y, health, weapon cooldown), what
@@ -35,9 +38,9 @@ def columns():
 
 
 def ready_level(units: np.ndarray) -> int:
-    """``round(LEVELS * share of the own units with weapon_cooldown 0)``; 0 without own units."""
+    """``floor(LEVELS * share of the own units with weapon_cooldown 0)``; 0 without own units."""
     own = units[units[:, ALLIANCE] == SELF]
-    return 0 if not len(own) else int(np.rint(LEVELS * float(np.mean(own[:, COOLDOWN] <= 0))))
+    return 0 if not len(own) else int(LEVELS * int((own[:, COOLDOWN] <= 0).sum()) // len(own))
 
 
 class WeaponChannel(gym.Wrapper):

@@ -87,9 +87,18 @@ def test_one_env_reads_the_cooldowns_from_feature_units_as_the_batched_core_buil
     for _ in range(30):
         obs, _, _, _, info = env.step(int(env.unwrapped.actions.action_for(None, info["enemy_xy"])))
     own = info["units"][info["units"][:, wc.ALLIANCE] == wc.SELF]
-    assert obs[-1, 0, 0] == wc.ready_level(info["units"]) == np.rint(4 * np.mean(own[:, wc.COOLDOWN] <= 0))
+    assert obs[-1, 0, 0] == wc.ready_level(info["units"]) == np.floor(4 * np.mean(own[:, wc.COOLDOWN] <= 0))
     with pytest.raises(ValueError, match="use_feature_units"):
         build_env(compose_train(*KITE, "env.use_feature_units=false")).reset(seed=0)
+
+
+def test_the_level_is_the_floor_so_half_the_weapons_ready_is_a_level_of_its_own():
+    def units(ready, cooling):
+        return np.array([[1, 0, 0, 45, 0]] * ready + [[1, 0, 0, 45, 7]] * cooling + [[4, 9, 9, 145, 3]], float)
+
+    assert [wc.ready_level(units(k, 9 - k)) for k in range(10)] == [0, 0, 0, 1, 1, 2, 2, 3, 3, 4]
+    assert wc.ready_level(units(4, 5)) < 2 <= wc.ready_level(units(5, 4))  # KiteExpert's threshold: half
+    assert wc.ready_level(units(7, 7)) == 2 and wc.ready_level(units(0, 0)) == 0
 
 
 def test_kite_expert_steps_back_while_most_weapons_cool_with_a_roach_near_else_attacks_the_soonest_kill():

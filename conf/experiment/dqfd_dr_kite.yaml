@@ -1,0 +1,30 @@
+# @package _global_
+# DefeatRoaches stutter-stepped, learned from demonstrations: experiment=dqfd_dr (64 batched worlds,
+# FullyConv [8, 16], the 20 x 20 Attack_screen grid with its no-op and order channel, the roaches' hit
+# points, reward=combat, DQfD's margin) at 4x the SC2LE's action rate (env.step_mul=2: 960 agent steps an
+# episode), with
+#   - the grid's retreat (action_space.retreat): one more action, Move_screen 8 px (3 world units) from
+#     the squad's centre away from the roaches' centre, along the wall where that leaves the area;
+#   - the weapon-ready channel (action_space.weapon_channel): the share of the marines whose weapon is
+#     ready, from feature_units (env.use_feature_units for the façades that evaluate it);
+#   - KiteExpert (benchmarks/dr_targeting.py's kite rule through this space: 67.4 on 100 test worlds)
+#     playing the first 192 episodes (3 per world), kept in the replay.
+# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_kite_dqfd (docs/minigames.md).
+#   python train.py experiment=dqfd_dr_kite
+defaults:
+  - dqfd_dr
+  - _self_
+env:
+  step_mul: 2
+  use_feature_units: true
+  expert:
+    _target_: sc2hrl.agents.minigame_experts.KiteExpert
+action_space:
+  retreat: true
+  weapon_channel: true
+agent:
+  supervised_episodes: 192
+train:
+  model_save_period: 128
+eval:
+  every_episodes: 128

@@ -163,7 +163,10 @@ def roach_cells(world, w: int, actions: GridActions) -> set[int]:
 
 
 def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
-    """Score and click statistics of a grid run's greedy policy (best.pt), one world per episode."""
+    """Score and click statistics of a grid run's greedy policy (best.pt), one world per episode; for a
+    run with the grid's retreat (``experiment=dqfd_dr_kite``) also how often it retreats, and how it
+    agrees with ``KiteExpert`` (its demonstrator) in the states the policy itself reaches."""
+    from sc2hrl.agents.minigame_experts import KiteExpert
     from sc2hrl.build.agents import load_acting_agent
     from sc2hrl.build.envs import build_batched_env
     from sc2hrl.config.run_config import load_run_config
@@ -173,15 +176,27 @@ def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
     agent, path = load_acting_agent(run_dir, cfg, envs, "best")
     world, actions = envs.unwrapped.world, envs.unwrapped.actions
     cells = actions.rows * actions.cols
+    retreat = getattr(actions, "retreat_index", None)
+    expert = KiteExpert() if retreat is not None else None
     obs, info = envs.reset(seed=seed)
     scores, done = np.zeros(episodes), np.zeros(episodes, bool)
     last = np.full(episodes, -1)
-    n = {"actions": 0, "noop": 0, "on_roach": 0, "changes": 0}
+    n = {"actions": 0, "noop": 0, "on_roach": 0, "changes": 0, "retreat": 0, "expert_retreat": 0,
+         "both_retreat": 0, "expert_attack": 0, "same_attack": 0}
     while not done.all():
         acts = np.asarray(agent.act_batch(obs, None))
         for w in np.flatnonzero(~done):
             a = int(acts[w])
             n["actions"] += 1
+            if expert is not None:
+                e = expert(None, {"action_space": actions, "units": info["units"][w]})
+                n["retreat"] += a == retreat
+                n["expert_retreat"] += e == retreat
+                n["both_retreat"] += a == e == retreat
+                n["expert_attack"] += e < cells
+                n["same_attack"] += a == e < cells
+            if a == retreat:
+                continue
             if a >= cells:
                 n["noop"] += 1
                 continue
@@ -191,10 +206,15 @@ def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
         obs, _, terminated, truncated, info = envs.step(acts)
         scores += np.where(done, 0.0, info["score"])
         done |= terminated | truncated
-    clicks = max(n["actions"] - n["noop"], 1)
-    return {"score": float(scores.mean()), "std": float(scores.std()), "steps": n["actions"] / episodes,
-            "noop": n["noop"] / n["actions"], "on_roach": n["on_roach"] / clicks, "changes": n["changes"] / clicks,
-            "checkpoint": path.name}
+    clicks = max(n["actions"] - n["noop"] - n["retreat"], 1)
+    out = {"score": float(scores.mean()), "std": float(scores.std()), "steps": n["actions"] / episodes,
+           "noop": n["noop"] / n["actions"], "on_roach": n["on_roach"] / clicks, "changes": n["changes"] / clicks,
+           "checkpoint": path.name}
+    if expert is not None:
+        out |= {"retreat": n["retreat"] / n["actions"], "expert_retreat": n["expert_retreat"] / n["actions"],
+                "retreat_recall": n["both_retreat"] / max(n["expert_retreat"], 1),
+                "attack_agreement": n["same_attack"] / max(n["expert_attack"], 1)}
+    return out
 
 
 def policies(runs: list[str], episodes: int) -> None:
@@ -207,10 +227,13 @@ def policies(runs: list[str], episodes: int) -> None:
         print(path.name, saved[path.name], flush=True)
     store.write_text(json.dumps(saved, indent=1))
     lines = ["| run | score (mean +- std) | steps per episode | no-op share | clicks on a roach cell | "
-             "clicks that change the cell |", "|---|---|---|---|---|---|"]
+             "clicks that change the cell | retreat share (KiteExpert's in the same states) | retreats where "
+             "KiteExpert retreats | KiteExpert's cell where it attacks |", "|---|---|---|---|---|---|---|---|---|"]
     for name, r in sorted(saved.items()):
+        kite = (f"{r['retreat']:.0%} ({r['expert_retreat']:.0%}) | {r['retreat_recall']:.0%} | "
+                f"{r['attack_agreement']:.0%}") if "retreat" in r else " | | "
         lines.append(f"| {name} ({r['checkpoint']}) | {r['score']:.2f} +- {r['std']:.1f} | {r['steps']:.0f} | "
-                     f"{r['noop']:.0%} | {r['on_roach']:.0%} | {r['changes']:.0%} |")
+                     f"{r['noop']:.0%} | {r['on_roach']:.0%} | {r['changes']:.0%} | {kite} |")
     text = ("# DefeatRoaches: what the trained grid policies click\n\n"
             "`python benchmarks/dr_targeting.py --runs <run,...> --episodes <n>`: each run's greedy policy "
             "(best.pt) in n test worlds (seeds 20000+) of the batched core. A click on a cell holding a roach "

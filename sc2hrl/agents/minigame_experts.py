@@ -53,12 +53,17 @@ class KiteExpert(_MinigameExpert):
 
     While fewer than half of the marines have their weapon ready and a roach is within ``kite_near``
     world units (centre to centre) of a marine, the grid's retreat (Move_screen away from the roaches);
-    otherwise Attack_screen on the roach killed soonest: the fewest hit points per marine within
-    ``near`` of it (weapon range 5 plus the two radii). Without roaches or marines it keeps the army
-    where it is, as :class:`FocusFireExpert`."""
+    otherwise Attack_screen on the roach killed soonest (``target="kill_time"``): the fewest hit points per
+    marine within ``near`` of it (weapon range 5 plus the two radii); or on the roach with the fewest hit
+    points (``target="weakest"``, :class:`FocusFireExpert`'s choice, which an observation's hit points
+    channel shows). Without roaches or marines it keeps the army where it is, as FocusFireExpert."""
 
-    def __init__(self, near: float = 5.9, kite_near: float = 5.5):
-        self.near, self.kite_near = float(near), float(kite_near)
+    TARGETS = ("kill_time", "weakest")
+
+    def __init__(self, near: float = 5.9, kite_near: float = 5.5, target: str = "kill_time"):
+        if target not in self.TARGETS:
+            raise ValueError(f"KiteExpert: unknown target {target!r}, choose one of {list(self.TARGETS)}")
+        self.near, self.kite_near, self.target = float(near), float(kite_near), target
 
     def __call__(self, obs, info: dict) -> int:
         from sc2hrl.envs import weapon_channel as wc
@@ -76,5 +81,6 @@ class KiteExpert(_MinigameExpert):
         d = np.linalg.norm(enemy[:, None, xy] - own[None, :, xy], axis=2) / per_unit
         if np.mean(own[:, wc.COOLDOWN] <= 0) < 0.5 and d.min() < self.kite_near:
             return int(actions.retreat_index)
-        k = int(np.argmin(enemy[:, wc.HEALTH] / np.maximum((d <= self.near).sum(axis=1), 0.5)))
+        hp = enemy[:, wc.HEALTH]
+        k = int(np.argmin(hp if self.target == "weakest" else hp / np.maximum((d <= self.near).sum(axis=1), 0.5)))
         return int(actions.action_for(None, (enemy[k, wc.X] + 0.5, enemy[k, wc.Y] + 0.5)))

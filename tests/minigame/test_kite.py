@@ -115,6 +115,13 @@ def test_kite_expert_steps_back_while_most_weapons_cool_with_a_roach_near_else_a
     info["units"][5, :3] = [4, 60, 62]
     info["units"][4:, wc.HEALTH] = [100, 120]  # no roach near: keep attacking, the weaker one
     assert expert(None, info) == grid.action_for(None, (60.5, 60.5))
+    info["units"][4, :3] = [4, 20 + 5 * per, 30]  # near and full: the soonest kill now (4 marines in range)
+    info["units"][4:, wc.HEALTH] = [40, 30]
+    info["units"][:4, wc.COOLDOWN] = 0  # every weapon ready again
+    assert expert(None, info) == grid.action_for(None, (20 + 5 * per + 0.5, 30.5))
+    assert KiteExpert(target="weakest")(None, info) == grid.action_for(None, (60.5, 62.5))  # the fewest hp
+    with pytest.raises(ValueError, match="unknown target"):
+        KiteExpert(target="nearest")
     with pytest.raises(ValueError, match="retreat=true"):
         expert(None, {"action_space": GridActions(20, 20), "units": info["units"]})
 

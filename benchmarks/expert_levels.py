@@ -11,8 +11,9 @@ too few on a map whose episodes range from 11 to 56.
 Two action spaces per map: the 20 x 20 grid of the ``dqn_fast_*`` / ``dqfd_*`` agents and every
 playable pixel (``screen``), with Move_screen, or Attack_screen on DefeatRoaches. The army moves as
 one (the experts' and the hierarchy's mode; per-unit CollectMineralShards: ``cms_experts.py``).
-DefeatRoaches has a third row: ``KiteExpert`` (stutter-step) through the grid with its retreat and the
-weapon-ready channel at step_mul 2, the demonstrator of ``experiment=dqfd_dr_kite``.
+DefeatRoaches has two more rows: ``KiteExpert`` (stutter-step) through the grid with its retreat and the
+weapon-ready channel at step_mul 2, the demonstrator of ``experiment=dqfd_dr_kite``, firing at the soonest
+kill (its default) and at the weakest roach (``target=weakest``).
 
 Writes ``benchmarks/results/expert_levels.md``.
 """
@@ -37,24 +38,26 @@ EXPERTS = {"MoveToBeacon": (MoveToBeaconExpert, "Move_screen"),
            "DefeatRoaches": (FocusFireExpert, "Attack_screen")}
 SPACES = {"grid 20 x 20": lambda function: GridActions(20, 20, function=function),
           "screen": lambda function: ScreenActions(function=function)}
-KITE = "grid 20 x 20 + retreat, step_mul 2"  # DefeatRoaches' third row, KiteExpert's
+KITES = {"grid 20 x 20 + retreat, step_mul 2": "kill_time",  # DefeatRoaches' KiteExpert rows: its targets
+         "grid 20 x 20 + retreat, step_mul 2, target=weakest": "weakest"}
 
 
 def play(map_name: str, space: str, episodes: int, seed: int = 20000) -> np.ndarray:
     """The game score of each of ``episodes`` façade episodes of ``map_name``'s expert through ``space``."""
     expert_class, function = EXPERTS[map_name]
-    if space == KITE:
-        expert_class = KiteExpert
+    if space in KITES:
+        expert = KiteExpert(target=KITES[space])
         env = add_weapon_channel(make_minigame(map_name, step_mul=2, use_feature_units=True,
                                                action_space=GridActions(20, 20, function=function, retreat=True)))
     else:
+        expert = expert_class()
         env = make_minigame(map_name, action_space=SPACES[space](function))
-    return np.array(facade_scores(env, expert_class(), episodes, seed, desc=f"{map_name}, {space}"))
+    return np.array(facade_scores(env, expert, episodes, seed, desc=f"{map_name}, {space}"))
 
 
 def spaces_of(map_name: str) -> list[str]:
-    """The rows of one map: both spaces, and on DefeatRoaches the kite row."""
-    return [*SPACES, *([KITE] if map_name == "DefeatRoaches" else [])]
+    """The rows of one map: both spaces, and on DefeatRoaches the kite rows."""
+    return [*SPACES, *(KITES if map_name == "DefeatRoaches" else [])]
 
 
 def main() -> None:
@@ -72,7 +75,7 @@ def main() -> None:
             start = time.perf_counter()
             s = play(map_name, space, args.episodes)
             half = 1.96 * s.std(ddof=1) / np.sqrt(len(s)) if len(s) > 1 else float("nan")
-            expert = KiteExpert if space == KITE else EXPERTS[map_name][0]
+            expert = KiteExpert if space in KITES else EXPERTS[map_name][0]
             rows.append(f"| {map_name} | {expert.__name__} | {space} | {s.mean():.2f} +- {s.std():.2f} "
                         f"| {s.mean() - half:.2f} - {s.mean() + half:.2f} | {s.min():.0f} | {s.max():.0f} "
                         f"| {time.perf_counter() - start:.0f} |")

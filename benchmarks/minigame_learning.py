@@ -118,9 +118,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # benchmarks/dr_targeting.py, 68 through this space) plays the first 192 episodes (3 per world:
              # 184,320 env steps, an episode being 960 steps at step_mul 2)
              "dr_dqn_fast_kite_dqfd": ("dr_dqn_fast", KITE_DR),
-             # the same with KiteExpert firing at the weakest roach (the hit points channel shows it; 67.68 against
-             # 67.43 for the soonest kill): the first run's greedy policy clicked the expert's cell in only 52% of
-             # the states where the expert attacks, and with the expert's cells it scored 64.22 (dr_targeting --runs)
+             # the same with KiteExpert firing at the weakest roach, which the hit points channel shows (the two
+             # experts' levels: expert_levels.md): seed 0's greedy policy clicked the expert's cell in only 52% of
+             # the states where the expert attacks (dr_targeting.py --runs, dr_policies.md)
              "dr_dqn_fast_kite_dqfd_weakest": ("dr_dqn_fast", [*KITE_DR, "+env.expert.target=weakest"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),

@@ -177,7 +177,7 @@ def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
     world, actions = envs.unwrapped.world, envs.unwrapped.actions
     cells = actions.rows * actions.cols
     retreat = getattr(actions, "retreat_index", None)
-    expert = KiteExpert() if retreat is not None else None
+    expert = KiteExpert(**_expert_kwargs(cfg)) if retreat is not None else None
     obs, info = envs.reset(seed=seed)
     scores, done = np.zeros(episodes), np.zeros(episodes, bool)
     last = np.full(episodes, -1)
@@ -213,8 +213,47 @@ def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
     if expert is not None:
         out |= {"retreat": n["retreat"] / n["actions"], "expert_retreat": n["expert_retreat"] / n["actions"],
                 "retreat_recall": n["both_retreat"] / max(n["expert_retreat"], 1),
-                "attack_agreement": n["same_attack"] / max(n["expert_attack"], 1)}
+                "attack_agreement": n["same_attack"] / max(n["expert_attack"], 1),
+                "its_retreats": mixed_score(cfg, agent, episodes, seed, "its retreats"),
+                "its_clicks": mixed_score(cfg, agent, episodes, seed, "its clicks")}
     return out
+
+
+def mixed_score(cfg, agent, episodes: int, seed: int, mix: str) -> float:
+    """Mean score of a kiting run's greedy policy mixed with KiteExpert on the same test worlds:
+    ``its retreats`` (the policy decides when to step back, the expert what to click otherwise) or
+    ``its clicks`` (the expert decides when to step back, the policy's best Attack_screen or no-op
+    otherwise): which half of the policy falls short of its demonstrator."""
+    from sc2hrl.agents.minigame_experts import KiteExpert
+    from sc2hrl.build.envs import build_batched_env
+
+    envs = build_batched_env(cfg, episodes)
+    actions, expert = envs.unwrapped.actions, KiteExpert(**_expert_kwargs(cfg))
+    retreat = actions.retreat_index
+    no_retreat = np.ones((episodes, actions.n), bool)
+    no_retreat[:, retreat] = False
+    obs, info = envs.reset(seed=seed)
+    scores, done = np.zeros(episodes), np.zeros(episodes, bool)
+    while not done.all():
+        choices = [expert.choices({"action_space": actions, "units": u}) for u in info["units"]]
+        if mix == "its retreats":
+            own = np.asarray(agent.act_batch(obs, None))
+            acts = np.where(own == retreat, retreat, [attack for _, attack in choices])
+        else:
+            own = np.asarray(agent.act_batch(obs, None, masks=no_retreat))
+            acts = np.array([r if r is not None else a for (r, _), a in zip(choices, own)])
+        obs, _, terminated, truncated, info = envs.step(acts)
+        scores += np.where(done, 0.0, info["score"])
+        done |= terminated | truncated
+    return float(scores.mean())
+
+
+def _expert_kwargs(cfg) -> dict:
+    """The run's KiteExpert arguments (its target), from its env.expert config."""
+    from omegaconf import OmegaConf
+
+    node = OmegaConf.to_container(cfg.env.expert, resolve=True) if cfg.env.get("expert") else {}
+    return {k: v for k, v in node.items() if not k.startswith("_")}
 
 
 def policies(runs: list[str], episodes: int) -> None:
@@ -228,10 +267,12 @@ def policies(runs: list[str], episodes: int) -> None:
     store.write_text(json.dumps(saved, indent=1))
     lines = ["| run | score (mean +- std) | steps per episode | no-op share | clicks on a roach cell | "
              "clicks that change the cell | retreat share (KiteExpert's in the same states) | retreats where "
-             "KiteExpert retreats | KiteExpert's cell where it attacks |", "|---|---|---|---|---|---|---|---|---|"]
+             "KiteExpert retreats | KiteExpert's cell where it attacks | score: its retreats, KiteExpert's clicks "
+             "| score: KiteExpert's retreats, its clicks |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in sorted(saved.items()):
         kite = (f"{r['retreat']:.0%} ({r['expert_retreat']:.0%}) | {r['retreat_recall']:.0%} | "
-                f"{r['attack_agreement']:.0%}") if "retreat" in r else " | | "
+                f"{r['attack_agreement']:.0%} | {r['its_retreats']:.2f} | {r['its_clicks']:.2f}") \
+            if "its_retreats" in r else " | | | | "
         lines.append(f"| {name} ({r['checkpoint']}) | {r['score']:.2f} +- {r['std']:.1f} | {r['steps']:.0f} | "
                      f"{r['noop']:.0%} | {r['on_roach']:.0%} | {r['changes']:.0%} | {kite} |")
     text = ("# DefeatRoaches: what the trained grid policies click\n\n"

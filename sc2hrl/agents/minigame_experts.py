@@ -66,6 +66,12 @@ class KiteExpert(_MinigameExpert):
         self.near, self.kite_near, self.target = float(near), float(kite_near), target
 
     def __call__(self, obs, info: dict) -> int:
+        retreat, attack = self.choices(info)
+        return retreat if retreat is not None else attack
+
+    def choices(self, info: dict) -> tuple[int | None, int]:
+        """(the retreat's index where the rule steps back, else None; the Attack_screen index it clicks
+        otherwise), apart, so that a benchmark can mix either with another policy's."""
         from sc2hrl.envs import weapon_channel as wc
 
         actions, units = info["action_space"], info.get("units")
@@ -75,12 +81,12 @@ class KiteExpert(_MinigameExpert):
         own = units[units[:, wc.ALLIANCE] == wc.SELF]
         enemy = units[units[:, wc.ALLIANCE] == 4]  # pysc2's alliance of the enemies
         if not len(own) or not len(enemy):
-            return int(actions.action_for(info.get("army_xy"), info.get("army_xy")))
+            return None, int(actions.action_for(info.get("army_xy"), info.get("army_xy")))
         per_unit = actions.geometry.size / actions.geometry.width  # pixels per world unit
         xy = [wc.X, wc.Y]
         d = np.linalg.norm(enemy[:, None, xy] - own[None, :, xy], axis=2) / per_unit
-        if np.mean(own[:, wc.COOLDOWN] <= 0) < 0.5 and d.min() < self.kite_near:
-            return int(actions.retreat_index)
+        back = np.mean(own[:, wc.COOLDOWN] <= 0) < 0.5 and d.min() < self.kite_near
         hp = enemy[:, wc.HEALTH]
         k = int(np.argmin(hp if self.target == "weakest" else hp / np.maximum((d <= self.near).sum(axis=1), 0.5)))
-        return int(actions.action_for(None, (enemy[k, wc.X] + 0.5, enemy[k, wc.Y] + 0.5)))
+        attack = int(actions.action_for(None, (enemy[k, wc.X] + 0.5, enemy[k, wc.Y] + 0.5)))
+        return (int(actions.retreat_index) if back else None), attack

@@ -111,6 +111,7 @@ def test_kite_expert_steps_back_while_most_weapons_cool_with_a_roach_near_else_a
     assert expert(None, info) == weak_far  # all weapons ready: attack (the far one dies soonest: 10 hp / 0.5)
     info["units"][:3, wc.COOLDOWN] = 5  # 3 of 4 weapons cooling, a roach within 5.5: step back
     assert expert(None, info) == grid.retreat_index
+    assert expert.choices(info) == (grid.retreat_index, weak_far)  # the click it would make, kept apart
     info["units"][4, :3] = [4, 60, 60]
     info["units"][5, :3] = [4, 60, 62]
     info["units"][4:, wc.HEALTH] = [100, 120]  # no roach near: keep attacking, the weaker one

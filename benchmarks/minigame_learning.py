@@ -115,7 +115,7 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "dr_dqn_fast_combat_order_dqfd_hp": ("dr_dqn_fast", [*DQFD_DR, "+env.observation.hp_levels=4"]),
              # stutter-step at 4x the action rate (env.step_mul=2): the grid gains a retreat (Move_screen away
              # from the roaches) and the observation the weapons' readiness; KiteExpert (the kite rule of
-             # benchmarks/dr_targeting.py, 68 through this space) plays the first 192 episodes (3 per world:
+             # benchmarks/dr_targeting.py; 61.91 through this space, expert_levels.md) plays the first 192 episodes (3 per world:
              # 184,320 env steps, an episode being 960 steps at step_mul 2)
              "dr_dqn_fast_kite_dqfd": ("dr_dqn_fast", KITE_DR),
              # the same with KiteExpert firing at the weakest roach, which the hit points channel shows (the two

@@ -7,7 +7,8 @@
 #     the squad's centre away from the roaches' centre, along the wall where that leaves the area;
 #   - the weapon-ready channel (action_space.weapon_channel): the share of the marines whose weapon is
 #     ready, from feature_units (env.use_feature_units for the façades that evaluate it);
-#   - KiteExpert (benchmarks/dr_targeting.py's kite rule through this space: 67.4 on 100 test worlds)
+#   - KiteExpert (benchmarks/dr_targeting.py's kite rule through this space: 61.91 on the
+#     100 façade test seeds, benchmarks/results/expert_levels.md)
 #     playing the first 192 episodes (3 per world), kept in the replay.
 # Same as benchmarks/minigame_learning.py's task dr_dqn_fast_kite_dqfd (docs/minigames.md).
 #   python train.py experiment=dqfd_dr_kite

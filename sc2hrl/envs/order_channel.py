@@ -64,6 +64,22 @@ def with_channels(space: spaces.Box, n: int, high: int) -> spaces.Box:
     return spaces.Box(low, top, (c + n, h, w), space.dtype)
 
 
+class StackedChannels(gym.Wrapper):
+    """Base of the one-env wrappers whose observations end with channels built from each step's
+    observation and info (:meth:`_stack`): the turn channels, the weapon-ready channel."""
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        return self._stack(obs, info), info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        return self._stack(obs, info), reward, terminated, truncated, info
+
+    def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
+        raise NotImplementedError
+
+
 def with_order_channel(space: spaces.Box) -> spaces.Box:
     """The observation space with one more 0/1 channel at the end."""
     return with_channels(space, 1, 1)

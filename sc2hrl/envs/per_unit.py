@@ -21,7 +21,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-from sc2hrl.envs.order_channel import draw_pixel, with_channels
+from sc2hrl.envs.order_channel import StackedChannels, draw_pixel, with_channels
 
 CHANNELS = ("mark", "distance")
 
@@ -140,7 +140,7 @@ class OwnCellMask:
         return self.allowed[torch.where(value >= self.high - 0.5, cell, len(self.allowed) - 1)]
 
 
-class TurnChannel(gym.Wrapper):
+class TurnChannel(StackedChannels):
     """One MinigameEnv in per-unit mode whose observations end with the channels of the unit in turn."""
 
     def __init__(self, env: gym.Env, channels: str = "mark", reach: int | None = None, mask_own_cell: bool = False):
@@ -150,14 +150,6 @@ class TurnChannel(gym.Wrapper):
         self.marks = TurnMarks(base, channels, reach)
         self.observation_space = with_channels(env.observation_space, self.marks.n, self.marks.high)
         self.action_mask = OwnCellMask(self.marks, base.actions) if mask_own_cell else None
-
-    def reset(self, **kwargs):
-        obs, info = self.env.reset(**kwargs)
-        return self._stack(obs, info), info
-
-    def step(self, action):
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        return self._stack(obs, info), reward, terminated, truncated, info
 
     def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
         return np.concatenate([obs, self.marks(info["army_xy"], info.get("others_xy", ()))], axis=0)

@@ -23,7 +23,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from sc2hrl.envs.order_channel import with_channels
+from sc2hrl.envs.order_channel import StackedChannels, with_channels
 
 LEVELS = 4
 ALLIANCE, X, Y, HEALTH, COOLDOWN = range(5)  # the columns of info["units"]
@@ -43,7 +43,7 @@ def ready_level(units: np.ndarray) -> int:
     return 0 if not len(own) else int(LEVELS * int((own[:, COOLDOWN] <= 0).sum()) // len(own))
 
 
-class WeaponChannel(gym.Wrapper):
+class WeaponChannel(StackedChannels):
     """One MinigameEnv whose observations end with the weapon-ready channel (needs
     ``env.use_feature_units=true``: the cooldowns come from pysc2's ``feature_units``)."""
 
@@ -53,14 +53,6 @@ class WeaponChannel(gym.Wrapper):
             raise ValueError(f"action_space.weapon_channel=true needs a minigame env, not {type(env.unwrapped).__name__}")
         self.observation_space = with_channels(env.observation_space, 1, LEVELS)
         self._columns = columns()
-
-    def reset(self, **kwargs):
-        obs, info = self.env.reset(**kwargs)
-        return self._stack(obs, info), info
-
-    def step(self, action):
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        return self._stack(obs, info), reward, terminated, truncated, info
 
     def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
         units = np.asarray(self.env.unwrapped.feature_units(), np.float64)

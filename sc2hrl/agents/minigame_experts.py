@@ -79,7 +79,7 @@ class KiteExpert(_MinigameExpert):
             raise ValueError("KiteExpert needs action_space.retreat=true and action_space.weapon_channel=true "
                              "(it reads the weapons' cooldowns from info['units'])")
         own = units[units[:, wc.ALLIANCE] == wc.SELF]
-        enemy = units[units[:, wc.ALLIANCE] == 4]  # pysc2's alliance of the enemies
+        enemy = units[units[:, wc.ALLIANCE] == wc.ENEMY]
         if not len(own) or not len(enemy):
             return None, int(actions.action_for(info.get("army_xy"), info.get("army_xy")))
         per_unit = actions.geometry.size / actions.geometry.width  # pixels per world unit

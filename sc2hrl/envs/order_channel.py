@@ -80,6 +80,21 @@ class StackedChannels(gym.Wrapper):
         raise NotImplementedError
 
 
+class VectorStackedChannels(gym.vector.VectorWrapper):
+    """The same base for vector envs (the batched engine core): :meth:`_stack` gets the batch."""
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        return self._stack(obs, info), info
+
+    def step(self, actions):
+        obs, rewards, terminated, truncated, info = self.env.step(actions)
+        return self._stack(obs, info), rewards, terminated, truncated, info
+
+    def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
+        raise NotImplementedError
+
+
 def with_order_channel(space: spaces.Box) -> spaces.Box:
     """The observation space with one more 0/1 channel at the end."""
     return with_channels(space, 1, 1)

@@ -21,7 +21,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-from sc2hrl.envs.order_channel import StackedChannels, draw_pixel, with_channels
+from sc2hrl.envs.order_channel import StackedChannels, VectorStackedChannels, draw_pixel, with_channels
 
 CHANNELS = ("mark", "distance")
 
@@ -155,7 +155,7 @@ class TurnChannel(StackedChannels):
         return np.concatenate([obs, self.marks(info["army_xy"], info.get("others_xy", ()))], axis=0)
 
 
-class VectorTurnChannel(gym.vector.VectorWrapper):
+class VectorTurnChannel(VectorStackedChannels):
     """The same for the batched engine core: every world's unit in turn, its channels per world."""
 
     def __init__(self, envs: gym.vector.VectorEnv, channels: str = "mark", reach: int | None = None,
@@ -171,15 +171,7 @@ class VectorTurnChannel(gym.vector.VectorWrapper):
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
         self.action_mask = OwnCellMask(self.marks, base.actions) if mask_own_cell else None
 
-    def reset(self, *, seed=None, options=None):
-        obs, info = self.env.reset(seed=seed, options=options)
-        return self._stack(obs), info
-
-    def step(self, actions):
-        obs, rewards, terminated, truncated, info = self.env.step(actions)
-        return self._stack(obs), rewards, terminated, truncated, info
-
-    def _stack(self, obs: np.ndarray) -> np.ndarray:
+    def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
         base = self.env.unwrapped
         turn = [self.marks(xy, others) for xy, others in zip(base.army_pixels(), base.other_pixels())]
         return np.concatenate([obs, np.stack(turn)], axis=1)

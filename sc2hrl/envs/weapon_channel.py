@@ -23,11 +23,11 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from sc2hrl.envs.order_channel import StackedChannels, with_channels
+from sc2hrl.envs.order_channel import StackedChannels, VectorStackedChannels, with_channels
 
 LEVELS = 4
 ALLIANCE, X, Y, HEALTH, COOLDOWN = range(5)  # the columns of info["units"]
-SELF = 1  # pysc2's alliance of the own units
+SELF, ENEMY = 1, 4  # pysc2's alliances of the own units and of the enemies
 
 
 def columns():
@@ -61,7 +61,7 @@ class WeaponChannel(StackedChannels):
         return np.concatenate([obs, np.full((1, *obs.shape[1:]), ready_level(units), obs.dtype)], axis=0)
 
 
-class VectorWeaponChannel(gym.vector.VectorWrapper):
+class VectorWeaponChannel(VectorStackedChannels):
     """The same for the batched engine core: every world's channel, and ``info["units"]`` per world."""
 
     def __init__(self, envs: gym.vector.VectorEnv):
@@ -72,14 +72,6 @@ class VectorWeaponChannel(gym.vector.VectorWrapper):
         self.single_observation_space = with_channels(envs.single_observation_space, 1, LEVELS)
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
         self._columns = columns()
-
-    def reset(self, *, seed=None, options=None):
-        obs, info = self.env.reset(seed=seed, options=options)
-        return self._stack(obs, info), info
-
-    def step(self, actions):
-        obs, rewards, terminated, truncated, info = self.env.step(actions)
-        return self._stack(obs, info), rewards, terminated, truncated, info
 
     def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
         base = self.env.unwrapped

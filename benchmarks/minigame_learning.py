@@ -122,6 +122,11 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # experts' levels: expert_levels.md): seed 0's greedy policy clicked the expert's cell in only 52% of
              # the states where the expert attacks (dr_targeting.py --runs, dr_policies.md)
              "dr_dqn_fast_kite_dqfd_weakest": ("dr_dqn_fast", [*KITE_DR, "+env.expert.target=weakest"]),
+             # the same with the channel of the roach the last click landed on, followed as it walks
+             # (action_space.target_channel): KiteExpert with 4 hit-point levels scores 33.2 breaking ties at
+             # random and 67.9 breaking them towards the roach it shot last; the kiting policies click the
+             # expert's roach in 38-52% of the states where it fires (dr_policies.md)
+             "dr_dqn_fast_kite_dqfd_target": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first

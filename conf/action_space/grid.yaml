@@ -14,3 +14,4 @@ mask_own_cell: false    # per_unit: the cell of the unit in turn is not an allow
 retreat: false          # true: one more action (after the no-op), Move_screen retreat_length px away from the enemies
 retreat_length: 8.0     # retreat: pixels from the army's centre (8 px = 3 world units at screen 64)
 weapon_channel: false   # true: one more observation channel, the share of own units whose weapon is ready (0..4)
+target_channel: false   # true: one more observation channel, the cell of the enemy the last Attack_screen click landed on

@@ -40,6 +40,9 @@ def minigame_parts(cfg: DictConfig, what: str = "a skill"):
     if OmegaConf.select(cfg, "action_space.weapon_channel", default=False):
         raise ConfigError(f"{what} cannot be a run with action_space.weapon_channel=true (its network reads "
                           "the weapons' readiness, which a skill's observation does not have)")
+    if OmegaConf.select(cfg, "action_space.target_channel", default=False):
+        raise ConfigError(f"{what} cannot be a run with action_space.target_channel=true (its network reads "
+                          "the mark of its last target, which a skill's observation does not have)")
     return build_env(cfg).unwrapped
 
 

@@ -31,6 +31,7 @@ from sc2hrl.envs.observations import ScreenGeometry
 from sc2hrl.envs.order_channel import add_order_channel
 from sc2hrl.envs.parts import install_part
 from sc2hrl.envs.per_unit import add_per_unit
+from sc2hrl.envs.target_channel import add_target_channel
 from sc2hrl.envs.weapon_channel import add_weapon_channel
 
 FUNCTION_IDS = {"Move_screen": 331, "Attack_screen": 12}  # pysc2 4.0.0 function ids
@@ -235,11 +236,13 @@ def compass(env, length: float = 8.0, function: str = "Move_screen", directions:
 def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noop: bool = False,
          order_channel: bool = False, per_unit: bool = False, turn_channels: str = "mark",
          turn_reach: int | None = None, mask_own_cell: bool = False, retreat: bool = False,
-         retreat_length: float = 8.0, weapon_channel: bool = False):
+         retreat_length: float = 8.0, weapon_channel: bool = False, target_channel: bool = False):
     """``action_space=grid`` / ``grid20``: :class:`GridActions` (``noop``: one more action, no command;
     ``retreat``: one more, the step back away from the enemies, ``retreat_length`` pixels;
     ``weapon_channel``: the observation gains the share of the own units whose weapon is ready,
     ``sc2hrl.envs.weapon_channel``;
+    ``target_channel``: the observation gains the mark of the enemy the last Attack_screen click landed
+    on, where it stands now, ``sc2hrl.envs.target_channel``;
     ``order_channel``: the observation gains the mark of the last command, ``sc2hrl.envs.order_channel``;
     ``per_unit``: each step commands one own unit in turn, marked in one more channel,
     ``sc2hrl.envs.per_unit``; ``turn_channels``: ``mark`` or ``distance``, what marks that unit;
@@ -247,7 +250,11 @@ def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noo
     ``mask_own_cell``: the cell of the unit in turn is not an allowed action, ``OwnCellMask``)."""
     env = _with_channels(install(env, GridActions(rows, cols, function, noop, retreat, retreat_length)),
                          order_channel, per_unit, turn_channels, turn_reach, mask_own_cell)
-    return add_weapon_channel(env) if weapon_channel else env
+    if target_channel and per_unit:
+        raise ValueError("action_space.target_channel tracks the squad's target; with per_unit=true each "
+                         "unit has its own: not supported")
+    env = add_weapon_channel(env) if weapon_channel else env
+    return add_target_channel(env) if target_channel else env
 
 
 def screen(env, function: str = "Move_screen", order_channel: bool = False, per_unit: bool = False,

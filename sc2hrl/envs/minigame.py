@@ -200,8 +200,8 @@ class MinigameEnv(gym.Env):
         """pysc2's ``feature_units`` of the latest observation (``env.use_feature_units=true``)."""
         units = None if self._timestep is None else self._timestep.observation.get("feature_units")
         if units is None:
-            raise ValueError("action_space.weapon_channel=true needs env.use_feature_units=true (the weapons' "
-                             "cooldowns come from pysc2's feature_units)")
+            raise ValueError("action_space.weapon_channel=true and target_channel=true need env.use_feature_units=true "
+                             "(the weapons' cooldowns and the units' tags come from pysc2's feature_units)")
         return np.asarray(units)
 
     def _turn_unit(self, ts) -> np.ndarray | None:

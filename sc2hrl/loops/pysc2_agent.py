@@ -49,6 +49,9 @@ class TrainedAgent(base_agent.BaseAgent):
         if OmegaConf.select(cfg, "action_space.weapon_channel", default=False):
             raise ConfigError(f"run: {run_dir} has action_space.weapon_channel=true: its observation reads "
                               "feature_units beside the screen; play it with evaluate.py")
+        if OmegaConf.select(cfg, "action_space.target_channel", default=False):
+            raise ConfigError(f"run: {run_dir} has action_space.target_channel=true: its observation reads "
+                              "feature_units beside the screen; play it with evaluate.py")
         env = build_env(cfg)  # built lazily: only its parts are used here, no game starts
         self.minigame = env.unwrapped
         # action_space.order_channel: the observation ends with the mark of the last command sent

@@ -1,0 +1,145 @@
+"""``action_space.target_channel=true``: the enemy the last Attack_screen click landed on, where it is now.
+
+A squad that stutter-steps on DefeatRoaches replaces its attack order with a move at every step back,
+and must click its target again when it fires again. Which roach it clicks decides the fight: the
+scripted ``KiteExpert`` scores 67.7 on 100 batched test worlds firing at the weakest roach, but 33.2
+when it sees the hit points in the 4 levels of the observation's HP channel and breaks the ties at
+random, and 67.9 with those 4 levels when it breaks them towards the roach it shot last (a check run
+by hand, ``docs/minigames.md``): what a focus-firing squad needs is the memory of its target, which
+the feature screen does not hold, and the order channel (the cell of the last click) loses as the
+roach walks off it. This wrapper appends one 0/1 channel that marks, at every step, the cell where
+the unit the last Attack_screen click landed on stands now: the enemy nearest to the click's pixel
+within its radius plus one pixel (the engine's "unit under the cursor" lookup, up to the pixels'
+rounding), followed by its tag in pysc2's ``feature_units``. A click on empty ground (an attack-move)
+clears it, and so do the unit's death and a reset; a no-op or a Move (the grid's retreat) keeps it.
+It is the agent's own previous action and the feature units, so it means the same on the embedded
+engine and on the real game (one env needs ``env.use_feature_units=true``).
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+from sc2hrl.envs.order_channel import StackedChannels, VectorStackedChannels, draw_pixel, with_channels
+
+ATTACK_SCREEN = 12  # pysc2 4.0.0's Attack_screen
+NONE = -1  # no tracked unit
+
+
+def _enemies(feature_units: np.ndarray) -> np.ndarray:
+    """(tag, x, y, radius) rows of the enemies in pysc2 ``feature_units`` rows."""
+    from pysc2.lib.features import FeatureUnit as FU
+
+    from sc2hrl.envs.weapon_channel import ENEMY
+
+    units = np.asarray(feature_units, np.float64)
+    if not len(units):
+        return np.zeros((0, 4))
+    units = units[units[:, FU.alliance] == ENEMY]
+    return units[:, [FU.tag, FU.x, FU.y, FU.radius]]
+
+
+class TargetMarks:
+    """Which enemy a click lands on, and the observation-sized mark of a tracked one."""
+
+    def __init__(self, base):
+        actions = base.actions
+        attacks = [i for i in range(actions.n) if actions.function_of(i) == ATTACK_SCREEN]
+        if not attacks or getattr(actions, "needs_army", True):
+            raise ValueError("action_space.target_channel needs a grid or screen space whose clicks are "
+                             f"Attack_screen (action_space.function=Attack_screen), not {type(actions).__name__} "
+                             f"with {getattr(actions, 'function_id', '?')}")
+        self.base = base
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        part = self.base.observation
+        return part.height, part.width
+
+    def clicked(self, index: int, tag: int, enemies: np.ndarray) -> int:
+        """The tracked tag after action ``index`` in a state with ``enemies``: the enemy under an
+        Attack_screen click (NONE when it lands on none); ``tag`` unchanged by any other action."""
+        actions = self.base.actions
+        pixel = actions.target(int(index), None)
+        if pixel is None or actions.function_of(int(index)) != ATTACK_SCREEN:
+            return tag
+        if not len(enemies):
+            return NONE
+        d = np.hypot(enemies[:, 1] - pixel[0], enemies[:, 2] - pixel[1])
+        k = int(np.argmin(d))
+        return int(enemies[k, 0]) if d[k] <= enemies[k, 3] + 1.0 else NONE
+
+    def mark(self, tag: int, enemies: np.ndarray) -> tuple[int, np.ndarray]:
+        """(the tag, NONE once that unit is gone; the 0/1 mark of its cell, zeros without one)."""
+        if tag != NONE:
+            rows = np.flatnonzero(enemies[:, 0] == tag)
+            if len(rows):
+                x, y = enemies[rows[0], 1:3]
+                return tag, draw_pixel(self.base.observation, (x, y))
+        return NONE, np.zeros(self.shape, np.uint8)
+
+
+class TargetChannel(StackedChannels):
+    """One MinigameEnv whose observations end with the mark of the last attacked enemy."""
+
+    def __init__(self, env: gym.Env):
+        super().__init__(env)
+        if not hasattr(env.unwrapped, "feature_units"):
+            raise ValueError(f"action_space.target_channel=true needs a minigame env, not {type(env.unwrapped).__name__}")
+        self.marks = TargetMarks(env.unwrapped)
+        self.observation_space = with_channels(env.observation_space, 1, 1)
+        self.tag, self.enemies = NONE, np.zeros((0, 4))
+
+    def reset(self, **kwargs):
+        self.tag = NONE
+        return super().reset(**kwargs)
+
+    def step(self, action):
+        self.tag = self.marks.clicked(action, self.tag, self.enemies)
+        return super().step(action)
+
+    def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
+        self.enemies = _enemies(self.env.unwrapped.feature_units())
+        self.tag, mark = self.marks.mark(self.tag, self.enemies)
+        return np.concatenate([obs, mark[None].astype(obs.dtype)], axis=0)
+
+
+class VectorTargetChannel(VectorStackedChannels):
+    """The same for the batched engine core: one tracked enemy per world; a
+    ``reset(options={"reset_mask": m})`` clears only the worlds it resets."""
+
+    def __init__(self, envs: gym.vector.VectorEnv):
+        super().__init__(envs)
+        if not hasattr(envs.unwrapped, "feature_units"):
+            raise ValueError(f"action_space.target_channel=true needs minigame envs (env.batched=true or one env), "
+                             f"not {type(envs.unwrapped).__name__}")
+        self.marks = TargetMarks(envs.unwrapped)
+        self.single_observation_space = with_channels(envs.single_observation_space, 1, 1)
+        self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
+        self.tags = np.full(self.num_envs, NONE, np.int64)
+        self.enemies = [np.zeros((0, 4))] * self.num_envs
+
+    def reset(self, *, seed=None, options=None):
+        mask = (options or {}).get("reset_mask")
+        self.tags[slice(None) if mask is None else np.asarray(mask, bool)] = NONE
+        return super().reset(seed=seed, options=options)
+
+    def step(self, actions):
+        for w, a in enumerate(np.asarray(actions).reshape(-1)):
+            self.tags[w] = self.marks.clicked(a, int(self.tags[w]), self.enemies[w])
+        return super().step(actions)
+
+    def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
+        base = self.env.unwrapped
+        self.enemies = [_enemies(base.feature_units(w)) for w in range(self.num_envs)]
+        marks = []
+        for w in range(self.num_envs):
+            self.tags[w], mark = self.marks.mark(int(self.tags[w]), self.enemies[w])
+            marks.append(mark)
+        return np.concatenate([obs, np.stack(marks)[:, None].astype(obs.dtype)], axis=1)
+
+
+def add_target_channel(env):
+    """Wrap ``env`` (one env or a vector env) with its attacked-target channel."""
+    return VectorTargetChannel(env) if isinstance(env, gym.vector.VectorEnv) else TargetChannel(env)

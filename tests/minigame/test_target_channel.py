@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from sc2hrl.build.envs import build_env, build_vector_env
+from sc2hrl.build.envs import build_batched_env, build_env, build_vector_env
 from sc2hrl.build.skills import minigame_parts
 from sc2hrl.config.schemas import register_configs
 from sc2hrl.config.validate import ConfigError
@@ -108,3 +108,28 @@ def test_the_channel_needs_attack_clicks_and_skills_refuse_it():
     with pytest.raises(ValueError, match="per_unit"):
         build_env(compose_train("experiment=dqn_fast_cms", "action_space.per_unit=true",
                                 "action_space.target_channel=true", "action_space.function=Attack_screen"))
+
+
+def test_one_env_and_the_batched_core_see_the_same_kiting_episode_for_the_same_seed():
+    """A world of the batched core reset with seed s is the façade's episode of seed s, channels included."""
+    cfg = compose_train(*KITE, "action_space.weapon_channel=true", "action_space.order_channel=true",
+                        "+env.observation.hp_levels=4")
+    one, batched = build_env(cfg), build_batched_env(cfg, 1)
+    rng = np.random.default_rng(0)
+    o1, _ = one.reset(seed=20003)
+    ob, _ = batched.reset(seed=20003)
+    assert np.array_equal(o1, ob[0])
+    grid, tracked = one.unwrapped.actions, 0
+    for t in range(40):  # clicks on roaches, on the ground, retreats and no-ops
+        enemies = tc._enemies(one.unwrapped.feature_units())
+        if t % 4 == 0 and len(enemies):
+            a = grid.action_for(None, tuple(enemies[rng.integers(len(enemies)), 1:3] + 0.5))
+        else:
+            a = int(rng.choice([rng.integers(400), 400, grid.retreat_index]))
+        o1, r1, te1, tr1, _ = one.step(int(a))
+        ob, rb, teb, trb, _ = batched.step(np.array([a]))
+        assert np.array_equal(o1, ob[0]) and r1 == pytest.approx(float(rb[0])), t
+        tracked += bool(o1[-1].any())
+        if te1 or tr1:
+            break
+    assert tracked >= 5  # the target channel was on in some of the compared steps

@@ -58,6 +58,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         self.target_rule = ob.TARGETS[getattr(target, "value", target) or default_target(map_name)]
         self._screens = np.zeros((self.num_envs, len(SCREEN_NAMES), screen_size, screen_size), np.int32)
         self._scenes = [{"army_xy": None, "target_xy": None} for _ in range(self.num_envs)]
+        self._feature_units: dict[int, np.ndarray] = {}  # per world, this step's (feature_units)
         self._drawn = False  # no screen yet: the setters have no scene to locate
         self.per_unit, self.select_step_mul = False, 1  # action_space.per_unit (MinigameEnv.set_per_unit)
         self._turns = np.zeros(self.num_envs, np.int64)
@@ -182,6 +183,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         army and target on them where the action space or the reward reads them."""
         unit_layers_batch(self.world, self.geometry.size, self._screens, SCREEN_NAMES, worlds)
         self._drawn = True
+        self._feature_units = {}  # the worlds moved: feature_units is built again, once per world and step
         self._locate(worlds)
 
     def _locate(self, worlds: np.ndarray | None = None) -> None:
@@ -210,8 +212,11 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
                 self._scenes[w]["others_xy"] = others[w]
 
     def feature_units(self, w: int) -> np.ndarray:
-        """World ``w``'s units as pysc2's ``feature_units`` lists them (what a façade's observation holds)."""
-        return engine_observation.feature_units(self.world, w, self.geometry.size)
+        """World ``w``'s units as pysc2's ``feature_units`` lists them (what a façade's observation holds);
+        built once per step and world, shared by the channels that read it (weapon-ready, target)."""
+        if w not in self._feature_units:
+            self._feature_units[w] = engine_observation.feature_units(self.world, w, self.geometry.size)
+        return self._feature_units[w]
 
     def army_pixels(self) -> list:
         """Per world, the army's pixel (continuous; per unit: the unit in turn), None: no army."""

@@ -7,10 +7,13 @@
 #     the squad's centre away from the roaches' centre, along the wall where that leaves the area;
 #   - the weapon-ready channel (action_space.weapon_channel): the share of the marines whose weapon is
 #     ready, from feature_units (env.use_feature_units for the façades that evaluate it);
+#   - the target channel (action_space.target_channel): the cell of the roach the last Attack_screen click
+#     landed on, followed as it walks, so the squad can click its target again after each step back
+#     (37.04 / worst 34.77 on 2 seeds with it, 33.09 / 31.61 without: task dr_dqn_fast_kite_dqfd);
 #   - KiteExpert (benchmarks/dr_targeting.py's kite rule through this space: 61.91 on the
 #     100 façade test seeds, benchmarks/results/expert_levels.md)
 #     playing the first 192 episodes (3 per world), kept in the replay.
-# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_kite_dqfd (docs/minigames.md).
+# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_kite_dqfd_target (docs/minigames.md).
 #   python train.py experiment=dqfd_dr_kite
 defaults:
   - dqfd_dr
@@ -23,6 +26,7 @@ env:
 action_space:
   retreat: true
   weapon_channel: true
+  target_channel: true
 agent:
   supervised_episodes: 192
 train:

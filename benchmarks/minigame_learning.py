@@ -127,6 +127,10 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # random and 67.9 breaking them towards the roach it shot last; the kiting policies click the
              # expert's roach in 38-52% of the states where it fires (dr_policies.md)
              "dr_dqn_fast_kite_dqfd_target": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true"]),
+             # the same with KiteExpert firing at the weakest roach: with the target channel its choice is what
+             # the observation shows (the hit points channel, the mark of its last target; dr_memory.md)
+             "dr_dqn_fast_kite_dqfd_target_weakest": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
+                                                                      "+env.expert.target=weakest"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first

@@ -1,6 +1,6 @@
 """What the kiting expert needs to see: hit points as the observation shows them, and its last target.
 
-    python benchmarks/dr_memory.py [--episodes 100] [--levels 0,16,4]
+    python benchmarks/dr_memory.py [--episodes 100] [--levels 0,16,4] [--targets kill_time,weakest]
 
 ``KiteExpert`` (the demonstrator of ``experiment=dqfd_dr_kite``) reads every roach's exact hit points.
 A network sees them as the observation's HP channel does, ``round(ratio * hp_levels)`` (4 levels in the
@@ -85,13 +85,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--levels", default="0,16,4", help="hit point levels to try, 0: exact")
+    parser.add_argument("--targets", default=",".join(TARGETS), help="KiteExpert targets to try")
     args = parser.parse_args()
     if args.episodes < 1:
         parser.error("--episodes must be >= 1")
     levels = [int(v) for v in args.levels.split(",")]
+    targets = args.targets.split(",")
+    if not set(targets) <= set(TARGETS):
+        parser.error(f"--targets: choose among {list(TARGETS)}")
     lines = ["| target | hit points seen | " + " | ".join(f"ties: {t}" for t in TIES) + " |",
              "|---|---|" + "---|" * len(TIES)]
-    for target in TARGETS:
+    for target in targets:
         for level in levels:
             cells = []
             for ties in TIES:
@@ -100,7 +104,8 @@ def main() -> None:
             lines.append(f"| {target} | {'exact' if not level else f'{level} levels'} | " + " | ".join(cells) + " |")
             print(lines[-1], flush=True)
     text = ("# DefeatRoaches: KiteExpert seeing hit points as the observation does, with and without memory\n\n"
-            f"`python benchmarks/dr_memory.py --episodes {args.episodes} --levels {args.levels}`: KiteExpert's "
+            f"`python benchmarks/dr_memory.py --episodes {args.episodes} --levels {args.levels} --targets "
+            f"{args.targets}`: KiteExpert's "
             "rule through the retreat grid (20 x 20 Attack_screen cells, no-op, retreat; step_mul 2) on "
             f"{args.episodes} batched-core worlds, test seeds 20000+, with the hit points it compares quantised "
             "as the observation's HP channel does (`round(ratio * levels)`) and the ties among the lowest broken "

@@ -123,9 +123,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # the states where the expert attacks (dr_targeting.py --runs, dr_policies.md)
              "dr_dqn_fast_kite_dqfd_weakest": ("dr_dqn_fast", [*KITE_DR, "+env.expert.target=weakest"]),
              # the same with the channel of the roach the last click landed on, followed as it walks
-             # (action_space.target_channel): KiteExpert with 4 hit-point levels scores 33.2 breaking ties at
-             # random and 67.9 breaking them towards the roach it shot last; the kiting policies click the
-             # expert's roach in 38-52% of the states where it fires (dr_policies.md)
+             # (action_space.target_channel): KiteExpert with 4 hit-point levels scores 38.67 breaking ties at
+             # random every step and 59.51 breaking them towards the roach it clicked last (dr_memory.md); the
+             # kiting policies click the expert's roach in 38-52% of the states where it fires (dr_policies.md)
              "dr_dqn_fast_kite_dqfd_target": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true"]),
              # the same with KiteExpert firing at the weakest roach: with the target channel its choice is what
              # the observation shows (the hit points channel, the mark of its last target; dr_memory.md)

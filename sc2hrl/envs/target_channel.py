@@ -2,12 +2,13 @@
 
 A squad that stutter-steps on DefeatRoaches replaces its attack order with a move at every step back,
 and must click its target again when it fires again. Which roach it clicks decides the fight: the
-scripted ``KiteExpert`` scores 67.7 on 100 batched test worlds firing at the weakest roach, but 33.2
-when it sees the hit points in the 4 levels of the observation's HP channel and breaks the ties at
-random, and 67.9 with those 4 levels when it breaks them towards the roach it shot last (a check run
-by hand, ``docs/minigames.md``): what a focus-firing squad needs is the memory of its target, which
-the feature screen does not hold, and the order channel (the cell of the last click) loses as the
-roach walks off it. This wrapper appends one 0/1 channel that marks, at every step, the cell where
+scripted ``KiteExpert`` firing at the weakest roach scores 61.06 on 100 batched test worlds when it
+sees the hit points in the 4 levels of the observation's HP channel and breaks the ties by unit slot,
+59.51 when it breaks them towards the roach it clicked last, and 38.67 when it breaks them at random
+every step (``benchmarks/dr_memory.py``, ``benchmarks/results/dr_memory.md``): what a focus-firing squad
+needs is a choice that stays put, which a network that sees no unit slots gets from a memory of its
+target. The feature screen holds none, and the order channel (the cell of the last click) loses it as
+the roach walks off that cell. This wrapper appends one 0/1 channel that marks, at every step, the cell where
 the unit the last Attack_screen click landed on stands now: the enemy nearest to the click's pixel
 within its radius plus one pixel (the engine's "unit under the cursor" lookup, up to the pixels'
 rounding), followed by its tag in pysc2's ``feature_units``. A click on empty ground (an attack-move)

@@ -24,31 +24,38 @@ import numpy as np
 
 from sc2hrl.envs.order_channel import StackedChannels, VectorStackedChannels, draw_pixel, with_channels
 
-ATTACK_SCREEN = 12  # pysc2 4.0.0's Attack_screen
 NONE = -1  # no tracked unit
 
 
-def _enemies(feature_units: np.ndarray) -> np.ndarray:
-    """(tag, x, y, radius) rows of the enemies in pysc2 ``feature_units`` rows."""
-    from pysc2.lib.features import FeatureUnit as FU
+class Enemies:
+    """The enemies of one observation: their tags (int64: the real game's are 64-bit) and their
+    pixel ``(x, y)`` and radius rows, from pysc2 ``feature_units``."""
 
-    from sc2hrl.envs.weapon_channel import ENEMY
+    def __init__(self, feature_units=None):
+        from pysc2.lib.features import FeatureUnit as FU
 
-    units = np.asarray(feature_units, np.float64)
-    if not len(units):
-        return np.zeros((0, 4))
-    units = units[units[:, FU.alliance] == ENEMY]
-    return units[:, [FU.tag, FU.x, FU.y, FU.radius]]
+        from sc2hrl.envs.weapon_channel import ENEMY
+
+        units = np.zeros((0, len(FU)), np.int64) if feature_units is None else np.asarray(feature_units)
+        units = units[units[:, FU.alliance] == ENEMY] if len(units) else units[:0]
+        self.tags = units[:, FU.tag].astype(np.int64)
+        self.xyr = units[:, [FU.x, FU.y, FU.radius]].astype(np.float64)
+
+    def __len__(self) -> int:
+        return len(self.tags)
 
 
 class TargetMarks:
     """Which enemy a click lands on, and the observation-sized mark of a tracked one."""
 
     def __init__(self, base):
+        from sc2hrl.envs.action_spaces import FUNCTION_IDS  # it imports this module
+
         actions = base.actions
-        attacks = [i for i in range(actions.n) if actions.function_of(i) == ATTACK_SCREEN]
+        self.attack = FUNCTION_IDS["Attack_screen"]
+        attacks = [i for i in range(actions.n) if actions.function_of(i) == self.attack]
         if not attacks or getattr(actions, "needs_army", True):
-            raise ValueError("action_space.target_channel needs a grid or screen space whose clicks are "
+            raise ValueError("action_space.target_channel needs a grid space whose clicks are "
                              f"Attack_screen (action_space.function=Attack_screen), not {type(actions).__name__} "
                              f"with {getattr(actions, 'function_id', '?')}")
         self.base = base
@@ -58,25 +65,25 @@ class TargetMarks:
         part = self.base.observation
         return part.height, part.width
 
-    def clicked(self, index: int, tag: int, enemies: np.ndarray) -> int:
+    def clicked(self, index: int, tag: int, enemies: Enemies) -> int:
         """The tracked tag after action ``index`` in a state with ``enemies``: the enemy under an
         Attack_screen click (NONE when it lands on none); ``tag`` unchanged by any other action."""
         actions = self.base.actions
         pixel = actions.target(int(index), None)
-        if pixel is None or actions.function_of(int(index)) != ATTACK_SCREEN:
+        if pixel is None or actions.function_of(int(index)) != self.attack:
             return tag
         if not len(enemies):
             return NONE
-        d = np.hypot(enemies[:, 1] - pixel[0], enemies[:, 2] - pixel[1])
+        d = np.hypot(enemies.xyr[:, 0] - pixel[0], enemies.xyr[:, 1] - pixel[1])
         k = int(np.argmin(d))
-        return int(enemies[k, 0]) if d[k] <= enemies[k, 3] + 1.0 else NONE
+        return int(enemies.tags[k]) if d[k] <= enemies.xyr[k, 2] + 1.0 else NONE
 
-    def mark(self, tag: int, enemies: np.ndarray) -> tuple[int, np.ndarray]:
+    def mark(self, tag: int, enemies: Enemies) -> tuple[int, np.ndarray]:
         """(the tag, NONE once that unit is gone; the 0/1 mark of its cell, zeros without one)."""
         if tag != NONE:
-            rows = np.flatnonzero(enemies[:, 0] == tag)
+            rows = np.flatnonzero(enemies.tags == tag)
             if len(rows):
-                x, y = enemies[rows[0], 1:3]
+                x, y = enemies.xyr[rows[0], :2]
                 return tag, draw_pixel(self.base.observation, (x, y))
         return NONE, np.zeros(self.shape, np.uint8)
 
@@ -90,7 +97,7 @@ class TargetChannel(StackedChannels):
             raise ValueError(f"action_space.target_channel=true needs a minigame env, not {type(env.unwrapped).__name__}")
         self.marks = TargetMarks(env.unwrapped)
         self.observation_space = with_channels(env.observation_space, 1, 1)
-        self.tag, self.enemies = NONE, np.zeros((0, 4))
+        self.tag, self.enemies = NONE, Enemies()
 
     def reset(self, **kwargs):
         self.tag = NONE
@@ -101,7 +108,7 @@ class TargetChannel(StackedChannels):
         return super().step(action)
 
     def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
-        self.enemies = _enemies(self.env.unwrapped.feature_units())
+        self.enemies = Enemies(self.env.unwrapped.feature_units())
         self.tag, mark = self.marks.mark(self.tag, self.enemies)
         return np.concatenate([obs, mark[None].astype(obs.dtype)], axis=0)
 
@@ -119,7 +126,7 @@ class VectorTargetChannel(VectorStackedChannels):
         self.single_observation_space = with_channels(envs.single_observation_space, 1, 1)
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
         self.tags = np.full(self.num_envs, NONE, np.int64)
-        self.enemies = [np.zeros((0, 4))] * self.num_envs
+        self.enemies = [Enemies()] * self.num_envs
 
     def reset(self, *, seed=None, options=None):
         mask = (options or {}).get("reset_mask")
@@ -133,7 +140,7 @@ class VectorTargetChannel(VectorStackedChannels):
 
     def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
         base = self.env.unwrapped
-        self.enemies = [_enemies(base.feature_units(w)) for w in range(self.num_envs)]
+        self.enemies = [Enemies(base.feature_units(w)) for w in range(self.num_envs)]
         marks = []
         for w in range(self.num_envs):
             self.tags[w], mark = self.marks.mark(int(self.tags[w]), self.enemies[w])

@@ -31,7 +31,8 @@ def kite_grid():
 
 def roaches(env, w):
     """(tag, x, y) of world w's living roaches, from the feature units the channel reads."""
-    return tc._enemies(env.unwrapped.feature_units(w))[:, :3]
+    enemies = tc.Enemies(env.unwrapped.feature_units(w))
+    return [(int(t), x, y) for t, (x, y, _) in zip(enemies.tags, enemies.xyr)]
 
 
 def test_a_click_on_a_roach_tracks_it_a_click_on_ground_clears_it_other_actions_keep_it():
@@ -85,12 +86,12 @@ def test_one_env_tracks_from_feature_units_as_the_batched_core_does():
     obs, info = env.reset(seed=0)
     assert obs.shape[0] == env.observation_space.shape[0] and not obs[-1].any()
     grid = env.unwrapped.actions
-    enemies = tc._enemies(env.unwrapped.feature_units())
-    tag, x, y = enemies[0, :3]
+    enemies = tc.Enemies(env.unwrapped.feature_units())
+    tag, (x, y, _) = enemies.tags[0], enemies.xyr[0]
     obs, *_ = env.step(int(grid.action_for(None, (x + 0.5, y + 0.5))))
     assert env.tag == tag and obs[-1].any()
-    now = tc._enemies(env.unwrapped.feature_units())
-    assert np.array_equal(obs[-1], draw_pixel(env.unwrapped.observation, now[now[:, 0] == tag][0, 1:3]))
+    now = tc.Enemies(env.unwrapped.feature_units())
+    assert np.array_equal(obs[-1], draw_pixel(env.unwrapped.observation, now.xyr[now.tags == tag][0, :2]))
     with pytest.raises(ValueError, match="use_feature_units"):
         build_env(compose_train(*KITE, "env.use_feature_units=false")).reset(seed=0)
 
@@ -121,9 +122,9 @@ def test_one_env_and_the_batched_core_see_the_same_kiting_episode_for_the_same_s
     assert np.array_equal(o1, ob[0])
     grid, tracked = one.unwrapped.actions, 0
     for t in range(40):  # clicks on roaches, on the ground, retreats and no-ops
-        enemies = tc._enemies(one.unwrapped.feature_units())
+        enemies = tc.Enemies(one.unwrapped.feature_units())
         if t % 4 == 0 and len(enemies):
-            a = grid.action_for(None, tuple(enemies[rng.integers(len(enemies)), 1:3] + 0.5))
+            a = grid.action_for(None, tuple(enemies.xyr[rng.integers(len(enemies)), :2] + 0.5))
         else:
             a = int(rng.choice([rng.integers(400), 400, grid.retreat_index]))
         o1, r1, te1, tr1, _ = one.step(int(a))

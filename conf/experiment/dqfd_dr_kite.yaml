@@ -9,7 +9,7 @@
 #     ready, from feature_units (env.use_feature_units for the façades that evaluate it);
 #   - the target channel (action_space.target_channel): the cell of the roach the last Attack_screen click
 #     landed on, followed as it walks, so the squad can click its target again after each step back
-#     (37.04 / worst 34.77 on 2 seeds with it, 33.09 / 31.61 without: task dr_dqn_fast_kite_dqfd);
+#     (35.79 / worst 33.30 on 3 seeds with it; seeds 0, 1: 37.04 / 34.77, without it 33.09 / 31.61);
 #   - KiteExpert (benchmarks/dr_targeting.py's kite rule through this space: 61.91 on the
 #     100 façade test seeds, benchmarks/results/expert_levels.md)
 #     playing the first 192 episodes (3 per world), kept in the replay.

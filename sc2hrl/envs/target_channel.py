@@ -53,12 +53,13 @@ class TargetMarks:
 
         actions = base.actions
         self.attack = FUNCTION_IDS["Attack_screen"]
-        attacks = [i for i in range(actions.n) if actions.function_of(i) == self.attack]
+        attacks = any(actions.function_of(i) == self.attack for i in range(actions.n))
         if not attacks or getattr(actions, "needs_army", True):
             raise ValueError("action_space.target_channel needs a grid space whose clicks are "
                              f"Attack_screen (action_space.function=Attack_screen), not {type(actions).__name__} "
                              f"with {getattr(actions, 'function_id', '?')}")
         self.base = base
+        self._none = np.zeros(self.shape, np.uint8)  # the mark without a target, shared (never written)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -85,7 +86,7 @@ class TargetMarks:
             if len(rows):
                 x, y = enemies.xyr[rows[0], :2]
                 return tag, draw_pixel(self.base.observation, (x, y))
-        return NONE, np.zeros(self.shape, np.uint8)
+        return NONE, self._none
 
 
 class TargetChannel(StackedChannels):

@@ -66,7 +66,7 @@ def test_kill_9_of_distill_then_rerun_continues_to_the_same_student(tmp_path, sk
     import torch
 
     args = [f"skills=[{skill_runs['beacon']}]", "distill.states_per_teacher=300", "distill.agreement_states=50",
-            "distill.steps=600", "distill.save_every=20", "distill.batch_size=32", "distill.test_episodes=1",
+            "distill.steps=200", "distill.save_every=10", "distill.batch_size=32", "distill.test_episodes=1",
             "progress=false"]
     reference = tmp_path / "reference"
     run_entry("distill.py", *args, f"hydra.run.dir={reference}")
@@ -81,7 +81,7 @@ def test_kill_9_of_distill_then_rerun_continues_to_the_same_student(tmp_path, sk
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     cut = ckpt.load(student)
-    assert cut["training"] is not None and 0 < cut["training"]["step"] < 600
+    assert cut["training"] is not None and 0 < cut["training"]["step"] < 200
     run_entry("distill.py", *args, f"hydra.run.dir={run}")  # the same command again: it continues
     got, want = ckpt.load(student), ckpt.load(reference / "checkpoints" / "student.pt")
     assert got["training"] is None and got["heads"] == want["heads"]

@@ -131,6 +131,11 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # the observation shows (the hit points channel, the mark of its last target; dr_memory.md)
              "dr_dqn_fast_kite_dqfd_target_weakest": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
                                                                       "+env.expert.target=weakest"]),
+             # the same with DQfD's pre-training (agent.pretrain_steps): 20,000 gradient steps on the 192 expert
+             # episodes alone when they end, more than the 15,600 of the whole run after them (one per 32 env
+             # steps): the kiting policies click the expert's roach in only 46-52% of its attacking states
+             "dr_dqn_fast_kite_dqfd_target_pre": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
+                                                                  "agent.pretrain_steps=20000"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first

@@ -149,6 +149,38 @@ def test_supervised_transitions_are_marked_for_the_margin_loss():
     assert policy.replay.expert[:10].tolist() == [True] * 6 + [False] * 4 and policy.updates > 0
 
 
+def test_pretraining_runs_once_when_the_supervised_episodes_end_and_learns_the_experts_action():
+    torch.manual_seed(0)
+    policy = DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p, lr=1e-2), ReplayBuffer(100, (3,), seed=0),
+                       margin=0.8)
+    copies = []
+    update_target = policy.update_target
+    policy.update_target = lambda: copies.append(policy.updates) or update_target()
+    agent = DQNAgent(policy, 2, ExponentialEpsilon(1.0, 0.0, 1e9), batch_size=4, learning_starts=1000,
+                     train_frequency=4, target_update_period=40, target_update_unit="steps", seed=0,
+                     expert=lambda obs, info: 0, supervised_episodes=2, pretrain_steps=25)  # acts unused here
+    obs = np.ones((1, 3))
+    want = 1 - int(agent.greedy(obs)[0])  # the expert's action: the one the fresh network does not prefer
+    for _ in range(6):
+        agent.observe_batch(obs, [want], [0.0], obs, [False])
+    agent.end_episode()
+    assert policy.updates == 0 and copies == []  # one supervised episode of two: nothing yet
+    agent.end_episode()
+    # 25 steps in bursts of 40 * 1 / 4 = 10 updates, the target copied before and after each burst
+    assert policy.updates == 25 and copies == [0, 10, 20, 25]
+    assert policy.replay.expert[:6].all() and agent.greedy(obs)[0] == want  # the margin made it the greedy one
+    assert np.isfinite(agent.pop_stats()["train/loss"])
+    agent.end_episode()
+    assert policy.updates == 25  # once only
+    with pytest.raises(ValueError, match="pretrain_steps"):
+        make_agent(pretrain_steps=5)
+    empty = DQNAgent(DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p), ReplayBuffer(100, (3,))), 2,
+                     ExponentialEpsilon(1.0, 0.0, 1e9), batch_size=4, expert=lambda o, i: 0, supervised_episodes=1,
+                     pretrain_steps=5)
+    with pytest.raises(RuntimeError, match="fewer than one batch"):
+        empty.end_episode()
+
+
 def test_a_replay_that_keeps_demonstrations_gets_them_marked_without_a_margin():
     policy = DQNPolicy(MLP([3], 2, hidden=[8]), lambda p: torch.optim.Adam(p, lr=1e-3),
                        ReplayBuffer(8, (3,), seed=0, keep_expert=True))

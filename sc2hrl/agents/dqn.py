@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 import torch
+from tqdm.auto import tqdm
 
 from sc2hrl.agents.base import AgentSpec, check_diverged, epsilon_greedy
 from sc2hrl.learning.dqn import DQNPolicy
@@ -26,7 +27,9 @@ class DQNAgent:
     Learning mode explores and optimises; testing mode (:meth:`eval`) acts greedily and never
     touches the optimiser or the replay. During the first ``supervised_episodes`` learning
     episodes a scripted ``expert(obs, info) -> action`` acts instead, filling the replay with
-    useful transitions (the report's "supervised" mode).
+    useful transitions (the report's "supervised" mode). With ``pretrain_steps > 0`` the end of
+    that phase runs DQfD's pre-training (Hester et al. 2018): that many gradient steps on the
+    replay, which then holds the demonstrations alone, before the agent's own first action.
 
     Args:
         policy: the policy module that owns networks, optimiser and replay.
@@ -38,6 +41,10 @@ class DQNAgent:
         target_update_period: copy the target every this many ``target_update_unit``
             (``episodes`` as in the report, or ``steps``).
         nstep: the n-step accumulator transitions pass through before the replay (None: one-step).
+        pretrain_steps: gradient steps on the demonstrations when the ``supervised_episodes``-th
+            episode ends (0: none); the target is copied every ``target_update_period *
+            gradient_steps / train_frequency`` of them with ``target_update_unit=steps`` (the
+            ratio of updates to copies training keeps), else before and after them.
         obs_shape: shape of one observation (default: the replay's).
         action_mask: the allowed actions as a function of the observation (``obs tensor -> bool
             (batch, n_actions)``, the env's ``action_space.mask_own_cell``): greedy and random
@@ -51,12 +58,16 @@ class DQNAgent:
                  target_update_period: int = 5, target_update_unit: str = "episodes",
                  device: str | torch.device = "cpu", seed: int = 0, expert: Expert | None = None,
                  supervised_episodes: int = 0, nstep: NStepAccumulator | None = None,
-                 obs_shape: tuple[int, ...] | None = None, action_mask: Callable | None = None):
+                 obs_shape: tuple[int, ...] | None = None, action_mask: Callable | None = None,
+                 pretrain_steps: int = 0):
         target_update_unit = str(getattr(target_update_unit, "value", target_update_unit))
         if target_update_unit not in ("episodes", "steps"):
             raise ValueError(f"agent.target_update_unit must be 'episodes' or 'steps', got {target_update_unit!r}")
         if supervised_episodes > 0 and expert is None:
             raise ValueError("agent.supervised_episodes > 0 needs a scripted expert for this env (env.expert)")
+        if pretrain_steps < 0 or (pretrain_steps > 0 and supervised_episodes == 0):
+            raise ValueError(f"agent.pretrain_steps must be >= 0 and needs agent.supervised_episodes > 0 (the "
+                             f"demonstrations it trains on), got {pretrain_steps} with {supervised_episodes}")
         self.policy = policy
         self.n_actions = int(n_actions)
         self.epsilon = epsilon
@@ -69,6 +80,7 @@ class DQNAgent:
         self.device = torch.device(device)
         self.expert = expert
         self.supervised_episodes = int(supervised_episodes)
+        self.pretrain_steps = int(pretrain_steps)
         self.nstep = nstep
         self.obs_shape = tuple(obs_shape if obs_shape is not None else policy.replay.obs_shape)
         self.action_mask = action_mask
@@ -265,6 +277,33 @@ class DQNAgent:
         self.episodes += 1
         if self.target_update_unit == "episodes" and self.episodes % self.target_update_period == 0:
             self.policy.update_target()
+        if self.pretrain_steps and self.episodes == self.supervised_episodes:
+            self.pretrain()
+
+    def pretrain(self) -> None:
+        """DQfD's pre-training: ``pretrain_steps`` gradient steps on the replay as it stands (the
+        demonstrations, at the end of the supervised episodes), in bursts between target copies.
+        Their losses enter the next :meth:`pop_stats`. A resumed run past that episode has them in
+        its checkpoint: they run exactly once."""
+        if len(self.policy.replay) < self.batch_size:
+            raise RuntimeError(f"agent.pretrain_steps: the replay holds {len(self.policy.replay)} transitions after "
+                               f"{self.supervised_episodes} supervised episodes, fewer than one batch "
+                               f"({self.batch_size}); raise agent.supervised_episodes")
+        by_steps = self.target_update_unit == "steps"
+        period = max(1, self.target_update_period * self.gradient_steps // self.train_frequency) if by_steps \
+            else self.pretrain_steps
+        self.policy.update_target()
+        # a bar only on a terminal (disable=None), like the train loop's
+        with tqdm(total=self.pretrain_steps, desc=f"pre-train on {len(self.policy.replay)} demonstrations",
+                  unit="step", disable=None, leave=False, dynamic_ncols=True) as bar:
+            for start in range(0, self.pretrain_steps, period):
+                n = min(period, self.pretrain_steps - start)
+                loss_sum, q_sum = self.policy.optimise_many(n, self.batch_size)
+                self._loss_sum += loss_sum
+                self._q_sum += q_sum
+                self._n_losses += n
+                self.policy.update_target()
+                bar.update(n)
 
     def pop_stats(self) -> dict[str, float]:
         """Mean loss and mean Q since the last call (NaN if no update happened; one host sync)

@@ -138,6 +138,7 @@ class DQNAgentConfig:
     target_update_period: int = 5  # copy the target every N units
     target_update_unit: TargetUnit = TargetUnit.episodes  # the report used episodes
     supervised_episodes: int = 0  # first N episodes acted by env.expert
+    pretrain_steps: int = 0  # DQfD's pre-training: gradient steps on those episodes alone when they end
     n_step: int = 1  # n-step returns (1: plain one-step DQN)
     policy: DQNPolicyConfig = field(default_factory=DQNPolicyConfig)
 

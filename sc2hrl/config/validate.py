@@ -42,6 +42,7 @@ CHECKS: dict[str, tuple[Callable, str]] = {
     "agent.target_update_period": POSITIVE,
     "agent.n_step": (lambda v: v >= 1, ">= 1"),
     "agent.supervised_episodes": NON_NEGATIVE,
+    "agent.pretrain_steps": NON_NEGATIVE,
     "agent.rollout_steps": POSITIVE,
     "agent.epochs": POSITIVE,
     "agent.minibatches": POSITIVE,
@@ -222,6 +223,8 @@ def validate_train(cfg: DictConfig) -> None:
     supervised = a.get("supervised_episodes", 0)
     _check(supervised == 0 or cfg.env.get("expert") is not None,
            "agent.supervised_episodes > 0 needs env.expert (a scripted expert for this env)")
+    _check(a.get("pretrain_steps", 0) == 0 or supervised > 0,
+           "agent.pretrain_steps > 0 needs agent.supervised_episodes > 0 (the demonstrations it trains on)")
     margin = OmegaConf.select(a, "policy.margin", default=0) or 0
     _check(margin == 0 or supervised > 0,
            "agent.policy.margin > 0 needs agent.supervised_episodes > 0 (the demonstrations it imitates)")

@@ -554,3 +554,34 @@ def test_option_stats_say_where_the_controller_chose_a_skill():
     controller.choices = [1]
     agent.act_batch(zero, [info()])
     assert not any(k.startswith("options/") for k in agent.pop_stats())  # testing mode counts nothing
+
+
+def test_a_test_epsilon_draws_random_options_at_decisions_only_and_within_the_initiation_sets():
+    """HDRLNAgent.with_test_epsilon (evaluate.py epsilon= on an HDRLN run): in testing mode a uniform
+    option replaces the controller's greedy choice with that probability per decision; a running
+    skill keeps control, the initiation sets bound the random choices, and epsilon 0 stays greedy."""
+    options = [FixedSkill("one", 1), FixedSkill("three", 3, (11, 10)), ScriptedSkill("beacon", geometry=GEOMETRY)]
+    zero = np.zeros((1, 2), np.float32)
+
+    def play(epsilon, steps=3000):
+        """The (option, steps it ran) of each decision over ``steps`` steps without a beacon on screen."""
+        agent = HDRLNAgent(TapeController([0] * steps, [], n_actions=3), options, TargetActions().bind(GEOMETRY),
+                           initiation_sets=True).eval().with_test_epsilon(epsilon, seed=3)
+        runs = []
+        for _ in range(steps):
+            agent.act_batch(zero, [info()])  # options 0 and 1 may start, the beacon skill may not
+            run = agent._streams[False][0]
+            if not runs or runs[-1][0] is not run:
+                runs.append([run, 0])
+            runs[-1][1] += 1
+        return [(run.option, n) for run, n in runs[:-1]]
+
+    assert play(0.0) == [(0, 1)] * 2999  # greedy: the controller's option 0 at every step
+    runs = play(0.5)
+    options_chosen = [o for o, _ in runs]
+    assert 2 not in options_chosen  # never the skill whose objective is absent
+    # the controller says 0; half of the decisions draw uniformly among {0, 1}: a quarter pick option 1
+    assert 0.2 < np.mean([o == 1 for o in options_chosen]) < 0.3
+    assert all(n == (3 if o == 1 else 1) for o, n in runs)  # a chosen 3-step skill runs its 3 steps, never cut
+    with pytest.raises(ValueError, match="epsilon"):
+        HDRLNAgent(TapeController([], [], n_actions=3), options, None).with_test_epsilon(1.5)

@@ -29,7 +29,9 @@ def test_train_hdrln_with_a_dsn_array_then_evaluate(skill_runs, tmp_path):
     tags = set(events.Tags()["scalars"])
     assert {"options/choice_beacon", "options/choice_move_up", "episode/score"} <= tags
     assert any(t.startswith("options/length_") for t in tags)
-    proc = run_entry("evaluate.py", f"run={run}", "episodes=2", "num_envs=2", f"hydra.run.dir={tmp_path / 'eval'}")
+    # with a test epsilon: a random option per decision (HDRLNAgent.with_test_epsilon)
+    proc = run_entry("evaluate.py", f"run={run}", "episodes=2", "num_envs=2", "epsilon=0.5",
+                     f"hydra.run.dir={tmp_path / 'eval'}")
     assert len(rows(run / "results" / "evaluations.csv")) == 2 and "latest.pt" in proc.stdout
 
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sc2hrl.agents.base import AgentSpec
+from sc2hrl.agents.base import AgentSpec, epsilon_greedy
 from sc2hrl.agents.dqn import DQNAgent
 from sc2hrl.agents.skills import ActionSkill, Skill, primitive_options
 from sc2hrl.envs.target_actions import TargetActions
@@ -94,6 +94,7 @@ class HDRLNAgent:
             raise ValueError(f"agent.deliberation_cost must be >= 0, got {deliberation_cost}")
         self.deliberation_cost = float(deliberation_cost)
         self._streams: dict[bool, dict[int, _Running]] = {True: {}, False: {}}  # by learning mode
+        self._test_epsilon, self._test_rng = 0.0, np.random.default_rng(0)  # see with_test_epsilon
         self._chosen = np.zeros(len(self.options), dtype=np.int64)
         self._present = np.zeros(len(self.options), dtype=np.int64)  # decisions at which it could start
         self._chosen_present = np.zeros(len(self.options), dtype=np.int64)  # its choices where it could
@@ -201,6 +202,25 @@ class HDRLNAgent:
         run = self._streams[self.learning].get(int(stream))
         return None if run is None else self.options[run.option].name
 
+    def with_test_epsilon(self, epsilon: float, seed: int = 0) -> HDRLNAgent:
+        """Testing mode's exploration at the controller's decisions (``evaluate.py epsilon=``): a
+        uniform option (among those that may start, with initiation sets) with probability
+        ``epsilon`` per decision, as in the training episodes; a running skill is never interrupted.
+        A uniform env action in place of the skill's own (``TestEpsilon``, what flat agents get)
+        would be another protocol: it perturbs the skills, not the choice among them."""
+        if not 0.0 <= float(epsilon) <= 1.0:
+            raise ValueError(f"epsilon must be in [0, 1], got {epsilon}")
+        self._test_epsilon, self._test_rng = float(epsilon), np.random.default_rng([int(seed), 7])
+        return self
+
+    def _choose(self, obs, masks, explore) -> np.ndarray:
+        """The controller's options for these rows: its own epsilon-greedy while learning, greedy
+        (or with the test epsilon of :meth:`with_test_epsilon`) in testing mode."""
+        if self.learning or self._test_epsilon <= 0.0:
+            return self.controller.act_batch(obs, masks=masks, explore_masks=explore)
+        return epsilon_greedy(self._test_rng, lambda x: self.controller.act_batch(x, masks=masks), obs,
+                              self._test_epsilon, len(self.options), masks)
+
     def act(self, obs, info: dict | None = None) -> int:
         """One env action for one observation and its info (stream 0)."""
         return int(self.act_batch(np.asarray(obs)[None], [info] if info is not None else None)[0])
@@ -223,7 +243,7 @@ class HDRLNAgent:
                 self._finish(streams[row], obs[row], terminated=False, next_mask=None if masks is None else masks[i])
         if free:  # initiation sets bound exploration already; explore_initiation bounds it alone
             explore = _allowed(avail) if self.explore_initiation and masks is None and avail is not None else None
-            chosen = self.controller.act_batch(obs[free], masks=masks, explore_masks=explore)
+            chosen = self._choose(obs[free], masks, explore)
             for i, (row, option) in enumerate(zip(free, chosen)):
                 table[streams[row]] = _Running(int(option), obs[row].copy())
                 if self.learning:

@@ -45,8 +45,11 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     first = ckpt.load(paths[0], map_location=device)  # a damaged or foreign checkpoint fails before any file
     ckpt.restore_into(agent, first["agent"], paths[0])
     actor = agent
-    if cfg.epsilon:  # the same agent acts, a uniform action replaces its own with probability epsilon
-        actor = TestEpsilon(agent, cfg.epsilon, int(probe.action_space.n), seed=cfg.seed)
+    if cfg.epsilon:  # the same agent acts, a uniform action replaces its own with probability epsilon;
+        # an agent that decides above the env's actions (HDRLN: options) takes it at its own decisions
+        own = getattr(agent, "with_test_epsilon", None)
+        actor = own(cfg.epsilon, cfg.seed) if own else TestEpsilon(agent, cfg.epsilon, int(probe.action_space.n),
+                                                                   seed=cfg.seed)
     results = run_dir / "results"
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "evaluations.csv").unlink(missing_ok=True)  # one evaluation per file, never appended

@@ -3,7 +3,8 @@
     python benchmarks/hierarchy.py [--seeds 0,1,2] [--max-steps 200000] [--episodes 50]
                                    [--skill-episodes 100] [--only flat,array,distilled,scripted]
                                    [--skills skill_beacon,skill_shards,skill_roaches]
-                                   [--retrain-skills] [--train-extra "..."] [--distill-extra "..."]
+                                   [--retrain-skills] [--test-epsilon 0.05]
+                                   [--train-extra "..."] [--distill-extra "..."]
     python benchmarks/hierarchy.py --ablation objective_map --seeds 0 [--only flat,array]
 
 For every seed ``s`` (each seed's own skills and student, so the hierarchy's gain is measured
@@ -18,7 +19,10 @@ against skills as good as that seed makes them):
    ``--skill-episodes`` episodes beside its teacher (its table: ``results/distill.md``).
 3. ``train.py experiment=hdrln_<kind> seed=s`` for each kind with that seed's skills and student,
    all with the same env-step budget (``train.max_steps``); the last checkpoint plays
-   ``--episodes`` greedy test episodes on the complex domain (``evaluate.py``).
+   ``--episodes`` greedy test episodes on the complex domain (``evaluate.py``); with
+   ``--test-epsilon E`` as many again with ``evaluate.py epsilon=E`` (an HDRLN controller draws a
+   uniform option per decision with probability E, the DQN Atari protocol at its own decisions).
+   ``--only flat,scripted`` trains no skill (a seed's saved skills and student rows stay).
 
 Writes ``benchmarks/results/hierarchy.md`` (per-seed tables: skills, distillation, flat vs HDRLN
 with each seed's ratio, the mean and the worst seed), ``hierarchy.png`` (learning curves: game
@@ -95,10 +99,13 @@ def series(tag: str) -> str:
 WINDOW = 50  # episodes per point of the learning curves (32 worlds finish ~1,000-1,500 episodes per run)
 
 
-def test_score(run_dir: Path, episodes: int, checkpoint: str = "latest") -> tuple[float, float]:
-    """Mean and std of the game score of greedy test episodes (seeds 20000+)."""
+def test_score(run_dir: Path, episodes: int, checkpoint: str = "latest", epsilon: float = 0.0) -> tuple[float, float]:
+    """Mean and std of the game score of greedy test episodes (seeds 20000+); with ``epsilon`` the
+    DQN Atari protocol's test epsilon (``evaluate.py epsilon=``: an HDRLN run draws a uniform option
+    per decision with that probability, a flat one a uniform action per step)."""
     run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={checkpoint}", f"episodes={episodes}", "seed=20000",
-        "progress=false", "num_envs=8", f"hydra.run.dir={run_dir}/eval")
+              "progress=false", "num_envs=8", f"epsilon={epsilon}",
+              f"hydra.run.dir={run_dir}/eval" + (f"_eps{epsilon:g}" if epsilon else ""))
     scores = np.array([float(r["score"]) for r in read_rows(run_dir / "results" / "evaluations.csv")])
     return float(scores.mean()), float(scores.std())
 
@@ -165,9 +172,9 @@ def growth(names: tuple, retrain: bool, episodes: int, tag: str = "") -> str:
 
 
 def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episodes: int, extra: list[str],
-              suffix: str = "") -> dict:
+              suffix: str = "", test_epsilon: float = 0.0) -> dict:
     """Each kind's complex-domain run of seed ``seed``, with that seed's skills and student (run
-    directories ``hdrln_<kind><suffix>``)."""
+    directories ``hdrln_<kind><suffix>``); with ``test_epsilon`` each is tested that way too."""
     out: dict[str, dict] = {}
     skill_runs = ",".join(str(RUNS / f"s{seed}" / s) for s in names)
     for kind in kinds:  # kinds alternate within each seed, so machine load drifts hit all alike
@@ -181,6 +188,9 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
         ep = read_rows(run_dir / "results" / "episodes.csv")
         out[kind] = {"seed": seed, "mean": mean, "std": std, "wall_s": round(wall),
                      "steps": [int(r["step"]) for r in ep], "scores": [float(r["score"]) for r in ep]}
+        if test_epsilon:
+            m, sd = test_score(run_dir, episodes, epsilon=test_epsilon)
+            out[kind]["test_epsilon"] = {"epsilon": test_epsilon, "mean": m, "std": sd}
     return out
 
 
@@ -336,6 +346,28 @@ def made_by(seed_result: dict) -> dict[str, list[str]]:
     return {c: kinds for c, kinds in out.items() if kinds} or {seed_result["command"]: ["skills"]}
 
 
+def epsilon_table(saved: dict, seeds: list[str]) -> str:
+    """The runs tested with ``--test-epsilon`` too: each kind per seed and over the flat DQN's own
+    epsilon test ('' when no run has one)."""
+    eps = {r["test_epsilon"]["epsilon"] for s in seeds for r in saved[s]["runs"].values() if "test_epsilon" in r}
+    if not eps:
+        return ""
+    lines = ["| agent | " + " | ".join(f"seed {s}" for s in seeds) + " | mean | / flat, mean | / flat, worst seed |",
+             "|" + "---|" * (len(seeds) + 4)]
+    for kind, label in KINDS.items():
+        runs = [saved[s]["runs"].get(kind, {}).get("test_epsilon") for s in seeds]
+        if not any(runs):
+            continue
+        flats = [saved[s]["runs"].get("flat", {}).get("test_epsilon") for s in seeds]
+        ratios = [r["mean"] / f["mean"] for r, f in zip(runs, flats) if r and f and f["mean"] > 0]
+        lines.append(f"| {label} | " + " | ".join(f"{r['mean']:.2f} +- {r['std']:.1f}" if r else "" for r in runs)
+                     + f" | {np.mean([r['mean'] for r in runs if r]):.2f} | "
+                     + (f"{np.mean(ratios):.2f} | {min(ratios):.2f} |" if ratios else " | |"))
+    return (f"\n\nThe same checkpoints tested with epsilon {', '.join(f'{e:g}' for e in sorted(eps))} (`--test-epsilon`, "
+            "the DQN Atari protocol: an HDRLN controller draws a uniform option per decision with that "
+            "probability, as in its training episodes; the flat DQN a uniform move per step):\n\n" + "\n".join(lines))
+
+
 def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
     """The Markdown of ``hierarchy.md`` from every seed in ``saved`` (seed -> its results)."""
     seeds = sorted(saved, key=int)
@@ -375,7 +407,7 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
             f"Each seed trains its own skills and student. Complex-domain runs: the last checkpoint, {episodes} "
             "greedy episodes, seeds 20000+; '/ flat' divides by the flat DQN of the same seed. Scores are the "
             "game's own (beacon +1, shard +1, roach +10, marine lost -1; at most 27 per cycle).\n\n"
-            + "\n".join(lines) + f"\n\n![learning curves]({STEM}.png)\n\n"
+            + "\n".join(lines) + epsilon_table(saved, seeds) + f"\n\n![learning curves]({STEM}.png)\n\n"
             "Does the controller learn? The game score per training episode (exploring), the first tenth of "
             "the training episodes against the last tenth, per seed:\n\n" + curve_table(saved, seeds) + "\n\n"
             f"## The skills (on their own minigames, {skill_episodes} greedy episodes, best checkpoint)\n\n"
@@ -397,6 +429,8 @@ def main() -> None:
     parser.add_argument("--skills", default=",".join(DEFAULT_SKILLS),
                         help="the beacon, shards and roach skills' experiments, in that order")
     parser.add_argument("--retrain-skills", action="store_true")
+    parser.add_argument("--test-epsilon", type=float, default=0.0,
+                        help="also test each complex-domain run with evaluate.py epsilon=E (0: greedy only)")
     parser.add_argument("--train-extra", default="", help="overrides added to every train.py call")
     parser.add_argument("--distill-extra", default="", help="overrides added to every distill.py call")
     parser.add_argument("--report", action="store_true",
@@ -429,20 +463,25 @@ def main() -> None:
         return
     for seed in [] if args.report else seeds:
         t0 = time.perf_counter()
-        result = {"skills": skills(names, seed, args.skill_episodes, args.retrain_skills, extra)}
+        before = saved.get(str(seed), {})
+        # the flat and scripted runs need no trained skill: without array/distilled the seed's saved ones stay
+        trained = bool({"array", "distilled"} & set(kinds))
+        result = {"skills": skills(names, seed, args.skill_episodes, args.retrain_skills, extra) if trained
+                  else before.get("skills", {})}
         result["distill"] = (distill(names, seed, args.retrain_skills, args.skill_episodes, args.distill_extra.split())
-                             if "distilled" in kinds else [])
-        result["runs"] = hierarchy(names, kinds, seed, args.max_steps, args.episodes, extra)
+                             if "distilled" in kinds else before.get("distill", []))
+        result["runs"] = hierarchy(names, kinds, seed, args.max_steps, args.episodes, extra,
+                                   test_epsilon=args.test_epsilon)
         result["minutes"] = (time.perf_counter() - t0) / 60
         result["command"] = (f"python benchmarks/hierarchy.py --seeds {seed} --max-steps {args.max_steps} "
                              f"--episodes {args.episodes} --skill-episodes {args.skill_episodes} --only {args.only}"
                              + (f" --skills {args.skills}" if names != DEFAULT_SKILLS else "")
                              + (f" --tag {args.tag}" if args.tag else "")
+                             + (f" --test-epsilon {args.test_epsilon:g}" if args.test_epsilon else "")
                              + (f' --train-extra "{args.train_extra}"' if extra else "")
                              + (f' --distill-extra "{args.distill_extra}"' if args.distill_extra else ""))
         for run in result["runs"].values():  # each run keeps the command that made it
             run["command"] = result["command"]
-        before = saved.get(str(seed), {})
         old = {k: {**v, "command": v.get("command", before.get("command"))} for k, v in before.get("runs", {}).items()}
         result["runs"] = {**{k: v for k, v in old.items() if k not in result["runs"]}, **result["runs"]}
         saved[str(seed)] = result

@@ -204,10 +204,13 @@ def test_a_margin_without_demonstrations_is_refused_and_with_n_step_returns_buil
     register_configs()
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
         alone = compose("train", overrides=["agent.policy.margin=0.8"])
+        pretrain_alone = compose("train", overrides=["agent.pretrain_steps=10"])
         nstep = compose("train", overrides=["env=move2beacon", "agent=compass", "agent.policy.margin=0.8",
                                             "agent.supervised_episodes=1", "agent.n_step=3", "replay.capacity=1000"])
     with pytest.raises(ConfigError, match="supervised_episodes"):
         validate_train(alone)
+    with pytest.raises(ConfigError, match="pretrain_steps > 0 needs agent.supervised_episodes"):
+        validate_train(pretrain_alone)
     validate_train(nstep)
     agent = build_agent(nstep, build_env(nstep), torch.device("cpu"))
     assert agent.n_step == 3 and agent.policy.margin == 0.8

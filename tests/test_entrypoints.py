@@ -160,7 +160,7 @@ def test_vectorised_collection_counts_every_env(tmp_path):
 def test_evaluate_accepts_run_made_before_a_schema_key_was_added(tiny_run, tmp_path):
     config = tiny_run / ".hydra" / "config.yaml"
     config.write_text(config.read_text().replace("  n_step: 1\n", ""))  # as written by an older version
-    assert "n_step" not in config.read_text()
+    assert "\n  n_step:" not in config.read_text()  # (agent.pretrain_steps holds the letters n_step)
     run_entry("evaluate.py", f"run={tiny_run}", "episodes=1", f"hydra.run.dir={tmp_path / 'e'}")
 
 

@@ -346,23 +346,30 @@ def made_by(seed_result: dict) -> dict[str, list[str]]:
     return {c: kinds for c, kinds in out.items() if kinds} or {seed_result["command"]: ["skills"]}
 
 
+def score_lines(saved: dict, seeds: list[str], pick) -> list[str]:
+    """The Markdown rows of a flat-vs-HDRLN table: each kind's ``pick(run)`` (a dict with ``mean``
+    and ``std``, or None) per seed, their mean, and over the flat DQN's own ``pick`` (mean, worst)."""
+    lines = ["| agent | " + " | ".join(f"seed {s}" for s in seeds) + " | mean | / flat, mean | / flat, worst seed |",
+             "|" + "---|" * (len(seeds) + 4)]
+    for kind, label in KINDS.items():
+        runs = [pick(r) if (r := saved[s]["runs"].get(kind)) else None for s in seeds]
+        if not any(runs):
+            continue
+        flats = [pick(f) if (f := saved[s]["runs"].get("flat")) else None for s in seeds]
+        ratios = [r["mean"] / f["mean"] for r, f in zip(runs, flats) if r and f and f["mean"] > 0]
+        lines.append(f"| {label} | " + " | ".join(f"{r['mean']:.2f} +- {r['std']:.1f}" if r else "" for r in runs)
+                     + f" | {np.mean([r['mean'] for r in runs if r]):.2f} | "
+                     + (f"{np.mean(ratios):.2f} | {min(ratios):.2f} |" if ratios else " | |"))
+    return lines
+
+
 def epsilon_table(saved: dict, seeds: list[str]) -> str:
     """The runs tested with ``--test-epsilon`` too: each kind per seed and over the flat DQN's own
     epsilon test ('' when no run has one)."""
     eps = {r["test_epsilon"]["epsilon"] for s in seeds for r in saved[s]["runs"].values() if "test_epsilon" in r}
     if not eps:
         return ""
-    lines = ["| agent | " + " | ".join(f"seed {s}" for s in seeds) + " | mean | / flat, mean | / flat, worst seed |",
-             "|" + "---|" * (len(seeds) + 4)]
-    for kind, label in KINDS.items():
-        runs = [saved[s]["runs"].get(kind, {}).get("test_epsilon") for s in seeds]
-        if not any(runs):
-            continue
-        flats = [saved[s]["runs"].get("flat", {}).get("test_epsilon") for s in seeds]
-        ratios = [r["mean"] / f["mean"] for r, f in zip(runs, flats) if r and f and f["mean"] > 0]
-        lines.append(f"| {label} | " + " | ".join(f"{r['mean']:.2f} +- {r['std']:.1f}" if r else "" for r in runs)
-                     + f" | {np.mean([r['mean'] for r in runs if r]):.2f} | "
-                     + (f"{np.mean(ratios):.2f} | {min(ratios):.2f} |" if ratios else " | |"))
+    lines = score_lines(saved, seeds, lambda run: run.get("test_epsilon"))
     return (f"\n\nThe same checkpoints tested with epsilon {', '.join(f'{e:g}' for e in sorted(eps))} (`--test-epsilon`, "
             "the DQN Atari protocol: an HDRLN controller draws a uniform option per decision with that "
             "probability, as in its training episodes; the flat DQN a uniform move per step):\n\n" + "\n".join(lines))
@@ -371,18 +378,7 @@ def epsilon_table(saved: dict, seeds: list[str]) -> str:
 def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
     """The Markdown of ``hierarchy.md`` from every seed in ``saved`` (seed -> its results)."""
     seeds = sorted(saved, key=int)
-    head = "| agent | " + " | ".join(f"seed {s}" for s in seeds) + " | mean | / flat, mean | / flat, worst seed |"
-    lines = [head, "|" + "---|" * (len(seeds) + 4)]
-    for kind, label in KINDS.items():
-        runs = [saved[s]["runs"].get(kind) for s in seeds]
-        if not any(runs):
-            continue
-        flats = [saved[s]["runs"].get("flat") for s in seeds]
-        cells = [f"{r['mean']:.2f} +- {r['std']:.1f}" if r else "" for r in runs]
-        ratios = [r["mean"] / f["mean"] for r, f in zip(runs, flats) if r and f and f["mean"] > 0]
-        mean = np.mean([r["mean"] for r in runs if r])
-        lines.append(f"| {label} | " + " | ".join(cells) + f" | {mean:.2f} | "
-                     + (f"{np.mean(ratios):.2f} | {min(ratios):.2f} |" if ratios else " | |"))
+    lines = score_lines(saved, seeds, lambda run: run)
     skill_lines = ["| skill | " + " | ".join(f"seed {s}" for s in seeds) + " | mean | worst |",
                    "|" + "---|" * (len(seeds) + 3)]
     for name in dict.fromkeys(n for s in seeds for n in saved[s]["skills"]):  # the skills each seed trained

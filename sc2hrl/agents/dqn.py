@@ -262,13 +262,17 @@ class DQNAgent:
             first = max(before, self.learning_starts - 1)
             n_updates = (self.steps // self.train_frequency - first // self.train_frequency) * self.gradient_steps
             if n_updates > 0:  # no target copy falls between these steps: they go as one burst
-                loss_sum, q_sum = self.policy.optimise_many(n_updates, self.batch_size)
-                self._loss_sum += loss_sum
-                self._q_sum += q_sum
-                self._n_losses += n_updates
+                self._burst(n_updates)
         period = self.target_update_period
         if self.target_update_unit == "steps" and self.steps // period > before // period:
             self.policy.update_target()
+
+    def _burst(self, n: int) -> None:
+        """``n`` gradient steps between two target copies; their losses and Qs enter :meth:`pop_stats`."""
+        loss_sum, q_sum = self.policy.optimise_many(n, self.batch_size)
+        self._loss_sum += loss_sum
+        self._q_sum += q_sum
+        self._n_losses += n
 
     def end_episode(self) -> None:
         """Count a finished learning episode; copy the target network on the report's schedule."""
@@ -298,10 +302,7 @@ class DQNAgent:
                   unit="step", disable=None, leave=False, dynamic_ncols=True) as bar:
             for start in range(0, self.pretrain_steps, period):
                 n = min(period, self.pretrain_steps - start)
-                loss_sum, q_sum = self.policy.optimise_many(n, self.batch_size)
-                self._loss_sum += loss_sum
-                self._q_sum += q_sum
-                self._n_losses += n
+                self._burst(n)
                 self.policy.update_target()
                 bar.update(n)
 

@@ -138,6 +138,13 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                   "agent.pretrain_steps=20000"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
+             # the same (experiment=skill_roaches_dqfd, the hierarchy's roach skill) with DQfD's pre-training:
+             # 20,000 gradient steps of batch 64 on FocusFireExpert's 1280 episodes (307,200 env steps) alone when
+             # they end, about 4 passes over them; the run's own ~15,600 updates make about 3, and the skill
+             # (25.12) stays far under the expert it imitates (37.60)
+             "dr_dqn_fast_combat_dqfd_pre": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
+                                                             "agent.policy.margin=0.8", "replay.capacity=500000",
+                                                             "agent.pretrain_steps=20000"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
              "cms_dqn_fast_dqfd": ("cms_dqn_fast", DQFD_CMS),

@@ -139,9 +139,10 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                          "agent.policy.margin=0.8", "replay.capacity=500000"]),
              # the same (experiment=skill_roaches_dqfd, the hierarchy's roach skill) with DQfD's pre-training:
-             # 20,000 gradient steps of batch 64 on FocusFireExpert's 1280 episodes (307,200 env steps) alone when
-             # they end, about 4 passes over them; the run's own ~15,600 updates make about 3, and the skill
-             # (25.12) stays far under the expert it imitates (37.60)
+             # 20,000 gradient steps of batch 64 on FocusFireExpert's 1280 episodes alone when they end (about
+             # 102,000 env steps: the squad is dead in ~80 steps; 12 passes over them), while the run's own
+             # 15,600 updates draw 1M samples from a replay they are all to a fifth of; the skill (25.12) stays
+             # far under the expert it imitates (37.60)
              "dr_dqn_fast_combat_dqfd_pre": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                              "agent.policy.margin=0.8", "replay.capacity=500000",
                                                              "agent.pretrain_steps=20000"]),

@@ -146,6 +146,12 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "dr_dqn_fast_combat_dqfd_pre": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
                                                              "agent.policy.margin=0.8", "replay.capacity=500000",
                                                              "agent.pretrain_steps=20000"]),
+             # the roach skill seeing the roaches' hit points (4 levels in their channel, ObjectiveChannels'
+             # hp_levels): FocusFireExpert clicks the weakest roach, which the 0/1 channels do not show; with the
+             # order channel and the no-op the same channel gave +2.4 (dr_dqn_fast_combat_order_dqfd_hp)
+             "dr_dqn_fast_combat_dqfd_hp": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
+                                                            "agent.policy.margin=0.8", "replay.capacity=500000",
+                                                            "+env.observation.hp_levels=4"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
              "cms_dqn_fast_dqfd": ("cms_dqn_fast", DQFD_CMS),

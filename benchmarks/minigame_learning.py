@@ -53,6 +53,9 @@ TASKS = {
 # the DQfD agents' overrides (expert episodes kept in the replay, the large-margin loss), which their variants extend
 DQFD_DR = ["reward=combat", "action_space.noop=true", "action_space.order_channel=true",
            "agent.supervised_episodes=1280", "agent.policy.margin=0.8", "replay.capacity=500000"]
+# the same without the no-op and the order channel: the roach skill's (experiment=skill_roaches_dqfd)
+DQFD_DR_SKILL = ["reward=combat", "agent.supervised_episodes=1280", "agent.policy.margin=0.8",
+                 "replay.capacity=500000"]
 
 
 # DefeatRoaches kited: DQFD_DR's agent (with the hit points channel) at step_mul 2, with the grid's retreat, the
@@ -136,22 +139,17 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # steps): the kiting policies click the expert's roach in only 46-52% of its attacking states
              "dr_dqn_fast_kite_dqfd_target_pre": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
                                                                   "agent.pretrain_steps=20000"]),
-             "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
-                                                         "agent.policy.margin=0.8", "replay.capacity=500000"]),
+             "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", DQFD_DR_SKILL),
              # the same (experiment=skill_roaches_dqfd, the hierarchy's roach skill) with DQfD's pre-training:
              # 20,000 gradient steps of batch 64 on FocusFireExpert's 1280 episodes alone when they end (about
              # 102,000 env steps: the squad is dead in ~80 steps; 12 passes over them), while the run's own
              # 15,600 updates draw 1M samples from a replay they are all to a fifth of; the skill (25.12) stays
              # far under the expert it imitates (37.60)
-             "dr_dqn_fast_combat_dqfd_pre": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
-                                                             "agent.policy.margin=0.8", "replay.capacity=500000",
-                                                             "agent.pretrain_steps=20000"]),
+             "dr_dqn_fast_combat_dqfd_pre": ("dr_dqn_fast", [*DQFD_DR_SKILL, "agent.pretrain_steps=20000"]),
              # the roach skill seeing the roaches' hit points (4 levels in their channel, ObjectiveChannels'
              # hp_levels): FocusFireExpert clicks the weakest roach, which the 0/1 channels do not show; with the
              # order channel and the no-op the same channel gave +2.4 (dr_dqn_fast_combat_order_dqfd_hp)
-             "dr_dqn_fast_combat_dqfd_hp": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280",
-                                                            "agent.policy.margin=0.8", "replay.capacity=500000",
-                                                            "+env.observation.hp_levels=4"]),
+             "dr_dqn_fast_combat_dqfd_hp": ("dr_dqn_fast", [*DQFD_DR_SKILL, "+env.observation.hp_levels=4"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
              "cms_dqn_fast_dqfd": ("cms_dqn_fast", DQFD_CMS),

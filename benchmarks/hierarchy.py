@@ -4,7 +4,7 @@
                                    [--skill-episodes 100] [--only flat,array,distilled,scripted]
                                    [--skills skill_beacon,skill_shards,skill_roaches]
                                    [--retrain-skills] [--test-epsilon 0.05]
-                                   [--train-extra "..."] [--distill-extra "..."]
+                                   [--train-extra "..."] [--skill-extra "..."] [--distill-extra "..."]
     python benchmarks/hierarchy.py --ablation objective_map --seeds 0 [--only flat,array]
 
 For every seed ``s`` (each seed's own skills and student, so the hierarchy's gain is measured
@@ -29,7 +29,10 @@ with each seed's ratio, the mean and the worst seed), ``hierarchy.png`` (learnin
 score per training episode against env steps, mean over seeds) and ``hierarchy.json``. Seeds not
 re-run are kept from their last run (the JSON), so seeds can run in separate commands.
 ``--train-extra`` / ``--distill-extra`` add overrides to every ``train.py`` / ``distill.py`` call
-(a smoke run: ``"train.episodes=2"``, ``"distill.steps=20 distill.states_per_teacher=100"``).
+(a smoke run: ``"train.episodes=2"``, ``"distill.steps=20 distill.states_per_teacher=100"``);
+``--skill-extra`` adds overrides to the three skills' ``train.py`` calls alone (the skills seeing
+the hit points: ``"+env.observation.hp_levels=4"``; the complex-domain runs take theirs from the
+skills' saved configs).
 
 ``--ablation NAME`` (one of ``ABLATIONS``) reruns only the complex-domain runs of ``--only`` with
 that ablation's overrides, on each seed's existing skills and student, into
@@ -428,6 +431,7 @@ def main() -> None:
     parser.add_argument("--test-epsilon", type=float, default=0.0,
                         help="also test each complex-domain run with evaluate.py epsilon=E (0: greedy only)")
     parser.add_argument("--train-extra", default="", help="overrides added to every train.py call")
+    parser.add_argument("--skill-extra", default="", help="overrides added to the skills' train.py calls alone")
     parser.add_argument("--distill-extra", default="", help="overrides added to every distill.py call")
     parser.add_argument("--report", action="store_true",
                         help="only rewrite hierarchy.md and hierarchy.png from hierarchy.json and the run directories")
@@ -462,7 +466,8 @@ def main() -> None:
         before = saved.get(str(seed), {})
         # the flat and scripted runs need no trained skill: without array/distilled the seed's saved ones stay
         trained = bool({"array", "distilled"} & set(kinds))
-        result = {"skills": skills(names, seed, args.skill_episodes, args.retrain_skills, extra) if trained
+        result = {"skills": skills(names, seed, args.skill_episodes, args.retrain_skills,
+                                   extra + args.skill_extra.split()) if trained
                   else before.get("skills", {})}
         result["distill"] = (distill(names, seed, args.retrain_skills, args.skill_episodes, args.distill_extra.split())
                              if "distilled" in kinds else before.get("distill", []))
@@ -475,6 +480,7 @@ def main() -> None:
                              + (f" --tag {args.tag}" if args.tag else "")
                              + (f" --test-epsilon {args.test_epsilon:g}" if args.test_epsilon else "")
                              + (f' --train-extra "{args.train_extra}"' if extra else "")
+                             + (f' --skill-extra "{args.skill_extra}"' if args.skill_extra else "")
                              + (f' --distill-extra "{args.distill_extra}"' if args.distill_extra else ""))
         for run in result["runs"].values():  # each run keeps the command that made it
             run["command"] = result["command"]

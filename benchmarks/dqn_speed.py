@@ -1,7 +1,7 @@
 """Our DQN against Stable-Baselines3's DQN, same hyperparameters, side by side.
 
     pip install -e ".[bench]"
-    python benchmarks/dqn_speed.py [--seeds 3] [--envs CartPole-v1,Acrobot-v1] [--scale 1.0]
+    python benchmarks/dqn_speed.py [--seeds 3] [--envs CartPole-v1,Acrobot-v1] [--scale 1.0] [--threads 1]
 
 For each env and seed it runs SB3 and us alternately, each in a fresh subprocess, with the
 rl-zoo hyperparameters of that env (network, batch, learning rate, buffer, train frequency,
@@ -11,6 +11,8 @@ steps/s of training, wall seconds and env steps until the rolling mean of 20 epi
 reaches the threshold (475 CartPole, -100 Acrobot), and a final greedy evaluation (20 episodes),
 and writes ``benchmarks/results/dqn_speed.md`` (or ``--out``) with ratios ours / SB3 from the same run.
 ``--scale`` shrinks every budget (0.1 for a quick look; the table says which scale ran).
+``--threads N`` gives both peers N torch CPU threads (default 1; ours ``num_threads=N``, SB3's
+worker ``torch.set_num_threads(N)``).
 """
 
 from __future__ import annotations
@@ -54,9 +56,9 @@ def best_label(env_id: str) -> str:
     return f"{env_id}: {what}, {best['scale']:g}x the steps"
 
 
-def ours_overrides(env_id: str, hp: dict, steps: int, seed: int) -> list[str]:
+def ours_overrides(env_id: str, hp: dict, steps: int, seed: int, threads: int) -> list[str]:
     return [
-        "env=gym", f"env.id={env_id}", *budget_overrides(steps, seed), "schedule=linear",
+        "env=gym", f"env.id={env_id}", *budget_overrides(steps, seed, threads), "schedule=linear",
         "schedule.start=1.0", f"schedule.end={hp['final_eps']}", f"schedule.decay={hp['expl_fraction'] * steps}",
         f"agent.batch_size={hp['batch']}", f"replay.capacity={hp['buffer']}",
         f"agent.learning_starts={max(hp['learning_starts'], hp['batch'])}", f"agent.policy.gamma={hp['gamma']}",
@@ -67,18 +69,18 @@ def ours_overrides(env_id: str, hp: dict, steps: int, seed: int) -> list[str]:
     ]
 
 
-def budget_overrides(steps: int, seed: int) -> list[str]:
-    return [f"seed={seed}", f"train.max_steps={steps}", "train.episodes=100000000",
+def budget_overrides(steps: int, seed: int, threads: int) -> list[str]:
+    return [f"seed={seed}", f"num_threads={threads}", f"train.max_steps={steps}", "train.episodes=100000000",
             "train.model_save_period=100000000", "train.progress=false"]
 
 
-def run_ours(env_id: str, hp: dict, steps: int, seed: int, best: dict | None, work: Path) -> dict:
+def run_ours(env_id: str, hp: dict, steps: int, seed: int, best: dict | None, work: Path, threads: int = 1) -> dict:
     """Our DQN with the zoo's settings (``best=None``), or with ``OURS_BEST``'s preset or overrides."""
     if best is not None and "preset" in best:
-        overrides, tag = [f"experiment={best['preset']}", *budget_overrides(steps, seed)], "best"
+        overrides, tag = [f"experiment={best['preset']}", *budget_overrides(steps, seed, threads)], "best"
     else:
         extra = [] if best is None else best["overrides"]
-        overrides, tag = [*ours_overrides(env_id, hp, steps, seed), *extra], "best" if best else "zoo"
+        overrides, tag = [*ours_overrides(env_id, hp, steps, seed, threads), *extra], "best" if best else "zoo"
     run = work / f"ours-{env_id}-{seed}-{tag}"
     subprocess.run([sys.executable, str(ROOT / "train.py"), *overrides, f"hydra.run.dir={run}"], cwd=ROOT, check=True,
                    capture_output=True)
@@ -92,7 +94,7 @@ def run_ours(env_id: str, hp: dict, steps: int, seed: int, best: dict | None, wo
             "wall": [float(r["wall_time"]) for r in rows], "final": final}
 
 
-def sb3_worker(env_id: str, steps: int, seed: int, out: Path) -> None:
+def sb3_worker(env_id: str, steps: int, seed: int, out: Path, threads: int = 1) -> None:
     """Runs in its own process: SB3 DQN with the zoo hyperparameters; writes a JSON result."""
     import gymnasium as gym
     import torch
@@ -100,7 +102,7 @@ def sb3_worker(env_id: str, steps: int, seed: int, out: Path) -> None:
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.evaluation import evaluate_policy
 
-    torch.set_num_threads(1)  # the same thread setting as ours
+    torch.set_num_threads(threads)  # the same thread setting as ours
     hp = ZOO[env_id]
 
     class Record(BaseCallback):
@@ -127,9 +129,10 @@ def sb3_worker(env_id: str, steps: int, seed: int, out: Path) -> None:
                                "wall": [r[2] for r in rec.rows], "final": float(final)}))
 
 
-def run_sb3(env_id: str, steps: int, seed: int, work: Path) -> dict:
+def run_sb3(env_id: str, steps: int, seed: int, work: Path, threads: int = 1) -> dict:
     out = work / f"sb3-{env_id}-{seed}.json"
-    subprocess.run([sys.executable, __file__, "--worker", env_id, str(steps), str(seed), str(out)], cwd=ROOT,
+    subprocess.run([sys.executable, __file__, "--worker", env_id, str(steps), str(seed), str(out),
+                    str(threads)], cwd=ROOT,
                    check=True)
     return json.loads(out.read_text())
 
@@ -158,17 +161,26 @@ def per_seed(values: list[float]) -> str:
     return ", ".join("-" if np.isnan(v) else f"{v:.1f}" for v in values)
 
 
+def shown(path: Path) -> str:
+    """``path`` relative to the repository where it lies inside it (no machine path in a results file)."""
+    try:
+        return str(path.resolve().relative_to(ROOT))
+    except ValueError:
+        return str(path)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--envs", default=",".join(ZOO))
     parser.add_argument("--scale", type=float, default=1.0, help="budget multiplier")
     parser.add_argument("--out", type=Path, default=OUT / "dqn_speed.md", help="the results table's file")
-    parser.add_argument("--worker", nargs=4, help=argparse.SUPPRESS)
+    parser.add_argument("--threads", type=int, default=1, help="torch CPU threads of each peer")
+    parser.add_argument("--worker", nargs=5, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
-        env_id, steps, seed, out = args.worker
-        sb3_worker(env_id, int(steps), int(seed), Path(out))
+        env_id, steps, seed, out, threads = args.worker
+        sb3_worker(env_id, int(steps), int(seed), Path(out), int(threads))
         return
     lines = ["| env | peer | env steps/s | wall s | steps to threshold | seconds to threshold | seconds to threshold, "
              "per seed | final greedy | steps/s ratio vs SB3 |", "|" + "---|" * 9]
@@ -179,10 +191,11 @@ def main() -> None:
             steps = int(hp["steps"] * args.scale)
             res = {"SB3 DQN": [], "ours (same hp)": [], "ours (best)": []}
             for seed in range(args.seeds):  # alternate peers so machine noise hits both alike
-                res["SB3 DQN"].append(summarise(run_sb3(env_id, steps, seed, work), hp["threshold"]))
-                res["ours (same hp)"].append(summarise(run_ours(env_id, hp, steps, seed, None, work), hp["threshold"]))
+                res["SB3 DQN"].append(summarise(run_sb3(env_id, steps, seed, work, args.threads), hp["threshold"]))
+                res["ours (same hp)"].append(summarise(run_ours(env_id, hp, steps, seed, None, work, args.threads), hp["threshold"]))
                 best = OURS_BEST[env_id]
-                res["ours (best)"].append(summarise(run_ours(env_id, hp, int(steps * best["scale"]), seed, best, work),
+                res["ours (best)"].append(summarise(run_ours(env_id, hp, int(steps * best["scale"]), seed, best, work,
+                                                            args.threads),
                                                     hp["threshold"]))
             base = np.mean([r["sps"] for r in res["SB3 DQN"]])
             for peer, rows in res.items():
@@ -197,8 +210,10 @@ def main() -> None:
     args.out.write_text(
         "# DQN speed: ours vs Stable-Baselines3 (same hyperparameters, rl-zoo's)\n\n"
         f"Command: `python benchmarks/dqn_speed.py --seeds {args.seeds} --envs {args.envs} --scale {args.scale}"
-        + ("" if args.out == OUT / "dqn_speed.md" else f" --out {args.out}") + "`; "
-        "2-core CPU, one torch thread each, runs alternated. Threshold: rolling mean of 20 episodes "
+        + (f" --threads {args.threads}" if args.threads != 1 else "")
+        + ("" if args.out.resolve() == OUT / "dqn_speed.md" else f" --out {shown(args.out)}") + "`; "
+        f"2-core CPU, {'one torch thread' if args.threads == 1 else f'{args.threads} torch threads'} each, runs "
+        "alternated. Threshold: rolling mean of 20 episodes "
         "(475 CartPole, -100 Acrobot). Final greedy: 20 deterministic episodes after training. "
         "'ours (best)' is `OURS_BEST` in the script, with its own budget: "
         + "; ".join(best_label(e) for e in OURS_BEST if e in args.envs)

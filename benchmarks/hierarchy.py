@@ -40,6 +40,11 @@ that ablation's overrides, on each seed's existing skills and student, into
 the same seed's and kind's run of ``hierarchy.md``, with its option statistics) and
 ``hierarchy_ablations.json``.
 
+``--growth`` (on each seed of ``--seeds``, with that seed's skills) distils the beacon and shards skills,
+then grows the student by the roach skill three ways (frozen trunk, free trunk, free trunk with
+rehearsal) and writes ``distill_growth[_<tag>].md``: each head's student / teacher ratio per variant and
+seed, the mean and the worst seed; a variant already run is kept, so a run cut off resumes.
+
 ``--tag NAME`` keeps a second series apart (other skills, say): its runs go under
 ``runs/hierarchy_<NAME>/`` and its files are ``hierarchy_<NAME>.md/.png/.json`` (and
 ``hierarchy_<NAME>_ablations.*``); the untagged series is left as it is.
@@ -144,34 +149,91 @@ def distill(names: tuple, seed: int, retrain: bool, test_episodes: int, extra: l
             for r in read_rows(student / "results" / "distill.csv")]
 
 
-def growth(names: tuple, retrain: bool, episodes: int, tag: str = "") -> str:
-    """Distil beacon + shards, then add the roach skill with a frozen trunk, a free trunk, and a
-    free trunk that keeps distilling the old teachers (``distill.rehearse``); returns the Markdown
-    of ``distill_growth[_<tag>].md`` (old heads before and after, ``episodes`` test episodes each)."""
-    skill = [RUNS / "s0" / name for name in names]  # seed 0's skills
-    base = RUNS / "s0" / "student_2"
-    tests = f"distill.test_episodes={episodes}"
-    if retrain or not (base / "checkpoints" / "student.pt").exists():
-        shutil.rmtree(base, ignore_errors=True)
-        run_entry("distill.py", f"skills=[{skill[0]},{skill[1]}]", tests, "progress=false", f"hydra.run.dir={base}")
+GROWTH_VARIANTS = (("freeze_trunk=true", ["distill.freeze_trunk=true"]),
+                   ("freeze_trunk=false", ["distill.freeze_trunk=false"]),
+                   ("freeze_trunk=false rehearse=true", ["distill.freeze_trunk=false", "distill.rehearse=true"]))
+
+
+def grown_dir(seed: int, label: str) -> Path:
+    """The run directory of seed ``seed``'s student grown with variant ``label``."""
+    return RUNS / f"s{seed}" / ("student_grown_" + label.replace("=", "_").replace(" ", "_"))
+
+
+def growth(names: tuple, seeds: list[int], retrain: bool, episodes: int, tag: str = "") -> str:
+    """For each seed: distil its beacon + shards skills (``student_2``), then add its roach skill
+    with a frozen trunk, a free trunk, and a free trunk that keeps distilling the old teachers
+    (``distill.rehearse``). A variant whose run directory holds its results is kept (a run cut off
+    resumes there) unless ``retrain``. After each variant ``distill_growth[_<tag>].md`` is rewritten
+    from every seed's run directories; returns its Markdown."""
+    out = OUT / (f"distill_growth_{tag}.md" if tag else "distill_growth.md")
     command = ("python benchmarks/hierarchy.py --growth" + (f" --tag {tag}" if tag else "")
-               + (f" --skills {','.join(names)}" if names != DEFAULT_SKILLS else ""))
+               + (f" --skills {','.join(names)}" if names != DEFAULT_SKILLS else "") + f" --skill-episodes {episodes}")
+    tests = f"distill.test_episodes={episodes}"
+    for seed in seeds:
+        skill = [RUNS / f"s{seed}" / name for name in names]
+        missing = [s.name for s in skill if not (s / "checkpoints" / "latest.pt").exists()]
+        if missing:
+            raise SystemExit(f"--growth needs seed {seed}'s skills {missing}: train them first with "
+                             f"benchmarks/hierarchy.py --seeds {seed}" + (f" --tag {tag}" if tag else "")
+                             + " (the series' own flags)")
+    text = ""
+    for seed in seeds:
+        skill = [RUNS / f"s{seed}" / name for name in names]
+        base = RUNS / f"s{seed}" / "student_2"
+        if retrain or not (base / "checkpoints" / "student.pt").exists():
+            shutil.rmtree(base, ignore_errors=True)
+            run_entry("distill.py", f"skills=[{skill[0]},{skill[1]}]", f"seed={seed}", tests, "progress=false",
+                      f"hydra.run.dir={base}")
+        for label, overrides in GROWTH_VARIANTS:
+            grown = grown_dir(seed, label)
+            if retrain or not (grown / "results" / "distill.csv").exists():
+                shutil.rmtree(grown, ignore_errors=True)
+                run_entry("distill.py", f"student={base}", f"skills=[{skill[2]}]", *overrides, f"seed={seed}", tests,
+                          "progress=false", f"hydra.run.dir={grown}")
+            text = growth_report(names, command)
+            out.write_text(text)
+    return text
+
+
+def growth_report(names: tuple, command: str) -> str:
+    """``distill_growth*.md`` from every seed's grown students found under this series' runs: a
+    table of each head's student / teacher score per variant and seed (with the mean and the worst
+    seed), then each run's own ``results/distill.md``."""
+    seeds = sorted(int(p.name[1:]) for p in RUNS.glob("s*") if p.name[1:].isdigit()
+                   and any((grown_dir(int(p.name[1:]), label) / "results" / "distill.csv").exists()
+                           for label, _ in GROWTH_VARIANTS))
+    rows = {s: {label: read_rows(grown_dir(s, label) / "results" / "distill.csv") for label, _ in GROWTH_VARIANTS
+                if (grown_dir(s, label) / "results" / "distill.csv").exists()} for s in seeds}
     parts = ["# Growing a distilled student by one skill\n",
-             f"`{command} --skill-episodes {episodes}`: `distill.py skills=[{names[0]},{names[1]}]` (seed 0's skills), "
-             f"then `distill.py student=<it> skills=[{names[2]}]` with `distill.freeze_trunk=true`, with `false`, "
+             f"`{command}`, per seed `s`: `distill.py skills=[{names[0]},{names[1]}] seed=s` (seed s's skills), "
+             f"then `distill.py student=<it> skills=[{names[2]}] seed=s` with `distill.freeze_trunk=true`, with `false`, "
              "and with `false` plus `distill.rehearse=true` (the old teachers distilled beside the new one). "
-             "'before growing': the old heads measured in the same run before the new training, on the same "
-             "held-out states and test seeds.\n"]
-    for label, overrides in (("freeze_trunk=true", ["distill.freeze_trunk=true"]),
-                             ("freeze_trunk=false", ["distill.freeze_trunk=false"]),
-                             ("freeze_trunk=false rehearse=true", ["distill.freeze_trunk=false", "distill.rehearse=true"])):
-        grown = RUNS / "s0" / ("student_grown_" + label.replace("=", "_").replace(" ", "_"))
-        shutil.rmtree(grown, ignore_errors=True)
-        run_entry("distill.py", f"student={base}", f"skills=[{skill[2]}]", *overrides, tests,
-                  "progress=false", f"hydra.run.dir={grown}")
-        table = (grown / "results" / "distill.md").read_text().lstrip("# ")
-        parts.append(f"## {label}\n{table}")
-    return "\n".join(parts)
+             "Each cell: the head's student / teacher score (greedy test episodes); 'before growing': the old "
+             "heads measured in the same run before the new training, on the same held-out states and test seeds.\n",
+             "| variant | head | " + " | ".join(f"seed {s}" for s in seeds) + " | mean | worst seed |",
+             "|---|---|" + "---|" * (len(seeds) + 2)]
+    def line(what: str, cells: list) -> str:
+        got = [c for c in cells if c is not None]
+        return (f"| {what} | " + " | ".join("" if c is None else f"{c:.2f}" for c in cells)
+                + (f" | {np.mean(got):.2f} | {min(got):.2f} |" if got else " | | |"))
+
+    def first(s: int) -> list[dict] | None:  # any variant's rows (they share the student before growing)
+        return next(iter(rows[s].values()), None)
+
+    for head, name in enumerate(("beacon", "shards")):  # the same student_2 in every variant
+        parts.append(line(f"before growing | {name}", [
+            float(r[head]["student_score_before"]) / float(r[head]["teacher_score"]) if (r := first(s)) else None
+            for s in seeds]))
+    for label, _ in GROWTH_VARIANTS:
+        for head, name in enumerate(("beacon (old head)", "shards (old head)", "roaches (new head)")):
+            parts.append(line(f"{label} | {name}", [float(rows[s][label][head]["score_ratio"])
+                                                    if label in rows[s] else None for s in seeds]))
+    for s in seeds:
+        for label, _ in GROWTH_VARIANTS:
+            md = grown_dir(s, label) / "results" / "distill.md"
+            if md.exists():
+                parts.append(f"\n## seed {s}, {label}\n{md.read_text().lstrip('# ')}")
+    return "\n".join(parts) + "\n"
 
 
 def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episodes: int, extra: list[str],
@@ -438,7 +500,8 @@ def main() -> None:
     parser.add_argument("--ablation", choices=sorted(ABLATIONS),
                         help="only the complex-domain runs of --only, with this ablation's overrides")
     parser.add_argument("--growth", action="store_true",
-                        help="only the growth experiment (needs seed 0's skills): writes distill_growth[_<tag>].md")
+                        help="only the growth experiment on each of --seeds (needs their skills; a finished variant is kept "
+                             "unless --retrain-skills): writes distill_growth[_<tag>].md")
     args = parser.parse_args()
     global RUNS, STEM
     try:
@@ -449,12 +512,10 @@ def main() -> None:
     names = tuple(args.skills.split(","))
     if len(names) != 3:
         parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")
-    if args.growth:
-        text = growth(names, args.retrain_skills, args.skill_episodes, args.tag)
-        (OUT / (f"distill_growth_{args.tag}.md" if args.tag else "distill_growth.md")).write_text(text)
-        print(text)
-        return
     seeds, kinds, extra = [int(s) for s in args.seeds.split(",")], args.only.split(","), args.train_extra.split()
+    if args.growth:
+        print(growth(names, seeds, args.retrain_skills, args.skill_episodes, args.tag))
+        return
     store = OUT / f"{STEM}.json"
     saved = json.loads(store.read_text()) if store.exists() else {}
     saved = {k: v for k, v in saved.items() if k.isdigit()}  # the layout before per-seed skills is dropped

@@ -40,7 +40,8 @@ that ablation's overrides, on each seed's existing skills and student, into
 the same seed's and kind's run of ``hierarchy.md``, with its option statistics) and
 ``hierarchy_ablations.json``.
 
-``--growth`` (on each seed of ``--seeds``, with that seed's skills) distils the beacon and shards skills,
+``--growth`` (on each seed of ``--seeds``, with that seed's skills, trained first where missing:
+give the series' ``--skill-extra``) distils the beacon and shards skills,
 then grows the student by the roach skill three ways (frozen trunk, free trunk, free trunk with
 rehearsal) and writes ``distill_growth[_<tag>].md``: each head's student / teacher ratio per variant and
 seed, the mean and the worst seed; a variant already run is kept, so a run cut off resumes.
@@ -159,23 +160,22 @@ def grown_dir(seed: int, label: str) -> Path:
     return RUNS / f"s{seed}" / ("student_grown_" + label.replace("=", "_").replace(" ", "_"))
 
 
-def growth(names: tuple, seeds: list[int], retrain: bool, episodes: int, tag: str = "") -> str:
+def growth(names: tuple, seeds: list[int], retrain: bool, episodes: int, tag: str = "",
+           skill_extra: list[str] = ()) -> str:
     """For each seed: distil its beacon + shards skills (``student_2``), then add its roach skill
     with a frozen trunk, a free trunk, and a free trunk that keeps distilling the old teachers
-    (``distill.rehearse``). A variant whose run directory holds its results is kept (a run cut off
-    resumes there) unless ``retrain``. After each variant ``distill_growth[_<tag>].md`` is rewritten
-    from every seed's run directories; returns its Markdown."""
+    (``distill.rehearse``). A seed without its skills trains them first (``skills``, with
+    ``skill_extra``: the series' ``--skill-extra``). A variant whose run directory holds its
+    results is kept (a run cut off resumes there) unless ``retrain``. After each variant
+    ``distill_growth[_<tag>].md`` is rewritten from every seed's run directories; returns its Markdown."""
     out = OUT / (f"distill_growth_{tag}.md" if tag else "distill_growth.md")
     command = ("python benchmarks/hierarchy.py --growth" + (f" --tag {tag}" if tag else "")
-               + (f" --skills {','.join(names)}" if names != DEFAULT_SKILLS else "") + f" --skill-episodes {episodes}")
+               + (f" --skills {','.join(names)}" if names != DEFAULT_SKILLS else "") + f" --skill-episodes {episodes}"
+               + (f' --skill-extra "{" ".join(skill_extra)}"' if skill_extra else ""))
     tests = f"distill.test_episodes={episodes}"
-    for seed in seeds:
-        skill = [RUNS / f"s{seed}" / name for name in names]
-        missing = [s.name for s in skill if not (s / "checkpoints" / "latest.pt").exists()]
-        if missing:
-            raise SystemExit(f"--growth needs seed {seed}'s skills {missing}: train them first with "
-                             f"benchmarks/hierarchy.py --seeds {seed}" + (f" --tag {tag}" if tag else "")
-                             + " (the series' own flags)")
+    for seed in seeds:  # a seed without its skills trains them as the series does (pass its --skill-extra)
+        if any(not (RUNS / f"s{seed}" / name / "checkpoints" / "latest.pt").exists() for name in names):
+            skills(names, seed, episodes, False, skill_extra)
     text = ""
     for seed in seeds:
         skill = [RUNS / f"s{seed}" / name for name in names]
@@ -500,7 +500,8 @@ def main() -> None:
     parser.add_argument("--ablation", choices=sorted(ABLATIONS),
                         help="only the complex-domain runs of --only, with this ablation's overrides")
     parser.add_argument("--growth", action="store_true",
-                        help="only the growth experiment on each of --seeds (needs their skills; a finished variant is kept "
+                        help="only the growth experiment on each of --seeds (a seed's missing skills are trained with "
+                             "--skill-extra; a finished variant is kept "
                              "unless --retrain-skills): writes distill_growth[_<tag>].md")
     args = parser.parse_args()
     global RUNS, STEM
@@ -514,7 +515,7 @@ def main() -> None:
         parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")
     seeds, kinds, extra = [int(s) for s in args.seeds.split(",")], args.only.split(","), args.train_extra.split()
     if args.growth:
-        print(growth(names, seeds, args.retrain_skills, args.skill_episodes, args.tag))
+        print(growth(names, seeds, args.retrain_skills, args.skill_episodes, args.tag, args.skill_extra.split()))
         return
     store = OUT / f"{STEM}.json"
     saved = json.loads(store.read_text()) if store.exists() else {}

@@ -212,6 +212,7 @@ def growth_report(names: tuple, command: str) -> str:
              "heads measured in the same run before the new training, on the same held-out states and test seeds.\n",
              "| variant | head | " + " | ".join(f"seed {s}" for s in seeds) + " | mean | worst seed |",
              "|---|---|" + "---|" * (len(seeds) + 2)]
+
     def line(what: str, cells: list) -> str:
         got = [c for c in cells if c is not None]
         return (f"| {what} | " + " | ".join("" if c is None else f"{c:.2f}" for c in cells)

@@ -173,9 +173,10 @@ def growth(names: tuple, seeds: list[int], retrain: bool, episodes: int, tag: st
                + (f" --skills {','.join(names)}" if names != DEFAULT_SKILLS else "") + f" --skill-episodes {episodes}"
                + (f' --skill-extra "{" ".join(skill_extra)}"' if skill_extra else ""))
     tests = f"distill.test_episodes={episodes}"
-    for seed in seeds:  # a seed without its skills trains them as the series does (pass its --skill-extra)
-        if any(not (RUNS / f"s{seed}" / name / "checkpoints" / "latest.pt").exists() for name in names):
-            skills(names, seed, episodes, False, skill_extra)
+    for seed in seeds:  # a seed's missing skills are trained (and tested) as the series does (pass its --skill-extra)
+        missing = tuple(name for name in names if not (RUNS / f"s{seed}" / name / "checkpoints" / "latest.pt").exists())
+        if missing:
+            skills(missing, seed, episodes, False, skill_extra)
     text = ""
     for seed in seeds:
         skill = [RUNS / f"s{seed}" / name for name in names]
@@ -199,11 +200,13 @@ def growth_report(names: tuple, command: str) -> str:
     """``distill_growth*.md`` from every seed's grown students found under this series' runs: a
     table of each head's student / teacher score per variant and seed (with the mean and the worst
     seed), then each run's own ``results/distill.md``."""
-    seeds = sorted(int(p.name[1:]) for p in RUNS.glob("s*") if p.name[1:].isdigit()
-                   and any((grown_dir(int(p.name[1:]), label) / "results" / "distill.csv").exists()
-                           for label, _ in GROWTH_VARIANTS))
-    rows = {s: {label: read_rows(grown_dir(s, label) / "results" / "distill.csv") for label, _ in GROWTH_VARIANTS
-                if (grown_dir(s, label) / "results" / "distill.csv").exists()} for s in seeds}
+    rows: dict[int, dict[str, list[dict]]] = {}  # seed -> variant -> its distill.csv rows
+    for seed in (int(p.name[1:]) for p in RUNS.glob("s*") if p.name[1:].isdigit()):
+        found = {label: read_rows(csv) for label, _ in GROWTH_VARIANTS
+                 if (csv := grown_dir(seed, label) / "results" / "distill.csv").exists()}
+        if found:
+            rows[seed] = found
+    seeds = sorted(rows)
     parts = ["# Growing a distilled student by one skill\n",
              f"`{command}`, per seed `s`: `distill.py skills=[{names[0]},{names[1]}] seed=s` (seed s's skills), "
              f"then `distill.py student=<it> skills=[{names[2]}] seed=s` with `distill.freeze_trunk=true`, with `false`, "

@@ -161,17 +161,19 @@ def grown_dir(seed: int, label: str) -> Path:
 
 
 def growth(names: tuple, seeds: list[int], retrain: bool, episodes: int, tag: str = "",
-           skill_extra: list[str] = ()) -> str:
+           skill_extra: list[str] = (), distill_extra: list[str] = ()) -> str:
     """For each seed: distil its beacon + shards skills (``student_2``), then add its roach skill
     with a frozen trunk, a free trunk, and a free trunk that keeps distilling the old teachers
     (``distill.rehearse``). A seed without its skills trains them first (``skills``, with
-    ``skill_extra``: the series' ``--skill-extra``). A variant whose run directory holds its
-    results is kept (a run cut off resumes there) unless ``retrain``. After each variant
+    ``skill_extra``: the series' ``--skill-extra``); ``distill_extra`` goes to every ``distill.py``
+    call. A variant whose run directory holds its results is kept (a run cut off resumes there)
+    unless ``retrain``. After each variant
     ``distill_growth[_<tag>].md`` is rewritten from every seed's run directories; returns its Markdown."""
     out = OUT / (f"distill_growth_{tag}.md" if tag else "distill_growth.md")
     command = ("python benchmarks/hierarchy.py --growth" + (f" --tag {tag}" if tag else "")
                + (f" --skills {','.join(names)}" if names != DEFAULT_SKILLS else "") + f" --skill-episodes {episodes}"
-               + (f' --skill-extra "{" ".join(skill_extra)}"' if skill_extra else ""))
+               + (f' --skill-extra "{" ".join(skill_extra)}"' if skill_extra else "")
+               + (f' --distill-extra "{" ".join(distill_extra)}"' if distill_extra else ""))
     tests = f"distill.test_episodes={episodes}"
     for seed in seeds:  # a seed's missing skills are trained (and tested) as the series does (pass its --skill-extra)
         missing = tuple(name for name in names if not (RUNS / f"s{seed}" / name / "checkpoints" / "latest.pt").exists())
@@ -184,13 +186,13 @@ def growth(names: tuple, seeds: list[int], retrain: bool, episodes: int, tag: st
         if retrain or not (base / "checkpoints" / "student.pt").exists():
             shutil.rmtree(base, ignore_errors=True)
             run_entry("distill.py", f"skills=[{skill[0]},{skill[1]}]", f"seed={seed}", tests, "progress=false",
-                      f"hydra.run.dir={base}")
+                      *distill_extra, f"hydra.run.dir={base}")
         for label, overrides in GROWTH_VARIANTS:
             grown = grown_dir(seed, label)
             if retrain or not (grown / "results" / "distill.csv").exists():
                 shutil.rmtree(grown, ignore_errors=True)
                 run_entry("distill.py", f"student={base}", f"skills=[{skill[2]}]", *overrides, f"seed={seed}", tests,
-                          "progress=false", f"hydra.run.dir={grown}")
+                          "progress=false", *distill_extra, f"hydra.run.dir={grown}")
             text = growth_report(names, command)
             out.write_text(text)
     return text
@@ -519,7 +521,8 @@ def main() -> None:
         parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")
     seeds, kinds, extra = [int(s) for s in args.seeds.split(",")], args.only.split(","), args.train_extra.split()
     if args.growth:
-        print(growth(names, seeds, args.retrain_skills, args.skill_episodes, args.tag, args.skill_extra.split()))
+        print(growth(names, seeds, args.retrain_skills, args.skill_episodes, args.tag, args.skill_extra.split(),
+                     args.distill_extra.split()))
         return
     store = OUT / f"{STEM}.json"
     saved = json.loads(store.read_text()) if store.exists() else {}

@@ -1,4 +1,4 @@
-# python distill.py skills=[<run>,<run>,...] [student=<distill run>] [distill.steps=10000 ...]
+# python distill.py skills=[<run>,<run>,...] [student=<distill run>] [distill.steps=20000 ...]
 # Every default (checkpoint, network.*, distill.*, seed, device, ...) lives in the schema
 # sc2hrl/config/distill_schema.py (DistillConfig, StudentConfig, DistillSection), documented
 # field by field; the optimiser is the `optim` group (Adam at lr 1e-3 here).

@@ -22,7 +22,9 @@ class DistillSection:
     tau: float = 0.01  # KL temperature of the teacher's softmax
     states_per_teacher: int = 20000  # teacher states collected per skill (epsilon below)
     collect_epsilon: float = 0.05  # the teachers act epsilon-greedily while their states are collected
-    steps: int = 10000  # gradient steps; 3000 left the shards head at 0.80 of its teacher, 10000 at 0.92
+    # gradient steps over all teachers (in turn); 3000 left a shards head at 0.80 of its teacher; with three
+    # teachers 10000 left one at 0.89 on 1 seed of 3, 20000 every head >= 0.93 on 3 of 3 (distill_steps_dqfd_hp.md)
+    steps: int = 20000
     batch_size: int = 128  # minibatches drawn per teacher in turn
     switch_every: int = 1  # gradient steps on one teacher before the next one's turn (the report's teacher switch period)
     save_every: int = 1000  # gradient steps between checkpoints of the student in training (a killed run resumes)

@@ -163,6 +163,11 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "cms_dqn_fast_dqfd_n3": ("cms_dqn_fast", [*DQFD_CMS, "agent.n_step=3"]),
              # the same with 10-step returns, the n that lifted the per-unit agent (cms_dqn_fast_dqfd_units_n10)
              "cms_dqn_fast_dqfd_n10": ("cms_dqn_fast", [*DQFD_CMS, "agent.n_step=10"]),
+             # the same (1-step) with a channel of every cell's closeness to the army's centre (ObjectiveChannels'
+             # army_reach): NearestShardExpert sends the army to the shard nearest to its centre, which a 7 x 7
+             # receptive field cannot find on a 20 x 20 grid; the per-unit agent gained 7 points from the same kind
+             # of channel for the marine in turn (cms_dqn_fast_dqfd_units_dist). A skill can use it (the screen alone)
+             "cms_dqn_fast_dqfd_army": ("cms_dqn_fast", [*DQFD_CMS, "+env.observation.army_reach=20"]),
              # per-unit control (action_space.per_unit): each step commands one marine, the two in turn,
              # marked in one more channel; the expert sends the marine in turn to the nearest shard the
              # other marine is not nearer to (env.target=unclaimed_neutral: 122-129 through this grid,

@@ -83,6 +83,31 @@ def test_objective_channels_show_one_objective():
     assert objectives.ObjectiveChannels("enemies", hp_levels=4).channels == 3
 
 
+def test_objective_channels_army_reach_adds_the_closeness_to_the_army_centre():
+    part = objectives.ObjectiveChannels("shards", 20, 20, hp_levels=4, army_reach=20).bind(GEOMETRY)
+    assert part.channels == 4 and part.high == 20 and part.space.shape == (4, 20, 20)
+    one = part({"feature_screen": screen(shards=[(40, 30)], army=(20, 20))})
+    (r, c), = np.argwhere(one[0])
+    near = one[3]
+    assert near[r, c] == 20 and near.max() == 20  # the peak on the one own unit's cell
+    assert near[r, c + 3] == 17 and near[r + 4, c + 3] == 15  # 20 - distance in cells
+    assert np.array_equal(one[:3], objectives.ObjectiveChannels("shards", 20, 20, hp_levels=4).bind(GEOMETRY)(
+        {"feature_screen": screen(shards=[(40, 30)], army=(20, 20))}))  # the other channels unchanged
+    two_screens = screen(army=(10, 20))
+    two_screens[objectives.ob.PLAYER_RELATIVE][20, 40] = 1  # a second own unit
+    two = part.batch(np.stack([two_screens, screen(army=(20, 20))]))
+    cells = np.argwhere(two[0, 0])
+    centre = cells.mean(axis=0)
+    peak = np.argwhere(two[0, 3] == two[0, 3].max())
+    assert np.abs(peak - centre).max() <= 1.0 and two[0, 3][tuple(cells[0])] < 20  # between the two units
+    assert np.array_equal(two[1], part({"feature_screen": screen(army=(20, 20))}))  # batch == one by one
+    empty = screen(army=(20, 20))
+    empty[objectives.ob.PLAYER_RELATIVE][:] = 0
+    assert not part({"feature_screen": empty})[3].any()  # no own unit, no centre
+    with pytest.raises(ValueError, match="army_reach"):
+        objectives.ObjectiveChannels("shards", army_reach=-1)
+
+
 def test_objective_map_gives_each_objective_its_own_channel():
     part = objectives.ObjectiveMap(height=64, width=64).bind(GEOMETRY)
     obs = part({"feature_screen": screen(beacon=(30, 30), shards=[(10, 10)])})

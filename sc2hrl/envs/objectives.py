@@ -67,23 +67,37 @@ def goal(screen: np.ndarray, objective: str, army_xy) -> tuple[float, float] | N
 
 class ObjectiveChannels(ob.Observation):
     """Two channels: the own units and one objective's units (0/1), optionally a third with
-    the objective's HP ratio quantised to ``0..hp_levels`` (useful against roaches).
+    the objective's HP ratio quantised to ``0..hp_levels`` (useful against roaches), and one more
+    with every cell's closeness to the army's centre (``army_reach``).
 
     Every skill observation has the same shape whatever its objective, so the skills of a DSN
     array share one input format and a distilled student can share one trunk across them.
+
+    ``army_reach`` (cells, 0: no such channel): ``clip(army_reach - d, 0, army_reach)``, ``d`` each
+    cell's distance (in observation cells) to the centroid of the cells the own units occupy (all
+    zeros without own units). A grid agent commands the whole army, and NearestShardExpert sends
+    it to the shard nearest to its centre; FullyConv's convolutions see 7 x 7 cells around each Q
+    value ([5, 3] kernels), so on a 20 x 20 grid "nearest to the army" is out of their sight
+    unless an input channel carries it, as the per-unit agent's ``turn_channels=distance`` does for
+    the marine in turn. A function of the screen alone, so a skill computes it in any env.
     """
 
-    def __init__(self, objective: str = "beacon", height: int = 20, width: int = 20, hp_levels: int = 0):
+    def __init__(self, objective: str = "beacon", height: int = 20, width: int = 20, hp_levels: int = 0,
+                 army_reach: int = 0):
         super().__init__(height, width)
         self.objective = check(objective)
         if hp_levels < 0:
             raise ValueError(f"observation.hp_levels must be >= 0, got {hp_levels}")
-        self.hp_levels = int(hp_levels)
-        self.channels = 3 if self.hp_levels else 2
+        if not 0 <= army_reach <= 255:
+            raise ValueError(f"observation.army_reach must be in [0, 255] cells (uint8; 0: no channel), got {army_reach}")
+        self.hp_levels, self.army_reach = int(hp_levels), int(army_reach)
+        self.channels = 2 + (1 if self.hp_levels else 0) + (1 if self.army_reach else 0)
+        rows, cols = np.indices((self.height, self.width))
+        self._rows, self._cols = rows.astype(np.float32), cols.astype(np.float32)
 
     @property
     def high(self) -> int:
-        return max(1, self.hp_levels)
+        return max(1, self.hp_levels, self.army_reach)
 
     def layers(self, screen):
         own = screen[..., ob.PLAYER_RELATIVE, :, :] == ob.SELF
@@ -93,6 +107,27 @@ class ObjectiveChannels(ob.Observation):
             hp = np.rint(np.clip(screen[..., ob.HP_RATIO, :, :], 0, 255) * self.hp_levels / 255.0)
             out.append(np.where(target, hp, 0))
         return np.stack(out, axis=-3).astype(np.uint8)
+
+    def closeness(self, own: np.ndarray) -> np.ndarray:
+        """(..., H, W) uint8: each cell's closeness to the centroid of the nonzero cells of ``own``
+        (..., H, W), the own-unit channel at observation size; zeros where ``own`` is empty."""
+        weight = (own > 0).astype(np.float32)
+        count = weight.sum(axis=(-2, -1), keepdims=True)
+        safe = np.maximum(count, 1.0)
+        r0 = (weight * self._rows).sum(axis=(-2, -1), keepdims=True) / safe
+        c0 = (weight * self._cols).sum(axis=(-2, -1), keepdims=True) / safe
+        field = np.clip(np.rint(self.army_reach - np.hypot(self._rows - r0, self._cols - c0)), 0, self.army_reach)
+        return np.where(count > 0, field, 0).astype(np.uint8)
+
+    def __call__(self, obs) -> np.ndarray:
+        return self.batch(np.asarray(obs["feature_screen"])[None])[0]
+
+    def batch(self, screens: np.ndarray) -> np.ndarray:
+        layers = self.geometry.crop(self.layers(np.asarray(screens)))
+        out = ob.resize_max(layers, self.height, self.width)
+        if self.army_reach:
+            out = np.concatenate([out, self.closeness(out[:, 0])[:, None]], axis=1)
+        return np.ascontiguousarray(out, dtype=np.uint8)
 
 
 class ObjectiveMap(ob.Observation):

@@ -6,4 +6,4 @@ order_channel: false    # true: one more observation channel, the pixel of the l
 per_unit: false         # true: the own units take turns, one command each (env.use_feature_units=true off the batched core)
 turn_channels: mark      # per_unit: mark (one 0/1 channel, the unit in turn) or distance (closeness to it and to the others)
 turn_reach: null        # distance: the cells over which the closeness falls to 0 (null: the larger side)
-mask_own_cell: false    # per_unit: the cell of the unit in turn is not an allowed action (no standing still)
+mask_own_cell: false    # no standing still: per_unit, the cell of the unit in turn is not an allowed action; else no cell holding an own unit is

@@ -264,8 +264,9 @@ class EvaluateConfig:
     progress: bool | None = None  # null: a progress bar only when stderr is a terminal
     gif: int = 0  # also save the first N test episodes of the last checkpoint as animated GIFs
     epsilon: float = 0.0  # a uniform action with this probability per step (an HDRLN run: a uniform option per decision; 0: greedy; DQN's Atari tests: 0.05)
-    # per-unit runs: test with action_space.mask_own_cell set to this (null: as trained; true: the actions
-    # that send the unit in turn to its own cell are not taken, a run trained without the mask included)
+    # minigame grid/screen runs: test with action_space.mask_own_cell set to this (null: as trained; true:
+    # the actions onto the own units' cells, per-unit runs the unit in turn's, are not taken, a run
+    # trained without the mask included)
     mask_own_cell: bool | None = None
 
 

@@ -30,6 +30,7 @@ import numpy as np
 from sc2hrl.envs.observations import ScreenGeometry
 from sc2hrl.envs.order_channel import add_order_channel
 from sc2hrl.envs.parts import install_part
+from sc2hrl.envs.army_cells import add_army_cell_mask
 from sc2hrl.envs.per_unit import add_per_unit
 from sc2hrl.envs.target_channel import add_target_channel
 from sc2hrl.envs.weapon_channel import add_weapon_channel
@@ -247,7 +248,8 @@ def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noo
     ``per_unit``: each step commands one own unit in turn, marked in one more channel,
     ``sc2hrl.envs.per_unit``; ``turn_channels``: ``mark`` or ``distance``, what marks that unit;
     ``turn_reach``: the cells over which ``distance`` falls to 0, null: the larger side;
-    ``mask_own_cell``: the cell of the unit in turn is not an allowed action, ``OwnCellMask``)."""
+    ``mask_own_cell``: the cell of the unit in turn is not an allowed action, ``OwnCellMask``; without
+    ``per_unit`` no cell that holds an own unit is, ``sc2hrl.envs.army_cells.ArmyCellMask``)."""
     env = _with_channels(install(env, GridActions(rows, cols, function, noop, retreat, retreat_length)),
                          order_channel, per_unit, turn_channels, turn_reach, mask_own_cell)
     if target_channel and per_unit:
@@ -272,7 +274,8 @@ def _with_channels(env, order_channel: bool, per_unit: bool, turn_channels: str 
         env = add_order_channel(env)
     if per_unit:
         env = add_per_unit(env, turn_channels, turn_reach, mask_own_cell)
-    elif turn_channels != "mark" or turn_reach is not None or mask_own_cell:
-        raise ValueError("action_space.turn_channels, turn_reach and mask_own_cell apply only with "
-                         "action_space.per_unit=true")
+    elif turn_channels != "mark" or turn_reach is not None:
+        raise ValueError("action_space.turn_channels and turn_reach apply only with action_space.per_unit=true")
+    elif mask_own_cell:  # the army commanded as one: none of its own units' cells (sc2hrl.envs.army_cells)
+        env = add_army_cell_mask(env)
     return env

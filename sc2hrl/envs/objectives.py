@@ -82,6 +82,8 @@ class ObjectiveChannels(ob.Observation):
     the marine in turn. A function of the screen alone, so a skill computes it in any env.
     """
 
+    own_channel = 0
+
     def __init__(self, objective: str = "beacon", height: int = 20, width: int = 20, hp_levels: int = 0,
                  army_reach: int = 0):
         super().__init__(height, width)
@@ -139,6 +141,8 @@ class ObjectiveMap(ob.Observation):
     from it a controller cannot tell which skill's objective is on screen; here each has its own
     channel, read exactly as the skills' termination test reads it (:func:`mask`).
     """
+
+    own_channel = 0
 
     def __init__(self, objectives=OBJECTIVES, height: int = 32, width: int = 32, hp_levels: int = 0):
         super().__init__(height, width)

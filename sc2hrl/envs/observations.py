@@ -132,6 +132,7 @@ class Observation:
     """Base of the observation parts: ``bind`` to a screen, then ``__call__(obs) -> uint8 array``."""
 
     channels = 1
+    own_channel: int | None = None  # the channel that shows the own units 0/1, where there is one
 
     def __init__(self, height: int = 64, width: int = 64):
         if height < 1 or width < 1:
@@ -182,6 +183,7 @@ class UnitChannels(Observation):
     """Six 0/1-ish channels: self, ally, neutral, enemy, selected, HP ratio in ``0..hp_levels``."""
 
     channels = 6
+    own_channel = 0
 
     def __init__(self, height: int = 64, width: int = 64, hp_levels: int = 4):
         super().__init__(height, width)

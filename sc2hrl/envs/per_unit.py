@@ -21,6 +21,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 
+from sc2hrl.envs.army_cells import cell_actions
 from sc2hrl.envs.order_channel import StackedChannels, VectorStackedChannels, draw_pixel, with_channels
 
 CHANNELS = ("mark", "distance")
@@ -121,16 +122,8 @@ class OwnCellMask:
     @staticmethod
     def cell_actions(marks: TurnMarks, actions) -> np.ndarray:
         """bool (H * W, n_actions): per observation cell (row-major), the actions whose cells hold one
-        of its playable pixels."""
-        h, w = marks.shape
-        blocked = np.zeros((h * w, int(actions.n)), bool)
-        x_min, y_min, x_max, y_max = marks.base.observation.geometry.pixel_box
-        for x in range(x_min, x_max + 1):
-            for y in range(y_min, y_max + 1):
-                r, c = marks.cell((x, y))
-                if r >= 0:
-                    blocked[r * w + c, actions.action_for(None, (x + 0.5, y + 0.5))] = True
-        return blocked
+        of its playable pixels (:func:`sc2hrl.envs.army_cells.cell_actions`)."""
+        return cell_actions(marks.base.observation, actions)
 
     def __call__(self, obs: torch.Tensor) -> torch.Tensor:
         turn = obs[:, self.channel].flatten(1)

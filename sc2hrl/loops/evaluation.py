@@ -32,8 +32,9 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
         raise ConfigError("batched=true tests embedded minigame runs without reset_options "
                           f"(this run's env: {train_cfg.env.get('map_name') or train_cfg.env.get('id')})")
     if cfg.get("mask_own_cell") is not None:  # the run's env with the own-cell mask set for this test
-        if not (train_cfg.get("action_space") or {}).get("per_unit"):
-            raise ConfigError("mask_own_cell= tests per-unit runs (action_space.per_unit=true); this run is not one")
+        if "mask_own_cell" not in (train_cfg.get("action_space") or {}) or "map_name" not in train_cfg.env:
+            raise ConfigError("mask_own_cell= tests minigame runs with an action_space that has it (grid, screen, "
+                              "per-unit compass); this run is not one")
         train_cfg = copy.deepcopy(train_cfg)
         with open_dict(train_cfg):
             train_cfg.action_space.mask_own_cell = bool(cfg.mask_own_cell)

@@ -244,9 +244,9 @@ def test_the_own_cell_mask_blocks_the_cell_of_the_unit_in_turn(channels):
     assert env.action_mask(torch.as_tensor(no_unit)).all()  # nobody in turn: every action allowed
 
 
-def test_the_own_cell_mask_needs_per_unit_and_a_grid():
+def test_the_own_cell_mask_needs_a_grid():
     with pytest.raises(ValueError, match="apply only with action_space.per_unit=true"):
-        build_env(compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true"))
+        build_env(compose_train("experiment=best_grid_cms", "action_space.turn_channels=distance"))
     with pytest.raises(ValueError, match="grid and screen actions"):
         build_env(compose_train(*CMS, "action_space=compass", "action_space.per_unit=true",
                                 "action_space.mask_own_cell=true"))

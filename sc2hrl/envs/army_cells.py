@@ -1,0 +1,95 @@
+"""``action_space.mask_own_cell=true`` without per-unit control: the army may not be sent to a cell
+that holds one of its own units.
+
+A grid agent that commands the whole army stands still when its greedy action is the cell the army
+already stands in: the next screen is the same, so is the argmax, and the army idles for the rest
+of the episode (the report's fault state; ``sc2hrl.loops.fault_states`` counts it as ``stuck``). On
+CollectMineralShards a shard in such a cell is already picked up, so those actions are never worth
+taking. :class:`ArmyCellMask` forbids them as a function of the observation alone (its own-unit
+channel), so acting and the TD target's max read the same mask from the replay's observations
+(``DQNPolicy.action_mask``), and a skill trained with it applies it wherever it acts
+(``sc2hrl.agents.skills.PolicySkill``). In per-unit mode the same key masks the cell of the unit in
+turn instead (``sc2hrl.envs.per_unit.OwnCellMask``).
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+from sc2hrl.envs.order_channel import draw_pixel
+
+
+def cell_actions(part, actions) -> np.ndarray:
+    """bool (H * W, n_actions): per cell of observation ``part`` (row-major), the actions whose
+    cells hold one of its playable pixels. The observation's cells and the action grid's do not
+    share every edge (the playable pixels are pooled into the one, the continuous area is cut into
+    the other), so a cell overlaps one, two or four action cells."""
+    h, w = part.height, part.width
+    blocked = np.zeros((h * w, int(actions.n)), bool)
+    x_min, y_min, x_max, y_max = part.geometry.pixel_box
+    for x in range(x_min, x_max + 1):
+        for y in range(y_min, y_max + 1):
+            mark = draw_pixel(part, (x, y))
+            if mark.any():
+                r, c = np.unravel_index(int(np.argmax(mark)), mark.shape)
+                blocked[r * w + c, actions.action_for(None, (x + 0.5, y + 0.5))] = True
+    return blocked
+
+
+class ArmyCellMask:
+    """``obs (B, C, H, W) -> bool (B, n_actions)``: the actions allowed where the army is commanded as
+    one, every action but those onto a cell of channel ``part.own_channel`` that holds an own unit
+    (a row with none allowed allows all; actions without a cell, the grid's no-op and retreat, are
+    always allowed).
+
+    Args:
+        part: the observation part (bound to its screen), one with an own-unit channel
+            (``own_channel``: ``ObjectiveChannels``, ``ObjectiveMap``, ``UnitChannels``).
+        actions: a grid or screen action space (a fixed pixel per action).
+    """
+
+    def __init__(self, part, actions):
+        if getattr(part, "own_channel", None) is None:
+            raise ValueError(f"action_space.mask_own_cell needs an observation with an own-unit channel "
+                             f"(ObjectiveChannels, ObjectiveMap, UnitChannels), not {type(part).__name__}")
+        if not hasattr(actions, "action_for") or getattr(actions, "needs_army", True):
+            raise ValueError(f"action_space.mask_own_cell applies to grid and screen actions (a cell per "
+                             f"action), not {type(actions).__name__}")
+        self.channel = int(part.own_channel)
+        self.blocked = torch.as_tensor(cell_actions(part, actions), dtype=torch.float32)
+
+    def __call__(self, obs: torch.Tensor) -> torch.Tensor:
+        if self.blocked.device != obs.device:
+            self.blocked = self.blocked.to(obs.device)
+        own = (obs[:, self.channel].flatten(1) > 0).to(self.blocked.dtype)
+        allowed = (own @ self.blocked) == 0
+        return allowed | ~allowed.any(dim=1, keepdim=True)
+
+
+class ArmyCellMasked(gym.Wrapper):
+    """One minigame env whose ``action_mask`` is an :class:`ArmyCellMask` (observations unchanged)."""
+
+    def __init__(self, env: gym.Env):
+        super().__init__(env)
+        base = env.unwrapped
+        self.action_mask = ArmyCellMask(base.observation, base.actions)
+
+
+class VectorArmyCellMasked(gym.vector.VectorWrapper):
+    """The same for the batched engine core."""
+
+    def __init__(self, envs: gym.vector.VectorEnv):
+        super().__init__(envs)
+        base = envs.unwrapped
+        self.action_mask = ArmyCellMask(base.observation, base.actions)
+
+
+def add_army_cell_mask(env):
+    """``env`` with an ``action_mask`` that keeps the army off its own cells."""
+    if isinstance(env, gym.vector.VectorEnv):
+        return VectorArmyCellMasked(env)
+    if not hasattr(env.unwrapped, "observation") or not hasattr(env.unwrapped, "actions"):
+        raise ValueError(f"action_space.mask_own_cell=true needs a minigame env, not {type(env.unwrapped).__name__}")
+    return ArmyCellMasked(env)

@@ -1,0 +1,101 @@
+"""action_space.mask_own_cell=true with the army commanded as one (sc2hrl/envs/army_cells.py)."""
+
+import numpy as np
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+
+from sc2hrl.build.envs import build_env
+from sc2hrl.config.schemas import register_configs
+from sc2hrl.envs.action_spaces import GridActions
+from sc2hrl.envs.army_cells import ArmyCellMask, VectorArmyCellMasked, cell_actions
+from sc2hrl.envs.batched import BatchedMinigameEnv
+from sc2hrl.envs.minigame import make_minigame
+from sc2hrl.envs.objectives import ObjectiveChannels
+from sc2hrl.envs.observations import ScreenGeometry, UnitLayer
+from tests.conftest import ROOT
+
+
+def compose_train(*overrides):
+    register_configs()
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base=None):
+        return compose("train", overrides=list(overrides))
+
+
+def test_every_playable_pixel_has_one_observation_cell_and_one_action():
+    part = ObjectiveChannels("shards", 20, 20).bind(ScreenGeometry(64))
+    blocked = cell_actions(part, GridActions(20, 20).bind(part.geometry))
+    assert blocked.shape == (400, 400) and blocked.any(axis=1).all()  # every cell overlaps an action cell
+    assert set(blocked.sum(axis=1).tolist()) <= {1, 2, 4}  # edges shifted: two or four
+
+
+def test_the_army_may_not_be_sent_to_a_cell_it_stands_in():
+    """On the façade: once the army has walked to a cell and stands there, that cell's action is not
+    allowed; far cells are, and actions without a cell (the grid's no-op) always are."""
+    actions = GridActions(20, 20, noop=True)
+    env = make_minigame("CollectMineralShards", action_space=actions, observation=ObjectiveChannels("shards", 20, 20))
+    mask = ArmyCellMask(env.observation, env.actions)
+    obs, info = env.reset(seed=4)
+    target = 7 * 20 + 9
+    for _ in range(12):  # both marines walk to the centre of action cell `target` and stay
+        obs, _, _, _, info = env.step(target)
+    allowed = mask(torch.as_tensor(obs[None]).float())[0].numpy()
+    assert not allowed[env.actions.action_for(None, info["army_xy"])] and not allowed[target]
+    assert allowed[19 * 20 + 0] and allowed[400]  # a far corner, the no-op
+    assert 1 <= (~allowed).sum() <= 8
+    empty = np.zeros((1, *obs.shape), np.float32)
+    assert mask(torch.as_tensor(empty)).all()  # no own unit: every action allowed
+
+
+def test_the_batched_core_carries_the_same_mask_and_the_config_builds_it():
+    envs = VectorArmyCellMasked(BatchedMinigameEnv("CollectMineralShards", 3, action_space=GridActions(20, 20),
+                                                   observation=ObjectiveChannels("shards", 20, 20), seed=2))
+    obs, _ = envs.reset(seed=3)
+    allowed = envs.action_mask(torch.as_tensor(obs).float()).numpy()
+    assert allowed.shape == (3, 400) and (~allowed).any(axis=1).all()  # each world: its marines' cells
+    own = obs[:, 0].reshape(3, -1) > 0
+    blocked = cell_actions(envs.unwrapped.observation, envs.unwrapped.actions)
+    assert np.array_equal(~allowed, (own[:, :, None] & blocked[None]).any(axis=1))
+    cfg = compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true")
+    env = build_env(cfg)
+    from sc2hrl.build.envs import action_mask_of
+
+    assert isinstance(action_mask_of(env), ArmyCellMask)
+    cfg = compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true", "env.batched=true",
+                        "env.num_envs=2")
+    assert isinstance(action_mask_of(build_env(cfg)), ArmyCellMask)
+
+
+def test_the_mask_needs_an_own_unit_channel_and_a_grid():
+    env = make_minigame("CollectMineralShards", action_space=GridActions(20, 20), observation=UnitLayer(20, 20))
+    with pytest.raises(ValueError, match="own-unit channel"):
+        ArmyCellMask(env.observation, env.actions)
+    with pytest.raises(ValueError, match="grid and screen actions"):
+        build_env(compose_train("experiment=best_grid_cms", "action_space=compass", "action_space.mask_own_cell=true"))
+
+
+def test_the_dqn_agent_acts_and_bootstraps_off_the_army_cells():
+    from sc2hrl.build.agents import build_agent
+
+    cfg = compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true")
+    env = build_env(cfg)
+    agent = build_agent(cfg, env, torch.device("cpu"))
+    mask = agent.action_mask
+    assert isinstance(mask, ArmyCellMask) and agent.policy.action_mask is mask
+    obs, _ = env.reset(seed=1)
+    x = torch.as_tensor(obs[None]).float()
+    blocked = (~mask(x)[0]).nonzero().flatten().tolist()
+    free = next(a for a in range(400) if a not in blocked)
+    real_forward = agent.policy.network.forward
+
+    def forward(t):  # Q = 100 on the army's cells, 1 on one free cell, 0 elsewhere
+        q = torch.zeros(len(t), 400)
+        q[:, blocked], q[:, free] = 100.0, 1.0
+        return q + 0 * real_forward(t).sum()
+
+    agent.policy.network.forward = forward
+    agent.policy.target.forward = forward
+    agent.eval()
+    assert agent.act(obs) == free
+    y = agent.policy.td_target(torch.zeros(1), x, torch.zeros(1), next_mask=agent.policy.next_masks(x, None))
+    assert y.item() == pytest.approx(agent.policy.gamma * 1.0)  # max over the allowed cells: 1, not 100

@@ -20,6 +20,7 @@ from sc2hrl.agents.skills import PolicySkill, ScriptedSkill, Skill, VectorPolicy
 from sc2hrl.build.envs import build_env
 from sc2hrl.config.run_config import load_run_config
 from sc2hrl.config.validate import ConfigError
+from sc2hrl.envs.army_cells import ArmyCellMask
 from sc2hrl.envs.maps import MINIGAMES
 from sc2hrl.envs.objectives import OBJECTIVES
 from sc2hrl.networks.multihead import MultiHeadNet
@@ -65,6 +66,23 @@ def load_q_network(run: str | Path, which: str = "best", device: str | torch.dev
         raise ConfigError(f"{run_dir}: its checkpoint does not fit the network of its config ({e})") from e
     network.to(device).eval().requires_grad_(False)
     return cfg, base, network
+
+
+def run_action_mask(cfg: DictConfig, base) -> ArmyCellMask | None:
+    """The allowed actions of a minigame run trained with ``action_space.mask_own_cell=true`` (the army
+    commanded as one: no cell of its own units, ``ArmyCellMask``) as a function of the observations of
+    its parts ``base``, so that it acts as a skill, a teacher or a distilled head as it did in training;
+    None for any other run."""
+    if "map_name" not in cfg.env or not OmegaConf.select(cfg, "action_space.mask_own_cell", default=False):
+        return None
+    return ArmyCellMask(base.observation, base.actions)
+
+
+def masked_q(q_values, mask):
+    """``q_values`` with the actions ``mask`` forbids at -inf, for acting greedily (``mask`` None: itself)."""
+    if mask is None:
+        return q_values
+    return lambda x: q_values(x).masked_fill(~mask(x), float("-inf"))
 
 
 def load_student(run: str | Path, device: str | torch.device = "cpu") -> tuple[MultiHeadNet, dict]:
@@ -116,8 +134,8 @@ def array_skills(runs, objectives, checkpoint, max_steps, epsilon, geometry, dev
         cfg, base, network = load_q_network(run, checkpoint, device)
         _check_geometry(base, geometry, f"skill {run}")
         objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
-        skills.append(PolicySkill(objective, base.observation, base.actions, network, objective, max_steps,
-                                  epsilon, device, seed + i))
+        skills.append(PolicySkill(objective, base.observation, base.actions, masked_q(network, run_action_mask(cfg, base)),
+                                  objective, max_steps, epsilon, device, seed + i))
     return skills
 
 
@@ -142,7 +160,8 @@ def distilled_skills(student, objectives, max_steps, epsilon, geometry, device, 
         _check_geometry(base, geometry, f"head {i} of {student}")
         objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
         skills.append(PolicySkill(f"{objective}_head{i}", base.observation, base.actions,
-                                  lambda x, h=i: net(x, h), objective, max_steps, epsilon, device, seed + i))
+                                  masked_q(lambda x, h=i: net(x, h), run_action_mask(cfg, base)), objective, max_steps,
+                                  epsilon, device, seed + i))
     return skills
 
 

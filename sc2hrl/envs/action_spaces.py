@@ -27,10 +27,10 @@ import math
 
 import numpy as np
 
+from sc2hrl.envs.army_cells import add_army_cell_mask
 from sc2hrl.envs.observations import ScreenGeometry
 from sc2hrl.envs.order_channel import add_order_channel
 from sc2hrl.envs.parts import install_part
-from sc2hrl.envs.army_cells import add_army_cell_mask
 from sc2hrl.envs.per_unit import add_per_unit
 from sc2hrl.envs.target_channel import add_target_channel
 from sc2hrl.envs.weapon_channel import add_weapon_channel

@@ -21,6 +21,7 @@ Outputs: ``checkpoints/student.pt``, ``tb/``, ``results/distill.csv`` and ``resu
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -33,7 +34,7 @@ from tqdm.auto import tqdm
 
 from sc2hrl.agents.greedy import GreedyAgent
 from sc2hrl.build.envs import build_batched_env, build_env
-from sc2hrl.build.skills import load_q_network, load_student
+from sc2hrl.build.skills import load_q_network, load_student, masked_q, run_action_mask
 from sc2hrl.config.validate import ConfigError
 from sc2hrl.learning.distill import agreement, distillation_loss
 from sc2hrl.learning.optim import make_optimizer
@@ -56,6 +57,9 @@ class Teacher:
     obs: torch.Tensor  # (N, C, H, W) float32 states, training part first
     q: torch.Tensor  # (N, n_actions) the teacher's Q values on them
     n_train: int
+    # obs -> allowed actions where the teacher trained with action_space.mask_own_cell (it, and each head
+    # of it, then acts greedily among those; the distillation targets stay its raw Q values)
+    mask: Callable[[torch.Tensor], torch.Tensor] | None = None
 
     @property
     def map_name(self) -> str:
@@ -89,13 +93,14 @@ def collect(network, cfg: DictConfig, n_states: int, epsilon: float, seed: int, 
 
 def load_teacher(run: str, cfg: DictConfig, device, progress, index: int) -> Teacher:
     d = cfg.distill
-    run_cfg, _, network = load_q_network(run, cfg.checkpoint, device, minigame=False)
-    states = collect(network, run_cfg, d.states_per_teacher + d.agreement_states, d.collect_epsilon,
+    run_cfg, base, network = load_q_network(run, cfg.checkpoint, device, minigame=False)
+    mask = run_action_mask(run_cfg, base)
+    states = collect(masked_q(network, mask), run_cfg, d.states_per_teacher + d.agreement_states, d.collect_epsilon,
                      cfg.seed + 1000 * index, device, progress)
     obs = torch.as_tensor(states, device=device).float()
     with torch.no_grad():
         q = torch.cat([network(chunk) for chunk in obs.split(1024)])
-    return Teacher(str(run), run_cfg, network, obs, q, d.states_per_teacher)
+    return Teacher(str(run), run_cfg, network, obs, q, d.states_per_teacher, mask)
 
 
 def teacher_score(teacher: Teacher, q_values, cfg: DictConfig, device) -> float:
@@ -165,7 +170,11 @@ def step_loss(student: MultiHeadNet, obs: torch.Tensor, teacher_q: torch.Tensor,
 def held_out_agreement(student: MultiHeadNet, teacher: Teacher, head: int | str) -> float:
     with torch.no_grad():
         obs = teacher.obs[teacher.n_train:]
-        return agreement(student(obs, head), teacher.q[teacher.n_train:])
+        student_q, teacher_q = student(obs, head), teacher.q[teacher.n_train:]
+        if teacher.mask is not None:  # the greedy actions among the allowed ones, as both act
+            allowed = teacher.mask(obs)
+            student_q, teacher_q = (q.masked_fill(~allowed, float("-inf")) for q in (student_q, teacher_q))
+        return agreement(student_q, teacher_q)
 
 
 def run_distill(cfg: DictConfig, run_dir: Path, device) -> list[dict]:
@@ -288,8 +297,9 @@ def head_row(student: MultiHeadNet, j: int | str, t: Teacher, before, new: bool,
              teacher_row: dict | None = None) -> dict:
     """One row of the table: head ``j`` against its teacher (scores, agreement, before growing);
     ``teacher_row``: that teacher's score was measured already (the primitive head's rows)."""
-    t_score = teacher_row["teacher_score"] if teacher_row else teacher_score(t, t.network, cfg, device)
-    s_score = teacher_score(t, lambda x: student(x, j), cfg, device)
+    t_score = teacher_row["teacher_score"] if teacher_row else teacher_score(t, masked_q(t.network, t.mask), cfg,
+                                                                             device)
+    s_score = teacher_score(t, masked_q(lambda x: student(x, j), t.mask), cfg, device)
     ag_before, sc_before = before or (float("nan"), float("nan"))
     return {"head": j, "teacher": t.run, "map": t.map_name, "teacher_params": count_parameters(t.network),
             "teacher_score": t_score, "student_score": s_score,

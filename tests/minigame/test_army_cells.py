@@ -99,3 +99,34 @@ def test_the_dqn_agent_acts_and_bootstraps_off_the_army_cells():
     assert agent.act(obs) == free
     y = agent.policy.td_target(torch.zeros(1), x, torch.zeros(1), next_mask=agent.policy.next_masks(x, None))
     assert y.item() == pytest.approx(agent.policy.gamma * 1.0)  # max over the allowed cells: 1, not 100
+
+
+def test_a_masked_run_acts_masked_as_a_skill_a_teacher_and_a_distilled_head(tmp_path):
+    """A shards run trained with the mask keeps to it wherever it acts: its DSN-array skill and its
+    distilled head put -inf exactly on the actions the mask forbids; distill.py runs on it."""
+    from sc2hrl.build.skills import array_skills, distilled_skills, load_q_network, run_action_mask
+    from sc2hrl.envs.observations import ScreenGeometry as Geometry
+    from tests.conftest import DISTILL_TINY, SKILL_TINY, run_entry
+
+    run, student = tmp_path / "shards", tmp_path / "student"
+    run_entry("train.py", "experiment=skill_shards", "action_space.mask_own_cell=true", *SKILL_TINY,
+              f"hydra.run.dir={run}")
+    run_entry("distill.py", f"skills=[{run}]", *DISTILL_TINY, f"hydra.run.dir={student}")
+    assert (student / "results" / "distill.csv").exists()
+    cfg, base, _ = load_q_network(run)
+    mask = run_action_mask(cfg, base)
+    assert isinstance(mask, ArmyCellMask)
+    env = build_env(cfg)
+    obs, info = env.reset(seed=3)
+    x = torch.as_tensor(obs[None]).float()
+    forbidden = ~mask(x)[0]
+    assert forbidden.any()
+    geometry = Geometry(base.geometry.size)
+    for skill in (array_skills([run], [], "latest", 40, 0.0, geometry, "cpu", 0)[0],
+                  distilled_skills(student, [], 40, 0.0, geometry, "cpu", 0)[0]):
+        q = skill.q_values(x)[0]
+        assert torch.isinf(q[forbidden]).all() and torch.isfinite(q[~forbidden]).all()
+        assert forbidden[int(skill.choose(obs[None])[0])].item() is False
+    plain_cfg, plain_base, _ = load_q_network(run)
+    plain_cfg.action_space.mask_own_cell = False
+    assert run_action_mask(plain_cfg, plain_base) is None

@@ -172,6 +172,10 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # marine, in acting and in the TD target's max (sc2hrl/envs/army_cells.py). 21 of the army run's 100
              # seed-0 test episodes stand still (fault_states' `stuck`): the greedy click on the army's own cell
              "cms_dqn_fast_dqfd_mask": ("cms_dqn_fast", [*DQFD_CMS, "action_space.mask_own_cell=true"]),
+             # both: the army run's seed-0 best.pt tested with the mask scores 82.28 (73.52 without), the run
+             # trained with the mask alone 73.94
+             "cms_dqn_fast_dqfd_army_mask": ("cms_dqn_fast", [*DQFD_CMS, "+env.observation.army_reach=20",
+                                                              "action_space.mask_own_cell=true"]),
              # per-unit control (action_space.per_unit): each step commands one marine, the two in turn,
              # marked in one more channel; the expert sends the marine in turn to the nearest shard the
              # other marine is not nearer to (env.target=unclaimed_neutral: 122-129 through this grid,

@@ -134,8 +134,9 @@ def array_skills(runs, objectives, checkpoint, max_steps, epsilon, geometry, dev
         cfg, base, network = load_q_network(run, checkpoint, device)
         _check_geometry(base, geometry, f"skill {run}")
         objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
-        skills.append(PolicySkill(objective, base.observation, base.actions, masked_q(network, run_action_mask(cfg, base)),
-                                  objective, max_steps, epsilon, device, seed + i))
+        q_values = masked_q(network, run_action_mask(cfg, base))  # as it acted in training
+        skills.append(PolicySkill(objective, base.observation, base.actions, q_values, objective, max_steps,
+                                  epsilon, device, seed + i))
     return skills
 
 
@@ -159,9 +160,9 @@ def distilled_skills(student, objectives, max_steps, epsilon, geometry, device, 
         base = minigame_parts(cfg)
         _check_geometry(base, geometry, f"head {i} of {student}")
         objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
-        skills.append(PolicySkill(f"{objective}_head{i}", base.observation, base.actions,
-                                  masked_q(lambda x, h=i: net(x, h), run_action_mask(cfg, base)), objective, max_steps,
-                                  epsilon, device, seed + i))
+        q_values = masked_q(lambda x, h=i: net(x, h), run_action_mask(cfg, base))  # as its teacher acted
+        skills.append(PolicySkill(f"{objective}_head{i}", base.observation, base.actions, q_values, objective,
+                                  max_steps, epsilon, device, seed + i))
     return skills
 
 

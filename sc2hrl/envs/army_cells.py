@@ -91,5 +91,6 @@ def add_army_cell_mask(env):
     if isinstance(env, gym.vector.VectorEnv):
         return VectorArmyCellMasked(env)
     if not hasattr(env.unwrapped, "observation") or not hasattr(env.unwrapped, "actions"):
-        raise ValueError(f"action_space.mask_own_cell=true needs a minigame env, not {type(env.unwrapped).__name__}")
+        raise ValueError(f"action_space.mask_own_cell=true needs a minigame env, "
+                         f"not {type(env.unwrapped).__name__}")
     return ArmyCellMasked(env)

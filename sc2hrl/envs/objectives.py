@@ -91,7 +91,8 @@ class ObjectiveChannels(ob.Observation):
         if hp_levels < 0:
             raise ValueError(f"observation.hp_levels must be >= 0, got {hp_levels}")
         if not 0 <= army_reach <= 255:
-            raise ValueError(f"observation.army_reach must be in [0, 255] cells (uint8; 0: no channel), got {army_reach}")
+            raise ValueError(f"observation.army_reach must be in [0, 255] cells (uint8; 0: no channel), "
+                             f"got {army_reach}")
         self.hp_levels, self.army_reach = int(hp_levels), int(army_reach)
         self.channels = 2 + (1 if self.hp_levels else 0) + (1 if self.army_reach else 0)
         rows, cols = np.indices((self.height, self.width))
@@ -118,7 +119,8 @@ class ObjectiveChannels(ob.Observation):
         safe = np.maximum(count, 1.0)
         r0 = (weight * self._rows).sum(axis=(-2, -1), keepdims=True) / safe
         c0 = (weight * self._cols).sum(axis=(-2, -1), keepdims=True) / safe
-        field = np.clip(np.rint(self.army_reach - np.hypot(self._rows - r0, self._cols - c0)), 0, self.army_reach)
+        d = np.hypot(self._rows - r0, self._cols - c0)
+        field = np.clip(np.rint(self.army_reach - d), 0, self.army_reach)
         return np.where(count > 0, field, 0).astype(np.uint8)
 
     def __call__(self, obs) -> np.ndarray:

@@ -123,15 +123,10 @@ class ObjectiveChannels(ob.Observation):
         field = np.clip(np.rint(self.army_reach - d), 0, self.army_reach)
         return np.where(count > 0, field, 0).astype(np.uint8)
 
-    def __call__(self, obs) -> np.ndarray:
-        return self.batch(np.asarray(obs["feature_screen"])[None])[0]
-
-    def batch(self, screens: np.ndarray) -> np.ndarray:
-        layers = self.geometry.crop(self.layers(np.asarray(screens)))
-        out = ob.resize_max(layers, self.height, self.width)
-        if self.army_reach:
-            out = np.concatenate([out, self.closeness(out[:, 0])[:, None]], axis=1)
-        return np.ascontiguousarray(out, dtype=np.uint8)
+    def resized(self, out: np.ndarray) -> np.ndarray:
+        if not self.army_reach:  # the closeness is measured in observation cells: after the resize
+            return out
+        return np.concatenate([out, self.closeness(out[..., 0, :, :])[..., None, :, :]], axis=-3)
 
 
 class ObjectiveMap(ob.Observation):

@@ -156,18 +156,23 @@ class Observation:
         """(..., C, S, S) uint8 layers from (..., 27, S, S) feature screens."""
         raise NotImplementedError
 
+    def resized(self, out: np.ndarray) -> np.ndarray:
+        """(..., C', H, W) from the cropped and resized layers (..., C, H, W): channels computed at
+        the observation's own size go here (default: none)."""
+        return out
+
     def __call__(self, obs) -> np.ndarray:
         screen = np.asarray(obs["feature_screen"])
         layers = self.geometry.crop(self.layers(screen))
-        return np.ascontiguousarray(resize_max(layers, self.height, self.width), dtype=np.uint8)
+        return np.ascontiguousarray(self.resized(resize_max(layers, self.height, self.width)), dtype=np.uint8)
 
     def batch(self, screens: np.ndarray) -> np.ndarray:
         """(N, C, H, W) observations of N feature screens (N, 27, S, S): what ``__call__`` gives
-        each, computed in one pass where the part reduces by :meth:`layers` alone."""
+        each, computed in one pass where the part reduces by :meth:`layers` (and :meth:`resized`) alone."""
         if type(self).__call__ is not Observation.__call__:  # a part with its own __call__
             return np.stack([self({"feature_screen": s}) for s in screens])
         layers = self.geometry.crop(self.layers(np.asarray(screens)))
-        return np.ascontiguousarray(resize_max(layers, self.height, self.width), dtype=np.uint8)
+        return np.ascontiguousarray(self.resized(resize_max(layers, self.height, self.width)), dtype=np.uint8)
 
 
 class UnitLayer(Observation):

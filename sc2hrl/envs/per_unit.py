@@ -115,15 +115,9 @@ class OwnCellMask:
                              f"action), not {type(actions).__name__}")
         self.channel = -marks.n  # the channel of the unit in turn: the first turn channel
         self.high = float(marks.high)  # its value at the unit's cell (mark 1, distance the reach)
-        blocked = self.cell_actions(marks, actions)
+        blocked = cell_actions(marks.base.observation, actions)
         # one more row, allowing everything: observations without a unit in turn
         self.allowed = torch.as_tensor(np.vstack([~blocked, np.ones((1, blocked.shape[1]), bool)]))
-
-    @staticmethod
-    def cell_actions(marks: TurnMarks, actions) -> np.ndarray:
-        """bool (H * W, n_actions): per observation cell (row-major), the actions whose cells hold one
-        of its playable pixels (:func:`sc2hrl.envs.army_cells.cell_actions`)."""
-        return cell_actions(marks.base.observation, actions)
 
     def __call__(self, obs: torch.Tensor) -> torch.Tensor:
         turn = obs[:, self.channel].flatten(1)

@@ -150,6 +150,12 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # hp_levels): FocusFireExpert clicks the weakest roach, which the 0/1 channels do not show; with the
              # order channel and the no-op the same channel gave +2.4 (dr_dqn_fast_combat_order_dqfd_hp)
              "dr_dqn_fast_combat_dqfd_hp": ("dr_dqn_fast", [*DQFD_DR_SKILL, "+env.observation.hp_levels=4"]),
+             # the same with action_space.mask_off_objective: the squad's clicks only onto cells that hold a roach
+             # (ArmyCellMask, objective mode), in acting and in the TD target's max. FocusFireExpert clicks a roach
+             # every step, the greedy skill only in 61% of its clicks (dr_policies.md): a click on empty ground
+             # attack-moves, and the marines then spread their fire
+             "dr_dqn_fast_combat_dqfd_hp_obj": ("dr_dqn_fast", [*DQFD_DR_SKILL, "+env.observation.hp_levels=4",
+                                                                "action_space.mask_off_objective=true"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
              "cms_dqn_fast_dqfd": ("cms_dqn_fast", DQFD_CMS),
@@ -176,6 +182,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # trained with the mask alone 73.94
              "cms_dqn_fast_dqfd_army_mask": ("cms_dqn_fast", [*DQFD_CMS, "+env.observation.army_reach=20",
                                                               "action_space.mask_own_cell=true"]),
+             # the same without either, with action_space.mask_off_objective: only clicks onto a cell that holds a
+             # shard (NearestShardExpert's every click), so neither standing still nor a walk to empty ground
+             "cms_dqn_fast_dqfd_obj": ("cms_dqn_fast", [*DQFD_CMS, "action_space.mask_off_objective=true"]),
              # per-unit control (action_space.per_unit): each step commands one marine, the two in turn,
              # marked in one more channel; the expert sends the marine in turn to the nearest shard the
              # other marine is not nearer to (env.target=unclaimed_neutral: 122-129 through this grid,

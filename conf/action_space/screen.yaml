@@ -7,3 +7,4 @@ per_unit: false         # true: the own units take turns, one command each (env.
 turn_channels: mark      # per_unit: mark (one 0/1 channel, the unit in turn) or distance (closeness to it and to the others)
 turn_reach: null        # distance: the cells over which the closeness falls to 0 (null: the larger side)
 mask_own_cell: false    # no standing still: per_unit, the cell of the unit in turn is not an allowed action; else no cell holding an own unit is
+mask_off_objective: false  # the army only onto cells that hold the objective (a shard, a roach; ObjectiveChannels), the rest where none is in sight

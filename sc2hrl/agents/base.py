@@ -98,7 +98,8 @@ class AgentSpec:
         env: one (sub-)env of the run, for agents that need more than sizes (with
             ``env.batched=true`` the batched vector env itself).
         action_mask: the env's allowed actions as a function of the observation alone, ``float
-            obs batch (tensor) -> bool (batch, n_actions)`` (``action_space.mask_own_cell``), or None.
+            obs batch (tensor) -> bool (batch, n_actions)`` (``action_space.mask_own_cell``,
+            ``mask_off_objective``), or None.
     """
 
     obs_shape: tuple[int, ...]
@@ -115,7 +116,8 @@ class AgentSpec:
     def refuse_action_mask(self, agent: str) -> None:
         """A clear error for an agent that does not read :attr:`action_mask`."""
         if self.action_mask is not None:
-            raise ValueError(f"action_space.mask_own_cell: agent={agent} does not mask actions (agent=dqn does)")
+            raise ValueError(f"action_space.mask_own_cell / mask_off_objective: agent={agent} does not mask "
+                             "actions (agent=dqn does)")
 
     def replace(self, **changes) -> AgentSpec:
         """A copy with some fields changed (e.g. a controller's ``n_actions``)."""

@@ -69,13 +69,15 @@ def load_q_network(run: str | Path, which: str = "best", device: str | torch.dev
 
 
 def run_action_mask(cfg: DictConfig, base) -> ArmyCellMask | None:
-    """The allowed actions of a minigame run trained with ``action_space.mask_own_cell=true`` (the army
-    commanded as one: no cell of its own units, ``ArmyCellMask``) as a function of the observations of
-    its parts ``base``, so that it acts as a skill, a teacher or a distilled head as it did in training;
-    None for any other run."""
-    if "map_name" not in cfg.env or not OmegaConf.select(cfg, "action_space.mask_own_cell", default=False):
+    """The allowed actions of a minigame run trained with ``action_space.mask_own_cell=true`` or
+    ``mask_off_objective=true`` (the army commanded as one: no cell of its own units, only cells of the
+    objective, ``ArmyCellMask``) as a function of the observations of its parts ``base``, so that it
+    acts as a skill, a teacher or a distilled head as it did in training; None for any other run."""
+    if "map_name" not in cfg.env:
         return None
-    return ArmyCellMask(base.observation, base.actions)
+    own, objective = (bool(OmegaConf.select(cfg, f"action_space.{k}", default=False))
+                      for k in ("mask_own_cell", "mask_off_objective"))
+    return ArmyCellMask(base.observation, base.actions, own, objective) if own or objective else None
 
 
 def masked_q(q_values, mask):

@@ -268,6 +268,8 @@ class EvaluateConfig:
     # the actions onto the own units' cells, per-unit runs the unit in turn's, are not taken, a run
     # trained without the mask included)
     mask_own_cell: bool | None = None
+    # the same for action_space.mask_off_objective (true: only the clicks onto the objective's cells)
+    mask_off_objective: bool | None = None
 
 
 def register_configs() -> None:

@@ -237,7 +237,8 @@ def compass(env, length: float = 8.0, function: str = "Move_screen", directions:
 def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noop: bool = False,
          order_channel: bool = False, per_unit: bool = False, turn_channels: str = "mark",
          turn_reach: int | None = None, mask_own_cell: bool = False, retreat: bool = False,
-         retreat_length: float = 8.0, weapon_channel: bool = False, target_channel: bool = False):
+         retreat_length: float = 8.0, weapon_channel: bool = False, target_channel: bool = False,
+         mask_off_objective: bool = False):
     """``action_space=grid`` / ``grid20``: :class:`GridActions` (``noop``: one more action, no command;
     ``retreat``: one more, the step back away from the enemies, ``retreat_length`` pixels;
     ``weapon_channel``: the observation gains the share of the own units whose weapon is ready,
@@ -249,9 +250,11 @@ def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noo
     ``sc2hrl.envs.per_unit``; ``turn_channels``: ``mark`` or ``distance``, what marks that unit;
     ``turn_reach``: the cells over which ``distance`` falls to 0, null: the larger side;
     ``mask_own_cell``: the cell of the unit in turn is not an allowed action, ``OwnCellMask``; without
-    ``per_unit`` no cell that holds an own unit is, ``sc2hrl.envs.army_cells.ArmyCellMask``)."""
+    ``per_unit`` no cell that holds an own unit is, ``sc2hrl.envs.army_cells.ArmyCellMask``;
+    ``mask_off_objective``: only the cells that hold the objective (its channel in ``ObjectiveChannels``:
+    a shard, a roach) and the actions without a cell are allowed, all where none is in sight)."""
     env = _with_channels(install(env, GridActions(rows, cols, function, noop, retreat, retreat_length)),
-                         order_channel, per_unit, turn_channels, turn_reach, mask_own_cell)
+                         order_channel, per_unit, turn_channels, turn_reach, mask_own_cell, mask_off_objective)
     if target_channel and per_unit:
         raise ValueError("action_space.target_channel tracks the squad's target; with per_unit=true each "
                          "unit has its own: not supported")
@@ -260,22 +263,26 @@ def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noo
 
 
 def screen(env, function: str = "Move_screen", order_channel: bool = False, per_unit: bool = False,
-           turn_channels: str = "mark", turn_reach: int | None = None, mask_own_cell: bool = False):
-    """``action_space=screen``: :class:`ScreenActions`."""
+           turn_channels: str = "mark", turn_reach: int | None = None, mask_own_cell: bool = False,
+           mask_off_objective: bool = False):
+    """``action_space=screen``: :class:`ScreenActions` (the keys as in :func:`grid`)."""
     return _with_channels(install(env, ScreenActions(function)), order_channel, per_unit, turn_channels,
-                          turn_reach, mask_own_cell)
+                          turn_reach, mask_own_cell, mask_off_objective)
 
 
 def _with_channels(env, order_channel: bool, per_unit: bool, turn_channels: str = "mark",
-                   turn_reach: int | None = None, mask_own_cell: bool = False):
+                   turn_reach: int | None = None, mask_own_cell: bool = False, mask_off_objective: bool = False):
     """The wrappers that add observation channels, after install: they read the parts installed
     here. The order channel comes first, the turn channel last."""
     if order_channel:
         env = add_order_channel(env)
     if per_unit:
+        if mask_off_objective:
+            raise ValueError("action_space.mask_off_objective masks the army's clicks; with per_unit=true: "
+                             "not supported")
         env = add_per_unit(env, turn_channels, turn_reach, mask_own_cell)
     elif turn_channels != "mark" or turn_reach is not None:
         raise ValueError("action_space.turn_channels and turn_reach apply only with action_space.per_unit=true")
-    elif mask_own_cell:  # the army commanded as one: none of its own units' cells (sc2hrl.envs.army_cells)
-        env = add_army_cell_mask(env)
+    elif mask_own_cell or mask_off_objective:  # the army commanded as one (sc2hrl.envs.army_cells)
+        env = add_army_cell_mask(env, mask_own_cell, mask_off_objective)
     return env

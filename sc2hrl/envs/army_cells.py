@@ -40,57 +40,78 @@ def cell_actions(part, actions) -> np.ndarray:
 
 class ArmyCellMask:
     """``obs (B, C, H, W) -> bool (B, n_actions)``: the actions allowed where the army is commanded as
-    one, every action but those onto a cell of channel ``part.own_channel`` that holds an own unit
-    (a row with none allowed allows all; actions without a cell, the grid's no-op and retreat, are
-    always allowed).
+    one. ``own``: every action but those onto a cell of channel ``part.own_channel`` that holds an own
+    unit (a row with none allowed allows all). ``objective``: only the actions onto a cell of channel
+    ``part.objective_channel`` that holds the objective (a shard, a roach: no click on empty ground;
+    a row without a visible objective allows all). Actions without a cell, the grid's no-op and
+    retreat, are always allowed.
 
     Args:
-        part: the observation part (bound to its screen), one with an own-unit channel
-            (``own_channel``: ``ObjectiveChannels``, ``ObjectiveMap``, ``UnitChannels``).
+        part: the observation part (bound to its screen), one with the channels the modes read
+            (``own_channel``: ``ObjectiveChannels``, ``ObjectiveMap``, ``UnitChannels``;
+            ``objective_channel``: ``ObjectiveChannels``).
         actions: a grid or screen action space (a fixed pixel per action).
+        own, objective: the two rules, either or both.
     """
 
-    def __init__(self, part, actions):
-        if getattr(part, "own_channel", None) is None:
-            raise ValueError(f"action_space.mask_own_cell needs an observation with an own-unit channel "
-                             f"(ObjectiveChannels, ObjectiveMap, UnitChannels), not {type(part).__name__}")
+    def __init__(self, part, actions, own: bool = True, objective: bool = False):
+        if not (own or objective):
+            raise ValueError("ArmyCellMask: own, objective or both")
+        for key, wanted, names in (("mask_own_cell", own and "own_channel", "ObjectiveChannels, ObjectiveMap, "
+                                    "UnitChannels"), ("mask_off_objective", objective and "objective_channel",
+                                                      "ObjectiveChannels")):
+            if wanted and getattr(part, wanted, None) is None:
+                raise ValueError(f"action_space.{key} needs an observation with an "
+                                 f"{wanted.split('_')[0]}-unit channel ({names}), not {type(part).__name__}")
         if not hasattr(actions, "action_for") or getattr(actions, "needs_army", True):
-            raise ValueError(f"action_space.mask_own_cell applies to grid and screen actions (a cell per "
+            key = "mask_own_cell" if own else "mask_off_objective"
+            raise ValueError(f"action_space.{key} applies to grid and screen actions (a cell per "
                              f"action), not {type(actions).__name__}")
-        self.channel = int(part.own_channel)
-        self.blocked = torch.as_tensor(cell_actions(part, actions), dtype=torch.float32)
+        self.own = int(part.own_channel) if own else None
+        self.objective = int(part.objective_channel) if objective else None
+        cells = cell_actions(part, actions)
+        self.blocked = torch.as_tensor(cells, dtype=torch.float32)
+        self.cell_less = torch.as_tensor(~cells.any(axis=0))  # the no-op, the retreat
 
     def __call__(self, obs: torch.Tensor) -> torch.Tensor:
         if self.blocked.device != obs.device:
-            self.blocked = self.blocked.to(obs.device)
-        own = (obs[:, self.channel].flatten(1) > 0).to(self.blocked.dtype)
-        allowed = (own @ self.blocked) == 0
-        return allowed | ~allowed.any(dim=1, keepdim=True)
+            self.blocked, self.cell_less = self.blocked.to(obs.device), self.cell_less.to(obs.device)
+        allowed = torch.ones(len(obs), self.blocked.shape[1], dtype=torch.bool, device=obs.device)
+        if self.objective is not None:
+            there = (obs[:, self.objective].flatten(1) > 0).to(self.blocked.dtype)
+            onto = ((there @ self.blocked) > 0) | self.cell_less
+            allowed = onto | ~there.any(dim=1, keepdim=True)
+        if self.own is not None:
+            own = (obs[:, self.own].flatten(1) > 0).to(self.blocked.dtype)
+            kept = allowed & ((own @ self.blocked) == 0)
+            allowed = torch.where(kept.any(dim=1, keepdim=True), kept, allowed)
+        return allowed
 
 
 class ArmyCellMasked(gym.Wrapper):
     """One minigame env whose ``action_mask`` is an :class:`ArmyCellMask` (observations unchanged)."""
 
-    def __init__(self, env: gym.Env):
+    def __init__(self, env: gym.Env, own: bool = True, objective: bool = False):
         super().__init__(env)
         base = env.unwrapped
-        self.action_mask = ArmyCellMask(base.observation, base.actions)
+        self.action_mask = ArmyCellMask(base.observation, base.actions, own, objective)
 
 
 class VectorArmyCellMasked(gym.vector.VectorWrapper):
     """The same for the batched engine core."""
 
-    def __init__(self, envs: gym.vector.VectorEnv):
+    def __init__(self, envs: gym.vector.VectorEnv, own: bool = True, objective: bool = False):
         super().__init__(envs)
         base = envs.unwrapped
-        self.action_mask = ArmyCellMask(base.observation, base.actions)
+        self.action_mask = ArmyCellMask(base.observation, base.actions, own, objective)
 
 
-def add_army_cell_mask(env):
-    """``env`` with an ``action_mask`` that keeps the army off its own cells."""
+def add_army_cell_mask(env, own: bool = True, objective: bool = False):
+    """``env`` with an ``action_mask`` that keeps the army off its own cells (``own``) and on the
+    objective's (``objective``)."""
     if isinstance(env, gym.vector.VectorEnv):
-        return VectorArmyCellMasked(env)
+        return VectorArmyCellMasked(env, own, objective)
     if not hasattr(env.unwrapped, "observation") or not hasattr(env.unwrapped, "actions"):
-        raise ValueError(f"action_space.mask_own_cell=true needs a minigame env, "
-                         f"not {type(env.unwrapped).__name__}")
-    return ArmyCellMasked(env)
+        key = "mask_own_cell" if own else "mask_off_objective"
+        raise ValueError(f"action_space.{key}=true needs a minigame env, not {type(env.unwrapped).__name__}")
+    return ArmyCellMasked(env, own, objective)

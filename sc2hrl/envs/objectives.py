@@ -83,6 +83,7 @@ class ObjectiveChannels(ob.Observation):
     """
 
     own_channel = 0
+    objective_channel = 1
 
     def __init__(self, objective: str = "beacon", height: int = 20, width: int = 20, hp_levels: int = 0,
                  army_reach: int = 0):

@@ -133,6 +133,7 @@ class Observation:
 
     channels = 1
     own_channel: int | None = None  # the channel that shows the own units 0/1, where there is one
+    objective_channel: int | None = None  # the channel that shows one objective's units 0/1, where there is one
 
     def __init__(self, height: int = 64, width: int = 64):
         if height < 1 or width < 1:

@@ -31,13 +31,15 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     if cfg.batched and ("map_name" not in train_cfg.env or cfg.reset_options):
         raise ConfigError("batched=true tests embedded minigame runs without reset_options "
                           f"(this run's env: {train_cfg.env.get('map_name') or train_cfg.env.get('id')})")
-    if cfg.get("mask_own_cell") is not None:  # the run's env with the own-cell mask set for this test
-        if "mask_own_cell" not in (train_cfg.get("action_space") or {}) or "map_name" not in train_cfg.env:
-            raise ConfigError("mask_own_cell= tests minigame runs with an action_space that has it (grid, screen, "
-                              "per-unit compass); this run is not one")
+    for key in ("mask_own_cell", "mask_off_objective"):  # the run's env with this mask set for this test
+        if cfg.get(key) is None:
+            continue
+        if key not in (train_cfg.get("action_space") or {}) or "map_name" not in train_cfg.env:
+            raise ConfigError(f"{key}= tests minigame runs with an action_space that has it (grid, screen"
+                              f"{', per-unit compass' if key == 'mask_own_cell' else ''}); this run is not one")
         train_cfg = copy.deepcopy(train_cfg)
         with open_dict(train_cfg):
-            train_cfg.action_space.mask_own_cell = bool(cfg.mask_own_cell)
+            train_cfg.action_space[key] = bool(cfg[key])
     make_env = lambda: build_env(train_cfg)  # noqa: E731
     paths = ckpt.select(run_dir, cfg.checkpoint)
     probe = make_env()

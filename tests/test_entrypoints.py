@@ -191,7 +191,8 @@ def test_evaluate_with_a_test_epsilon(tiny_run):
     assert len(rows) == 3 and all(float(r["return"]) < 200 for r in rows)  # uniform actions topple CartPole soon
 
 
-def test_evaluate_masks_the_own_cells_of_minigame_runs_only(tiny_run):
-    proc = run_entry("evaluate.py", f"run={tiny_run}", "episodes=1", "mask_own_cell=true", "progress=false",
+@pytest.mark.parametrize("key", ["mask_own_cell", "mask_off_objective"])
+def test_evaluate_masks_the_cells_of_minigame_runs_only(tiny_run, key):
+    proc = run_entry("evaluate.py", f"run={tiny_run}", "episodes=1", f"{key}=true", "progress=false",
                      f"hydra.run.dir={tiny_run / 'eval_mask'}", check=False)
-    assert proc.returncode == 2 and "mask_own_cell= tests minigame runs" in proc.stderr
+    assert proc.returncode == 2 and f"{key}= tests minigame runs" in proc.stderr

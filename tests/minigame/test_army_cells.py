@@ -130,3 +130,57 @@ def test_a_masked_run_acts_masked_as_a_skill_a_teacher_and_a_distilled_head(tmp_
     plain_cfg, plain_base, _ = load_q_network(run)
     plain_cfg.action_space.mask_own_cell = False
     assert run_action_mask(plain_cfg, plain_base) is None
+    out = tmp_path / "eval_objective"  # the same run tested with the other rule instead: evaluate.py's override
+    run_entry("evaluate.py", f"run={run}", "episodes=1", "progress=false", "mask_own_cell=false",
+              "mask_off_objective=true", f"hydra.run.dir={out}")
+    assert (out / "evaluations.csv").exists()
+
+
+def test_the_objective_mode_allows_only_the_clicks_onto_a_roach_and_the_expert_takes_them():
+    """``mask_off_objective``: on DefeatRoaches the allowed actions are those onto a cell of the enemy
+    channel (and the cell-less no-op); FocusFireExpert's every click is one of them; with no enemy in
+    sight every action is allowed; with the own-cell rule as well, the army's cells go too."""
+    from sc2hrl.agents.minigame_experts import FocusFireExpert
+
+    actions = GridActions(20, 20, function="Attack_screen", noop=True)
+    env = make_minigame("DefeatRoaches", action_space=actions, observation=ObjectiveChannels("enemies", 20, 20))
+    mask = ArmyCellMask(env.observation, env.actions, own=False, objective=True)
+    both = ArmyCellMask(env.observation, env.actions, own=True, objective=True)
+    cells = cell_actions(env.observation, env.actions)
+    expert = FocusFireExpert()
+    obs, info = env.reset(seed=5)
+    for _ in range(20):
+        x = torch.as_tensor(obs[None]).float()
+        allowed = mask(x)[0].numpy()
+        enemy = obs[1].reshape(-1) > 0
+        assert enemy.any()
+        assert np.array_equal(allowed[:400], cells[enemy].any(axis=0)[:400]) and allowed[400]
+        assert 1 <= allowed[:400].sum() <= 4 * 4 * 4  # 4 roaches, a few cells each
+        own_cells = cells[obs[0].reshape(-1) > 0].any(axis=0)[:400]
+        assert np.array_equal(both(x)[0].numpy()[:400], allowed[:400] & ~own_cells)
+        action = expert(obs, info)
+        assert allowed[action]
+        obs, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            break
+    nothing = obs.copy()
+    nothing[1] = 0
+    assert mask(torch.as_tensor(nothing[None]).float()).all()  # no enemy in sight: all allowed
+
+
+def test_the_objective_mode_is_built_from_config_and_refused_where_it_cannot_apply():
+    from sc2hrl.build.envs import action_mask_of
+    from sc2hrl.build.skills import run_action_mask
+
+    cfg = compose_train("experiment=skill_roaches_dqfd", "action_space.mask_off_objective=true", "env.num_envs=2")
+    mask = action_mask_of(build_env(cfg))
+    assert isinstance(mask, ArmyCellMask) and mask.objective == 1 and mask.own is None
+    skill_mask = run_action_mask(cfg, build_env(compose_train("experiment=skill_roaches_dqfd",
+                                                              "env.batched=false", "env.num_envs=1")).unwrapped)
+    assert skill_mask.objective == 1 and skill_mask.own is None  # a skill trained with it acts with it
+    env = make_minigame("CollectMineralShards", action_space=GridActions(20, 20), observation=UnitLayer(20, 20))
+    with pytest.raises(ValueError, match="objective-unit channel"):
+        ArmyCellMask(env.observation, env.actions, own=False, objective=True)
+    with pytest.raises(ValueError, match="per_unit=true: not supported"):
+        build_env(compose_train("experiment=best_grid_cms", "action_space.per_unit=true", "env.use_feature_units=true",
+                                "action_space.mask_off_objective=true"))

@@ -156,6 +156,11 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # attack-moves, and the marines then spread their fire
              "dr_dqn_fast_combat_dqfd_hp_obj": ("dr_dqn_fast", [*DQFD_DR_SKILL, "+env.observation.hp_levels=4",
                                                                 "action_space.mask_off_objective=true"]),
+             # the roach skill with 16 hit-point levels instead of 4: FocusFireExpert clicks the roach with the
+             # fewest exact hit points, nearest to the army among ties; under focus fire one roach at a time is
+             # damaged, and at 4 levels (rint) it shows as full for its first 7 hits (140/145 -> 3.86 -> 4), so
+             # the expert's choice is invisible while each fight starts. At 16 one hit shows (15.45 -> 15)
+             "dr_dqn_fast_combat_dqfd_hp16": ("dr_dqn_fast", [*DQFD_DR_SKILL, "+env.observation.hp_levels=16"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
              "cms_dqn_fast_dqfd": ("cms_dqn_fast", DQFD_CMS),

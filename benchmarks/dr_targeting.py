@@ -113,7 +113,7 @@ class KiteActions(GridActions):
     def function_of(self, index):
         return self.function_id if int(index) < self.cells else self.move_id
 
-    def target(self, index, army_xy, enemy_xy=None):
+    def target(self, index, army_xy, enemy_xy=None, screen=None):
         return super().target(int(index) % self.cells, army_xy)
 
 

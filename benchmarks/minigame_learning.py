@@ -161,6 +161,13 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # damaged, and at 4 levels (rint) it shows as full for its first 7 hits (140/145 -> 3.86 -> 4), so
              # the expert's choice is invisible while each fight starts. At 16 one hit shows (15.45 -> 15)
              "dr_dqn_fast_combat_dqfd_hp16": ("dr_dqn_fast", [*DQFD_DR_SKILL, "+env.observation.hp_levels=16"]),
+             # the same with action_space.snap_to_enemy: an Attack_screen click lands on the enemy pixel nearest to
+             # its cell's centre (within a cell). A roach's pixels fall into one to four cells of the pooled
+             # observation and of the grid, whose edges differ, and only the cell holding its centre orders the
+             # squad onto it; the others attack-move (the greedy hp16 skill: 72% of its clicks on a roach's cell,
+             # dr_policies.md). Its seed-0 best.pt tested with the snap on 100 batched worlds: 38.45 (35.40 without)
+             "dr_dqn_fast_combat_dqfd_hp16_snap": ("dr_dqn_fast", [*DQFD_DR_SKILL, "+env.observation.hp_levels=16",
+                                                                   "action_space.snap_to_enemy=true"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
              "cms_dqn_fast_dqfd": ("cms_dqn_fast", DQFD_CMS),

@@ -12,6 +12,7 @@ turn_channels: mark      # per_unit: mark (one 0/1 channel, the unit in turn) or
 turn_reach: null        # distance: the cells over which the closeness falls to 0 (null: the larger side)
 mask_own_cell: false    # no standing still: per_unit, the cell of the unit in turn is not an allowed action; else no cell holding an own unit is
 mask_off_objective: false  # the army only onto cells that hold the objective (a shard, a roach; ObjectiveChannels), the rest where none is in sight
+snap_to_enemy: false    # Attack_screen: a click lands on the enemy pixel nearest to its cell's centre (within a cell), not the ground beside it
 retreat: false          # true: one more action (after the no-op), Move_screen retreat_length px away from the enemies
 retreat_length: 8.0     # retreat: pixels from the army's centre (8 px = 3 world units at screen 64)
 weapon_channel: false   # true: one more observation channel, the share of own units whose weapon is ready (0..4)

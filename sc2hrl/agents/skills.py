@@ -104,7 +104,8 @@ class PolicySkill(Skill):
         obs = np.stack([self.observation({"feature_screen": info["screen"]}) for info in infos])
         out: list[Command | None] = []
         for info, index in zip(infos, self.choose(obs)):
-            target = self.actions.target(int(index), info.get("army_xy"))
+            target = self.actions.target(int(index), info.get("army_xy"), None,
+                                         info["screen"] if self.actions.needs_screen else None)
             out.append(None if target is None else (self.actions.function_of(int(index)), target))
         return out
 

@@ -28,7 +28,7 @@ import math
 import numpy as np
 
 from sc2hrl.envs.army_cells import add_army_cell_mask
-from sc2hrl.envs.observations import ScreenGeometry
+from sc2hrl.envs.observations import ENEMY, PLAYER_RELATIVE, ScreenGeometry
 from sc2hrl.envs.order_channel import add_order_channel
 from sc2hrl.envs.parts import install_part
 from sc2hrl.envs.per_unit import add_per_unit
@@ -46,11 +46,13 @@ class ActionSpace:
 
     ``needs_army``: whether :meth:`target` reads ``army_xy`` (the batched env finds the army on
     screen only for the parts that need it); ``needs_enemies``: whether it reads ``enemy_xy``, the
-    centre of the enemies on screen (the envs find it only then; it is None otherwise).
+    centre of the enemies on screen (the envs find it only then; it is None otherwise);
+    ``needs_screen``: whether it reads ``screen``, the feature screen the action is chosen on.
     """
 
     needs_army = True
     needs_enemies = False
+    needs_screen = False
 
     def __init__(self, function: str = "Move_screen"):
         if function not in FUNCTION_IDS:
@@ -68,7 +70,7 @@ class ActionSpace:
     def n(self) -> int:
         raise NotImplementedError
 
-    def target(self, index: int, army_xy, enemy_xy=None) -> tuple[int, int] | None:
+    def target(self, index: int, army_xy, enemy_xy=None, screen=None) -> tuple[int, int] | None:
         """The playable pixel the action aims at, or None (no-op: no army on screen)."""
         raise NotImplementedError
 
@@ -104,7 +106,7 @@ class CompassActions(ActionSpace):
     def n(self) -> int:
         return len(self.directions)
 
-    def target(self, index, army_xy, enemy_xy=None):
+    def target(self, index, army_xy, enemy_xy=None, screen=None):
         if army_xy is None:
             return None
         dx, dy = self.directions[int(index)]
@@ -120,19 +122,28 @@ class CompassActions(ActionSpace):
 class GridActions(ActionSpace):
     """``rows x cols`` Move_screen (or Attack_screen) targets, the centres of grid cells; with
     ``noop`` one more action that issues no command (pysc2's ``no_op``: the current order goes on);
-    with ``retreat`` a last one, Move_screen ``retreat_length`` pixels away from the enemies."""
+    with ``retreat`` a last one, Move_screen ``retreat_length`` pixels away from the enemies.
+
+    ``snap`` (Attack_screen only): a click lands on the enemy pixel of the screen nearest to its
+    cell's centre, where one lies within a cell's larger side of it, instead of the centre: an order
+    on that unit rather than an attack-move onto the ground beside it. A roach's pixels fall into one
+    to four cells of a pooled observation and of this grid, whose edges differ, so the cell whose
+    click lands on the roach is not one an observation can tell; with ``snap`` each of them does."""
 
     needs_army = False  # a cell is a fixed pixel wherever the army stands
 
     def __init__(self, rows: int = 20, cols: int = 20, function: str = "Move_screen", noop: bool = False,
-                 retreat: bool = False, retreat_length: float = 8.0):
+                 retreat: bool = False, retreat_length: float = 8.0, snap: bool = False):
         super().__init__(function)
         if rows < 1 or cols < 1:
             raise ValueError(f"action_space: rows and cols must be >= 1, got {rows}x{cols}")
         if retreat and retreat_length <= 0:
             raise ValueError(f"action_space.retreat_length must be > 0 pixels, got {retreat_length}")
+        if snap and function != "Attack_screen":
+            raise ValueError(f"action_space.snap_to_enemy lands Attack_screen clicks on an enemy; function is {function}")
         self.rows, self.cols = int(rows), int(cols)
         self.noop, self.retreat, self.retreat_length = bool(noop), bool(retreat), float(retreat_length)
+        self.snap = self.needs_screen = bool(snap)
         # the retreat's target moves with the army and away from the enemies: the envs find both
         self.needs_enemies = self.retreat
         self.retreat_index = self.rows * self.cols + self.noop if self.retreat else None
@@ -160,13 +171,29 @@ class GridActions(ActionSpace):
         x_min, y_min, x_max, y_max = self.geometry.pixel_box
         return x_min, y_min, x_max + 1, y_max + 1
 
-    def target(self, index, army_xy, enemy_xy=None):
+    def target(self, index, army_xy, enemy_xy=None, screen=None):
         if int(index) == self.retreat_index:
             return self.retreat_target(army_xy, enemy_xy)
         if self._targets is None:  # one table per geometry: the batched env asks 64 times a step
             cells = [self.geometry.clamp(*self.cell_center(i)) for i in range(self.rows * self.cols)]
             self._targets = cells + [None] * (self.noop + self.retreat)  # None: the env sends no_op
-        return self._targets[int(index)]
+        point = self._targets[int(index)]
+        if self.snap and point is not None and screen is not None:
+            return self.snapped(int(index), screen) or point
+        return point
+
+    def snapped(self, index: int, screen) -> tuple[int, int] | None:
+        """``snap``: the enemy pixel of ``screen`` (pysc2 feature layers, (C, S, S)) nearest to the centre
+        of cell ``index``, within a cell's larger side; None where there is none."""
+        ys, xs = np.nonzero(np.asarray(screen)[PLAYER_RELATIVE] == ENEMY)
+        if not len(xs):
+            return None
+        cx, cy = self.cell_center(index)
+        d = np.hypot(xs + 0.5 - cx, ys + 0.5 - cy)
+        k = int(np.argmin(d))
+        x0, y0, x1, y1 = self._area()
+        reach = max((x1 - x0) / self.cols, (y1 - y0) / self.rows)
+        return (int(xs[k]), int(ys[k])) if d[k] <= reach else None
 
     def retreat_target(self, army_xy, enemy_xy) -> tuple[int, int] | None:
         """The pixel ``retreat_length`` from the army's centre straight away from the enemies' centre;
@@ -238,7 +265,7 @@ def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noo
          order_channel: bool = False, per_unit: bool = False, turn_channels: str = "mark",
          turn_reach: int | None = None, mask_own_cell: bool = False, retreat: bool = False,
          retreat_length: float = 8.0, weapon_channel: bool = False, target_channel: bool = False,
-         mask_off_objective: bool = False):
+         mask_off_objective: bool = False, snap_to_enemy: bool = False):
     """``action_space=grid`` / ``grid20``: :class:`GridActions` (``noop``: one more action, no command;
     ``retreat``: one more, the step back away from the enemies, ``retreat_length`` pixels;
     ``weapon_channel``: the observation gains the share of the own units whose weapon is ready,
@@ -252,8 +279,13 @@ def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noo
     ``mask_own_cell``: the cell of the unit in turn is not an allowed action, ``OwnCellMask``; without
     ``per_unit`` no cell that holds an own unit is, ``sc2hrl.envs.army_cells.ArmyCellMask``;
     ``mask_off_objective``: only the cells that hold the objective (its channel in ``ObjectiveChannels``:
-    a shard, a roach) and the actions without a cell are allowed, all where none is in sight)."""
-    env = _with_channels(install(env, GridActions(rows, cols, function, noop, retreat, retreat_length)),
+    a shard, a roach) and the actions without a cell are allowed, all where none is in sight;
+    ``snap_to_enemy`` (Attack_screen): a click lands on the enemy pixel nearest to its cell's centre,
+    within a cell, ``GridActions``' ``snap``)."""
+    if snap_to_enemy and target_channel:
+        raise ValueError("action_space.snap_to_enemy with target_channel=true: not supported (the channel "
+                         "follows the unit under the cell's centre)")
+    env = _with_channels(install(env, GridActions(rows, cols, function, noop, retreat, retreat_length, snap_to_enemy)),
                          order_channel, per_unit, turn_channels, turn_reach, mask_own_cell, mask_off_objective)
     if target_channel and per_unit:
         raise ValueError("action_space.target_channel tracks the squad's target; with per_unit=true each "

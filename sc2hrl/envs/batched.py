@@ -117,7 +117,8 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         actions = np.asarray(actions, dtype=np.int64)
         commands = np.zeros((self.num_envs, 3), np.int64)
         for w, a in enumerate(actions):
-            target = self.actions.target(int(a), self._scenes[w]["army_xy"], self._scenes[w].get("enemy_xy"))
+            target = self.actions.target(int(a), self._scenes[w]["army_xy"], self._scenes[w].get("enemy_xy"),
+                                         self._screens[w] if self.actions.needs_screen else None)
             if target is not None:
                 commands[w] = (COMMANDS[self.actions.function_of(int(a))], *target)
         before = list(self._scenes)

@@ -133,7 +133,8 @@ class MinigameEnv(gym.Env):
         if self._timestep is None:
             raise RuntimeError("MinigameEnv.step() before reset()")
         before, score, selected = self._scene, 0.0, False
-        target = self.actions.target(int(action), before["army_xy"], before.get("enemy_xy"))
+        screen = self._timestep.observation["feature_screen"] if self.actions.needs_screen else None
+        target = self.actions.target(int(action), before["army_xy"], before.get("enemy_xy"), screen)
         function_id = self.actions.function_of(int(action))
         ts = self._timestep
         if self.per_unit and target is not None:

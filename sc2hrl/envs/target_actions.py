@@ -41,7 +41,7 @@ class TargetActions(ActionSpace):
     def function_of(self, index):
         return self.function_ids[int(index) // self.pixels]
 
-    def target(self, index, army_xy, enemy_xy=None):
+    def target(self, index, army_xy, enemy_xy=None, screen=None):
         x_min, y_min, _, _ = self.geometry.pixel_box
         r, c = divmod(int(index) % self.pixels, self.geometry.shape[1])
         return x_min + c, y_min + r

@@ -210,6 +210,10 @@ def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
     out = {"score": float(scores.mean()), "std": float(scores.std()), "steps": n["actions"] / episodes,
            "noop": n["noop"] / n["actions"], "on_roach": n["on_roach"] / clicks, "changes": n["changes"] / clicks,
            "checkpoint": path.name}
+    node = cfg.get("action_space") or {}
+    if isinstance(actions, GridActions) and not node.get("target_channel") and actions.function == "Attack_screen":
+        out["snap"] = not bool(node.get("snap_to_enemy", False))  # the same greedy policy, its clicks snapped the other way
+        out["snap_score"] = other_snap_score(cfg, agent, episodes, seed, out["snap"])
     if expert is not None:
         out |= {"retreat": n["retreat"] / n["actions"], "expert_retreat": n["expert_retreat"] / n["actions"],
                 "retreat_recall": n["both_retreat"] / max(n["expert_retreat"], 1),
@@ -217,6 +221,29 @@ def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
                 "its_retreats": mixed_score(cfg, agent, episodes, seed, "its retreats"),
                 "its_clicks": mixed_score(cfg, agent, episodes, seed, "its clicks")}
     return out
+
+
+def other_snap_score(cfg, agent, episodes: int, seed: int, snap: bool) -> float:
+    """Mean score of a run's greedy policy on the same test worlds with ``action_space.snap_to_enemy``
+    set to ``snap`` (the other setting than its training's): how much of its score is where its clicks
+    land rather than which cell it picks."""
+    import copy
+
+    from omegaconf import open_dict
+
+    from sc2hrl.build.envs import build_batched_env
+
+    cfg = copy.deepcopy(cfg)
+    with open_dict(cfg):
+        cfg.action_space.snap_to_enemy = snap
+    envs = build_batched_env(cfg, episodes)
+    obs, _ = envs.reset(seed=seed)
+    scores, done = np.zeros(episodes), np.zeros(episodes, bool)
+    while not done.all():
+        obs, _, terminated, truncated, info = envs.step(np.asarray(agent.act_batch(obs, None)))
+        scores += np.where(done, 0.0, info["score"])
+        done |= terminated | truncated
+    return float(scores.mean())
 
 
 def mixed_score(cfg, agent, episodes: int, seed: int, mix: str) -> float:
@@ -268,13 +295,15 @@ def policies(runs: list[str], episodes: int) -> None:
     lines = ["| run | score (mean +- std) | steps per episode | no-op share | clicks on a roach cell | "
              "clicks that change the cell | retreat share (KiteExpert's in the same states) | retreats where "
              "KiteExpert retreats | KiteExpert's cell where it attacks | score: its retreats, KiteExpert's clicks "
-             "| score: KiteExpert's retreats, its clicks |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| score: KiteExpert's retreats, its clicks | score with its clicks snapped (snap_to_enemy=true) or "
+             "not (false), the other setting than its training's |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in sorted(saved.items()):
         kite = (f"{r['retreat']:.0%} ({r['expert_retreat']:.0%}) | {r['retreat_recall']:.0%} | "
                 f"{r['attack_agreement']:.0%} | {r['its_retreats']:.2f} | {r['its_clicks']:.2f}") \
             if "its_retreats" in r else " | | | | "
+        snap = f"{r['snap_score']:.2f} ({str(r['snap']).lower()})" if "snap_score" in r else ""
         lines.append(f"| {name} ({r['checkpoint']}) | {r['score']:.2f} +- {r['std']:.1f} | {r['steps']:.0f} | "
-                     f"{r['noop']:.0%} | {r['on_roach']:.0%} | {r['changes']:.0%} | {kite} |")
+                     f"{r['noop']:.0%} | {r['on_roach']:.0%} | {r['changes']:.0%} | {kite} | {snap} |")
     text = ("# DefeatRoaches: what the trained grid policies click\n\n"
             "`python benchmarks/dr_targeting.py --runs <run,...> --episodes <n>`: each run's greedy policy "
             "(best.pt) in n test worlds (seeds 20000+) of the batched core. A click on a cell holding a roach "

@@ -38,6 +38,8 @@ EXPERTS = {"MoveToBeacon": (MoveToBeaconExpert, "Move_screen"),
            "DefeatRoaches": (FocusFireExpert, "Attack_screen")}
 SPACES = {"grid 20 x 20": lambda function: GridActions(20, 20, function=function),
           "screen": lambda function: ScreenActions(function=function)}
+# DefeatRoaches: the grid with action_space.snap_to_enemy (a click lands on the enemy pixel nearest to its cell's centre)
+SNAP = {"grid 20 x 20 + snap_to_enemy": lambda function: GridActions(20, 20, function=function, snap=True)}
 KITES = {"grid 20 x 20 + retreat, step_mul 2": "kill_time",  # DefeatRoaches' KiteExpert rows: its targets
          "grid 20 x 20 + retreat, step_mul 2, target=weakest": "weakest"}
 
@@ -51,20 +53,23 @@ def play(map_name: str, space: str, episodes: int, seed: int = 20000) -> np.ndar
                                                action_space=GridActions(20, 20, function=function, retreat=True)))
     else:
         expert = expert_class()
-        env = make_minigame(map_name, action_space=SPACES[space](function))
+        env = make_minigame(map_name, action_space={**SPACES, **SNAP}[space](function))
     return np.array(facade_scores(env, expert, episodes, seed, desc=f"{map_name}, {space}"))
 
 
 def spaces_of(map_name: str) -> list[str]:
-    """The rows of one map: both spaces, and on DefeatRoaches the kite rows."""
-    return [*SPACES, *(KITES if map_name == "DefeatRoaches" else [])]
+    """The rows of one map: both spaces, and on DefeatRoaches the snapped grid and the kite rows."""
+    return [*SPACES, *([*SNAP, *KITES] if map_name == "DefeatRoaches" else [])]
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--maps", default=",".join(EXPERTS), help="comma-separated map names")
+    parser.add_argument("--spaces", default="", help="only these rows' action spaces (;-separated; rows of "
+                        "other spaces already in the results file are kept)")
     args = parser.parse_args()
+    only = [x.strip() for x in args.spaces.split(";") if x.strip()]
     maps = [m.strip() for m in args.maps.split(",") if m.strip()]
     unknown = sorted(set(maps) - set(EXPERTS))
     if unknown:
@@ -72,6 +77,8 @@ def main() -> None:
     rows = []
     for map_name in maps:
         for space in spaces_of(map_name):
+            if only and space not in only:
+                continue
             start = time.perf_counter()
             s = play(map_name, space, args.episodes)
             half = 1.96 * s.std(ddof=1) / np.sqrt(len(s)) if len(s) > 1 else float("nan")
@@ -81,11 +88,24 @@ def main() -> None:
                         f"| {time.perf_counter() - start:.0f} |")
             print(rows[-1], flush=True)
     write_table(OUT / "expert_levels.md", "The scripted experts' levels (façade, test seeds 20000+)",
-                f"`python benchmarks/expert_levels.py --episodes {args.episodes} --maps {','.join(maps)}`: "
+                f"`python benchmarks/expert_levels.py --episodes {args.episodes} --maps {','.join(EXPERTS)}`: "
                 f"{args.episodes} episodes per row, the army moved as one, the game's score. The interval is the "
-                "mean's 95% (1.96 standard errors).",
+                "mean's 95% (1.96 standard errors). `--maps` and `--spaces` rerun some rows; the others are kept.",
                 ["map", "expert", "action space", "mean +- std", "95% interval of the mean", "min", "max", "wall s"],
-                rows)
+                merged(OUT / "expert_levels.md", rows))
+
+
+def merged(path: Path, rows: list[str]) -> list[str]:
+    """``rows`` with the rows of ``path``'s table whose (map, expert, action space) they do not hold, in
+    the order of the maps, then spaces, of this script."""
+    def key(row: str) -> tuple[str, ...]:
+        return tuple(cell.strip() for cell in row.strip("|").split("|")[:3])
+
+    old = [line for line in path.read_text().splitlines() if line.startswith("| ")][1:] if path.exists() else []
+    new = {key(r): r for r in rows}
+    table = {**{key(r): r for r in old}, **new}
+    order = [(m, (KiteExpert if s in KITES else EXPERTS[m][0]).__name__, s) for m in EXPERTS for s in spaces_of(m)]
+    return [table[k] for k in order if k in table] + [r for k, r in table.items() if k not in order]
 
 
 if __name__ == "__main__":

@@ -129,10 +129,12 @@ def test_minigame_experiment_files_compose_and_build(compose_train, name):
     ("dqfd_cms", "cms_dqn_fast_dqfd", 1_000_000),
     ("dqfd_cms_units", "cms_dqn_fast_dqfd_units_n10", 500_000),
     ("skill_roaches_dqfd", "dr_dqn_fast_combat_dqfd", 500_000),
+    ("skill_roaches_snap +env.observation.hp_levels=16", "dr_dqn_fast_combat_dqfd_hp16_snap", 500_000),
 ])
 def test_dqfd_presets_are_the_benchmark_tasks_they_quote(compose_train, monkeypatch, preset, task, max_steps):
     """Each preset's header quotes a benchmarks/minigame_learning.py task: it must compose to the
-    very config that task trains (its experiment, its overrides, the --max-steps of its rows)."""
+    very config that task trains (its experiment, its overrides, the --max-steps of its rows); a
+    preset's header command may add overrides (after the name)."""
     import importlib
 
     from tests.conftest import ROOT
@@ -142,5 +144,6 @@ def test_dqfd_presets_are_the_benchmark_tasks_they_quote(compose_train, monkeypa
     experiment = bench.TASKS[task][0]
     overrides = bench.ABLATIONS[task][1]
     want = compose_train(f"experiment={experiment}", *overrides, f"train.max_steps={max_steps}")
-    got = compose_train(f"experiment={preset}")
+    name, *extra = preset.split()
+    got = compose_train(f"experiment={name}", *extra)
     assert OmegaConf.to_container(got, resolve=True) == OmegaConf.to_container(want, resolve=True)

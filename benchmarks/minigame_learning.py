@@ -130,6 +130,10 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # random every step and 59.51 breaking them towards the roach it clicked last (dr_memory.md); the
              # kiting policies click the expert's roach in 38-52% of the states where it fires (dr_policies.md)
              "dr_dqn_fast_kite_dqfd_target": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true"]),
+             # the same with action_space.snap_to_enemy (the target channel follows the roach a click lands on):
+             # the step_mul-8 roach skill gained 2.3 on the mean of 3 seeds from it (dr_dqn_fast_combat_dqfd_hp16_snap)
+             "dr_dqn_fast_kite_dqfd_target_snap": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
+                                                                   "action_space.snap_to_enemy=true"]),
              # the same with KiteExpert firing at the weakest roach: with the target channel its choice is what
              # the observation shows (the hit points channel, the mark of its last target; dr_memory.md)
              "dr_dqn_fast_kite_dqfd_target_weakest": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",

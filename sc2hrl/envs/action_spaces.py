@@ -281,10 +281,7 @@ def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noo
     ``mask_off_objective``: only the cells that hold the objective (its channel in ``ObjectiveChannels``:
     a shard, a roach) and the actions without a cell are allowed, all where none is in sight;
     ``snap_to_enemy`` (Attack_screen): a click lands on the enemy pixel nearest to its cell's centre,
-    within a cell, ``GridActions``' ``snap``)."""
-    if snap_to_enemy and target_channel:
-        raise ValueError("action_space.snap_to_enemy with target_channel=true: not supported (the channel "
-                         "follows the unit under the cell's centre)")
+    within a cell, ``GridActions``' ``snap``; the target channel follows the unit it lands on)."""
     env = _with_channels(install(env, GridActions(rows, cols, function, noop, retreat, retreat_length, snap_to_enemy)),
                          order_channel, per_unit, turn_channels, turn_reach, mask_own_cell, mask_off_objective)
     if target_channel and per_unit:

@@ -118,7 +118,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         commands = np.zeros((self.num_envs, 3), np.int64)
         for w, a in enumerate(actions):
             target = self.actions.target(int(a), self._scenes[w]["army_xy"], self._scenes[w].get("enemy_xy"),
-                                         self._screens[w] if self.actions.needs_screen else None)
+                                         self.screen(w) if self.actions.needs_screen else None)
             if target is not None:
                 commands[w] = (COMMANDS[self.actions.function_of(int(a))], *target)
         before = list(self._scenes)
@@ -211,6 +211,11 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
                 self._scenes[w]["enemy_xy"] = None if enemy is None else tuple(map(float, enemy))
             if others is not None:
                 self._scenes[w]["others_xy"] = others[w]
+
+    def screen(self, w: int) -> np.ndarray:
+        """World ``w``'s feature screen of the latest observation (the layers in pysc2's order, as far as
+        ``SCREEN_NAMES`` goes), the one its next action is chosen on."""
+        return self._screens[w]
 
     def feature_units(self, w: int) -> np.ndarray:
         """World ``w``'s units as pysc2's ``feature_units`` lists them (what a façade's observation holds);

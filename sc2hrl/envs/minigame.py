@@ -133,8 +133,8 @@ class MinigameEnv(gym.Env):
         if self._timestep is None:
             raise RuntimeError("MinigameEnv.step() before reset()")
         before, score, selected = self._scene, 0.0, False
-        screen = self._timestep.observation["feature_screen"] if self.actions.needs_screen else None
-        target = self.actions.target(int(action), before["army_xy"], before.get("enemy_xy"), screen)
+        target = self.actions.target(int(action), before["army_xy"], before.get("enemy_xy"),
+                                     self.screen() if self.actions.needs_screen else None)
         function_id = self.actions.function_of(int(action))
         ts = self._timestep
         if self.per_unit and target is not None:
@@ -196,6 +196,13 @@ class MinigameEnv(gym.Env):
         own = units[units[:, FU.alliance] == ob.SELF]
         own = own[np.argsort(own[:, FU.tag], kind="stable")]
         return own[:, [FU.x, FU.y]]
+
+    def screen(self) -> np.ndarray:
+        """The feature screen of the latest observation (pysc2's layers, (C, S, S)): the one the next
+        action is chosen on."""
+        if self._timestep is None:
+            raise RuntimeError("MinigameEnv.screen() before reset()")
+        return np.asarray(self._timestep.observation["feature_screen"])
 
     def feature_units(self) -> np.ndarray:
         """pysc2's ``feature_units`` of the latest observation (``env.use_feature_units=true``)."""

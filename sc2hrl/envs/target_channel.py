@@ -66,11 +66,12 @@ class TargetMarks:
         part = self.base.observation
         return part.height, part.width
 
-    def clicked(self, index: int, tag: int, enemies: Enemies) -> int:
-        """The tracked tag after action ``index`` in a state with ``enemies``: the enemy under an
-        Attack_screen click (NONE when it lands on none); ``tag`` unchanged by any other action."""
+    def clicked(self, index: int, tag: int, enemies: Enemies, screen=None) -> int:
+        """The tracked tag after action ``index`` in a state with ``enemies`` (and feature ``screen``, which
+        a snapping grid reads): the enemy under an Attack_screen click (NONE when it lands on none);
+        ``tag`` unchanged by any other action."""
         actions = self.base.actions
-        pixel = actions.target(int(index), None)
+        pixel = actions.target(int(index), None, None, screen)
         if pixel is None or actions.function_of(int(index)) != self.attack:
             return tag
         if not len(enemies):
@@ -105,7 +106,8 @@ class TargetChannel(StackedChannels):
         return super().reset(**kwargs)
 
     def step(self, action):
-        self.tag = self.marks.clicked(action, self.tag, self.enemies)
+        screen = self.env.unwrapped.screen() if self.marks.base.actions.needs_screen else None
+        self.tag = self.marks.clicked(action, self.tag, self.enemies, screen)
         return super().step(action)
 
     def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:
@@ -135,8 +137,10 @@ class VectorTargetChannel(VectorStackedChannels):
         return super().reset(seed=seed, options=options)
 
     def step(self, actions):
+        base = self.env.unwrapped
         for w, a in enumerate(np.asarray(actions).reshape(-1)):
-            self.tags[w] = self.marks.clicked(a, int(self.tags[w]), self.enemies[w])
+            screen = base.screen(w) if base.actions.needs_screen else None
+            self.tags[w] = self.marks.clicked(a, int(self.tags[w]), self.enemies[w], screen)
         return super().step(actions)
 
     def _stack(self, obs: np.ndarray, info: dict) -> np.ndarray:

@@ -86,5 +86,34 @@ def test_a_snapping_skill_clicks_where_its_env_would(tmp_path):
     index = int(skill.choose(skill.observation({"feature_screen": screen})[None])[0])
     (function, pixel), = skill.act_batch([{"screen": screen, "army_xy": None}])
     assert pixel == env.unwrapped.actions.target(index, None, None, screen)
-    with pytest.raises(ValueError, match="snap_to_enemy with target_channel"):
-        build_env(compose_train(*ROACHES, "action_space.target_channel=true", "env.batched=false", "env.num_envs=1"))
+
+
+def test_the_target_channel_follows_the_roach_a_snapped_click_lands_on_alike_on_the_facade_and_the_core():
+    """A click on a cell beside a roach's lands on it and the target channel marks it (unsnapped, such a
+    click is an attack-move and clears the mark: test_a_click_beside_a_roach_orders_the_squad_onto_it...);
+    the façade and a one-world batched core play the same episode, marks included."""
+    kite = ("experiment=dqfd_dr_kite", "action_space.snap_to_enemy=true")
+    one = build_env(compose_train(*kite, "env.batched=false", "env.num_envs=1"))
+    batched = build_batched_env(compose_train(*kite), 1)
+    o1, _ = one.reset(seed=20002)
+    ob, _ = batched.reset(seed=20002)
+    grid, beside, marked = one.unwrapped.actions, 0, 0
+    rng = np.random.default_rng(1)
+    for t in range(60):
+        screen = one.unwrapped.screen()
+        ys, xs = np.nonzero(screen[PLAYER_RELATIVE] == ENEMY)
+        a, near = int(rng.integers(400)), False
+        if len(xs) and t % 3 == 0:  # beside a roach pixel: a cell next to the one that holds it
+            cell = grid.action_for(None, (xs[0] + 0.5, ys[0] + 0.5))
+            near = [c for c in (cell + 1, cell - 1, cell + 20, cell - 20, cell + 21, cell - 21, cell + 19, cell - 19)
+                    if 0 <= c < 400 and grid.snapped(c, screen) is not None
+                    and np.hypot(xs + 0.5 - grid.cell_center(c)[0], ys + 0.5 - grid.cell_center(c)[1]).min() > 2.0]
+            a, near = (near[0], True) if near else (a, False)
+        o1, r1, te1, tr1, _ = one.step(a)
+        ob, rb, _, _, _ = batched.step(np.array([a]))
+        assert np.array_equal(o1, ob[0]) and r1 == pytest.approx(float(rb[0])), t
+        beside += near
+        marked += near and bool(o1[-1].any())
+        if te1 or tr1:
+            break
+    assert beside >= 5 and marked >= beside - 1  # each click beside a roach marked it (one may have killed it)

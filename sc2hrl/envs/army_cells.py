@@ -57,12 +57,12 @@ class ArmyCellMask:
     def __init__(self, part, actions, own: bool = True, objective: bool = False):
         if not (own or objective):
             raise ValueError("ArmyCellMask: own, objective or both")
-        for key, wanted, names in (("mask_own_cell", own and "own_channel", "ObjectiveChannels, ObjectiveMap, "
-                                    "UnitChannels"), ("mask_off_objective", objective and "objective_channel",
-                                                      "ObjectiveChannels")):
-            if wanted and getattr(part, wanted, None) is None:
-                raise ValueError(f"action_space.{key} needs an observation with an "
-                                 f"{wanted.split('_')[0]}-unit channel ({names}), not {type(part).__name__}")
+        if own and part.own_channel is None:
+            raise ValueError(f"action_space.mask_own_cell needs an observation with an own-unit channel "
+                             f"(ObjectiveChannels, ObjectiveMap, UnitChannels), not {type(part).__name__}")
+        if objective and part.objective_channel is None:
+            raise ValueError(f"action_space.mask_off_objective needs an observation with an objective-unit "
+                             f"channel (ObjectiveChannels), not {type(part).__name__}")
         if not hasattr(actions, "action_for") or getattr(actions, "needs_army", True):
             key = "mask_own_cell" if own else "mask_off_objective"
             raise ValueError(f"action_space.{key} applies to grid and screen actions (a cell per "

@@ -46,7 +46,7 @@ def test_a_click_beside_a_roach_orders_the_squad_onto_it_on_the_batched_core():
         base = envs.unwrapped
         grid, world = base.actions, base.world
         enemy = world.alive[0] & (world.alliance[0] == units.ENEMY)
-        screen = base._screens[0]
+        screen = base.screen(0)
         ys, xs = np.nonzero(screen[PLAYER_RELATIVE] == ENEMY)
         cell = grid.action_for(None, (xs[0] + 0.5, ys[0] + 0.5))
         beside = next(c for c in (cell + 1, cell - 1, cell + 20, cell - 20)
@@ -82,7 +82,7 @@ def test_a_snapping_skill_clicks_where_its_env_would(tmp_path):
     skill = array_skills([run], [], "latest", 40, 0.0, Geometry(64), "cpu", 0)[0]
     env = build_env(compose_train(*ROACHES, "env.batched=false", "env.num_envs=1"))
     env.reset(seed=3)
-    screen = np.asarray(env.unwrapped._timestep.observation["feature_screen"])
+    screen = env.unwrapped.screen()
     index = int(skill.choose(skill.observation({"feature_screen": screen})[None])[0])
     (function, pixel), = skill.act_batch([{"screen": screen, "army_xy": None}])
     assert pixel == env.unwrapped.actions.target(index, None, None, screen)

@@ -236,11 +236,16 @@ def other_snap_score(cfg, agent, episodes: int, seed: int, snap: bool) -> float:
     cfg = copy.deepcopy(cfg)
     with open_dict(cfg):
         cfg.action_space.snap_to_enemy = snap
-    envs = build_batched_env(cfg, episodes)
-    obs, _ = envs.reset(seed=seed)
-    scores, done = np.zeros(episodes), np.zeros(episodes, bool)
+    return episode_score(build_batched_env(cfg, episodes), seed, lambda obs, info: agent.act_batch(obs, None))
+
+
+def episode_score(envs, seed: int, act) -> float:
+    """Mean game score of one episode per world of ``envs`` (reset with ``seed``), ``act(obs, info) ->
+    actions`` choosing every step."""
+    obs, info = envs.reset(seed=seed)
+    scores, done = np.zeros(envs.num_envs), np.zeros(envs.num_envs, bool)
     while not done.all():
-        obs, _, terminated, truncated, info = envs.step(np.asarray(agent.act_batch(obs, None)))
+        obs, _, terminated, truncated, info = envs.step(np.asarray(act(obs, info)))
         scores += np.where(done, 0.0, info["score"])
         done |= terminated | truncated
     return float(scores.mean())
@@ -259,20 +264,15 @@ def mixed_score(cfg, agent, episodes: int, seed: int, mix: str) -> float:
     retreat = actions.retreat_index
     no_retreat = np.ones((episodes, actions.n), bool)
     no_retreat[:, retreat] = False
-    obs, info = envs.reset(seed=seed)
-    scores, done = np.zeros(episodes), np.zeros(episodes, bool)
-    while not done.all():
+    def act(obs, info):
         choices = [expert.choices({"action_space": actions, "units": u}) for u in info["units"]]
         if mix == "its retreats":
             own = np.asarray(agent.act_batch(obs, None))
-            acts = np.where(own == retreat, retreat, [attack for _, attack in choices])
-        else:
-            own = np.asarray(agent.act_batch(obs, None, masks=no_retreat))
-            acts = np.array([r if r is not None else a for (r, _), a in zip(choices, own)])
-        obs, _, terminated, truncated, info = envs.step(acts)
-        scores += np.where(done, 0.0, info["score"])
-        done |= terminated | truncated
-    return float(scores.mean())
+            return np.where(own == retreat, retreat, [attack for _, attack in choices])
+        own = np.asarray(agent.act_batch(obs, None, masks=no_retreat))
+        return np.array([r if r is not None else a for (r, _), a in zip(choices, own)])
+
+    return episode_score(envs, seed, act)
 
 
 def _expert_kwargs(cfg) -> dict:

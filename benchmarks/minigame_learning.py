@@ -172,6 +172,12 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # dr_policies.md). Its seed-0 best.pt tested with the snap on 100 batched worlds: 38.45 (35.40 without)
              "dr_dqn_fast_combat_dqfd_hp16_snap": ("dr_dqn_fast", [*DQFD_DR_SKILL, "+env.observation.hp_levels=16",
                                                                    "action_space.snap_to_enemy=true"]),
+             # the same with best.pt chosen on 100 evaluation episodes instead of 20: the curves of the three
+             # seeds above are flat from 50,000 env steps on (35-42 on 20 episodes, a standard error of ~2.1), so
+             # the best of 10 evaluations is mostly the luckiest
+             "dr_dqn_fast_combat_dqfd_hp16_snap_ev100": ("dr_dqn_fast", [*DQFD_DR_SKILL, "+env.observation.hp_levels=16",
+                                                                         "action_space.snap_to_enemy=true",
+                                                                         "eval.episodes=100"]),
              # DQfD on CollectMineralShards: NearestShardExpert (80-94 through the grid) plays the first
              # 640 episodes (10 per world, 153,600 env steps), kept in the replay and imitated by the margin
              "cms_dqn_fast_dqfd": ("cms_dqn_fast", DQFD_CMS),

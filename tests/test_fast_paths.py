@@ -148,6 +148,7 @@ def test_written_out_mlp_step_is_autograds_step(loss, hidden):
                          replay, gamma=0.9, loss=loss, grad_clip=0.5)
     autograd, written = make(), make()
     autograd.fast_step = False
+    written.flat_burst = False  # the step by step path (test_flat_step.py: the flat burst)
     assert written._relu_linears() is not None and autograd._relu_linears() is None
     for _ in range(5):
         la, qa = autograd.optimise_many(8, 16)

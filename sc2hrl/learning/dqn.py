@@ -14,6 +14,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from sc2hrl.learning.flat_step import FlatMLPBurst
 from sc2hrl.learning.mlp_step import relu_mlp_q_grads
 from sc2hrl.learning.optim import OptimizerStep, clip_grad_norm, make_optimizer
 from sc2hrl.learning.replay import Batch, ReplayBuffer
@@ -74,6 +75,8 @@ class DQNPolicy(nn.Module):
         # (DQNAgent sets it from action_space.mask_own_cell): the TD target maximises over them
         self.action_mask: Callable[[torch.Tensor], torch.Tensor] | None = None
         self.fast_step = True  # False: every gradient step through autograd (tests compare the two)
+        self.flat_burst = True  # False: optimise_many's steps one by one through _step (tests compare the two)
+        self._flat: FlatMLPBurst | None = None
         self.updates = 0
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
@@ -202,6 +205,18 @@ class DQNPolicy(nn.Module):
             masks = self.next_masks(big.next_obs, big.next_mask)
             if not self.double_dqn:
                 y_all = self.td_target(big.reward, big.next_obs, big.terminated, big.k, q_next, masks)
+            flat = self._flat_burst(big)
+            if flat is not None:
+                def targets(j, big=big, q_next=q_next, masks=masks):  # Double DQN: after step j - 1
+                    rows = slice(j * batch_size, (j + 1) * batch_size)
+                    return self.td_target(big.reward[rows], big.next_obs[rows], big.terminated[rows], big.k[rows],
+                                          q_next[rows], None if masks is None else masks[rows])
+                loss_sum, q_sum = flat.steps(big.obs.flatten(1), big.action.long(), None if self.double_dqn else y_all,
+                                             batch_size, targets if self.double_dqn else None)
+                self.updates += m
+                losses.append(loss_sum)
+                qs.append(q_sum.view(1))
+                continue
             for j in range(m):
                 rows = slice(j * batch_size, (j + 1) * batch_size)
                 if self.double_dqn:
@@ -215,6 +230,19 @@ class DQNPolicy(nn.Module):
                 qs.append(q)
         # the sum of the n batch means of Q(s, a): all n * batch_size values summed, / batch_size
         return torch.stack(losses).sum(), torch.cat(qs).sum() / batch_size
+
+    def _flat_burst(self, big: Batch) -> FlatMLPBurst | None:
+        """The flat-buffer steps of a ReLU MLP with fused Adam for this chunk (no margin loss on
+        it), or None: the steps go one by one through ``_step``."""
+        if not self.flat_burst or (self.margin > 0 and big.expert is not None):
+            return None
+        linears = self._relu_linears()
+        if linears is None:
+            return None
+        if self._flat is None or self._flat.optimizer is not self.optimizer or self._flat.linears != linears:
+            self._flat = FlatMLPBurst(linears, self.optimizer, self.loss_name, self.grad_clip)
+        self._flat.grad_clip = self.grad_clip
+        return self._flat if self._flat.bind() else None
 
     @torch.no_grad()
     def update_target(self) -> None:

@@ -1,0 +1,181 @@
+"""A burst of DQN gradient steps of a ReLU MLP on flat buffers, fused Adam included.
+
+``relu_mlp_q_grads`` writes the backward pass out but still allocates every activation and
+gradient, and Adam and the gradient clip then walk the parameters one tensor at a time: on a
+CartPole-sized net (``MLP [256, 256]``, batch 64) these per-tensor calls cost more than the three
+large matrix products (``benchmarks/update_step.py``). :class:`FlatMLPBurst` puts the MLP's
+parameters, their gradients and Adam's two moments each into one flat tensor, the parameters and
+the optimiser's state being views of it (the same ``Parameter`` objects, so state dicts,
+checkpoints, the target copy and ``MLP.numpy_q`` see no difference), and runs a step as
+preallocated matrix products, one norm and one ``torch._fused_adam_`` call. The arithmetic is the
+package's other path's (``mm``, ``threshold_backward``, the fused Adam kernel); only the
+clip's norm is taken over one vector instead of over per-tensor norms, which rounds the last bit
+differently (tests: losses and weights of 40 steps within 1e-5 of autograd's).
+
+It applies only while nothing could tell: a hook-free float32 ReLU MLP, one parameter group of
+fused ``torch.optim.Adam`` without amsgrad / capturable / differentiable / decoupled decay, no
+step hooks, every parameter's state initialised with equal step counts. ``bind`` checks that at
+each burst and re-flattens where something replaced a tensor (``optimizer.load_state_dict``, a
+gradient written by the other path); where it cannot, the caller takes the per-tensor path.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+from torch.optim import optimizer as _optimizer
+
+
+
+class FlatMLPBurst:
+    """The gradient steps of ``policy``'s ReLU MLP (its ``linears``, input first) with Adam
+    ``optimizer``, on the TD loss ``loss`` (``huber``: smooth L1 with beta 1, ``mse``) with the
+    global gradient norm clipped to ``grad_clip`` (0: no clip)."""
+
+    def __init__(self, linears: list[nn.Linear], optimizer: torch.optim.Optimizer, loss: str, grad_clip: float):
+        self.linears = linears
+        self.params = [t for lin in linears for t in (lin.weight, lin.bias)]
+        self.optimizer = optimizer
+        self.loss = loss
+        self.grad_clip = float(grad_clip)
+        self._ptrs: tuple | None = None  # data pointers of params, grads, moments when last bound
+        self._buffers: dict = {}
+
+    # ----------------------------------------------------------------- binding
+    def _usable(self) -> bool:
+        opt = self.optimizer
+        if (type(opt) is not torch.optim.Adam or not hasattr(torch, "_fused_adam_") or len(opt.param_groups) != 1
+                or "step" in vars(opt) or opt._optimizer_step_pre_hooks or opt._optimizer_step_post_hooks
+                or _optimizer._global_optimizer_pre_hooks or _optimizer._global_optimizer_post_hooks):
+            return False
+        group = opt.param_groups[0]
+        if (not group.get("fused") or group.get("amsgrad") or group.get("capturable") or group.get("differentiable")
+                or group.get("decoupled_weight_decay") or isinstance(group["lr"], torch.Tensor)
+                or any(isinstance(b, torch.Tensor) for b in group["betas"])
+                or len(group["params"]) != len(self.params) or any(a is not b for a, b in zip(group["params"], self.params))):
+            return False
+        if any(p.dtype != torch.float32 or not p.requires_grad or p._backward_hooks
+               or getattr(p, "_post_accumulate_grad_hooks", None) for p in self.params):
+            return False
+        states = [opt.state.get(p) for p in self.params]
+        if any(not s or "exp_avg" not in s or "exp_avg_sq" not in s or "step" not in s for s in states):
+            return False  # the first step initialises the state: it goes the plain way
+        first = float(states[0]["step"])
+        return all(float(s["step"]) == first for s in states[1:])
+
+    def _current_ptrs(self) -> tuple:
+        state = self.optimizer.state
+        return tuple((p.data_ptr(), -1 if p.grad is None else p.grad.data_ptr(), state[p]["exp_avg"].data_ptr(),
+                      state[p]["exp_avg_sq"].data_ptr()) for p in self.params)
+
+    def bind(self) -> bool:
+        """Whether the flat path applies now; (re)builds the flat buffers where a tensor moved."""
+        if not self._usable():
+            self._ptrs = None
+            return False
+        if self._ptrs is not None and self._current_ptrs() == self._ptrs:
+            return True
+        state = self.optimizer.state
+        p0 = self.params[0]
+        numel = sum(p.numel() for p in self.params)
+        flat = {name: torch.empty(numel, dtype=p0.dtype, device=p0.device) for name in ("param", "grad", "m", "v")}
+        offset = 0
+        with torch.no_grad():
+            for p in self.params:
+                n = p.numel()
+                views = {name: t[offset:offset + n].view_as(p) for name, t in flat.items()}
+                views["param"].copy_(p)
+                views["m"].copy_(state[p]["exp_avg"])
+                views["v"].copy_(state[p]["exp_avg_sq"])
+                views["grad"].zero_()
+                p.data = views["param"]
+                p.grad = views["grad"]
+                state[p]["exp_avg"], state[p]["exp_avg_sq"] = views["m"], views["v"]
+                offset += n
+        self._flat = flat
+        self._buffers = {}
+        self._ptrs = self._current_ptrs()
+        return True
+
+    # ----------------------------------------------------------------- steps
+    def _scratch(self, batch: int) -> dict:
+        """Activations and gradients of a batch, allocated once per batch size."""
+        if batch not in self._buffers:
+            p0 = self.params[0]
+            kw = {"dtype": p0.dtype, "device": p0.device}
+            lins = self.linears
+            self._buffers[batch] = {
+                "h": [torch.empty(batch, lin.out_features, **kw) for lin in lins],  # last: Q(s, .)
+                "dh": [torch.empty(batch, lin.in_features, **kw) for lin in lins[1:]],
+                # the weight gradient of a layer narrower at its input, computed transposed (autograd's order)
+                "wt": {i: torch.empty(lin.in_features, lin.out_features, **kw)
+                       for i, lin in enumerate(lins) if lin.in_features < lin.out_features},
+                "dq": torch.empty(batch, 1, **kw),
+            }
+        return self._buffers[batch]
+
+    def steps(self, obs: torch.Tensor, action: torch.Tensor, y: torch.Tensor, batch: int,
+              targets=None) -> tuple[torch.Tensor, torch.Tensor]:
+        """``len(obs) // batch`` gradient steps, step ``j`` on rows ``j * batch ...`` of ``obs``
+        (flattened to (rows, features)), ``action`` (int64) and ``y`` (the TD targets), or, where
+        ``targets`` is given, ``targets(j)`` (the targets of step ``j``, computed after step
+        ``j - 1``: Double DQN's online argmax). Returns the detached (sum of the steps' losses, sum
+        of their Q(s, a) rows)."""
+        m = obs.shape[0] // batch
+        buf = self._scratch(batch)
+        q_taken = torch.empty(m, batch, 1, dtype=obs.dtype, device=obs.device)
+        diffs = torch.empty_like(q_taken)
+        index = action.view(m, batch, 1)
+        group = self.optimizer.param_groups[0]
+        state = self.optimizer.state
+        step_counts = [state[p]["step"] for p in self.params]
+        adam = dict(amsgrad=False, lr=group["lr"], beta1=group["betas"][0], beta2=group["betas"][1],
+                    weight_decay=group["weight_decay"], eps=group["eps"], maximize=group["maximize"],
+                    grad_scale=None, found_inf=None)
+        flat = self._flat
+        lins, h, dh, wt, dq = self.linears, buf["h"], buf["dh"], buf["wt"], buf["dq"]
+        grads = [lin.weight.grad for lin in lins], [lin.bias.grad for lin in lins]
+        last = len(lins) - 1
+        scale = (1.0 if self.loss == "huber" else 2.0) / batch
+        with torch.no_grad():
+            for j in range(m):
+                rows = slice(j * batch, (j + 1) * batch)
+                x = obs[rows]
+                yj = (y[rows] if targets is None else targets(j)).view(batch, 1)
+                acts = [x]
+                for i, lin in enumerate(lins):
+                    torch.addmm(lin.bias, acts[-1], lin.weight.t(), out=h[i])
+                    if i < last:
+                        h[i].clamp_(min=0.0)
+                    acts.append(h[i])
+                torch.gather(h[last], 1, index[j], out=q_taken[j])
+                torch.sub(q_taken[j], yj, out=diffs[j])
+                if self.loss == "huber":
+                    torch.clamp(diffs[j], -1.0, 1.0, out=dq).mul_(scale)
+                else:
+                    torch.mul(diffs[j], scale, out=dq)
+                grad = h[last].zero_().scatter_(1, index[j], dq)  # dLoss/dQ(s, .), over the spent Q buffer
+                for i in range(last, -1, -1):
+                    if i < last:  # through the ReLU that produced acts[i + 1]
+                        grad = torch.ops.aten.threshold_backward(grad, acts[i + 1], 0)
+                    if i in wt:
+                        torch.mm(acts[i].t(), grad, out=wt[i])
+                        grads[0][i].copy_(wt[i].t())
+                    else:
+                        torch.mm(grad.t(), acts[i], out=grads[0][i])
+                    torch.sum(grad, 0, out=grads[1][i])
+                    if i > 0:
+                        grad = torch.mm(grad, lins[i].weight, out=dh[i - 1])
+                if self.grad_clip > 0:
+                    norm = torch.linalg.vector_norm(flat["grad"])
+                    flat["grad"].mul_(torch.clamp(self.grad_clip / (norm + 1e-6), max=1.0))
+                torch._foreach_add_(step_counts, 1)
+                torch._fused_adam_([flat["param"]], [flat["grad"]], [flat["m"]], [flat["v"]], [], step_counts[:1],
+                                   **adam)
+            if self.loss == "huber":  # smooth L1: c * (d - c / 2) with c = clamp(d, -1, 1)
+                c = diffs.clamp(-1.0, 1.0)
+                per_row = c * (diffs - 0.5 * c)
+            else:
+                per_row = diffs * diffs
+        return per_row.mean(dim=(1, 2)).sum(), q_taken.sum()
+

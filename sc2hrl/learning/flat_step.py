@@ -26,7 +26,6 @@ from torch import nn
 from torch.optim import optimizer as _optimizer
 
 
-
 class FlatMLPBurst:
     """The gradient steps of ``policy``'s ReLU MLP (its ``linears``, input first) with Adam
     ``optimizer``, on the TD loss ``loss`` (``huber``: smooth L1 with beta 1, ``mse``) with the

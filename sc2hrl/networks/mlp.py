@@ -41,7 +41,8 @@ class MLP(nn.Module):
         trunk, width = mlp_trunk(in_shape, hidden, activation)
         self.net = nn.Sequential(*trunk, nn.Linear(width, n_actions))  # one Sequential: checkpoint keys net.N
         self.activation = activation
-        self._numpy_views: tuple | None = None  # (data pointers, [(weight, bias) arrays]) of numpy_q
+        self._numpy_views: tuple | None = None  # (data pointers, parameters, [(weight, bias) arrays]) of numpy_q
+        self._layout: tuple | None = None  # (the Sequential's modules, their hook dicts, its Linears)
 
     def relu_linears(self) -> list[nn.Linear] | None:
         """The Linear layers, input first, when the net is Flatten, (Linear, ReLU)*, Linear with no
@@ -49,10 +50,14 @@ class MLP(nn.Module):
         None."""
         if self.activation != "relu":
             return None
-        for m in self.net:
-            if m._forward_hooks or m._forward_pre_hooks or m._backward_hooks:
-                return None
-        return [m for m in self.net if isinstance(m, nn.Linear)]
+        modules = tuple(self.net._modules.values())
+        if self._layout is None or self._layout[0] != modules:  # the hook dicts are mutated in place: keep them
+            self._layout = (modules, [d for m in modules for d in (m._forward_hooks, m._forward_pre_hooks,
+                                                                   m._backward_hooks)],
+                            [m for m in modules if isinstance(m, nn.Linear)])
+        if any(self._layout[1]):
+            return None
+        return list(self._layout[2])
 
     def numpy_q(self, x: np.ndarray) -> np.ndarray | None:
         """``forward`` on a float32 numpy batch with numpy's own matrix products, on arrays that
@@ -65,21 +70,32 @@ class MLP(nn.Module):
         linears = self.relu_linears()
         if linears is None or self._forward_hooks or self._forward_pre_hooks:
             return None
-        params = [t for lin in linears for t in (lin.weight, lin.bias)]
-        ptrs = tuple(t.data_ptr() for t in params)
-        if self._numpy_views is None or self._numpy_views[0] != ptrs:
+        views = self._numpy_views
+        if views is None or views[0] != tuple(t.data_ptr() for t in views[1]):
+            params = [t for lin in linears for t in (lin.weight, lin.bias)]
             if any(t.device.type != "cpu" or t.dtype != torch.float32 for t in params):
                 return None
             arrays = [t.detach().numpy() for t in params]
-            self._numpy_views = (ptrs, [(w.T, b) for w, b in zip(arrays[::2], arrays[1::2])])
-        layers = self._numpy_views[1]
+            views = self._numpy_views = (tuple(t.data_ptr() for t in params), params,
+                                         list(zip(arrays[::2], arrays[1::2])))
+        layers = views[2]
+        if len(x) == 1:  # one observation (acting in one env): matrix-vector products, about half the time
+            h = x.reshape(-1)
+            for w, b in layers[:-1]:
+                h = w @ h
+                h += b
+                np.maximum(h, 0.0, out=h)
+            w, b = layers[-1]
+            out = w @ h
+            out += b
+            return out[None]
         h = x.reshape(len(x), -1)
-        for w_t, b in layers[:-1]:
-            h = h @ w_t
+        for w, b in layers[:-1]:
+            h = h @ w.T
             h += b
             np.maximum(h, 0.0, out=h)
-        w_t, b = layers[-1]
-        out = h @ w_t
+        w, b = layers[-1]
+        out = h @ w.T
         out += b
         return out
 

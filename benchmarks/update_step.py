@@ -9,7 +9,8 @@ grad clip 10, Adam) and bursts of 128 steps as ``train_freq=256, gradient_steps=
 ``clip_grad_norm_``, ``load_state_dict`` target copies, the MLP through ``nn.Sequential`` and
 autograd); the other rows change one thing at a time up to the package's current path
 (``optimise_many``, which also zeroes grads without ``zero_grad``'s hooks and sums Q once per burst,
-then the ReLU MLP's step written out and its functional forward). The env-step rows time
+then the ReLU MLP's step written out and its functional forward, then ``FlatMLPBurst``'s flat
+parameter, gradient and moment buffers). The env-step rows time
 ``act_batch`` + ``env.step`` + ``observe_batch`` below ``learning_starts`` (no updates); the last
 rows one episode's TensorBoard scalars.
 Writes ``benchmarks/results/update_step.md``. Absolute times depend on the machine and its load;
@@ -227,6 +228,8 @@ def main() -> None:
                                                     ("direct", {"fused": True}, False),
                                                     ("many", {"fused": True}, False),
                                                     ("before_dd", {"foreach": True}, True)]}
+    p["written"] = make_policy({"fused": True}, False, net_cls=MLP)
+    p["written"].flat_burst = False
     p["new"] = make_policy({"fused": True}, False, net_cls=MLP)
     p["new_dd"] = make_policy({"fused": True}, True, net_cls=MLP)
     grad = {
@@ -236,7 +239,8 @@ def main() -> None:
         "+ direct fused-Adam kernel call": lambda n: burst_old(p["direct"], n, lean_clip=True, old_target=False,
                                                                direct_adam=True),
         "+ optimise_many (one sample, one target forward per burst)": lambda n: burst_new(p["many"], n),
-        "now: + written-out ReLU-MLP step (relu_mlp_q_grads), functional forward": lambda n: burst_new(p["new"], n),
+        "+ written-out ReLU-MLP step (relu_mlp_q_grads), functional forward": lambda n: burst_new(p["written"], n),
+        "now: + flat buffers, one norm and one Adam kernel per step (FlatMLPBurst)": lambda n: burst_new(p["new"], n),
         "Double DQN before": lambda n: burst_old(p["before_dd"], n),
         "Double DQN now": lambda n: burst_new(p["new_dd"], n),
     }

@@ -7,10 +7,12 @@ large matrix products (``benchmarks/update_step.py``). :class:`FlatMLPBurst` put
 parameters, their gradients and Adam's two moments each into one flat tensor, the parameters and
 the optimiser's state being views of it (the same ``Parameter`` objects, so state dicts,
 checkpoints, the target copy and ``MLP.numpy_q`` see no difference), and runs a step as
-preallocated matrix products, one norm and one ``torch._fused_adam_`` call. The arithmetic is the
-package's other path's (``mm``, ``threshold_backward``, the fused Adam kernel); only the
-clip's norm is taken over one vector instead of over per-tensor norms, which rounds the last bit
-differently (tests: losses and weights of 40 steps within 1e-5 of autograd's).
+preallocated matrix products, one norm and one ``torch._fused_adam_`` call (one step count
+advanced, the others set to it after the burst). The arithmetic is the package's other path's
+(``mm``, ``threshold_backward``, the fused Adam kernel); only the clip's norm is taken over one
+vector instead of over per-tensor norms, and on a CPU its coefficient on the host (no multiply
+where it is 1), which rounds the last bit differently (tests: losses and weights of 40 steps
+within 1e-5 of autograd's).
 
 It applies only while nothing could tell: a hook-free float32 ReLU MLP, one parameter group of
 fused ``torch.optim.Adam`` without amsgrad / capturable / differentiable / decoupled decay, no
@@ -128,6 +130,8 @@ class FlatMLPBurst:
         group = self.optimizer.param_groups[0]
         state = self.optimizer.state
         step_counts = [state[p]["step"] for p in self.params]
+        count, one = step_counts[0], torch.ones((), dtype=step_counts[0].dtype, device=step_counts[0].device)
+        on_cpu = obs.device.type == "cpu"
         adam = dict(amsgrad=False, lr=group["lr"], beta1=group["betas"][0], beta2=group["betas"][1],
                     weight_decay=group["weight_decay"], eps=group["eps"], maximize=group["maximize"],
                     grad_scale=None, found_inf=None)
@@ -136,24 +140,26 @@ class FlatMLPBurst:
         grads = [lin.weight.grad for lin in lins], [lin.bias.grad for lin in lins]
         last = len(lins) - 1
         scale = (1.0 if self.loss == "huber" else 2.0) / batch
+        weights_t = [lin.weight.t() for lin in lins]
+        # each step's rows as views, made once per burst (a slice per step and tensor costs more than its use)
+        xs, idx, qs, ds = (t.view(m, batch, -1).unbind(0) for t in (obs, index, q_taken, diffs))
+        ys = None if targets is not None else y.view(m, batch, 1).unbind(0)
         with torch.no_grad():
             for j in range(m):
-                rows = slice(j * batch, (j + 1) * batch)
-                x = obs[rows]
-                yj = (y[rows] if targets is None else targets(j)).view(batch, 1)
-                acts = [x]
+                yj = ys[j] if ys is not None else targets(j).view(batch, 1)
+                acts = [xs[j]]
                 for i, lin in enumerate(lins):
-                    torch.addmm(lin.bias, acts[-1], lin.weight.t(), out=h[i])
+                    torch.addmm(lin.bias, acts[-1], weights_t[i], out=h[i])
                     if i < last:
                         h[i].clamp_(min=0.0)
                     acts.append(h[i])
-                torch.gather(h[last], 1, index[j], out=q_taken[j])
-                torch.sub(q_taken[j], yj, out=diffs[j])
+                torch.gather(h[last], 1, idx[j], out=qs[j])
+                torch.sub(qs[j], yj, out=ds[j])
                 if self.loss == "huber":
-                    torch.clamp(diffs[j], -1.0, 1.0, out=dq).mul_(scale)
+                    torch.clamp(ds[j], -1.0, 1.0, out=dq).mul_(scale)
                 else:
-                    torch.mul(diffs[j], scale, out=dq)
-                grad = h[last].zero_().scatter_(1, index[j], dq)  # dLoss/dQ(s, .), over the spent Q buffer
+                    torch.mul(ds[j], scale, out=dq)
+                grad = h[last].zero_().scatter_(1, idx[j], dq)  # dLoss/dQ(s, .), over the spent Q buffer
                 for i in range(last, -1, -1):
                     if i < last:  # through the ReLU that produced acts[i + 1]
                         grad = torch.ops.aten.threshold_backward(grad, acts[i + 1], 0)
@@ -167,10 +173,16 @@ class FlatMLPBurst:
                         grad = torch.mm(grad, lins[i].weight, out=dh[i - 1])
                 if self.grad_clip > 0:
                     norm = torch.linalg.vector_norm(flat["grad"])
-                    flat["grad"].mul_(torch.clamp(self.grad_clip / (norm + 1e-6), max=1.0))
-                torch._foreach_add_(step_counts, 1)
-                torch._fused_adam_([flat["param"]], [flat["grad"]], [flat["m"]], [flat["v"]], [], step_counts[:1],
-                                   **adam)
+                    if on_cpu:  # the coefficient on the host (no device to wait for): no multiply where it is 1
+                        coef = self.grad_clip / (float(norm) + 1e-6)
+                        if coef < 1.0:
+                            flat["grad"].mul_(coef)
+                    else:
+                        flat["grad"].mul_(torch.clamp(self.grad_clip / (norm + 1e-6), max=1.0))
+                count.add_(one)  # the other parameters' counts are set to it after the burst
+                torch._fused_adam_([flat["param"]], [flat["grad"]], [flat["m"]], [flat["v"]], [], [count], **adam)
+            for other in step_counts[1:]:
+                other.copy_(count)
             if self.loss == "huber":  # smooth L1: c * (d - c / 2) with c = clamp(d, -1, 1)
                 c = diffs.clamp(-1.0, 1.0)
                 per_row = c * (diffs - 0.5 * c)

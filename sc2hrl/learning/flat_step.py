@@ -100,22 +100,26 @@ class FlatMLPBurst:
 
     # ----------------------------------------------------------------- steps
     def _scratch(self, batch: int) -> dict:
-        """Activations and gradients of a batch, allocated once per batch size."""
+        """Activations and gradients of a batch, allocated once per batch size, with the transposed
+        views the backward pass reads (a per-step ``.t()`` costs as much as a small product)."""
         if batch not in self._buffers:
             p0 = self.params[0]
             kw = {"dtype": p0.dtype, "device": p0.device}
             lins = self.linears
+            h = [torch.empty(batch, lin.out_features, **kw) for lin in lins]  # post-ReLU; the last: Q(s, .)
+            g = [torch.empty(batch, lin.out_features, **kw) for lin in lins[:-1]] + [h[-1]]  # dLoss/d(pre-ReLU)
+            # the weight gradient of a layer narrower at its input, computed transposed (autograd's order)
+            wt = [torch.empty(lin.in_features, lin.out_features, **kw) if lin.in_features < lin.out_features
+                  else None for lin in lins]
             self._buffers[batch] = {
-                "h": [torch.empty(batch, lin.out_features, **kw) for lin in lins],  # last: Q(s, .)
-                "dh": [torch.empty(batch, lin.in_features, **kw) for lin in lins[1:]],
-                # the weight gradient of a layer narrower at its input, computed transposed (autograd's order)
-                "wt": {i: torch.empty(lin.in_features, lin.out_features, **kw)
-                       for i, lin in enumerate(lins) if lin.in_features < lin.out_features},
+                "h": h, "g": g, "g_t": [t.t() for t in g], "h_t": [t.t() for t in h], "wt": wt,
+                "wt_t": [None if t is None else t.t() for t in wt],
+                "dh": [None] + [torch.empty(batch, lin.in_features, **kw) for lin in lins[1:]],
                 "dq": torch.empty(batch, 1, **kw),
             }
         return self._buffers[batch]
 
-    def steps(self, obs: torch.Tensor, action: torch.Tensor, y: torch.Tensor, batch: int,
+    def steps(self, obs: torch.Tensor, action: torch.Tensor, y: torch.Tensor | None, batch: int,
               targets=None) -> tuple[torch.Tensor, torch.Tensor]:
         """``len(obs) // batch`` gradient steps, step ``j`` on rows ``j * batch ...`` of ``obs``
         (flattened to (rows, features)), ``action`` (int64) and ``y`` (the TD targets), or, where
@@ -126,67 +130,79 @@ class FlatMLPBurst:
         buf = self._scratch(batch)
         q_taken = torch.empty(m, batch, 1, dtype=obs.dtype, device=obs.device)
         diffs = torch.empty_like(q_taken)
-        index = action.view(m, batch, 1)
         group = self.optimizer.param_groups[0]
-        state = self.optimizer.state
-        step_counts = [state[p]["step"] for p in self.params]
+        step_counts = [self.optimizer.state[p]["step"] for p in self.params]
         count, one = step_counts[0], torch.ones((), dtype=step_counts[0].dtype, device=step_counts[0].device)
-        on_cpu = obs.device.type == "cpu"
         adam = dict(amsgrad=False, lr=group["lr"], beta1=group["betas"][0], beta2=group["betas"][1],
                     weight_decay=group["weight_decay"], eps=group["eps"], maximize=group["maximize"],
                     grad_scale=None, found_inf=None)
         flat = self._flat
-        lins, h, dh, wt, dq = self.linears, buf["h"], buf["dh"], buf["wt"], buf["dq"]
-        grads = [lin.weight.grad for lin in lins], [lin.bias.grad for lin in lins]
-        last = len(lins) - 1
-        scale = (1.0 if self.loss == "huber" else 2.0) / batch
-        weights_t = [lin.weight.t() for lin in lins]
+        flat_param, flat_grad, flat_m, flat_v = [flat["param"]], flat["grad"], [flat["m"]], [flat["v"]]
+        clip, on_cpu, huber = self.grad_clip, obs.device.type == "cpu", self.loss == "huber"
+        scale = (1.0 if huber else 2.0) / batch
+        h, g, dq = buf["h"], buf["g"], buf["dq"]
+        q_all = h[-1]
         # each step's rows as views, made once per burst (a slice per step and tensor costs more than its use)
-        xs, idx, qs, ds = (t.view(m, batch, -1).unbind(0) for t in (obs, index, q_taken, diffs))
+        xs, xs_t = obs.view(m, batch, -1).unbind(0), obs.view(m, batch, -1).transpose(1, 2).unbind(0)
+        idx, qs, ds = (t.view(m, batch, 1).unbind(0) for t in (action, q_taken, diffs))
         ys = None if targets is not None else y.view(m, batch, 1).unbind(0)
+        # per layer, input first: (bias, weight^T, output) of the forward pass; the backward pass's
+        # arguments, output first: (gradient, its transpose, the layer's input and its transpose (None:
+        # the step's observations), transposed weight-gradient buffer (None: not transposed) and its
+        # transpose, weight gradient, bias gradient, weight, input gradient buffer, the input's ReLU
+        # gradient buffer), all persistent
+        lins = self.linears
+        forward = [(lin.bias, lin.weight.t(), h[i], i < len(lins) - 1) for i, lin in enumerate(lins)]
+        backward = []
+        for i in range(len(lins) - 1, -1, -1):
+            lin = lins[i]
+            backward.append((g[i], buf["g_t"][i], None if i == 0 else h[i - 1], None if i == 0 else buf["h_t"][i - 1],
+                             buf["wt"][i], buf["wt_t"][i], lin.weight.grad, lin.bias.grad, lin.weight, buf["dh"][i],
+                             None if i == 0 else g[i - 1]))
+        addmm, mm, tsum, thr = torch.addmm, torch.mm, torch.sum, torch.ops.aten.threshold_backward.grad_input
         with torch.no_grad():
             for j in range(m):
-                yj = ys[j] if ys is not None else targets(j).view(batch, 1)
-                acts = [xs[j]]
-                for i, lin in enumerate(lins):
-                    torch.addmm(lin.bias, acts[-1], weights_t[i], out=h[i])
-                    if i < last:
-                        h[i].clamp_(min=0.0)
-                    acts.append(h[i])
-                torch.gather(h[last], 1, idx[j], out=qs[j])
-                torch.sub(qs[j], yj, out=ds[j])
-                if self.loss == "huber":
+                x = xs[j]
+                act = x
+                for bias, weight_t, out, relu in forward:
+                    addmm(bias, act, weight_t, out=out)
+                    if relu:
+                        out.clamp_(min=0.0)
+                    act = out
+                torch.gather(q_all, 1, idx[j], out=qs[j])
+                torch.sub(qs[j], ys[j] if ys is not None else targets(j).view(batch, 1), out=ds[j])
+                if huber:
                     torch.clamp(ds[j], -1.0, 1.0, out=dq).mul_(scale)
                 else:
                     torch.mul(ds[j], scale, out=dq)
-                grad = h[last].zero_().scatter_(1, idx[j], dq)  # dLoss/dQ(s, .), over the spent Q buffer
-                for i in range(last, -1, -1):
-                    if i < last:  # through the ReLU that produced acts[i + 1]
-                        grad = torch.ops.aten.threshold_backward(grad, acts[i + 1], 0)
-                    if i in wt:
-                        torch.mm(acts[i].t(), grad, out=wt[i])
-                        grads[0][i].copy_(wt[i].t())
+                q_all.zero_().scatter_(1, idx[j], dq)  # dLoss/dQ(s, .), over the spent Q buffer
+                for grad, grad_t, inp, inp_t, wt, wt_t, w_grad, b_grad, weight, d_in, g_in in backward:
+                    if inp is None:
+                        inp, inp_t = x, xs_t[j]
+                    if wt is not None:
+                        mm(inp_t, grad, out=wt)
+                        w_grad.copy_(wt_t)
                     else:
-                        torch.mm(grad.t(), acts[i], out=grads[0][i])
-                    torch.sum(grad, 0, out=grads[1][i])
-                    if i > 0:
-                        grad = torch.mm(grad, lins[i].weight, out=dh[i - 1])
-                if self.grad_clip > 0:
-                    norm = torch.linalg.vector_norm(flat["grad"])
+                        mm(grad_t, inp, out=w_grad)
+                    tsum(grad, 0, out=b_grad)
+                    if d_in is not None:  # through the ReLU that produced this layer's input
+                        mm(grad, weight, out=d_in)
+                        thr(d_in, inp, 0, grad_input=g_in)
+                if clip > 0:
+                    norm = torch.linalg.vector_norm(flat_grad)
                     if on_cpu:  # the coefficient on the host (no device to wait for): no multiply where it is 1
-                        coef = self.grad_clip / (float(norm) + 1e-6)
+                        coef = clip / (float(norm) + 1e-6)
                         if coef < 1.0:
-                            flat["grad"].mul_(coef)
+                            flat_grad.mul_(coef)
                     else:
-                        flat["grad"].mul_(torch.clamp(self.grad_clip / (norm + 1e-6), max=1.0))
+                        flat_grad.mul_(torch.clamp(clip / (norm + 1e-6), max=1.0))
                 count.add_(one)  # the other parameters' counts are set to it after the burst
-                torch._fused_adam_([flat["param"]], [flat["grad"]], [flat["m"]], [flat["v"]], [], [count], **adam)
+                torch._fused_adam_(flat_param, [flat_grad], flat_m, flat_v, [], [count], **adam)
             for other in step_counts[1:]:
                 other.copy_(count)
-            if self.loss == "huber":  # smooth L1: c * (d - c / 2) with c = clamp(d, -1, 1)
+            if huber:  # smooth L1: c * (d - c / 2) with c = clamp(d, -1, 1)
                 c = diffs.clamp(-1.0, 1.0)
                 per_row = c * (diffs - 0.5 * c)
             else:
                 per_row = diffs * diffs
         return per_row.mean(dim=(1, 2)).sum(), q_taken.sum()
-

@@ -146,6 +146,8 @@ class FlatMLPBurst:
         xs, xs_t = obs.view(m, batch, -1).unbind(0), obs.view(m, batch, -1).transpose(1, 2).unbind(0)
         idx, qs, ds = (t.view(m, batch, 1).unbind(0) for t in (action, q_taken, diffs))
         ys = None if targets is not None else y.view(m, batch, 1).unbind(0)
+        onehot = torch.zeros(m, batch, q_all.shape[1], dtype=obs.dtype, device=obs.device)
+        onehot = onehot.scatter_(2, action.view(m, batch, 1), 1.0).unbind(0)  # each step's taken actions
         # per layer, input first: (bias, weight^T, output) of the forward pass; the backward pass's
         # arguments, output first: (gradient, its transpose, the layer's input and its transpose (None:
         # the step's observations), transposed weight-gradient buffer (None: not transposed) and its
@@ -175,7 +177,7 @@ class FlatMLPBurst:
                     torch.clamp(ds[j], -1.0, 1.0, out=dq).mul_(scale)
                 else:
                     torch.mul(ds[j], scale, out=dq)
-                q_all.zero_().scatter_(1, idx[j], dq)  # dLoss/dQ(s, .), over the spent Q buffer
+                torch.mul(onehot[j], dq, out=q_all)  # dLoss/dQ(s, .), over the spent Q buffer
                 for grad, grad_t, inp, inp_t, wt, wt_t, w_grad, b_grad, weight, d_in, g_in in backward:
                     if inp is None:
                         inp, inp_t = x, xs_t[j]

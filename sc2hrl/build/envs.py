@@ -11,6 +11,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from sc2hrl.config.validate import ConfigError
 from sc2hrl.envs.factory import make_env
+from sc2hrl.envs.vector import SyncVectorEnv
 
 LOOP_KEYS = ("expert", "num_envs", "batched")  # the training loop's business, not the env constructor's
 # MinigameEnvConfig keys the batched core uses; the others must keep their defaults with env.batched=true
@@ -42,13 +43,13 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> gym.Env:
 
 
 def build_vector_env(cfg: DictConfig) -> gym.vector.VectorEnv:
-    """``env.num_envs`` copies of :func:`build_env` stepped together, autoreset disabled (the
-    training loop resets each finished env itself, so checkpoints see the state before a reset)."""
+    """``env.num_envs`` copies of :func:`build_env` stepped together (``sc2hrl.envs.vector``'s
+    SyncVectorEnv), autoreset disabled (the training loop resets each finished env itself, so
+    checkpoints see the state before a reset)."""
     n = int(cfg.env.get("num_envs", 1))
     if cfg.env.get("batched", False):
         return build_batched_env(cfg, n)
-    return gym.vector.SyncVectorEnv([lambda: build_env(cfg) for _ in range(n)],
-                                    autoreset_mode=gym.vector.AutoresetMode.DISABLED)
+    return SyncVectorEnv([lambda: build_env(cfg) for _ in range(n)], autoreset_mode=gym.vector.AutoresetMode.DISABLED)
 
 
 def build_batched_env(cfg: DictConfig, n: int) -> gym.vector.VectorEnv:

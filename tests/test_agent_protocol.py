@@ -158,6 +158,19 @@ def test_epsilon_greedy_random_actions_are_uniform_at_a_small_epsilon():
     assert np.abs(np.bincount(explored, minlength=5) / len(explored) - 0.2).max() < 0.02
 
 
+def test_epsilon_greedy_on_one_row_draws_as_on_a_batch():
+    """One env's shortcut takes the batch path's actions from the same draws (and leaves the same
+    generator state): the batch path's formula on rng.random(1), step by step."""
+    ours, ref = np.random.default_rng(9), np.random.default_rng(9)
+    greedy = lambda o: np.array([4])  # noqa: E731
+    for eps in [0.9] * 300 + [0.05] * 300:
+        u = ref.random(1)
+        want = np.where(u < eps, np.minimum((u * (5 / eps)).astype(np.int64), 4), greedy(None))
+        got = epsilon_greedy(ours, greedy, np.zeros((1, 3)), eps, 5)
+        assert got.dtype == np.int64 and got.shape == (1,) and got[0] == want[0]
+    assert ours.bit_generator.state == ref.bit_generator.state
+
+
 def test_agent_spec_builds_the_network_for_its_sizes():
     made = []
     spec = AgentSpec((3,), 4, network=lambda shape, n: made.append((tuple(shape), n)) or torch.nn.Linear(3, n))

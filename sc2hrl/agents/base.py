@@ -150,6 +150,11 @@ def epsilon_greedy(rng: np.random.Generator, greedy: Callable[[np.ndarray], np.n
     n = len(obs)
     if epsilon <= 0.0:
         return greedy(obs)
+    if n == 1 and mask is None:  # one env: the same draw as rng.random(1), without the array work
+        u1 = rng.random()
+        if u1 < epsilon:
+            return np.array([min(int(u1 * (n_actions / epsilon)), n_actions - 1)], dtype=np.int64)
+        return greedy(obs)
     u = rng.random(n)
     explore = u < epsilon
     if mask is None:  # u / epsilon is uniform on [0, 1) where u < epsilon: the random action from the same draw

@@ -181,8 +181,11 @@ class ReplayBuffer:
         if n - self._keep(n, expert) > self.capacity - self.floor:
             raise ValueError(f"cannot add {n} transitions to a replay of capacity {self.capacity}"
                              + (f" ({self.floor} kept demonstrations)" if self.floor else ""))
-        at = self._slot(np.arange(start, start + n))  # storage slots, wrapped past the kept demonstrations
-        slots = slice(start, start + n) if start + n <= self.capacity else at
+        # storage slots, wrapped past the kept demonstrations (a slice where nothing wraps)
+        at = None if start + n <= self.capacity else self._slot(np.arange(start, start + n))
+        slots = slice(start, start + n) if at is None else at
+        if at is None and (self._host is None or self.next_mask is not None):
+            at = np.arange(start, start + n)
         values = (obs, next_obs, action, reward, terminated, 1.0 if k is None else k)
         if self._host is not None:  # CPU storage: numpy writes into the tensors' memory, no torch dispatch
             for view, value in zip(self._host, values):

@@ -147,7 +147,8 @@ class FlatMLPBurst:
         idx, qs, ds = (t.view(m, batch, 1).unbind(0) for t in (action, q_taken, diffs))
         ys = None if targets is not None else y.view(m, batch, 1).unbind(0)
         onehot = torch.zeros(m, batch, q_all.shape[1], dtype=obs.dtype, device=obs.device)
-        onehot = onehot.scatter_(2, action.view(m, batch, 1), 1.0).unbind(0)  # each step's taken actions
+        # each step's taken actions, times the loss's 1 / batch (2 / batch for mse)
+        onehot = onehot.scatter_(2, action.view(m, batch, 1), scale).unbind(0)
         # per layer, input first: (bias, weight^T, output) of the forward pass; the backward pass's
         # arguments, output first: (gradient, its transpose, the layer's input and its transpose (None:
         # the step's observations), transposed weight-gradient buffer (None: not transposed) and its
@@ -173,11 +174,8 @@ class FlatMLPBurst:
                     act = out
                 torch.gather(q_all, 1, idx[j], out=qs[j])
                 torch.sub(qs[j], ys[j] if ys is not None else targets(j).view(batch, 1), out=ds[j])
-                if huber:
-                    torch.clamp(ds[j], -1.0, 1.0, out=dq).mul_(scale)
-                else:
-                    torch.mul(ds[j], scale, out=dq)
-                torch.mul(onehot[j], dq, out=q_all)  # dLoss/dQ(s, .), over the spent Q buffer
+                # dLoss/dQ(s, .), over the spent Q buffer: the loss's derivative in the taken action's column
+                torch.mul(onehot[j], torch.clamp(ds[j], -1.0, 1.0, out=dq) if huber else ds[j], out=q_all)
                 for grad, grad_t, inp, inp_t, wt, wt_t, w_grad, b_grad, weight, d_in, g_in in backward:
                     if inp is None:
                         inp, inp_t = x, xs_t[j]

@@ -32,6 +32,7 @@ from torch import nn
 
 import sc2hrl  # noqa: F401 - the pysc2 protobuf setting, as in train.py (it makes TensorBoard slower)
 from sc2hrl.agents.dqn import DQNAgent
+from sc2hrl.envs.vector import SyncVectorEnv
 from sc2hrl.learning import DQNPolicy, LinearEpsilon, ReplayBuffer
 from sc2hrl.learning.optim import clip_grad_norm
 from sc2hrl.networks import MLP
@@ -138,12 +139,12 @@ def old_add_batch(replay: ReplayBuffer, obs, action, reward, next_obs, terminate
     replay.size = min(replay.size + n, replay.capacity)
 
 
-def env_variant(old: bool, num_envs: int = 1, net_cls: type = MLP):
+def env_variant(old: bool, num_envs: int = 1, net_cls: type = MLP, vector: type = gym.vector.SyncVectorEnv):
     policy = make_policy({"fused": True}, net_cls=SequentialMLP if old else net_cls)
     agent = DQNAgent(policy, ACTIONS, LinearEpsilon(0.04, 0.04, 1), batch_size=BATCH, learning_starts=10**12,
                      seed=0)
-    env = gym.vector.SyncVectorEnv([lambda: gym.make("CartPole-v1") for _ in range(num_envs)],
-                                   autoreset_mode=gym.vector.AutoresetMode.DISABLED)
+    env = vector([lambda: gym.make("CartPole-v1") for _ in range(num_envs)],
+                 autoreset_mode=gym.vector.AutoresetMode.DISABLED)
     state = {"obs": env.reset(seed=0)[0]}
 
     @torch.no_grad()
@@ -258,8 +259,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         env = {"env step before (no_grad greedy, torch add_batch)": env_variant(True),
                "+ inference_mode torch greedy, numpy add_batch": env_variant(False, net_cls=SequentialMLP),
-               "env step now (+ numpy greedy, one draw per epsilon decision)": env_variant(False),
-               "8 envs before, per env step": env_variant(True, 8), "8 envs now, per env step": env_variant(False, 8)}
+               "+ numpy greedy (matrix-vector on one row), one draw per epsilon decision": env_variant(False),
+               "env step now (+ the lean vector step of sc2hrl.envs.vector)": env_variant(False, vector=SyncVectorEnv),
+               "8 envs before, per env step": env_variant(True, 8),
+               "8 envs now, per env step": env_variant(False, 8, vector=SyncVectorEnv)}
         env_med = measure(env, args.rounds, 500)
         for k in ("8 envs before, per env step", "8 envs now, per env step"):
             env_med[k] /= 8

@@ -207,6 +207,9 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # the same without either, with action_space.mask_off_objective: only clicks onto a cell that holds a
              # shard (NearestShardExpert's every click), so neither standing still nor a walk to empty ground
              "cms_dqn_fast_dqfd_obj": ("cms_dqn_fast", [*DQFD_CMS, "action_space.mask_off_objective=true"]),
+             # the plain dqfd_cms skill with best.pt chosen on 100 evaluation episodes instead of 20 (as the
+             # roach skill's _ev100 task): its 20-episode evaluations swing by 5-25 between neighbours
+             "cms_dqn_fast_dqfd_ev100": ("cms_dqn_fast", [*DQFD_CMS, "eval.episodes=100"]),
              # per-unit control (action_space.per_unit): each step commands one marine, the two in turn,
              # marked in one more channel; the expert sends the marine in turn to the nearest shard the
              # other marine is not nearer to (env.target=unclaimed_neutral: 122-129 through this grid,

@@ -129,7 +129,7 @@ def test_minigame_experiment_files_compose_and_build(compose_train, name):
     ("dqfd_cms", "cms_dqn_fast_dqfd", 1_000_000),
     ("dqfd_cms_units", "cms_dqn_fast_dqfd_units_n10", 500_000),
     ("skill_roaches_dqfd", "dr_dqn_fast_combat_dqfd", 500_000),
-    ("skill_roaches_snap +env.observation.hp_levels=16", "dr_dqn_fast_combat_dqfd_hp16_snap", 500_000),
+    ("skill_roaches_snap +env.observation.hp_levels=16", "dr_dqn_fast_combat_dqfd_hp16_snap_ev100", 500_000),
 ])
 def test_dqfd_presets_are_the_benchmark_tasks_they_quote(compose_train, monkeypatch, preset, task, max_steps):
     """Each preset's header quotes a benchmarks/minigame_learning.py task: it must compose to the

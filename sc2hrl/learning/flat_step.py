@@ -11,8 +11,8 @@ preallocated matrix products, one norm and one ``torch._fused_adam_`` call (one 
 advanced, the others set to it after the burst). The arithmetic is the package's other path's
 (``mm``, ``threshold_backward``, the fused Adam kernel); only the clip's norm is taken over one
 vector instead of over per-tensor norms, and on a CPU its coefficient on the host (no multiply
-where it is 1), which rounds the last bit differently (tests: losses and weights of 40 steps
-within 1e-5 of autograd's).
+where it is 1), which rounds the last bit differently (``tests/test_flat_step.py``: losses and
+weights of 32 steps within 1e-5 of autograd's).
 
 It applies only while nothing could tell: a hook-free float32 ReLU MLP, one parameter group of
 fused ``torch.optim.Adam`` without amsgrad / capturable / differentiable / decoupled decay, no
@@ -25,11 +25,12 @@ from __future__ import annotations
 
 import torch
 from torch import nn
-from torch.optim import optimizer as _optimizer
+
+from sc2hrl.learning.optim import plain_fused_adam_group
 
 
 class FlatMLPBurst:
-    """The gradient steps of ``policy``'s ReLU MLP (its ``linears``, input first) with Adam
+    """The gradient steps of a ReLU MLP (its ``linears``, input first) with fused Adam
     ``optimizer``, on the TD loss ``loss`` (``huber``: smooth L1 with beta 1, ``mse``) with the
     global gradient norm clipped to ``grad_clip`` (0: no clip)."""
 
@@ -44,21 +45,14 @@ class FlatMLPBurst:
 
     # ----------------------------------------------------------------- binding
     def _usable(self) -> bool:
-        opt = self.optimizer
-        if (type(opt) is not torch.optim.Adam or not hasattr(torch, "_fused_adam_") or len(opt.param_groups) != 1
-                or "step" in vars(opt) or opt._optimizer_step_pre_hooks or opt._optimizer_step_post_hooks
-                or _optimizer._global_optimizer_pre_hooks or _optimizer._global_optimizer_post_hooks):
-            return False
-        group = opt.param_groups[0]
-        if (not group.get("fused") or group.get("amsgrad") or group.get("capturable") or group.get("differentiable")
-                or group.get("decoupled_weight_decay") or isinstance(group["lr"], torch.Tensor)
-                or any(isinstance(b, torch.Tensor) for b in group["betas"])
-                or len(group["params"]) != len(self.params) or any(a is not b for a, b in zip(group["params"], self.params))):
+        group = plain_fused_adam_group(self.optimizer)
+        if group is None or len(group["params"]) != len(self.params) or any(
+                a is not b for a, b in zip(group["params"], self.params)):
             return False
         if any(p.dtype != torch.float32 or not p.requires_grad or p._backward_hooks
                or getattr(p, "_post_accumulate_grad_hooks", None) for p in self.params):
             return False
-        states = [opt.state.get(p) for p in self.params]
+        states = [self.optimizer.state.get(p) for p in self.params]
         if any(not s or "exp_avg" not in s or "exp_avg_sq" not in s or "step" not in s for s in states):
             return False  # the first step initialises the state: it goes the plain way
         first = float(states[0]["step"])

@@ -34,6 +34,23 @@ def clip_grad_norm(grads: list[torch.Tensor], max_norm: float) -> None:
     torch._foreach_mul_(grads, torch.clamp(max_norm / (total + 1e-6), max=1.0))
 
 
+def plain_fused_adam_group(opt: torch.optim.Optimizer) -> dict | None:
+    """The one parameter group of a fused ``torch.optim.Adam`` whose step is nothing but its kernel
+    (no step hooks, no LR scheduler patching ``step``, no amsgrad / capturable / differentiable /
+    decoupled weight decay, float ``lr`` and betas), else None: where calling ``torch._fused_adam_``
+    directly takes the very step ``opt.step()`` would."""
+    if (type(opt) is not torch.optim.Adam or not hasattr(torch, "_fused_adam_") or len(opt.param_groups) != 1
+            or "step" in vars(opt) or opt._optimizer_step_pre_hooks or opt._optimizer_step_post_hooks
+            or _optimizer._global_optimizer_pre_hooks or _optimizer._global_optimizer_post_hooks):
+        return None
+    group = opt.param_groups[0]
+    if (not group.get("fused") or group.get("amsgrad") or group.get("capturable") or group.get("differentiable")
+            or group.get("decoupled_weight_decay") or isinstance(group["lr"], torch.Tensor)
+            or any(isinstance(b, torch.Tensor) for b in group["betas"])):
+        return None
+    return group
+
+
 class OptimizerStep:
     """``optimizer.step()``, or for a fused ``torch.optim.Adam`` its kernel called directly.
 
@@ -68,14 +85,8 @@ class OptimizerStep:
 
     def _direct_args(self):
         opt = self.optimizer
-        if (len(opt.param_groups) != 1 or "step" in vars(opt) or opt._optimizer_step_pre_hooks
-                or opt._optimizer_step_post_hooks or _optimizer._global_optimizer_pre_hooks
-                or _optimizer._global_optimizer_post_hooks):
-            return None
-        group = opt.param_groups[0]
-        if (not group.get("fused") or group.get("amsgrad") or group.get("capturable") or group.get("differentiable")
-                or group.get("decoupled_weight_decay") or isinstance(group["lr"], torch.Tensor)
-                or any(isinstance(b, torch.Tensor) for b in group["betas"])):
+        group = plain_fused_adam_group(opt)
+        if group is None:
             return None
         params = [p for p in group["params"] if p.grad is not None]
         state = opt.state

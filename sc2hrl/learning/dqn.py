@@ -203,27 +203,24 @@ class DQNPolicy(nn.Module):
             with torch.no_grad():
                 q_next = self.target(big.next_obs)
             masks = self.next_masks(big.next_obs, big.next_mask)
-            if not self.double_dqn:
-                y_all = self.td_target(big.reward, big.next_obs, big.terminated, big.k, q_next, masks)
+            y_all = None if self.double_dqn else self.td_target(big.reward, big.next_obs, big.terminated, big.k,
+                                                                  q_next, masks)
+
+            def targets(j, big=big, q_next=q_next, masks=masks):  # Double DQN: with the weights after step j - 1
+                rows = slice(j * batch_size, (j + 1) * batch_size)
+                return self.td_target(big.reward[rows], big.next_obs[rows], big.terminated[rows], big.k[rows],
+                                      q_next[rows], None if masks is None else masks[rows])
             flat = self._flat_burst(big)
             if flat is not None:
-                def targets(j, big=big, q_next=q_next, masks=masks):  # Double DQN: after step j - 1
-                    rows = slice(j * batch_size, (j + 1) * batch_size)
-                    return self.td_target(big.reward[rows], big.next_obs[rows], big.terminated[rows], big.k[rows],
-                                          q_next[rows], None if masks is None else masks[rows])
-                loss_sum, q_sum = flat.steps(big.obs.flatten(1), big.action.long(), None if self.double_dqn else y_all,
-                                             batch_size, targets if self.double_dqn else None)
+                loss_sum, q_sum = flat.steps(big.obs.flatten(1), big.action.long(), y_all, batch_size,
+                                             targets if self.double_dqn else None)
                 self.updates += m
                 losses.append(loss_sum)
                 qs.append(q_sum.view(1))
                 continue
             for j in range(m):
                 rows = slice(j * batch_size, (j + 1) * batch_size)
-                if self.double_dqn:
-                    y = self.td_target(big.reward[rows], big.next_obs[rows], big.terminated[rows], big.k[rows],
-                                       q_next[rows], None if masks is None else masks[rows])
-                else:
-                    y = y_all[rows]
+                y = targets(j) if self.double_dqn else y_all[rows]
                 loss, q = self._step(big.obs[rows], big.action[rows], y,
                                      None if big.expert is None else big.expert[rows])
                 losses.append(loss)

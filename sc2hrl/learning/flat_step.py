@@ -94,8 +94,15 @@ class FlatMLPBurst:
 
     # ----------------------------------------------------------------- steps
     def _scratch(self, batch: int) -> dict:
-        """Activations and gradients of a batch, allocated once per batch size, with the transposed
-        views the backward pass reads (a per-step ``.t()`` costs as much as a small product)."""
+        """Activations and gradients of a batch and each layer's arguments to the step's calls,
+        made once per batch size and binding (``bind`` drops them), with the transposed views the
+        backward pass reads (a per-step ``.t()`` costs as much as a small product).
+
+        ``forward``, input first: (bias, weight^T, output, whether a ReLU follows). ``backward``,
+        output first: (gradient, its transpose, the layer's input and its transpose (None: the
+        step's observations), transposed weight-gradient buffer (None: not transposed) and its
+        transpose, weight gradient, bias gradient, weight, input-gradient buffer, the input's ReLU
+        gradient buffer)."""
         if batch not in self._buffers:
             p0 = self.params[0]
             kw = {"dtype": p0.dtype, "device": p0.device}
@@ -105,12 +112,14 @@ class FlatMLPBurst:
             # the weight gradient of a layer narrower at its input, computed transposed (autograd's order)
             wt = [torch.empty(lin.in_features, lin.out_features, **kw) if lin.in_features < lin.out_features
                   else None for lin in lins]
-            self._buffers[batch] = {
-                "h": h, "g": g, "g_t": [t.t() for t in g], "h_t": [t.t() for t in h], "wt": wt,
-                "wt_t": [None if t is None else t.t() for t in wt],
-                "dh": [None] + [torch.empty(batch, lin.in_features, **kw) for lin in lins[1:]],
-                "dq": torch.empty(batch, 1, **kw),
-            }
+            dh = [None] + [torch.empty(batch, lin.in_features, **kw) for lin in lins[1:]]
+            forward = [(lin.bias, lin.weight.t(), h[i], i < len(lins) - 1) for i, lin in enumerate(lins)]
+            backward = [(g[i], g[i].t(), None if i == 0 else h[i - 1], None if i == 0 else h[i - 1].t(), wt[i],
+                         None if wt[i] is None else wt[i].t(), lins[i].weight.grad, lins[i].bias.grad, lins[i].weight,
+                         dh[i], None if i == 0 else g[i - 1])
+                        for i in range(len(lins) - 1, -1, -1)]
+            self._buffers[batch] = {"q_all": h[-1], "dq": torch.empty(batch, 1, **kw), "forward": forward,
+                                    "backward": backward}
         return self._buffers[batch]
 
     def steps(self, obs: torch.Tensor, action: torch.Tensor, y: torch.Tensor | None, batch: int,
@@ -134,8 +143,7 @@ class FlatMLPBurst:
         flat_param, flat_grad, flat_m, flat_v = [flat["param"]], flat["grad"], [flat["m"]], [flat["v"]]
         clip, on_cpu, huber = self.grad_clip, obs.device.type == "cpu", self.loss == "huber"
         scale = (1.0 if huber else 2.0) / batch
-        h, g, dq = buf["h"], buf["g"], buf["dq"]
-        q_all = h[-1]
+        q_all, dq, forward, backward = buf["q_all"], buf["dq"], buf["forward"], buf["backward"]
         # each step's rows as views, made once per burst (a slice per step and tensor costs more than its use)
         xs, xs_t = obs.view(m, batch, -1).unbind(0), obs.view(m, batch, -1).transpose(1, 2).unbind(0)
         idx, qs, ds = (t.view(m, batch, 1).unbind(0) for t in (action, q_taken, diffs))
@@ -143,19 +151,6 @@ class FlatMLPBurst:
         onehot = torch.zeros(m, batch, q_all.shape[1], dtype=obs.dtype, device=obs.device)
         # each step's taken actions, times the loss's 1 / batch (2 / batch for mse)
         onehot = onehot.scatter_(2, action.view(m, batch, 1), scale).unbind(0)
-        # per layer, input first: (bias, weight^T, output) of the forward pass; the backward pass's
-        # arguments, output first: (gradient, its transpose, the layer's input and its transpose (None:
-        # the step's observations), transposed weight-gradient buffer (None: not transposed) and its
-        # transpose, weight gradient, bias gradient, weight, input gradient buffer, the input's ReLU
-        # gradient buffer), all persistent
-        lins = self.linears
-        forward = [(lin.bias, lin.weight.t(), h[i], i < len(lins) - 1) for i, lin in enumerate(lins)]
-        backward = []
-        for i in range(len(lins) - 1, -1, -1):
-            lin = lins[i]
-            backward.append((g[i], buf["g_t"][i], None if i == 0 else h[i - 1], None if i == 0 else buf["h_t"][i - 1],
-                             buf["wt"][i], buf["wt_t"][i], lin.weight.grad, lin.bias.grad, lin.weight, buf["dh"][i],
-                             None if i == 0 else g[i - 1]))
         addmm, mm, tsum, thr = torch.addmm, torch.mm, torch.sum, torch.ops.aten.threshold_backward.grad_input
         with torch.no_grad():
             for j in range(m):

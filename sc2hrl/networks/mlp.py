@@ -41,7 +41,7 @@ class MLP(nn.Module):
         trunk, width = mlp_trunk(in_shape, hidden, activation)
         self.net = nn.Sequential(*trunk, nn.Linear(width, n_actions))  # one Sequential: checkpoint keys net.N
         self.activation = activation
-        self._numpy_views: tuple | None = None  # (data pointers, parameters, [(weight, bias) arrays]) of numpy_q
+        self._numpy_views: tuple | None = None  # (data pointers, [(weight, bias) arrays]) of numpy_q
         self._layout: tuple | None = None  # (the Sequential's modules, their hook dicts, its Linears)
 
     def relu_linears(self) -> list[nn.Linear] | None:
@@ -70,34 +70,22 @@ class MLP(nn.Module):
         linears = self.relu_linears()
         if linears is None or self._forward_hooks or self._forward_pre_hooks:
             return None
-        views = self._numpy_views
-        if views is None or views[0] != tuple(t.data_ptr() for t in views[1]):
-            params = [t for lin in linears for t in (lin.weight, lin.bias)]
+        params = [t for lin in linears for t in (lin.weight, lin.bias)]
+        ptrs = tuple(t.data_ptr() for t in params)  # a replaced layer or parameter, or moved memory: new views
+        if self._numpy_views is None or self._numpy_views[0] != ptrs:
             if any(t.device.type != "cpu" or t.dtype != torch.float32 for t in params):
                 return None
             arrays = [t.detach().numpy() for t in params]
-            views = self._numpy_views = (tuple(t.data_ptr() for t in params), params,
-                                         list(zip(arrays[::2], arrays[1::2])))
-        layers = views[2]
-        if len(x) == 1:  # one observation (acting in one env): matrix-vector products, about half the time
-            h = x.reshape(-1)
-            for w, b in layers[:-1]:
-                h = w @ h
-                h += b
-                np.maximum(h, 0.0, out=h)
-            w, b = layers[-1]
-            out = w @ h
-            out += b
-            return out[None]
-        h = x.reshape(len(x), -1)
-        for w, b in layers[:-1]:
-            h = h @ w.T
+            self._numpy_views = (ptrs, list(zip(arrays[::2], arrays[1::2])))
+        layers = self._numpy_views[1]
+        one = len(x) == 1  # one observation (acting in one env): matrix-vector products, about half the time
+        h = x.reshape(-1) if one else x.reshape(len(x), -1)
+        for i, (w, b) in enumerate(layers):
+            h = w @ h if one else h @ w.T
             h += b
-            np.maximum(h, 0.0, out=h)
-        w, b = layers[-1]
-        out = h @ w.T
-        out += b
-        return out
+            if i < len(layers) - 1:
+                np.maximum(h, 0.0, out=h)
+        return h[None] if one else h
 
     def forward(self, x):
         linears = self.relu_linears()

@@ -12,7 +12,9 @@ autograd); the other rows change one thing at a time up to the package's current
 then the ReLU MLP's step written out and its functional forward, then ``FlatMLPBurst``'s flat
 parameter, gradient and moment buffers). The env-step rows time
 ``act_batch`` + ``env.step`` + ``observe_batch`` below ``learning_starts`` (no updates); the last
-rows one episode's TensorBoard scalars.
+rows one episode's TensorBoard scalars. The script holds torch to one thread and leaves numpy's
+BLAS on its default (a thread per core); the "now" rows hold that to one thread too, as a run's
+``set_threads`` does.
 Writes ``benchmarks/results/update_step.md``. Absolute times depend on the machine and its load;
 only the ratios of one run are meant to be compared.
 """
@@ -28,6 +30,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import torch
+from threadpoolctl import threadpool_limits
 from torch import nn
 
 import sc2hrl  # noqa: F401 - the pysc2 protobuf setting, as in train.py (it makes TensorBoard slower)
@@ -139,7 +142,10 @@ def old_add_batch(replay: ReplayBuffer, obs, action, reward, next_obs, terminate
     replay.size = min(replay.size + n, replay.capacity)
 
 
-def env_variant(old: bool, num_envs: int = 1, net_cls: type = MLP, vector: type = gym.vector.SyncVectorEnv):
+def env_variant(old: bool, num_envs: int = 1, net_cls: type = MLP, vector: type = gym.vector.SyncVectorEnv,
+                blas_threads: int | None = None):
+    """``blas_threads``: numpy's BLAS held to that many threads while the variant runs (as
+    ``set_threads`` does for a run; None: numpy's default, a thread per core)."""
     policy = make_policy({"fused": True}, net_cls=SequentialMLP if old else net_cls)
     agent = DQNAgent(policy, ACTIONS, LinearEpsilon(0.04, 0.04, 1), batch_size=BATCH, learning_starts=10**12,
                      seed=0)
@@ -152,6 +158,10 @@ def env_variant(old: bool, num_envs: int = 1, net_cls: type = MLP, vector: type 
         return agent.policy(agent.to_tensor(obs)).argmax(dim=1).cpu().numpy()
 
     def run(steps: int) -> None:
+        with threadpool_limits(limits=blas_threads, user_api="blas"):
+            loop(steps)
+
+    def loop(steps: int) -> None:
         obs = state["obs"]
         for _ in range(steps):
             if old:
@@ -260,9 +270,11 @@ def main() -> None:
         env = {"env step before (no_grad greedy, torch add_batch)": env_variant(True),
                "+ inference_mode torch greedy, numpy add_batch": env_variant(False, net_cls=SequentialMLP),
                "+ numpy greedy (matrix-vector on one row), one draw per epsilon decision": env_variant(False),
-               "env step now (+ the lean vector step of sc2hrl.envs.vector)": env_variant(False, vector=SyncVectorEnv),
+               "+ the lean vector step of sc2hrl.envs.vector": env_variant(False, vector=SyncVectorEnv),
+               "env step now (+ numpy's BLAS on one thread, set_threads)": env_variant(False, vector=SyncVectorEnv,
+                                                                                      blas_threads=1),
                "8 envs before, per env step": env_variant(True, 8),
-               "8 envs now, per env step": env_variant(False, 8, vector=SyncVectorEnv)}
+               "8 envs now, per env step": env_variant(False, 8, vector=SyncVectorEnv, blas_threads=1)}
         env_med = measure(env, args.rounds, 500)
         for k in ("8 envs before, per env step", "8 envs now, per env step"):
             env_med[k] /= 8

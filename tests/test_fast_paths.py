@@ -233,3 +233,25 @@ def test_keep_freed_memory_applies_once_on_linux():
 
     assert keep_freed_memory() is keep_freed_memory()
     assert keep_freed_memory() == sys.platform.startswith("linux")
+
+
+def test_set_threads_limits_numpy_blas_too():
+    """num_threads=N holds numpy's BLAS (OpenBLAS in numpy's wheels) to N threads, as torch."""
+    import torch
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    from sc2hrl.build.runtime import set_threads
+
+    blas = [d for d in threadpool_info() if d["user_api"] == "blas"]
+    if not blas:
+        pytest.skip("numpy is linked to no BLAS threadpoolctl knows")
+    before = torch.get_num_threads()
+    with threadpool_limits(limits=None):  # restores numpy's BLAS threads afterwards
+        try:
+            set_threads(1)
+            assert torch.get_num_threads() == 1
+            assert all(d["num_threads"] == 1 for d in threadpool_info() if d["user_api"] == "blas")
+            with pytest.raises(ValueError, match="num_threads must be >= 0"):
+                set_threads(-1)
+        finally:
+            torch.set_num_threads(before)

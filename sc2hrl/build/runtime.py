@@ -10,6 +10,7 @@ import sys
 
 import numpy as np
 import torch
+from threadpoolctl import threadpool_limits
 
 # glibc mallopt parameters (malloc.h)
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
@@ -17,11 +18,20 @@ KEEP_BELOW = 64 << 20  # blocks up to 64 MiB come from (and return to) the heap;
 
 
 def set_threads(num_threads: int) -> None:
-    """``torch.set_num_threads`` (0 keeps torch's default), and :func:`keep_freed_memory`."""
+    """``torch.set_num_threads`` and the same limit on numpy's BLAS (0 keeps both defaults), and
+    :func:`keep_freed_memory`.
+
+    numpy's wheels bring their own OpenBLAS, which runs a product on every core from a modest size
+    on (a 256 x 256 matrix-vector product already): acting through ``MLP.numpy_q`` then wakes a
+    second thread for ~10 us of arithmetic, and where the other core is busy (a second run, the
+    env) a 64 x 256 x 256 product took 4-16 ms instead of 0.15 (measured here beside a training
+    job). threadpoolctl sets OpenBLAS's (or any BLAS's) thread count in process, after numpy is
+    imported, where the ``OPENBLAS_NUM_THREADS`` variable would be read too late."""
     if num_threads < 0:
         raise ValueError(f"num_threads must be >= 0, got {num_threads}")
     if num_threads > 0:
         torch.set_num_threads(num_threads)
+        threadpool_limits(limits=num_threads, user_api="blas")
     keep_freed_memory()
 
 

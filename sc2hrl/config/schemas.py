@@ -246,7 +246,7 @@ class TrainConfig:
     eval: EvalSection = field(default_factory=EvalSection)
     seed: int = 0  # seeds python, numpy, torch, the envs and the replay sampler
     device: str = "auto"  # auto (cuda when present), cpu, cuda, cuda:1, ...
-    num_threads: int = 1  # torch CPU threads; 1 is fastest for small nets beside a Python env loop; 0 = torch default
+    num_threads: int = 1  # torch (and numpy BLAS) CPU threads; 1 is fastest for small nets beside a Python env loop; 0 = torch default
     resume: str | None = None  # a run directory to continue
 
 
@@ -259,7 +259,7 @@ class EvaluateConfig:
     seed: int = 12345  # test episode i is reset with seed + i
     batched: bool = False  # embedded minigames: one test episode per world of one batched core seeded `seed`
     device: str = "auto"
-    num_threads: int = 1  # torch CPU threads; 0 = torch default
+    num_threads: int = 1  # torch (and numpy BLAS) CPU threads; 0 = the libraries' defaults
     reset_options: dict[str, Any] = field(default_factory=dict)
     progress: bool | None = None  # null: a progress bar only when stderr is a terminal
     gif: int = 0  # also save the first N test episodes of the last checkpoint as animated GIFs

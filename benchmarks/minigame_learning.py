@@ -228,6 +228,10 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # the same (no mask) with 10-step returns, DQfD's n: the stuck states are far from every shard, where
              # a one-step target has the next shard's reward many discounted bootstraps away
              "cms_dqn_fast_dqfd_units_n10": ("cms_dqn_fast", dqfd_units(DISTANCE, "agent.n_step=10")),
+             # the same with best.pt chosen on 100 evaluation episodes (as the roach skill's _ev100): seed 0's
+             # 20-episode evaluations reached 102.7 and its best.pt tested 94.55 (a 20-episode mean's error is ~5)
+             "cms_dqn_fast_dqfd_units_n10_ev100": ("cms_dqn_fast", dqfd_units(DISTANCE, "agent.n_step=10",
+                                                                             "eval.episodes=100")),
              # the same with twice the demonstrations (1280 episodes, 273,920 env steps): the stuck test episodes
              # stand with the last shard of a set far away, a state each demonstration episode shows a few times
              "cms_dqn_fast_dqfd_units_dist_demo1280": ("cms_dqn_fast", dqfd_units(DISTANCE, episodes=1280)),

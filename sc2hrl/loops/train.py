@@ -162,12 +162,12 @@ class Trainer:
             ep_score += scores
             ep_len += 1
             finished = np.logical_or(terminated, truncated)
-            for i in np.flatnonzero(finished):
-                if agent.episodes >= episodes or self.pruned or self.solved:
-                    break
-                self._finish_episode(float(ep_ret[i]), float(ep_score[i]), int(ep_len[i]), bar,
-                                     episodes_csv, evals_csv, tb)
-            if finished.any():
+            if finished.any():  # (one test per step; the index list only where an episode ended)
+                for i in np.flatnonzero(finished):
+                    if agent.episodes >= episodes or self.pruned or self.solved:
+                        break
+                    self._finish_episode(float(ep_ret[i]), float(ep_score[i]), int(ep_len[i]), bar,
+                                         episodes_csv, evals_csv, tb)
                 ep_ret[finished], ep_score[finished], ep_len[finished] = 0.0, 0.0, 0
                 if done():
                     break

@@ -127,7 +127,7 @@ def test_minigame_experiment_files_compose_and_build(compose_train, name):
     ("dqfd_dr_kite", "dr_dqn_fast_kite_dqfd_target", 500_000),
     ("dqfd_m2b", "mtb_dqn_fast_dqfd", 300_000),
     ("dqfd_cms", "cms_dqn_fast_dqfd", 1_000_000),
-    ("dqfd_cms_units", "cms_dqn_fast_dqfd_units_n10", 500_000),
+    ("dqfd_cms_units", "cms_dqn_fast_dqfd_units_n10_ev100", 500_000),
     ("skill_roaches_dqfd", "dr_dqn_fast_combat_dqfd", 500_000),
     ("skill_roaches_snap +env.observation.hp_levels=16", "dr_dqn_fast_combat_dqfd_hp16_snap_ev100", 500_000),
 ])

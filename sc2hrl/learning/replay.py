@@ -181,22 +181,21 @@ class ReplayBuffer:
         if n - self._keep(n, expert) > self.capacity - self.floor:
             raise ValueError(f"cannot add {n} transitions to a replay of capacity {self.capacity}"
                              + (f" ({self.floor} kept demonstrations)" if self.floor else ""))
-        # storage slots, wrapped past the kept demonstrations (a slice where nothing wraps)
-        at = None if start + n <= self.capacity else self._slot(np.arange(start, start + n))
-        slots = slice(start, start + n) if at is None else at
-        if at is None and (self._host is None or self.next_mask is not None):
-            at = np.arange(start, start + n)
+        # storage slots, wrapped past the kept demonstrations (a slice where nothing wraps), and the
+        # same as a torch index
+        wraps = start + n > self.capacity
+        slots = self._slot(np.arange(start, start + n)) if wraps else slice(start, start + n)
+        idx = torch.as_tensor(slots, device=self.device) if wraps else slots
         values = (obs, next_obs, action, reward, terminated, 1.0 if k is None else k)
         if self._host is not None:  # CPU storage: numpy writes into the tensors' memory, no torch dispatch
             for view, value in zip(self._host, values):
                 view[slots] = value
         else:
-            idx = torch.as_tensor(at, device=self.device)
             for field, value in zip(FIELDS, values):
                 t = getattr(self, field)
                 t[idx] = torch.as_tensor(np.asarray(value), device=self.device).to(t.dtype)
         if self.next_mask is not None:  # transitions of a plain batch allow every action
-            self.next_mask[torch.as_tensor(at, device=self.device)] = True
+            self.next_mask[idx] = True
         self.expert = mark_experts(self.expert, self.capacity, slots, n, expert, self.device)
         end = start + n
         self.pos = end if end < self.capacity else int(self._wrap(end))

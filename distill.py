@@ -18,7 +18,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
-from sc2hrl.build.runtime import seed_everything, set_threads
+from sc2hrl.build.runtime import seed_everything, set_engine_kernel, set_threads
 from sc2hrl.config.schemas import register_configs
 from sc2hrl.config.validate import ConfigError, resolve_device, validate_distill
 from sc2hrl.loops.distill import run_distill
@@ -40,6 +40,7 @@ def main(cfg: DictConfig) -> float:
         validate_distill(cfg)
         device = resolve_device(cfg.device)
         set_threads(cfg.num_threads)
+        set_engine_kernel(cfg.engine_kernel)
         seed_everything(cfg.seed)
         rows = run_distill(cfg, run_dir, device)
     except (ConfigError, CheckpointError, FileNotFoundError, ValueError) as e:

@@ -23,7 +23,7 @@ from omegaconf import DictConfig
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
 from sc2hrl.build.agents import build_agent
 from sc2hrl.build.envs import build_env, build_vector_env
-from sc2hrl.build.runtime import seed_everything, set_threads
+from sc2hrl.build.runtime import seed_everything, set_engine_kernel, set_threads
 from sc2hrl.config.run_config import record_resume, resume_config
 from sc2hrl.config.schemas import register_configs
 from sc2hrl.config.validate import ConfigError, resolve_device, validate_train
@@ -60,6 +60,7 @@ def main(cfg: DictConfig) -> float:
         validate_train(cfg)
         device = resolve_device(cfg.device)
         set_threads(cfg.num_threads)
+        set_engine_kernel(cfg.engine_kernel)
         seed_everything(cfg.seed)
         env = build_vector_env(cfg)
         agent = build_agent(cfg, env, device)

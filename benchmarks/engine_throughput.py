@@ -1,6 +1,6 @@
 """Throughput of the embedded engine, beside pysc2's own observation decoding as the yardstick.
 
-    python benchmarks/engine_throughput.py [--steps 400] [--worlds 64]
+    python benchmarks/engine_throughput.py [--steps 400] [--worlds 64] [--kernels numba,numpy]
 
 Measures, on one core:
   * the pysc2 facade (``EmbeddedSC2Env``, one env) in agent steps/s at screen 64 and 84, driven
@@ -11,7 +11,10 @@ Measures, on one core:
     observation of the same size (built by ``pysc2.tests.dummy_observation``); the real game
     does this for every observation, on top of simulating and rendering.
 All times are CPU time of this process (``time.process_time``), best of 3 runs, so that other
-jobs on a shared machine do not count. Writes benchmarks/results/engine_throughput.md.
+jobs on a shared machine do not count. Each of ``--kernels`` (the engine's game loop,
+``sc2hrl.engine.mechanics.set_kernel``: the compiled numba loop, the numpy loop) runs every
+measurement in turn in this process, so their ratio compares like with like.
+Writes benchmarks/results/engine_throughput.md.
 """
 
 from __future__ import annotations  # noqa: I001 - sc2hrl (pysc2 workarounds) before pysc2
@@ -30,7 +33,7 @@ from pysc2.agents import scripted_agent
 from pysc2.lib import features, point
 from pysc2.tests import dummy_observation
 
-from sc2hrl.engine import BatchedWorld, make_env
+from sc2hrl.engine import BatchedWorld, make_env, mechanics
 
 OUT = Path(__file__).resolve().parent / "results" / "engine_throughput.md"
 # CPU time of this process: on a shared machine, wall time also counts other jobs' time slices.
@@ -88,23 +91,28 @@ def main():
     ap.add_argument("--steps", type=int, default=300, help="facade steps per map, size and run")
     ap.add_argument("--worlds", type=int, default=64)
     ap.add_argument("--batched-steps", type=int, default=60)
+    ap.add_argument("--kernels", default="numba,numpy", help="the engine's game loops to compare, in turn")
     args = ap.parse_args()
+    kernels = [k for k in args.kernels.split(",") if k]
     dec = {s: decode_time(s) for s in (64, 84)}
     rows = []
     for m in AGENTS:
-        # The yardstick again beside each map's runs, so that the ratio compares like with like
-        # on a machine whose load changes.
-        d64 = decode_time(64)
-        f64 = best_of(facade_rate, m, 64, args.steps)
-        f84 = best_of(facade_rate, m, 84, args.steps)
-        b = best_of(batched_rate, m, args.worlds, args.batched_steps)
-        rows.append((m, f64, f84, b, min(d64, decode_time(64))))
-        print(f"{m:22s} facade64 {f64:8.0f}/s  facade84 {f84:8.0f}/s  batched{args.worlds} {b:9.0f}/s",
-              flush=True)
+        for k in kernels:
+            mechanics.set_kernel(k)
+            facade_rate(m, 64, 5)  # numba compiles (or loads its cache) outside the timed runs
+            # The yardstick again beside each map's runs, so that the ratio compares like with like
+            # on a machine whose load changes.
+            d64 = decode_time(64)
+            f64 = best_of(facade_rate, m, 64, args.steps)
+            f84 = best_of(facade_rate, m, 84, args.steps)
+            b = best_of(batched_rate, m, args.worlds, args.batched_steps)
+            rows.append((m, k, f64, f84, b, min(d64, decode_time(64))))
+            print(f"{m:22s} {k:6s} facade64 {f64:8.0f}/s  facade84 {f84:8.0f}/s  batched{args.worlds} {b:9.0f}/s",
+                  flush=True)
     lines = [
         "# Embedded engine throughput",
         "",
-        f"`python benchmarks/engine_throughput.py` on {platform.processor() or platform.machine()}, "
+        f"`python benchmarks/engine_throughput.py --kernels {args.kernels}` on {platform.processor() or platform.machine()}, "
         f"{os.cpu_count()} CPUs visible (one used), Python {platform.python_version()}, "
         f"numpy {np.__version__}; {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}.",
         "",
@@ -112,12 +120,21 @@ def main():
         f"screen 64: {dec[64] * 1e3:.3f} ms = {1 / dec[64]:.0f}/s; "
         f"screen 84: {dec[84] * 1e3:.3f} ms = {1 / dec[84]:.0f}/s.",
         "",
-        f"| Map | facade 64 (steps/s) | facade 84 (steps/s) | batched core, {args.worlds} worlds "
+        f"| Map | game loop | facade 64 (steps/s) | facade 84 (steps/s) | batched core, {args.worlds} worlds "
         "(agent steps/s) | decode 64 beside it (ms) | facade 64 step / one decode |",
-        "|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|",
     ]
-    for m, f64, f84, b, d in rows:
-        lines.append(f"| {m} | {f64:.0f} | {f84:.0f} | {b:.0f} | {d * 1e3:.3f} | {(1 / f64) / d:.2f}x |")
+    for m, k, f64, f84, b, d in rows:
+        lines.append(f"| {m} | {k} | {f64:.0f} | {f84:.0f} | {b:.0f} | {d * 1e3:.3f} | {(1 / f64) / d:.2f}x |")
+    if len(kernels) > 1:
+        first, *others = kernels
+        lines += ["", f"The {first} loop against the others, same maps and process:", "",
+                  "| Map | against | facade 64 | facade 84 | batched core |", "|---|---|---|---|---|"]
+        by = {(m, k): r for m, k, *r in rows}
+        for m in AGENTS:
+            for o in others:
+                a, b = by[(m, first)], by[(m, o)]
+                lines.append(f"| {m} | {o} | {a[0] / b[0]:.2f}x | {a[1] / b[1]:.2f}x | {a[2] / b[2]:.2f}x |")
     lines += ["", "Times are CPU time of the benchmark process (the machine is shared; wall time would count other jobs), best of 3 runs each. Facade: one env, step_mul 8, the map's pysc2 scripted agent (DefeatRoaches' on "
               "ComplexDomain), env.step timed only. Batched: random move/attack commands, "
               "player_relative screens (64x64) rendered every step. Targets: a facade step no "

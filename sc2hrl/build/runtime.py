@@ -1,4 +1,4 @@
-"""Process-wide settings of a run: torch threads, the C allocator and the global seeds."""
+"""Process-wide settings of a run: torch threads, the C allocator, the engine's game loop and the global seeds."""
 
 from __future__ import annotations
 
@@ -11,6 +11,8 @@ import sys
 import numpy as np
 import torch
 from threadpoolctl import threadpool_limits
+
+from sc2hrl.engine import mechanics
 
 # glibc mallopt parameters (malloc.h)
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
@@ -57,6 +59,13 @@ def keep_freed_memory() -> bool:
         return False
     mallopt.argtypes, mallopt.restype = [ctypes.c_int, ctypes.c_int], ctypes.c_int
     return bool(mallopt(M_MMAP_THRESHOLD, KEEP_BELOW)) and bool(mallopt(M_TRIM_THRESHOLD, 2 * KEEP_BELOW))
+
+
+def set_engine_kernel(name: str = "auto") -> str:
+    """``engine_kernel=``: the embedded engine's game loop for this process (``auto``: numba where it is
+    installed; ``numba``; ``numpy``). The two leave the same state bit for bit
+    (``tests/engine/test_kernel.py``), so a run's results do not depend on it, only its speed."""
+    return mechanics.set_kernel(name)
 
 
 def seed_everything(seed: int) -> None:

@@ -8,6 +8,8 @@ from typing import Any
 
 from omegaconf import MISSING
 
+from sc2hrl.config.schemas import EngineKernel
+
 
 class DistillLoss(str, Enum):
     kl = "kl"  # KL(softmax(q_T / tau) || softmax(q_S)), Rusu et al.'s best
@@ -58,6 +60,7 @@ class DistillConfig:
     seed: int = 0
     device: str = "auto"
     num_threads: int = 1
+    engine_kernel: EngineKernel = EngineKernel.auto  # the embedded engine's game loop: auto | numba | numpy (same results)
     progress: bool | None = None  # null: a progress bar only when stderr is a terminal
 
 

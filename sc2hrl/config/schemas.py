@@ -37,6 +37,13 @@ class TargetUnit(str, Enum):
     steps = "steps"
 
 
+class EngineKernel(str, Enum):
+    """The embedded engine's game loop (``sc2hrl.engine.mechanics.set_kernel``); both give the same state."""
+    auto = "auto"  # numba where installed (it is a dependency), else numpy
+    numba = "numba"  # the compiled loop, sc2hrl/engine/kernel.py
+    numpy = "numpy"  # the vectorised numpy loop, sc2hrl/engine/mechanics.py
+
+
 @dataclass
 class EnvConfig:
     """A gymnasium env by id (toy problems, plain gymnasium envs)."""
@@ -247,6 +254,7 @@ class TrainConfig:
     seed: int = 0  # seeds python, numpy, torch, the envs and the replay sampler
     device: str = "auto"  # auto (cuda when present), cpu, cuda, cuda:1, ...
     num_threads: int = 1  # torch (and numpy BLAS) CPU threads; 1 is fastest for small nets beside a Python env loop; 0 = torch default
+    engine_kernel: EngineKernel = EngineKernel.auto  # the embedded engine's game loop: auto | numba | numpy (same results)
     resume: str | None = None  # a run directory to continue
 
 
@@ -260,6 +268,7 @@ class EvaluateConfig:
     batched: bool = False  # embedded minigames: one test episode per world of one batched core seeded `seed`
     device: str = "auto"
     num_threads: int = 1  # torch (and numpy BLAS) CPU threads; 0 = the libraries' defaults
+    engine_kernel: EngineKernel = EngineKernel.auto  # the embedded engine's game loop: auto | numba | numpy (same results)
     reset_options: dict[str, Any] = field(default_factory=dict)
     progress: bool | None = None  # null: a progress bar only when stderr is a terminal
     gif: int = 0  # also save the first N test episodes of the last checkpoint as animated GIFs

@@ -21,7 +21,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from sc2hrl.engine import camera, units
+from sc2hrl.engine import camera, kernel, units
+
+KERNELS = ("auto", "numba", "numpy")
+_kernel = {"numba": kernel.AVAILABLE}  # which loop advance_loop runs (set_kernel)
 
 IDLE, MOVE, ATTACK_MOVE, ATTACK_UNIT, PATROL, HOLD = 0, 1, 2, 3, 4, 5
 BLOCKED_RADIUS = 1.0  # a unit this close to its goal that cannot move on has arrived
@@ -239,6 +242,24 @@ def is_static(world, running):
     return not world.map.has_combat and not (world.okind[running, :, 0] != IDLE).any()
 
 
+def set_kernel(name: str = "auto") -> str:
+    """Which game loop :func:`advance_loop` runs, for the whole process (``engine_kernel=``):
+    ``numba`` the compiled one (:mod:`sc2hrl.engine.kernel`), ``numpy`` the loop below, ``auto``
+    numba where it is installed. Both leave the same state, bit for bit. Returns the one in use."""
+    name = str(getattr(name, "value", name))
+    if name not in KERNELS:
+        raise ValueError(f"engine_kernel: unknown {name!r}, choose one of {list(KERNELS)}")
+    if name == "numba" and not kernel.AVAILABLE:
+        raise ValueError("engine_kernel=numba needs numba (pip install numba), or engine_kernel=numpy")
+    _kernel["numba"] = kernel.AVAILABLE if name == "auto" else name == "numba"
+    return current_kernel()
+
+
+def current_kernel() -> str:
+    """``numba`` or ``numpy``: the loop :func:`advance_loop` runs now."""
+    return "numba" if _kernel["numba"] else "numpy"
+
+
 def advance_loop(world, running):
     """Advance the worlds in ``running`` (bool (n_worlds,)) by one game loop."""
     m = world.map
@@ -246,6 +267,12 @@ def advance_loop(world, running):
     # Combat runs on maps with enemies, and anywhere a unit was ordered to attack one (a marine
     # can shoot the other marine on CollectMineralShards).
     fighting = m.has_combat or (cur == ATTACK_UNIT).any()
+    if _kernel["numba"]:
+        if not fighting and world.died.any():  # deaths are reported for the loop they happen in only
+            world.died[:] = False
+        if kernel.advance(world, running, fighting, BLOCKED_RADIUS) and fighting:
+            _deaths(world)
+        return
     if fighting:
         _validate_attack_orders(world)
         # Alive units sit in the lowest slots (a new unit takes the first free one): fight on

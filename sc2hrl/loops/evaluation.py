@@ -13,7 +13,7 @@ from sc2hrl.agents.base import Actor
 from sc2hrl.agents.greedy import TestEpsilon
 from sc2hrl.build.agents import build_agent
 from sc2hrl.build.envs import build_batched_env, build_env
-from sc2hrl.build.runtime import seed_everything, set_threads
+from sc2hrl.build.runtime import seed_everything, set_engine_kernel, set_threads
 from sc2hrl.config.validate import ConfigError, resolve_device
 from sc2hrl.loops.rollout import rollout, rollout_vector
 from sc2hrl.runs import checkpoints as ckpt
@@ -27,6 +27,7 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     ``<run>/results``; returns one summary dict per checkpoint."""
     device = resolve_device(cfg.device)
     set_threads(cfg.num_threads)
+    set_engine_kernel(cfg.engine_kernel)
     seed_everything(cfg.seed)
     if cfg.batched and ("map_name" not in train_cfg.env or cfg.reset_options):
         raise ConfigError("batched=true tests embedded minigame runs without reset_options "

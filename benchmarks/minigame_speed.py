@@ -1,14 +1,16 @@
 """Training speed on the embedded minigames: 1 env vs 16 envs (façades or the batched core) vs 64.
 
     python benchmarks/minigame_speed.py --experiments ppo_m2b,ppo_cms,ppo_dr,ppo_complex \
-        [--steps 16384] [--repeats 1] [--configs "1 env,16 envs batched,64 envs batched"]
+        [--steps 16384] [--repeats 1] [--configs "1 env,16 envs batched,64 envs batched"] [--kernels numba,numpy]
     python benchmarks/minigame_speed.py --agent compass [--extra "..."]   (agent=<agent> env=move2beacon)
 
 Each experiment (or ``agent=<agent> env=move2beacon`` with ``--extra`` overrides) trains for
 ``--steps`` env steps in every configuration (learning included: the agent updates on its own
 schedule), runs alternated over ``--repeats`` rounds in one command; reports env steps per second
 of training (from the run's own ``wall_time``) and the ratio to one env of the same experiment in
-the same command. One env trains ``--steps / 4`` steps (its rate settles as fast). Writes
+the same command. One env trains ``--steps / 4`` steps (its rate settles as fast). ``--kernels``
+runs every configuration with each of the engine's game loops (``engine_kernel=``, the same
+results either way) and adds the ratio of the first to the others. Writes
 ``benchmarks/results/<--out>`` (default ``minigame_speed.md``).
 """
 
@@ -54,7 +56,10 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=9600)
     parser.add_argument("--repeats", type=int, default=2)
     parser.add_argument("--out", default="minigame_speed.md", help="results file under benchmarks/results")
+    parser.add_argument("--kernels", default="", help="engine_kernel values to compare, comma-separated "
+                                                      "(default: the config's own, auto)")
     args = parser.parse_args()
+    kernels = [k for k in args.kernels.split(",") if k] or [""]
     configs = [c.strip() for c in args.configs.split(",") if c.strip()]
     unknown = [c for c in configs if c not in CONFIGS]
     if unknown:
@@ -62,26 +67,36 @@ def main() -> None:
     bases = {e: [f"experiment={e}"] for e in args.experiments.split(",") if e} or \
         {f"agent={args.agent}": [f"agent={args.agent}", "env=move2beacon"]}
     extra = args.extra.split()
-    results: dict[tuple[str, str], list[float]] = {(b, c): [] for b in bases for c in configs}
+    results: dict[tuple[str, str, str], list[float]] = {(b, c, k): [] for b in bases for c in configs
+                                                         for k in kernels}
     with tempfile.TemporaryDirectory() as tmp:
         i = 0
         for _ in range(args.repeats):  # alternate configurations, so load drifts hit all alike
-            for (b, c), values in results.items():
+            for (b, c, k), values in results.items():
                 steps = args.steps // 4 if c == "1 env" else args.steps
-                values.append(steps_per_s(bases[b], steps, [*extra, *CONFIGS[c]], Path(tmp), i))
-                print(f"{b} | {c}: {values[-1]:.0f} env steps/s", file=sys.stderr)
+                kernel = [f"engine_kernel={k}"] if k else []
+                values.append(steps_per_s(bases[b], steps, [*extra, *CONFIGS[c], *kernel], Path(tmp), i))
+                print(f"{b} | {c}{' | ' + k if k else ''}: {values[-1]:.0f} env steps/s", file=sys.stderr)
                 i += 1
-    lines = ["| run | configuration | env steps/s of training (mean +- std) | ratio to 1 env |", "|---|---|---|---|"]
-    for (b, c), v in results.items():
-        one = results.get((b, "1 env"))
+    compare = len(kernels) > 1
+    lines = ["| run | configuration |" + (" game loop |" if compare else "")
+             + " env steps/s of training (mean +- std) | ratio to 1 env |"
+             + (f" {kernels[0]} / this loop |" if compare else ""),
+             "|---|---|" + ("---|" if compare else "") + "---|---|" + ("---|" if compare else "")]
+    for (b, c, k), v in results.items():
+        one = results.get((b, "1 env", k))
         ratio = f"{np.mean(v) / np.mean(one):.2f}x" if one else ""
-        lines.append(f"| {b} | {c} | {np.mean(v):.0f} +- {np.std(v):.0f} | {ratio} |")
+        row = f"| {b} | {c} |" + (f" {k} |" if compare else "") + f" {np.mean(v):.0f} +- {np.std(v):.0f} | {ratio} |"
+        if compare:
+            row += f" {np.mean(results[(b, c, kernels[0])]) / np.mean(v):.2f}x |"
+        lines.append(row)
     table = "\n".join(lines)
     print(table)
     OUT.mkdir(parents=True, exist_ok=True)
     command = " ".join(["python benchmarks/minigame_speed.py", *(["--experiments", args.experiments]
                         if args.experiments else ["--agent", args.agent]),
                         *([f'--extra "{args.extra}"'] if args.extra else []), f'--configs "{args.configs}"',
+                        *([f"--kernels {args.kernels}"] if args.kernels else []),
                         f"--steps {args.steps} --repeats {args.repeats}", f"--out {args.out}"])
     (OUT / args.out).write_text(
         f"# Minigame training speed: 1 vs 16 vs 64 embedded envs\n\n`{command}`\n\nLearning included; 2-core "

@@ -314,6 +314,34 @@ def _separate(alive, kind, pos, collides_t, radius_t):
             pos[w, i, 1] = _clamp(pos[w, i, 1] - push[w, a, 1], _Y0 + r, _Y1 - r)
 
 
+@_jit
+def _pick_up(alive, kind, alliance, pos, running, reach2, marine_kind, shard_kind, self_id):
+    """collect_mineral_shards.pick_up: shards touched by a marine are removed; pickups per world."""
+    n, u_n = alive.shape
+    taken = np.zeros(n, np.int64)
+    for w in range(n):
+        if not running[w]:
+            continue
+        for s in range(u_n):
+            if not (alive[w, s] and kind[w, s] == shard_kind):
+                continue
+            for m in range(u_n):
+                if alive[w, m] and kind[w, m] == marine_kind and alliance[w, m] == self_id:
+                    dx = pos[w, m, 0] - pos[w, s, 0]
+                    dy = pos[w, m, 1] - pos[w, s, 1]
+                    if dx * dx + dy * dy <= reach2:
+                        alive[w, s] = False
+                        taken[w] += 1
+                        break
+    return taken
+
+
+def pick_up(world, running, reach: float):
+    """The compiled ``collect_mineral_shards.pick_up`` (marines touching shards within ``reach``)."""
+    return _pick_up(world.alive, world.kind, world.alliance, world.pos, np.ascontiguousarray(running, dtype=np.bool_),
+                    reach * reach, units.MARINE, units.SHARD, units.SELF)
+
+
 def advance(world, running, fighting: bool, blocked_radius: float) -> bool:
     """``mechanics.advance_loop``'s phases before the deaths, on ``world`` (``fighting``: combat runs
     this loop); False where nothing moved and nothing fights (the numpy loop returns there too)."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sc2hrl.engine import camera, units
+from sc2hrl.engine import camera, kernel, mechanics, units
 from sc2hrl.engine.maps.base import MinigameMap, reach_margin, uniform
 
 SHARD_BOX = (23.0, 21.0, 43.0, 35.0)
@@ -35,6 +35,8 @@ def spawn_shards(world, w, n, box, marines):
 
 def pick_up(world, running):
     """Marines touching shards pick them up: returns the pickups per world (n_worlds,)."""
+    if mechanics.current_kernel() == "numba":
+        return kernel.pick_up(world, running, PICKUP)
     marine = world.alive & (world.kind == units.MARINE) & (world.alliance == units.SELF)
     shard = world.alive & (world.kind == units.SHARD)
     mc, sc = np.nonzero(marine.any(axis=0))[0], np.nonzero(shard.any(axis=0))[0]

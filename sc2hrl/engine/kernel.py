@@ -72,27 +72,109 @@ def _clamp(x, lo, hi):
 
 
 @_jit
+def _distances(pos, kind, radius_t, w, hi, dist, edge):
+    """mechanics._pairwise on world ``w``'s slots below ``hi``: centre and edge-to-edge distances."""
+    for i in range(hi):
+        for j in range(hi):
+            dx = pos[w, j, 0] - pos[w, i, 0]
+            dy = pos[w, j, 1] - pos[w, i, 1]
+            d = np.sqrt(dx * dx + dy * dy)
+            dist[i, j] = d
+            edge[i, j] = d - radius_t[kind[w, i]] - radius_t[kind[w, j]]
+
+
+@_jit
+def _retarget(alive, kind, alliance, tag, okind, atgt, atag, w, hi, edge, acquiring, combatant, scan, rng_t,
+              leash):
+    """Drop the auto-targets that died, were replaced or ran beyond the leash; acquire the nearest
+    hostile unit in scan range (each unit reads only its own target, so one pass does both)."""
+    for u in range(hi):
+        cur = okind[w, u, 0]
+        at = atgt[w, u]
+        if at >= 0:
+            bad = at >= hi  # a target in a slot past the alive ones is dead
+            if not bad:
+                e_at = edge[u, at]
+                bad = (not alive[w, at] or tag[w, at] != atag[w, u] or not acquiring[u]
+                       or e_at > scan[u] + leash or (cur == HOLD and e_at > rng_t[kind[w, u]]))
+            if bad:
+                atgt[w, u] = -1
+        if acquiring[u] and atgt[w, u] < 0:
+            best, nearest = np.inf, -1  # numpy's argmin: the first of the nearest
+            for j in range(hi):
+                if (alliance[w, u] != alliance[w, j] and combatant[u] and combatant[j]
+                        and edge[u, j] <= scan[u] and edge[u, j] < best):
+                    best, nearest = edge[u, j], j
+            if nearest >= 0:
+                atgt[w, u] = nearest
+                atag[w, u] = tag[w, nearest]
+
+
+@_jit
+def _fire(kind, alliance, hp, cd, okind, otgt, atgt, damage, w, hi, edge, can, acquiring, combatant, rng_t,
+          damage_t, armor_t, cooldown_t, self_id, tgt, in_range, attacker):
+    """Targets, range and the shots of world ``w``; returns whether anyone fired (``attacker[v]``:
+    the last hostile unit, in slot order, that shot ``v``, as numpy's fancy assignment leaves it)."""
+    total = np.zeros(hi)
+    dealt, taken, fired = 0.0, 0.0, False
+    for u in range(hi):
+        attacker[u] = -1
+    for u in range(hi):
+        t = -1
+        if can[u]:
+            t = otgt[w, u, 0] if okind[w, u, 0] == ATTACK_UNIT else (atgt[w, u] if acquiring[u] else -1)
+        tgt[w, u] = t
+        in_range[w, u] = t >= 0 and edge[u, t] <= rng_t[kind[w, u]]
+        if in_range[w, u] and cd[w, u] <= 0:
+            fired = True
+            dmg = max(damage_t[kind[w, u]] - armor_t[kind[w, t]], 0.5)
+            total[t] += dmg  # summed per victim first, then taken off its hit points (bincount)
+            own_victim = alliance[w, t] == self_id
+            if alliance[w, u] == self_id and not own_victim:
+                dealt += dmg
+            if own_victim:
+                taken += dmg
+            cd[w, u] += cooldown_t[kind[w, u]]
+            if alliance[w, u] != alliance[w, t] and combatant[u] and combatant[t]:
+                attacker[t] = u
+    if fired:
+        for v in range(hi):
+            hp[w, v] -= total[v]
+        damage[w, 0] += dealt
+        damage[w, 1] += taken
+    return fired
+
+
+@_jit
+def _alert(alliance, tag, okind, atgt, atag, w, hi, dist, acquiring, attacker, alert_radius):
+    """Idle victims, and idle allies near a victim, turn on a hostile attacker."""
+    for h in range(hi):
+        if not (acquiring[h] and okind[w, h, 0] != ATTACK_MOVE and atgt[w, h] < 0):
+            continue
+        best, victim = np.inf, -1
+        for v in range(hi):
+            if alliance[w, h] == alliance[w, v] and attacker[v] >= 0 and dist[h, v] <= alert_radius and dist[h, v] < best:
+                best, victim = dist[h, v], v
+        if victim >= 0:
+            a = attacker[victim]
+            atgt[w, h] = a
+            atag[w, h] = tag[w, a]
+
+
+@_jit
 def _combat(alive, kind, alliance, pos, hp, cd, tag, okind, otgt, atgt, atag, damage, running, hi,
             radius_t, rng_t, can_attack_t, combatant_t, damage_t, armor_t, cooldown_t, self_id, neutral_id,
             scan_margin, leash, alert_radius, tgt, in_range):
     """mechanics._combat on the slots below ``hi`` of every world; writes ``tgt`` and ``in_range``."""
-    n = alive.shape[0]
     dist = np.empty((hi, hi))
     edge = np.empty((hi, hi))
     can = np.empty(hi, np.bool_)
     acquiring = np.empty(hi, np.bool_)
     combatant = np.empty(hi, np.bool_)
     scan = np.empty(hi)
-    total = np.empty(hi)
     attacker = np.empty(hi, np.int64)
-    for w in range(n):
-        for i in range(hi):
-            for j in range(hi):
-                dx = pos[w, j, 0] - pos[w, i, 0]
-                dy = pos[w, j, 1] - pos[w, i, 1]
-                d = np.sqrt(dx * dx + dy * dy)
-                dist[i, j] = d
-                edge[i, j] = d - radius_t[kind[w, i]] - radius_t[kind[w, j]]
+    for w in range(alive.shape[0]):
+        _distances(pos, kind, radius_t, w, hi, dist, edge)
         for u in range(hi):
             k = kind[w, u]
             cur = okind[w, u, 0]
@@ -100,72 +182,11 @@ def _combat(alive, kind, alliance, pos, hp, cd, tag, okind, otgt, atgt, atag, da
             acquiring[u] = can[u] and (cur == IDLE or cur == ATTACK_MOVE or cur == PATROL or cur == HOLD)
             combatant[u] = alive[w, u] and combatant_t[k] and alliance[w, u] != neutral_id
             scan[u] = rng_t[k] if cur == HOLD else rng_t[k] + scan_margin
-        for u in range(hi):
-            k = kind[w, u]
-            cur = okind[w, u, 0]
-            # drop auto-targets that died, were replaced, or ran beyond the leash
-            at = atgt[w, u]
-            if at >= 0:
-                bad = at >= hi
-                if not bad:
-                    e_at = edge[u, at]
-                    bad = (not alive[w, at] or tag[w, at] != atag[w, u] or not acquiring[u]
-                           or e_at > scan[u] + leash or (cur == HOLD and e_at > rng_t[k]))
-                if bad:
-                    atgt[w, u] = -1
-            # acquire the nearest hostile unit in scan range
-            if acquiring[u] and atgt[w, u] < 0:
-                best, nearest = np.inf, -1
-                for j in range(hi):
-                    if (alliance[w, u] != alliance[w, j] and combatant[u] and combatant[j]
-                            and edge[u, j] <= scan[u] and edge[u, j] < best):
-                        best, nearest = edge[u, j], j
-                if nearest >= 0:
-                    atgt[w, u] = nearest
-                    atag[w, u] = tag[w, nearest]
-        fired = False
-        for u in range(hi):
-            total[u] = 0.0
-            attacker[u] = -1
-        dealt = 0.0
-        taken = 0.0
-        for u in range(hi):
-            cur = okind[w, u, 0]
-            t = -1
-            if can[u]:
-                t = otgt[w, u, 0] if cur == ATTACK_UNIT else (atgt[w, u] if acquiring[u] else -1)
-            tgt[w, u] = t
-            in_range[w, u] = t >= 0 and edge[u, t] <= rng_t[kind[w, u]]
-            if in_range[w, u] and cd[w, u] <= 0:
-                fired = True
-                dmg = max(damage_t[kind[w, u]] - armor_t[kind[w, t]], 0.5)
-                total[t] += dmg
-                own_victim = alliance[w, t] == self_id
-                if alliance[w, u] == self_id and not own_victim:
-                    dealt += dmg
-                if own_victim:
-                    taken += dmg
-                cd[w, u] += cooldown_t[kind[w, u]]
-                if alliance[w, u] != alliance[w, t] and combatant[u] and combatant[t]:
-                    attacker[t] = u
-        if fired:
-            for v in range(hi):
-                hp[w, v] -= total[v]
-            damage[w, 0] += dealt
-            damage[w, 1] += taken
-            # idle victims, and idle allies near a victim, turn on a hostile attacker
-            for h in range(hi):
-                if not (acquiring[h] and okind[w, h, 0] != ATTACK_MOVE and atgt[w, h] < 0):
-                    continue
-                best, victim = np.inf, -1
-                for v in range(hi):
-                    if (alliance[w, h] == alliance[w, v] and attacker[v] >= 0 and dist[h, v] <= alert_radius
-                            and dist[h, v] < best):
-                        best, victim = dist[h, v], v
-                if victim >= 0:
-                    a = attacker[victim]
-                    atgt[w, h] = a
-                    atag[w, h] = tag[w, a]
+        _retarget(alive, kind, alliance, tag, okind, atgt, atag, w, hi, edge, acquiring, combatant, scan, rng_t,
+                  leash)
+        if _fire(kind, alliance, hp, cd, okind, otgt, atgt, damage, w, hi, edge, can, acquiring, combatant, rng_t,
+                 damage_t, armor_t, cooldown_t, self_id, tgt, in_range, attacker):
+            _alert(alliance, tag, okind, atgt, atag, w, hi, dist, acquiring, attacker, alert_radius)
         for u in range(hi):
             if cd[w, u] > 0:
                 cd[w, u] = cd[w, u] - 1.0
@@ -181,7 +202,7 @@ def _advance(alive, kind, alliance, pos, hp, cd, tag, okind, opos, otgt, otag, p
     tgt = np.full((n, u_n), -1, np.int64)
     in_range = np.zeros((n, u_n), np.bool_)
     if fighting:
-        for w in range(n):  # _validate_attack_orders
+        for w in range(n):  # _validate_attack_orders: attacks on units that died or were replaced end
             for u in range(u_n):
                 if okind[w, u, 0] == ATTACK_UNIT:
                     t = otgt[w, u, 0]
@@ -197,7 +218,28 @@ def _advance(alive, kind, alliance, pos, hp, cd, tag, okind, opos, otgt, otag, p
                 radius_t, rng_t, can_attack_t, combatant_t, damage_t, armor_t, cooldown_t, self_id, neutral_id,
                 scan_margin, leash, alert_radius, tgt, in_range)
 
-    # _move
+    still = np.zeros((n, u_n), np.bool_)
+    old = pos.copy()
+    goal = np.zeros((n, u_n, 2))
+    moved = _move(alive, kind, pos, okind, opos, otgt, otag, ppos, atgt, running, fighting, tgt, in_range, speed_t,
+                  radius_t, old, goal, still)
+    if not moved and not fighting:
+        return False
+    if collisions:
+        _separate(alive, kind, pos, collides_t, radius_t)
+        if moved:
+            _finish_blocked(kind, pos, okind, opos, otgt, otag, ppos, atgt, old, goal, still, speed_t, blocked_radius)
+    return True
+
+
+@_jit
+def _move(alive, kind, pos, okind, opos, otgt, otag, ppos, atgt, running, fighting, tgt, in_range, speed_t,
+          radius_t, old, goal, still):
+    """mechanics._move: units walk towards their chase targets (at ``old``, the positions before the
+    move) or order points; arrived walks finish. Every unit in a slot that moves in any world is
+    rewritten and clamped, as numpy's column-wise update does. Returns whether any unit moved;
+    ``goal`` gets each unit's goal, ``still`` the walking units that have not arrived."""
+    n, u_n = alive.shape
     mv = np.zeros((n, u_n), np.bool_)
     walking = np.zeros((n, u_n), np.bool_)
     cols = np.zeros(u_n, np.bool_)
@@ -214,53 +256,47 @@ def _advance(alive, kind, alliance, pos, hp, cd, tag, okind, opos, otgt, otag, p
                 m = walk and alive[w, u] and running[w]
             walking[w, u] = walk
             mv[w, u] = m
-            if m:
-                cols[u] = True
-    any_col = False
-    for u in range(u_n):
-        any_col = any_col or cols[u]
-    old = pos.copy()
-    goal = np.zeros((n, u_n, 2))
-    still = np.zeros((n, u_n), np.bool_)
-    if any_col:
-        for w in range(n):
-            for u in range(u_n):
-                if not cols[u]:
-                    continue
-                k = kind[w, u]
-                gx, gy = opos[w, u, 0, 0], opos[w, u, 0, 1]
-                t = tgt[w, u]
-                if fighting and t >= 0 and not in_range[w, u] and okind[w, u, 0] != HOLD:  # chase
-                    gx, gy = old[w, t, 0], old[w, t, 1]
-                goal[w, u, 0], goal[w, u, 1] = gx, gy
-                dx, dy = gx - old[w, u, 0], gy - old[w, u, 1]
-                d = np.sqrt(dx * dx + dy * dy)
-                sp = speed_t[k]
-                scale = min(sp / max(d, 1e-12), 1.0) if mv[w, u] else 0.0
-                r = radius_t[k]
-                pos[w, u, 0] = _clamp(old[w, u, 0] + dx * scale, _X0 + r, _X1 - r)
-                pos[w, u, 1] = _clamp(old[w, u, 1] + dy * scale, _Y0 + r, _Y1 - r)
-                walk = walking[w, u] and mv[w, u]
-                if walk and d <= sp:  # arrived
-                    _finish_walk(okind, opos, otgt, otag, ppos, atgt, w, u)
-                elif walk:
-                    still[w, u] = True
-    if not any_col and not fighting:
+            cols[u] = cols[u] or m
+    if not cols.any():
         return False
-    if collisions:
-        _separate(alive, kind, pos, collides_t, radius_t)
-        if any_col:
-            for w in range(n):
-                for u in range(u_n):
-                    if not still[w, u]:
-                        continue
-                    mx, my = pos[w, u, 0] - old[w, u, 0], pos[w, u, 1] - old[w, u, 1]
-                    moved = np.sqrt(mx * mx + my * my)
-                    nx, ny = goal[w, u, 0] - pos[w, u, 0], goal[w, u, 1] - pos[w, u, 1]
-                    near = np.sqrt(nx * nx + ny * ny) < blocked_radius
-                    if near and moved < 0.5 * speed_t[kind[w, u]]:
-                        _finish_walk(okind, opos, otgt, otag, ppos, atgt, w, u)
+    for w in range(n):
+        for u in range(u_n):
+            if not cols[u]:
+                continue
+            k = kind[w, u]
+            gx, gy = opos[w, u, 0, 0], opos[w, u, 0, 1]
+            t = tgt[w, u]
+            if fighting and t >= 0 and not in_range[w, u] and okind[w, u, 0] != HOLD:  # chase
+                gx, gy = old[w, t, 0], old[w, t, 1]
+            goal[w, u, 0], goal[w, u, 1] = gx, gy
+            dx, dy = gx - old[w, u, 0], gy - old[w, u, 1]
+            d = np.sqrt(dx * dx + dy * dy)
+            sp = speed_t[k]
+            scale = min(sp / max(d, 1e-12), 1.0) if mv[w, u] else 0.0
+            r = radius_t[k]
+            pos[w, u, 0] = _clamp(old[w, u, 0] + dx * scale, _X0 + r, _X1 - r)
+            pos[w, u, 1] = _clamp(old[w, u, 1] + dy * scale, _Y0 + r, _Y1 - r)
+            walk = walking[w, u] and mv[w, u]
+            if walk and d <= sp:  # arrived (a unit's finish touches its own orders only)
+                _finish_walk(okind, opos, otgt, otag, ppos, atgt, w, u)
+            elif walk:
+                still[w, u] = True
     return True
+
+
+@_jit
+def _finish_blocked(kind, pos, okind, opos, otgt, otag, ppos, atgt, old, goal, still, speed_t, blocked_radius):
+    """A walking unit near its goal that the separation kept from moving on has arrived."""
+    n, u_n = still.shape
+    for w in range(n):
+        for u in range(u_n):
+            if not still[w, u]:
+                continue
+            mx, my = pos[w, u, 0] - old[w, u, 0], pos[w, u, 1] - old[w, u, 1]
+            nx, ny = goal[w, u, 0] - pos[w, u, 0], goal[w, u, 1] - pos[w, u, 1]
+            near = np.sqrt(nx * nx + ny * ny) < blocked_radius
+            if near and np.sqrt(mx * mx + my * my) < 0.5 * speed_t[kind[w, u]]:
+                _finish_walk(okind, opos, otgt, otag, ppos, atgt, w, u)
 
 
 @_jit

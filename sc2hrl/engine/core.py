@@ -13,10 +13,9 @@ import numpy as np
 
 from sc2hrl.engine import camera, fastforward, mechanics, units
 from sc2hrl.engine.maps import get_map
+from sc2hrl.engine.units import ATTACK_MOVE, ATTACK_UNIT, HOLD, IDLE, MOVE, PATROL  # noqa: F401 - the order kinds, re-exported (actions.py, tests)
 
-# Order kinds (one queue of Q orders per unit; slot 0 is the current order).
-IDLE, MOVE, ATTACK_MOVE, ATTACK_UNIT, PATROL, HOLD = 0, 1, 2, 3, 4, 5
-QUEUE = 8
+QUEUE = 8  # orders per unit
 
 # Simple commands for BatchedWorld.step: (command, x, y) per world, x/y in screen pixels.
 NOOP, CMD_MOVE, CMD_ATTACK, CMD_SELECT_ARMY, CMD_STOP, CMD_HOLD = 0, 1, 2, 3, 4, 5

@@ -13,8 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from sc2hrl.engine import units
-
-IDLE, MOVE, ATTACK_MOVE, ATTACK_UNIT, PATROL, HOLD = 0, 1, 2, 3, 4, 5
+from sc2hrl.engine.units import ATTACK_MOVE, ATTACK_UNIT, MOVE, PATROL
 
 
 def _walkers(world, running):

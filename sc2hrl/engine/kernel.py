@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from sc2hrl.engine import camera, units
+from sc2hrl.engine.units import ATTACK_MOVE, ATTACK_UNIT, HOLD, IDLE, MOVE, PATROL
 
 try:  # numba: https://numba.pydata.org (the engine runs without it, on the numpy loop)
     import numba
@@ -31,8 +32,6 @@ except ImportError:  # pragma: no cover - numba is a dependency; this keeps a ba
 
 AVAILABLE = numba is not None
 
-# Order kinds, as in mechanics (kept literal here: numba compiles module globals as constants).
-IDLE, MOVE, ATTACK_MOVE, ATTACK_UNIT, PATROL, HOLD = 0, 1, 2, 3, 4, 5
 _X0, _Y0, _X1, _Y1 = camera.PLAYABLE
 
 
@@ -327,9 +326,8 @@ def _separate(alive, kind, pos, collides_t, radius_t):
                 d = np.sqrt(dx * dx + dy * dy)
                 e = d - radius_t[kind[w, i]] - radius_t[kind[w, j]]
                 pair = col_i and alive[w, j] and collides_t[kind[w, j]] and e < 0 and a != b
-                if d > 1e-9:
-                    safe = max(d, 1e-9)
-                    ux, uy = dx / safe, dy / safe
+                if d > 1e-9:  # numpy divides by max(d, 1e-9), which is d here
+                    ux, uy = dx / d, dy / d
                 else:  # coincident units separate along x by slot order
                     ux, uy = (1.0 if b > a else (-1.0 if b < a else 0.0)), 0.0
                 half = (-e if pair else 0.0) / 2

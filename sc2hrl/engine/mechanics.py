@@ -22,11 +22,11 @@ from __future__ import annotations
 import numpy as np
 
 from sc2hrl.engine import camera, kernel, units
+from sc2hrl.engine.units import ATTACK_MOVE, ATTACK_UNIT, HOLD, IDLE, MOVE, PATROL
 
 KERNELS = ("auto", "numba", "numpy")
 _kernel = {"numba": kernel.AVAILABLE}  # which loop advance_loop runs (set_kernel)
 
-IDLE, MOVE, ATTACK_MOVE, ATTACK_UNIT, PATROL, HOLD = 0, 1, 2, 3, 4, 5
 BLOCKED_RADIUS = 1.0  # a unit this close to its goal that cannot move on has arrived
 
 

@@ -134,6 +134,11 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # the step_mul-8 roach skill gained 2.3 on the mean of 3 seeds from it (dr_dqn_fast_combat_dqfd_hp16_snap)
              "dr_dqn_fast_kite_dqfd_target_snap": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
                                                                    "action_space.snap_to_enemy=true"]),
+             # the same with best.pt chosen on 100 evaluation episodes (as the roach skill's _ev100): this agent's
+             # test scores spread widely (seed 0: 43.20 +- 42.23), a 20-episode mean's error is ~9
+             "dr_dqn_fast_kite_dqfd_target_snap_ev100": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
+                                                                         "action_space.snap_to_enemy=true",
+                                                                         "eval.episodes=100"]),
              # the same with KiteExpert firing at the weakest roach: with the target channel its choice is what
              # the observation shows (the hit points channel, the mark of its last target; dr_memory.md)
              "dr_dqn_fast_kite_dqfd_target_weakest": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",

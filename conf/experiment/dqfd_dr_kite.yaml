@@ -10,10 +10,14 @@
 #   - the target channel (action_space.target_channel): the cell of the roach the last Attack_screen click
 #     landed on, followed as it walks, so the squad can click its target again after each step back
 #     (35.79 / worst 33.30 on 3 seeds with it; seeds 0, 1: 37.04 / 34.77, without it 33.09 / 31.61);
+#   - the snap (action_space.snap_to_enemy): a click lands on the roach pixel nearest to its cell's
+#     centre, so the target channel follows that roach; and best.pt chosen on 100 evaluation episodes
+#     (eval.episodes=100; a 20-episode mean of this agent, std ~50 per episode, errs by ~10):
+#     47.41, 47.97 and 46.34 on 3 seeds (47.24 / worst 46.34; 27-28 min each);
 #   - KiteExpert (benchmarks/dr_targeting.py's kite rule through this space: 61.91 on the
 #     100 façade test seeds, benchmarks/results/expert_levels.md)
 #     playing the first 192 episodes (3 per world), kept in the replay.
-# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_kite_dqfd_target (docs/minigames.md).
+# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_kite_dqfd_target_snap_ev100 (docs/minigames.md).
 #   python train.py experiment=dqfd_dr_kite
 defaults:
   - dqfd_dr
@@ -27,9 +31,11 @@ action_space:
   retreat: true
   weapon_channel: true
   target_channel: true
+  snap_to_enemy: true
 agent:
   supervised_episodes: 192
 train:
   model_save_period: 128
 eval:
   every_episodes: 128
+  episodes: 100

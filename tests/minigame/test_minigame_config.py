@@ -124,7 +124,7 @@ def test_minigame_experiment_files_compose_and_build(compose_train, name):
 
 @pytest.mark.parametrize("preset, task, max_steps", [
     ("dqfd_dr", "dr_dqn_fast_combat_order_dqfd_hp", 500_000),
-    ("dqfd_dr_kite", "dr_dqn_fast_kite_dqfd_target", 500_000),
+    ("dqfd_dr_kite", "dr_dqn_fast_kite_dqfd_target_snap_ev100", 500_000),
     ("dqfd_m2b", "mtb_dqn_fast_dqfd", 300_000),
     ("dqfd_cms", "cms_dqn_fast_dqfd", 1_000_000),
     ("dqfd_cms_units", "cms_dqn_fast_dqfd_units_n10_ev100", 500_000),

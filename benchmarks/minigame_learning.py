@@ -60,11 +60,16 @@ DQFD_DR_SKILL = ["reward=combat", "agent.supervised_episodes=1280", "agent.polic
 
 # DefeatRoaches kited: DQFD_DR's agent (with the hit points channel) at step_mul 2, with the grid's retreat, the
 # weapon-ready channel and KiteExpert's demonstrations; evaluations every 128 episodes (122,880 env steps)
-KITE_DR = ["reward=combat", "env.step_mul=2", "action_space.noop=true", "action_space.order_channel=true",
-           "action_space.retreat=true", "action_space.weapon_channel=true", "env.use_feature_units=true",
-           "env.expert._target_=sc2hrl.agents.minigame_experts.KiteExpert", "+env.observation.hp_levels=4",
-           "agent.supervised_episodes=192", "agent.policy.margin=0.8", "replay.capacity=500000",
-           "eval.every_episodes=128", "train.model_save_period=128"]
+def kite_dr(episodes: int = 192) -> list[str]:
+    """DefeatRoaches stutter-stepped at step_mul 2 from ``episodes`` of KiteExpert's episodes (DQfD's margin)."""
+    return ["reward=combat", "env.step_mul=2", "action_space.noop=true", "action_space.order_channel=true",
+            "action_space.retreat=true", "action_space.weapon_channel=true", "env.use_feature_units=true",
+            "env.expert._target_=sc2hrl.agents.minigame_experts.KiteExpert", "+env.observation.hp_levels=4",
+            f"agent.supervised_episodes={episodes}", "agent.policy.margin=0.8", "replay.capacity=500000",
+            "eval.every_episodes=128", "train.model_save_period=128"]
+
+
+KITE_DR = kite_dr()
 
 
 def dqfd_cms(episodes: int = 640) -> list[str]:
@@ -139,6 +144,12 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "dr_dqn_fast_kite_dqfd_target_snap_ev100": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
                                                                          "action_space.snap_to_enemy=true",
                                                                          "eval.episodes=100"]),
+             # the same from twice the demonstrations (384 episodes, 6 per world): every run's best checkpoint
+             # comes right after the 192 expert episodes end, and its evaluations fall 5-10 points after them
+             "dr_dqn_fast_kite_dqfd_target_snap_ev100_demo384": ("dr_dqn_fast", [*kite_dr(384),
+                                                                                 "action_space.target_channel=true",
+                                                                                 "action_space.snap_to_enemy=true",
+                                                                                 "eval.episodes=100"]),
              # the same with KiteExpert firing at the weakest roach: with the target channel its choice is what
              # the observation shows (the hit points channel, the mark of its last target; dr_memory.md)
              "dr_dqn_fast_kite_dqfd_target_weakest": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",

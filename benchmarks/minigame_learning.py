@@ -70,6 +70,8 @@ def kite_dr(episodes: int = 192) -> list[str]:
 
 
 KITE_DR = kite_dr()
+# the kiting agent's target channel, snap and best.pt chosen on 100 evaluation episodes (experiment=dqfd_dr_kite)
+KITE_SNAP_EV100 = ["action_space.target_channel=true", "action_space.snap_to_enemy=true", "eval.episodes=100"]
 
 
 def dqfd_cms(episodes: int = 640) -> list[str]:
@@ -141,15 +143,10 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
                                                                    "action_space.snap_to_enemy=true"]),
              # the same with best.pt chosen on 100 evaluation episodes (as the roach skill's _ev100): this agent's
              # test scores spread widely (seed 0: 43.20 +- 42.23), a 20-episode mean's error is ~9
-             "dr_dqn_fast_kite_dqfd_target_snap_ev100": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
-                                                                         "action_space.snap_to_enemy=true",
-                                                                         "eval.episodes=100"]),
+             "dr_dqn_fast_kite_dqfd_target_snap_ev100": ("dr_dqn_fast", [*KITE_DR, *KITE_SNAP_EV100]),
              # the same from twice the demonstrations (384 episodes, 6 per world): every run's best checkpoint
              # comes right after the 192 expert episodes end, and its evaluations fall 5-10 points after them
-             "dr_dqn_fast_kite_dqfd_target_snap_ev100_demo384": ("dr_dqn_fast", [*kite_dr(384),
-                                                                                 "action_space.target_channel=true",
-                                                                                 "action_space.snap_to_enemy=true",
-                                                                                 "eval.episodes=100"]),
+             "dr_dqn_fast_kite_dqfd_target_snap_ev100_demo384": ("dr_dqn_fast", [*kite_dr(384), *KITE_SNAP_EV100]),
              # the same with KiteExpert firing at the weakest roach: with the target channel its choice is what
              # the observation shows (the hit points channel, the mark of its last target; dr_memory.md)
              "dr_dqn_fast_kite_dqfd_target_weakest": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",

@@ -12,7 +12,7 @@
 #     (35.79 / worst 33.30 on 3 seeds with it; seeds 0, 1: 37.04 / 34.77, without it 33.09 / 31.61);
 #   - the snap (action_space.snap_to_enemy): a click lands on the roach pixel nearest to its cell's
 #     centre, so the target channel follows that roach; and best.pt chosen on 100 evaluation episodes
-#     (eval.episodes=100; a 20-episode mean of this agent, std ~50 per episode, errs by ~10):
+#     (eval.episodes=100; a 20-episode mean of this agent, std ~50 per episode, errs by ~11):
 #     47.41, 47.97 and 46.34 on 3 seeds (47.24 / worst 46.34; 27-28 min each);
 #   - KiteExpert (benchmarks/dr_targeting.py's kite rule through this space: 61.91 on the
 #     100 façade test seeds, benchmarks/results/expert_levels.md)

@@ -242,6 +242,17 @@ def growth_report(names: tuple, command: str) -> str:
     return "\n".join(parts) + "\n"
 
 
+def unit_overrides(skill_dirs) -> list[str]:
+    """The complex-domain overrides of a DSN array with a skill trained with ``action_space.per_unit=true``
+    (it commands the unit in turn alone: ``action_space.unit_commands``, the façade's feature_units)."""
+    from omegaconf import OmegaConf
+
+    from sc2hrl.config.run_config import load_run_config
+
+    per_unit = any(OmegaConf.select(load_run_config(d)[1], "action_space.per_unit", default=False) for d in skill_dirs)
+    return ["action_space.unit_commands=true", "env.use_feature_units=true"] if per_unit else []
+
+
 def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episodes: int, extra: list[str],
               suffix: str = "", test_epsilon: float = 0.0) -> dict:
     """Each kind's complex-domain run of seed ``seed``, with that seed's skills and student (run
@@ -251,7 +262,7 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
     for kind in kinds:  # kinds alternate within each seed, so machine load drifts hit all alike
         run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}{suffix}"
         shutil.rmtree(run_dir, ignore_errors=True)
-        own = {"array": [f"agent.skills.runs=[{skill_runs}]"],
+        own = {"array": [f"agent.skills.runs=[{skill_runs}]", *unit_overrides(RUNS / f"s{seed}" / s for s in names)],
                "distilled": [f"agent.skills.student={RUNS / f's{seed}' / 'student'}"]}.get(kind, [])
         wall = run_entry("train.py", f"experiment=hdrln_{kind}", f"seed={seed}", f"train.max_steps={max_steps}",
                          *own, "train.progress=false", *extra, f"hydra.run.dir={run_dir}")

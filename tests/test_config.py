@@ -62,7 +62,7 @@ def test_compose_and_instantiate_each_option(group, option):
 @pytest.mark.parametrize("name", sorted(p.stem for p in (CONF / "experiment").glob("*.yaml")))
 def test_experiment_files_compose_and_build(name, request):
     extra = []
-    if name in ("hdrln_array", "hdrln_distilled"):  # their skill runs come from benchmarks/hierarchy.py
+    if name in ("hdrln_array", "hdrln_array_units", "hdrln_distilled"):  # their skill runs: benchmarks/hierarchy.py
         runs = request.getfixturevalue("skill_runs")
         extra = [f"agent.skills.runs=[{runs['beacon']},{runs['roaches']}]", f"agent.skills.student={runs['student']}"]
     small = [] if name.startswith("ppo") else ["replay.capacity=1000"]  # report replays need GBs; ppo has none

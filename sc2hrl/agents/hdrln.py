@@ -82,6 +82,10 @@ class HDRLNAgent:
         if env_actions is not None and not isinstance(env_actions, TargetActions):
             raise ValueError("agent=hdrln needs action_space=targets (its options act at any pixel), got "
                              f"{type(env_actions).__name__}")
+        per_unit = [o.name for o in options if o.commands_units]
+        if per_unit and not (env_actions is not None and env_actions.unit_commands):
+            raise ValueError(f"skills {per_unit} command one unit at a time (trained with action_space.per_unit=true): "
+                             "set action_space.unit_commands=true (and env.use_feature_units=true without env.batched)")
         self.controller = controller
         self.options = list(options)
         self.env_actions = env_actions
@@ -280,8 +284,8 @@ class HDRLNAgent:
         if command is None:
             army = info.get("army_xy")
             return self.env_actions.index_of(self.env_actions.function_ids[0], army if army is not None else (0, 0))
-        function_id, pixel = command
-        return self.env_actions.index_of(function_id, pixel)
+        function_id, pixel, *unit = command
+        return self.env_actions.index_of(function_id, pixel, unit=bool(unit and unit[0]))
 
     # -- learning -------------------------------------------------------------------------
     def observe_batch(self, obs, actions, rewards, next_obs, terminated, truncated=None) -> None:

@@ -9,7 +9,10 @@ steps, whichever comes first.
 
 - :class:`PolicySkill`: a frozen Q network with its own observation reduction and action space
   (a DQN trained on a minigame, loaded from its run directory; or one head of a distilled
-  multi-skill network): the DSN array and the distilled network of Tessler et al. (2016).
+  multi-skill network): the DSN array and the distilled network of Tessler et al. (2016). A run
+  trained with ``action_space.per_unit=true`` commands one own unit per step, the units taking
+  turns: its observation gains the turn channels of ``info["unit_xy"]`` and its commands go to that
+  unit alone (``(function, pixel, True)``; the env needs ``action_space.unit_commands=true``).
 - :class:`ScriptedSkill`: straight to the objective's goal (the beacon, the nearest shard, the
   weakest enemy).
 - :class:`PrimitiveSkill`: one primitive action of an action space, for exactly one step.
@@ -32,7 +35,8 @@ from sc2hrl.envs import objectives
 from sc2hrl.envs.action_spaces import FUNCTION_IDS, ActionSpace, CompassActions
 from sc2hrl.envs.observations import Observation
 
-Command = tuple[int, tuple[int, int]]  # (pysc2 function id, screen pixel); toy problems: an env action index
+# (pysc2 function id, screen pixel[, True: to the unit in turn alone]); toy problems: an env action index
+Command = tuple[int, tuple[int, int]] | tuple[int, tuple[int, int], bool]
 COMPASS_NAMES = ("up", "right", "down", "left", "up_right", "down_right", "down_left", "up_left")
 
 
@@ -67,6 +71,7 @@ class Skill:
         return self.act_batch([info])[0]
 
     reads_obs = False  # True: act_batch(infos, obs) also takes the env's observation rows (toy skills)
+    commands_units = False  # True: its commands go to the unit in turn alone (action_space.unit_commands)
 
     def act_batch(self, infos: Sequence[dict]) -> list[Command | None]:
         """One command per env, from its info."""
@@ -81,13 +86,19 @@ class PolicySkill(Skill):
         actions: the action space part it was trained with (bound to the screen).
         q_values: ``obs batch (float tensor) -> Q (batch, actions.n)``, already frozen.
         epsilon: probability of a uniformly random action of ``actions``.
+        marks: a per-unit run's :class:`~sc2hrl.envs.per_unit.TurnMarks` (None: the skill commands
+            the whole army): its observation ends with the channels of the unit in turn
+            (``info["unit_xy"]``, ``info["others_xy"]``), its commands go to that unit alone.
     """
 
     def __init__(self, name: str, observation: Observation, actions: ActionSpace,
                  q_values: Callable[[torch.Tensor], torch.Tensor], objective: str | None = None,
-                 max_steps: int = 40, epsilon: float = 0.0, device: str | torch.device = "cpu", seed: int = 0):
+                 max_steps: int = 40, epsilon: float = 0.0, device: str | torch.device = "cpu", seed: int = 0,
+                 marks=None):
         super().__init__(name, objective, max_steps)
         self.observation, self.actions, self.q_values = observation, actions, q_values
+        self.marks = marks
+        self.commands_units = marks is not None
         self.epsilon = float(epsilon)
         self.device = torch.device(device)
         self.rng = np.random.default_rng(seed)
@@ -100,13 +111,28 @@ class PolicySkill(Skill):
         """Indices of ``actions`` for a batch of this skill's observations."""
         return epsilon_greedy(self.rng, self.greedy, obs, self.epsilon, self.actions.n)
 
+    def _obs(self, info: dict) -> np.ndarray:
+        obs = self.observation({"feature_screen": info["screen"]})
+        if self.marks is None:
+            return obs
+        if "unit_xy" not in info:
+            raise ValueError(f"skill {self.name} commands one unit at a time: its env needs "
+                             "action_space.unit_commands=true (infos with unit_xy)")
+        return np.concatenate([obs, self.marks(info["unit_xy"], info.get("others_xy", ()))], axis=0)
+
     def act_batch(self, infos):
-        obs = np.stack([self.observation({"feature_screen": info["screen"]}) for info in infos])
+        obs = np.stack([self._obs(info) for info in infos])
         out: list[Command | None] = []
         for info, index in zip(infos, self.choose(obs)):
-            target = self.actions.target(int(index), info.get("army_xy"), None,
+            origin = info.get("unit_xy") if self.commands_units else info.get("army_xy")
+            target = self.actions.target(int(index), origin, None,
                                          info["screen"] if self.actions.needs_screen else None)
-            out.append(None if target is None else (self.actions.function_of(int(index)), target))
+            if target is None:
+                out.append(None)
+            elif self.commands_units:
+                out.append((self.actions.function_of(int(index)), target, True))
+            else:
+                out.append((self.actions.function_of(int(index)), target))
         return out
 
 

@@ -23,21 +23,25 @@ from sc2hrl.config.validate import ConfigError
 from sc2hrl.envs.army_cells import ArmyCellMask
 from sc2hrl.envs.maps import MINIGAMES
 from sc2hrl.envs.objectives import OBJECTIVES
+from sc2hrl.envs.per_unit import OwnCellMask, TurnMarks
 from sc2hrl.networks.multihead import MultiHeadNet
 from sc2hrl.runs import checkpoints as ckpt
 
 
-def minigame_parts(cfg: DictConfig, what: str = "a skill"):
-    """The MinigameEnv of a run config, built lazily: its observation and action parts, no game."""
+def minigame_parts(cfg: DictConfig, what: str = "a skill", per_unit: bool = False):
+    """The MinigameEnv of a run config, built lazily: its observation and action parts, no game
+    (``per_unit``: a run with ``action_space.per_unit=true`` is taken too, a DSN array's skill that
+    commands the unit in turn alone; :func:`turn_marks` gives its turn channels)."""
     if "map_name" not in cfg.env:
         raise ConfigError(f"{what} must be a minigame run (its env has no map_name)")
     if OmegaConf.select(cfg, "action_space.order_channel", default=False):
         # a skill acts on its observation part alone, which has no mark of the last command
         raise ConfigError(f"{what} cannot be a run with action_space.order_channel=true (its network "
                           "reads the mark of the last command, which a skill's observation does not have)")
-    if OmegaConf.select(cfg, "action_space.per_unit", default=False):
+    if OmegaConf.select(cfg, "action_space.per_unit", default=False) and not per_unit:
         raise ConfigError(f"{what} cannot be a run with action_space.per_unit=true (its network reads the "
-                          "mark of the unit in turn, and a skill commands the whole army)")
+                          "mark of the unit in turn, and this one commands the whole army; a DSN array's skill "
+                          "can: agent.skills.kind=array with action_space.unit_commands=true)")
     if OmegaConf.select(cfg, "action_space.weapon_channel", default=False):
         raise ConfigError(f"{what} cannot be a run with action_space.weapon_channel=true (its network reads "
                           "the weapons' readiness, which a skill's observation does not have)")
@@ -47,18 +51,31 @@ def minigame_parts(cfg: DictConfig, what: str = "a skill"):
     return build_env(cfg).unwrapped
 
 
+def turn_marks(cfg: DictConfig, base) -> TurnMarks | None:
+    """The turn channels of a run trained with ``action_space.per_unit=true`` over its parts ``base``
+    (what its network reads after its observation), None for any other run."""
+    if not OmegaConf.select(cfg, "action_space.per_unit", default=False):
+        return None
+    return TurnMarks(base, str(OmegaConf.select(cfg, "action_space.turn_channels", default="mark")),
+                     OmegaConf.select(cfg, "action_space.turn_reach", default=None))
+
+
 def load_q_network(run: str | Path, which: str = "best", device: str | torch.device = "cpu",
-                   minigame: bool = True):
+                   minigame: bool = True, per_unit: bool = False):
     """(run config, its env's parts, its frozen online Q network in eval mode) of a DQN run.
     ``minigame=False`` also takes a toy-problem or gymnasium run (a distillation teacher): its
-    env is then built for its spaces only."""
+    env is then built for its spaces only; ``per_unit``: a per-unit minigame run too (its network
+    reads the turn channels, :func:`turn_marks`, after its observation)."""
     run_dir, cfg = load_run_config(run)
     if "skills" in cfg.agent:
         raise ConfigError(f"{run_dir} is a hierarchical run; a skill must be a flat DQN run")
     if "policy" not in cfg.agent:
         raise ConfigError(f"{run_dir} is not a DQN run (agent {cfg.agent._target_}): a skill or teacher is a Q network")
-    base = minigame_parts(cfg) if minigame or "map_name" in cfg.env else build_env(cfg)
-    network = instantiate(cfg.network, in_shape=list(base.observation_space.shape), n_actions=int(base.action_space.n))
+    base = minigame_parts(cfg, per_unit=per_unit) if minigame or "map_name" in cfg.env else build_env(cfg)
+    shape = list(base.observation_space.shape)
+    if (marks := turn_marks(cfg, base)) is not None:
+        shape[0] += marks.n
+    network = instantiate(cfg.network, in_shape=shape, n_actions=int(base.action_space.n))
     state = ckpt.load(ckpt.resolve(run_dir, which, best_falls_back=True), map_location=device)["agent"]
     try:
         network.load_state_dict(state["policy"]["network"])
@@ -77,6 +94,8 @@ def run_action_mask(cfg: DictConfig, base) -> ArmyCellMask | None:
         return None
     own, objective = (bool(OmegaConf.select(cfg, f"action_space.{k}", default=False))
                       for k in ("mask_own_cell", "mask_off_objective"))
+    if (marks := turn_marks(cfg, base)) is not None:  # per unit: the cells of the unit in turn
+        return OwnCellMask(marks, base.actions) if own else None
     return ArmyCellMask(base.observation, base.actions, own, objective) if own or objective else None
 
 
@@ -133,12 +152,12 @@ def array_skills(runs, objectives, checkpoint, max_steps, epsilon, geometry, dev
             skills.append(VectorPolicySkill(f"{Path(str(run)).name}_{i}", network, toy[1], max_steps, epsilon,
                                             device, seed + i))
             continue
-        cfg, base, network = load_q_network(run, checkpoint, device)
+        cfg, base, network = load_q_network(run, checkpoint, device, per_unit=True)
         _check_geometry(base, geometry, f"skill {run}")
         objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
         q_values = masked_q(network, run_action_mask(cfg, base))  # as it acted in training
         skills.append(PolicySkill(objective, base.observation, base.actions, q_values, objective, max_steps,
-                                  epsilon, device, seed + i))
+                                  epsilon, device, seed + i, marks=turn_marks(cfg, base)))
     return skills
 
 

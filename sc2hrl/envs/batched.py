@@ -79,6 +79,8 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
                 supported = sorted(f for f, i in FUNCTION_IDS.items() if i in COMMANDS)
                 raise ValueError(f"env.batched supports {supported}, not action_space.function={function}")
         self.actions = part.bind(self.geometry)
+        # unit commands: this env selects (the unit in turn, or the army again after it) as the façade does
+        self.world.auto_select = not (self.per_unit or self._unit_commands)
         self.single_action_space = gym.spaces.Discrete(part.n)
         self.action_space = gym.spaces.MultiDiscrete([part.n] * self.num_envs)
         if self._drawn:  # a new part may read the army where the old one did not
@@ -94,11 +96,16 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         unit in turn alone (``select_step_mul`` game loops, as the façade's ``select_point``), then
         commands it; the army is no longer selected as a whole before every step."""
         self.per_unit, self.select_step_mul = bool(on), int(select_step_mul)
-        self.world.auto_select = not self.per_unit
+        self.world.auto_select = not (self.per_unit or self._unit_commands)
         if self.per_unit:
             self.world.selected[:] = False
         if self._drawn:
             self._locate()
+
+    @property
+    def _unit_commands(self) -> bool:
+        """Whether the action space has commands for the unit in turn alone (``action_space.unit_commands``)."""
+        return bool(getattr(getattr(self, "actions", None), "unit_commands", False))
 
     # -- vector env API ------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -116,16 +123,23 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
     def step(self, actions):
         actions = np.asarray(actions, dtype=np.int64)
         commands = np.zeros((self.num_envs, 3), np.int64)
+        unit = np.array([self.actions.is_unit(int(a)) for a in actions], bool) if self._unit_commands else None
         for w, a in enumerate(actions):
             target = self.actions.target(int(a), self._scenes[w]["army_xy"], self._scenes[w].get("enemy_xy"),
                                          self.screen(w) if self.actions.needs_screen else None)
             if target is not None:
                 commands[w] = (COMMANDS[self.actions.function_of(int(a))], *target)
         before = list(self._scenes)
-        selected = self._select_turns(commands) if self.per_unit else 0.0
+        if unit is not None:
+            selected = self._select_mixed(commands, unit)
+        else:
+            selected = self._select_turns(commands) if self.per_unit else 0.0
         scores, dones = self.world.step(commands)
         scores = scores + selected
-        self._turns += 1
+        if unit is None:
+            self._turns += 1
+        else:  # with unit commands the turn passes on a command to the unit
+            self._turns[unit] += 1
         self._render()
         if self.reward.uses_scene or self.reward.uses_damage:
             rewards = np.array([self.reward(float(scores[w]), before[w], self._scenes[w], self.geometry.diagonal)
@@ -166,6 +180,23 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         self.world.advance(self.select_step_mul, worlds=sel)
         return (self.world.score - before).astype(np.float32)
 
+    def _select_mixed(self, commands: np.ndarray, unit: np.ndarray) -> np.ndarray:
+        """Unit commands: the worlds commanding the unit in turn select it alone, the worlds commanding
+        the army with one of its units unselected select the army whole (the façade's ``select_point``
+        and ``select_army``), all in ``select_step_mul`` loops; returns the score those loops earned."""
+        slots, army = self._turn_slots(), self.world.own_army()
+        acting = (commands[:, 0] != core.NOOP) & ~self.world.done
+        one = acting & unit & (slots >= 0)
+        whole = acting & ~unit & (army & ~self.world.selected).any(axis=1)
+        if not (one.any() or whole.any()):
+            return np.zeros(self.num_envs, np.float32)
+        self.world.selected[one] = False
+        self.world.selected[np.flatnonzero(one), slots[one]] = True
+        self.world.select_army_all(whole)
+        before = self.world.score.copy()
+        self.world.advance(self.select_step_mul, worlds=one | whole)
+        return (self.world.score - before).astype(np.float32)
+
     def _infos(self, scores: np.ndarray) -> dict:
         """The vector info: the game's score per world, and with ``info_screen`` the raw screens
         and army positions the façades' infos carry."""
@@ -174,6 +205,9 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
             infos["screen"] = self._screens
         if self.info_screen or self.info_scene:
             infos["army_xy"] = [scene["army_xy"] for scene in self._scenes]
+        if self._unit_commands:  # the unit in turn's pixel and the other own units' (the façade's infos)
+            infos["unit_xy"] = [scene.get("unit_xy") for scene in self._scenes]
+            infos["others_xy"] = [scene.get("others_xy", []) for scene in self._scenes]
         if self.info_scene:
             infos["target_xy"] = [scene["target_xy"] for scene in self._scenes]
             infos["action_space"] = [self.actions] * self.num_envs
@@ -191,14 +225,16 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         """The scenes (army and target pixels) of ``worlds``, where a part reads them."""
         target_needed = self.reward.uses_scene or self.info_scene
         enemy_needed = self.actions.needs_enemies
-        army_needed = self.actions.needs_army or enemy_needed or target_needed or self.info_screen or self.per_unit
+        units = self._unit_commands
+        army_needed = (self.actions.needs_army or enemy_needed or target_needed or self.info_screen or self.per_unit
+                       or units)
         damage = self.world.damage if self.reward.uses_damage else None
         if not (army_needed or self.reward.uses_damage):
             return
-        turn, others = self._turn_pixels() if self.per_unit else (None, None)
+        turn, others = self._turn_pixels() if self.per_unit or units else (None, None)
         for w in range(self.num_envs) if worlds is None else np.flatnonzero(worlds):
             screen = self._screens[w]
-            if turn is not None:
+            if self.per_unit:
                 army = turn[w]
             else:
                 army = ob.army_position(screen) if army_needed else None
@@ -211,6 +247,8 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
                 self._scenes[w]["enemy_xy"] = None if enemy is None else tuple(map(float, enemy))
             if others is not None:
                 self._scenes[w]["others_xy"] = others[w]
+            if units:
+                self._scenes[w]["unit_xy"] = None if turn[w] is None else tuple(map(float, turn[w]))
 
     def screen(self, w: int) -> np.ndarray:
         """World ``w``'s feature screen of the latest observation (the layers in pysc2's order, as far as

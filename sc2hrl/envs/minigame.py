@@ -107,6 +107,11 @@ class MinigameEnv(gym.Env):
         self.per_unit = bool(on)
 
     @property
+    def _unit_commands(self) -> bool:
+        """Whether the action space has commands for the unit in turn alone (``action_space.unit_commands``)."""
+        return bool(getattr(self.actions, "unit_commands", False))
+
+    @property
     def sc2_env(self):
         """The wrapped pysc2-style env (None before the first reset of a lazily built one)."""
         return self._env
@@ -137,8 +142,14 @@ class MinigameEnv(gym.Env):
                                      self.screen() if self.actions.needs_screen else None)
         function_id = self.actions.function_of(int(action))
         ts = self._timestep
-        if self.per_unit and target is not None:
+        unit_mode = self._unit_commands
+        is_unit = unit_mode and self.actions.is_unit(int(action))
+        if (self.per_unit or is_unit) and target is not None:
             ts, score, selected = self._select_turn(ts)
+        elif unit_mode and target is not None and self._partly_selected(ts):
+            # the last command went to one unit: the whole army again (as after a cycle's reselection)
+            ts = self._env.step([_call(SELECT_ARMY, [0])], step_mul=self.select_step_mul)[0]
+            score, selected = float(ts.reward), True
         elif target is not None and function_id not in ts.observation["available_actions"]:
             if SELECT_ARMY in ts.observation["available_actions"]:
                 ts = self._env.step([_call(SELECT_ARMY, [0])], step_mul=self.select_step_mul)[0]
@@ -150,7 +161,8 @@ class MinigameEnv(gym.Env):
             ts = self._env.step([call])[0]
             score += float(ts.reward)
         self._timestep = ts
-        self._turn += 1
+        if is_unit or not unit_mode:  # with unit commands the turn passes on a command to the unit
+            self._turn += 1
         self._scene = self._read_scene(ts)
         army = self._scene["army_xy"] is not None
         self._had_army |= army
@@ -190,8 +202,8 @@ class MinigameEnv(gym.Env):
 
         units = ts.observation.get("feature_units")
         if units is None:
-            raise ValueError("action_space.per_unit=true needs env.use_feature_units=true (the env finds "
-                             "each unit's pixel and tag in pysc2's feature_units)")
+            raise ValueError("action_space.per_unit=true and unit_commands=true need env.use_feature_units=true "
+                             "(the env finds each unit's pixel and tag in pysc2's feature_units)")
         units = np.asarray(units).reshape(-1, len(FU))
         own = units[units[:, FU.alliance] == ob.SELF]
         own = own[np.argsort(own[:, FU.tag], kind="stable")]
@@ -211,6 +223,19 @@ class MinigameEnv(gym.Env):
             raise ValueError("action_space.weapon_channel=true and target_channel=true need env.use_feature_units=true "
                              "(the weapons' cooldowns and the units' tags come from pysc2's feature_units)")
         return np.asarray(units)
+
+    def _partly_selected(self, ts) -> bool:
+        """Whether an own unit is not selected (``feature_units``' ``is_selected``): after a command to
+        one unit, a command to the army selects it whole first."""
+        from pysc2.lib.features import FeatureUnit as FU
+
+        units = ts.observation.get("feature_units")
+        if units is None:
+            raise ValueError("action_space.unit_commands=true needs env.use_feature_units=true (the env finds "
+                             "each unit's pixel, tag and selection in pysc2's feature_units)")
+        units = np.asarray(units).reshape(-1, len(FU))
+        own = units[units[:, FU.alliance] == ob.SELF]
+        return bool(len(own)) and not own[:, FU.is_selected].all()
 
     def _turn_unit(self, ts) -> np.ndarray | None:
         """``(x, y)`` of the own unit whose turn it is, None when there is none."""
@@ -232,13 +257,13 @@ class MinigameEnv(gym.Env):
     def _read_scene(self, ts) -> dict:
         screen = np.asarray(ts.observation["feature_screen"])
         others = None
-        if self.per_unit:  # the unit whose turn is next, at its pixel's centre, and the others'
+        unit = None
+        if self.per_unit or self._unit_commands:  # the unit whose turn is next, at its pixel's centre, and the others'
             own = self._own_units(ts) + 0.5
             turn = self._turn % len(own) if len(own) else -1
-            army = None if turn < 0 else own[turn]
+            unit = None if turn < 0 else own[turn]
             others = [tuple(map(float, u)) for i, u in enumerate(own) if i != turn]
-        else:
-            army = ob.army_position(screen)
+        army = unit if self.per_unit else ob.army_position(screen)
         target = self.target_rule(screen, army)
         enemy = ob.enemy_position(screen) if self.actions.needs_enemies else None
         vital = ts.observation.get("score_by_vital")  # (dealt, taken, healed) x (life, shields, energy)
@@ -248,6 +273,8 @@ class MinigameEnv(gym.Env):
                  "enemy_xy": None if enemy is None else tuple(map(float, enemy))}
         if others is not None:
             scene["others_xy"] = others
+        if self._unit_commands:
+            scene["unit_xy"] = None if unit is None else tuple(map(float, unit))
         return scene
 
     def _info(self, score: float, target_pixel, selected: bool) -> dict:
@@ -258,8 +285,10 @@ class MinigameEnv(gym.Env):
                 "target_pixel": target_pixel, "selected_first": selected,
                 "game_loop": int(np.asarray(self._timestep.observation["game_loop"]).reshape(-1)[0]),
                 "action_space": self.actions}
-        if self.per_unit:  # the pixels of the own units whose turn it is not
+        if self.per_unit or self._unit_commands:  # the pixels of the own units whose turn it is not
             info["others_xy"] = self._scene.get("others_xy", [])
+        if self._unit_commands:  # the pixel of the unit in turn (army_xy stays the army's)
+            info["unit_xy"] = self._scene.get("unit_xy")
         if self.info_screen:  # a copy: pysc2 envs may reuse their observation arrays
             info["screen"] = np.array(self._timestep.observation["feature_screen"])
         return info

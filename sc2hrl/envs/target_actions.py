@@ -4,6 +4,13 @@ The hierarchical agent's env uses it: every option (a skill trained with its own
 actions, a scripted skill, a primitive compass move) ends as "function F at pixel (x, y)", and
 this space can express all of them. Index ``f * P + (y - y_min) * W + (x - x_min)`` where ``P =
 H * W`` is the number of playable pixels and ``f`` the position of F in ``functions``.
+
+``unit_commands=true`` (``action_space.unit_commands``) doubles the space: the indices from
+``F * P`` on are the same commands for one own unit alone, the units taking turns in the order of
+their tags (what a skill trained with ``action_space.per_unit=true`` answers; the env selects the
+unit in turn with pysc2's ``select_point`` first, and the whole army again with ``select_army``
+before the next command to the army; ``sc2hrl.envs.minigame.MinigameEnv``). The env's infos then
+also hold ``unit_xy`` (the pixel of the unit whose turn is next) and ``others_xy``.
 """
 
 from __future__ import annotations
@@ -18,7 +25,7 @@ class TargetActions(ActionSpace):
 
     needs_army = False  # an index is a fixed pixel
 
-    def __init__(self, functions: Sequence[str] = ("Move_screen", "Attack_screen")):
+    def __init__(self, functions: Sequence[str] = ("Move_screen", "Attack_screen"), unit_commands: bool = False):
         functions = [str(f) for f in functions]
         if not functions:
             raise ValueError("action_space.functions must name at least one function")
@@ -28,6 +35,7 @@ class TargetActions(ActionSpace):
                 raise ValueError(f"action_space.functions: unknown {f!r}, choose from {sorted(FUNCTION_IDS)}")
         self.functions = functions
         self.function_ids = [FUNCTION_IDS[f] for f in functions]
+        self.unit_commands = bool(unit_commands)
 
     @property
     def pixels(self) -> int:
@@ -35,19 +43,31 @@ class TargetActions(ActionSpace):
         return h * w
 
     @property
-    def n(self) -> int:
+    def army_n(self) -> int:
+        """The commands to the whole army (the first indices)."""
         return len(self.functions) * self.pixels
 
+    @property
+    def n(self) -> int:
+        return self.army_n * (2 if self.unit_commands else 1)
+
+    def is_unit(self, index) -> bool:
+        """Whether action ``index`` commands the unit in turn alone (``unit_commands``)."""
+        return self.unit_commands and int(index) >= self.army_n
+
     def function_of(self, index):
-        return self.function_ids[int(index) // self.pixels]
+        return self.function_ids[int(index) % self.army_n // self.pixels]
 
     def target(self, index, army_xy, enemy_xy=None, screen=None):
         x_min, y_min, _, _ = self.geometry.pixel_box
         r, c = divmod(int(index) % self.pixels, self.geometry.shape[1])
         return x_min + c, y_min + r
 
-    def index_of(self, function_id: int, pixel) -> int:
-        """The index of ``function_id`` at ``pixel`` (clamped into the playable area)."""
+    def index_of(self, function_id: int, pixel, unit: bool = False) -> int:
+        """The index of ``function_id`` at ``pixel`` (clamped into the playable area); ``unit``: for
+        the unit in turn alone (``unit_commands`` only)."""
+        if unit and not self.unit_commands:
+            raise ValueError("a command to one unit needs action_space.unit_commands=true")
         if function_id not in self.function_ids:
             names = {v: k for k, v in FUNCTION_IDS.items()}
             raise ValueError(f"function {names.get(function_id, function_id)} is not among action_space.functions "
@@ -55,12 +75,13 @@ class TargetActions(ActionSpace):
         x, y = self.geometry.clamp(*pixel)
         x_min, y_min, _, _ = self.geometry.pixel_box
         local = (y - y_min) * self.geometry.shape[1] + (x - x_min)
-        return self.function_ids.index(function_id) * self.pixels + local
+        return self.function_ids.index(function_id) * self.pixels + local + (self.army_n if unit else 0)
 
     def action_for(self, army_xy, goal_xy):
         return self.index_of(self.function_ids[0], goal_xy if goal_xy is not None else (army_xy or (0, 0)))
 
 
-def targets(env, functions: Sequence[str] = ("Move_screen", "Attack_screen")):
-    """``action_space=targets``: :class:`TargetActions`."""
-    return install(env, TargetActions(functions))
+def targets(env, functions: Sequence[str] = ("Move_screen", "Attack_screen"), unit_commands: bool = False):
+    """``action_space=targets``: :class:`TargetActions` (``unit_commands``: and each command for the
+    unit in turn alone; the env must list its units: ``env.use_feature_units=true`` on the façade)."""
+    return install(env, TargetActions(functions, unit_commands))

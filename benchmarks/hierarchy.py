@@ -259,11 +259,12 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
     directories ``hdrln_<kind><suffix>``); with ``test_epsilon`` each is tested that way too."""
     out: dict[str, dict] = {}
     skill_runs = ",".join(str(RUNS / f"s{seed}" / s) for s in names)
+    units = unit_overrides(RUNS / f"s{seed}" / s for s in names) if {"array", "distilled"} & set(kinds) else []
     for kind in kinds:  # kinds alternate within each seed, so machine load drifts hit all alike
         run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}{suffix}"
         shutil.rmtree(run_dir, ignore_errors=True)
-        own = {"array": [f"agent.skills.runs=[{skill_runs}]", *unit_overrides(RUNS / f"s{seed}" / s for s in names)],
-               "distilled": [f"agent.skills.student={RUNS / f's{seed}' / 'student'}"]}.get(kind, [])
+        own = {"array": [f"agent.skills.runs=[{skill_runs}]", *units],
+               "distilled": [f"agent.skills.student={RUNS / f's{seed}' / 'student'}", *units]}.get(kind, [])
         wall = run_entry("train.py", f"experiment=hdrln_{kind}", f"seed={seed}", f"train.max_steps={max_steps}",
                          *own, "train.progress=false", *extra, f"hydra.run.dir={run_dir}")
         mean, std = test_score(run_dir, episodes)

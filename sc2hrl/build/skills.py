@@ -178,12 +178,12 @@ def distilled_skills(student, objectives, max_steps, epsilon, geometry, device, 
             skills.append(VectorPolicySkill(f"head{i}", lambda x, h=i: net(x, h), toy[1], max_steps, epsilon,
                                             device, seed + i))
             continue
-        base = minigame_parts(cfg)
+        base = minigame_parts(cfg, per_unit=True)
         _check_geometry(base, geometry, f"head {i} of {student}")
         objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
         q_values = masked_q(lambda x, h=i: net(x, h), run_action_mask(cfg, base))  # as its teacher acted
         skills.append(PolicySkill(f"{objective}_head{i}", base.observation, base.actions, q_values, objective,
-                                  max_steps, epsilon, device, seed + i))
+                                  max_steps, epsilon, device, seed + i, marks=turn_marks(cfg, base)))
     return skills
 
 

@@ -34,7 +34,7 @@ from tqdm.auto import tqdm
 
 from sc2hrl.agents.greedy import GreedyAgent
 from sc2hrl.build.envs import build_batched_env, build_env
-from sc2hrl.build.skills import load_q_network, load_student, masked_q, run_action_mask
+from sc2hrl.build.skills import load_q_network, load_student, masked_q, run_action_mask, turn_marks
 from sc2hrl.config.validate import ConfigError
 from sc2hrl.learning.distill import agreement, distillation_loss
 from sc2hrl.learning.optim import make_optimizer
@@ -60,6 +60,7 @@ class Teacher:
     # obs -> allowed actions where the teacher trained with action_space.mask_own_cell (it, and each head
     # of it, then acts greedily among those; the distillation targets stay its raw Q values)
     mask: Callable[[torch.Tensor], torch.Tensor] | None = None
+    turn_channels: int = 0  # a per-unit teacher's channels of the unit in turn, after its observation
 
     @property
     def map_name(self) -> str:
@@ -93,14 +94,15 @@ def collect(network, cfg: DictConfig, n_states: int, epsilon: float, seed: int, 
 
 def load_teacher(run: str, cfg: DictConfig, device, progress, index: int) -> Teacher:
     d = cfg.distill
-    run_cfg, base, network = load_q_network(run, cfg.checkpoint, device, minigame=False)
+    run_cfg, base, network = load_q_network(run, cfg.checkpoint, device, minigame=False, per_unit=True)
     mask = run_action_mask(run_cfg, base)
+    marks = turn_marks(run_cfg, base) if "map_name" in run_cfg.env else None
     states = collect(masked_q(network, mask), run_cfg, d.states_per_teacher + d.agreement_states, d.collect_epsilon,
                      cfg.seed + 1000 * index, device, progress)
     obs = torch.as_tensor(states, device=device).float()
     with torch.no_grad():
         q = torch.cat([network(chunk) for chunk in obs.split(1024)])
-    return Teacher(str(run), run_cfg, network, obs, q, d.states_per_teacher, mask)
+    return Teacher(str(run), run_cfg, network, obs, q, d.states_per_teacher, mask, 0 if marks is None else marks.n)
 
 
 def teacher_score(teacher: Teacher, q_values, cfg: DictConfig, device) -> float:
@@ -242,8 +244,15 @@ def unfinished_student(run_dir: Path, runs: list[str], device) -> dict | None:
 
 
 def student_for(teachers: list[Teacher], student: MultiHeadNet | None, cfg: DictConfig, device) -> MultiHeadNet:
-    """A new student for the teachers' common input shape, or the grown one after checking it fits."""
-    shapes = {tuple(t.obs.shape[1:]) for t in teachers}
+    """A new student for the teachers' common input shape, or the grown one after checking it fits.
+    A per-unit teacher (``action_space.per_unit``) observes the others' format and then the channels
+    of the unit in turn: the student takes those too, the other teachers' states zero-padded."""
+    turns = {t.turn_channels for t in teachers} - {0}
+    if len(turns) > 1:
+        raise ValueError(f"the per-unit teachers mark the unit in turn with {sorted(turns)} channels: distil "
+                         "teachers of one action_space.turn_channels")
+    extra = turns.pop() if turns else 0
+    shapes = {(t.obs.shape[1] - t.turn_channels, *t.obs.shape[2:]) for t in teachers}
     vectors = all(len(s) == 1 for s in shapes)
     if vectors and cfg.network.kind != "mlp":
         raise ValueError(f"the teachers observe vectors {sorted(shapes)} (toy problems): distill them into "
@@ -253,6 +262,8 @@ def student_for(teachers: list[Teacher], student: MultiHeadNet | None, cfg: Dict
                          "one input format (train the skills with the same env.observation, e.g. ObjectiveChannels; "
                          "toy problems' vectors of different lengths share network.kind=mlp, zero-padded)")
     shape = max(shapes) if vectors else shapes.pop()  # vectors: the longest; shorter ones are zero-padded
+    if extra:
+        shape = (shape[0] + extra, *shape[1:])
     if student is None:
         n = cfg.network
         return MultiHeadNet(shape, [], n.kind, n.channels, n.kernels, n.hidden, n.input_scale).to(device)

@@ -44,7 +44,8 @@ class MultiHeadNet(nn.Module):
     """``(obs, head) -> Q (batch, n_actions[head])`` through a shared trunk.
 
     Args:
-        in_shape: (C, H, W) of the observation every head sees.
+        in_shape: (C, H, W) of the observation every head sees (an input with fewer channels is
+            zero-padded at the end: the heads of whole-army teachers beside a per-unit one's).
         heads: one dict per head: ``n_actions`` and, for ``fully_conv``, ``grid`` (rows, cols;
             default the input's H x W) with ``rows * cols == n_actions``.
         kind: ``fully_conv`` (FullyConv's resolution-keeping convolutions; a 1x1 conv per head)
@@ -114,6 +115,10 @@ class MultiHeadNet(nn.Module):
             # a shorter vector (toy problems of different observation lengths share one mlp trunk):
             # zero-padded at the end, as the student was trained
             x = torch.nn.functional.pad(x, (0, self.in_shape[0] - x.shape[-1]))
+        elif len(self.in_shape) == 3 and x.shape[1] < self.in_shape[0]:
+            # fewer channels (a whole-army teacher's observation beside a per-unit one's, which ends
+            # with the channels of the unit in turn): zero channels at the end, as the student was trained
+            x = torch.nn.functional.pad(x, (0, 0, 0, 0, 0, self.in_shape[0] - x.shape[1]))
         return self.trunk(x * self.input_scale)
 
     def head(self, head: int | str) -> nn.Module:

@@ -9,12 +9,13 @@ import pytest
 import torch
 
 from sc2hrl.agents.skills import PolicySkill
-from sc2hrl.build.skills import array_skills, load_q_network, minigame_parts, turn_marks
+from sc2hrl.build.skills import array_skills, build_skills, load_q_network, minigame_parts, turn_marks
 from sc2hrl.config.validate import ConfigError
 from sc2hrl.envs import observations as ob
 from sc2hrl.envs.batched import BatchedMinigameEnv
 from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.target_actions import TargetActions
+from sc2hrl.runs import checkpoints as ckpt
 from tests.conftest import SKILL_TINY, run_entry
 from tests.minigame.test_per_unit import CMS, compose_train, marines
 
@@ -140,3 +141,32 @@ def test_hdrln_with_a_per_unit_skill_needs_unit_commands_and_trains_with_them(pe
     assert len(rows(run / "results" / "episodes.csv")) >= 3
     run_entry("evaluate.py", f"run={run}", "episodes=2", "num_envs=2", f"hydra.run.dir={tmp_path / 'eval'}")
     assert len(rows(run / "results" / "evaluations.csv")) == 2
+
+
+def test_a_student_zero_pads_the_turn_channels_of_the_whole_army_teachers_states():
+    from sc2hrl.networks.multihead import MultiHeadNet
+
+    net = MultiHeadNet((5, 8, 8), [{"n_actions": 64}], channels=(4,), kernels=(3,))
+    x = torch.rand(2, 3, 8, 8)
+    padded = torch.cat([x, torch.zeros(2, 2, 8, 8)], dim=1)
+    assert torch.equal(net(x), net(padded))
+    assert not torch.equal(net(padded), net(torch.cat([x, torch.ones(2, 2, 8, 8)], dim=1)))
+
+
+def test_distil_a_per_unit_teacher_beside_a_whole_army_one_and_run_its_head_as_a_skill(per_unit_skill, tmp_path):
+    from sc2hrl.build.skills import load_student
+    from tests.conftest import DISTILL_TINY
+    from tests.test_hierarchy_entrypoints import HDRLN_TINY
+
+    beacon, student = tmp_path / "beacon", tmp_path / "student"
+    run_entry("train.py", "experiment=skill_beacon", *SKILL_TINY, f"hydra.run.dir={beacon}")
+    run_entry("distill.py", f"skills=[{beacon},{per_unit_skill}]", *DISTILL_TINY, f"hydra.run.dir={student}")
+    net, state = load_student(student)
+    beacon_shape = load_q_network(beacon)[1].observation_space.shape
+    assert net.in_shape == (beacon_shape[0] + 2, *beacon_shape[1:])  # the turn channels after the observation
+    skills = build_skills("distilled", student=str(student), geometry=ob.ScreenGeometry(64))
+    assert [s.commands_units for s in skills] == [False, True]
+    run = tmp_path / "hdrln"
+    run_entry("train.py", *HDRLN_TINY, "agent.skills.kind=distilled", f"agent.skills.student={student}",
+              "action_space.unit_commands=true", "env.use_feature_units=true", f"hydra.run.dir={run}")
+    assert ckpt.load(run / "checkpoints" / "latest.pt")["agent"]["options"][-2:] == ["beacon_head0", "shards_head1"]

@@ -28,20 +28,16 @@ from sc2hrl.networks.multihead import MultiHeadNet
 from sc2hrl.runs import checkpoints as ckpt
 
 
-def minigame_parts(cfg: DictConfig, what: str = "a skill", per_unit: bool = False):
-    """The MinigameEnv of a run config, built lazily: its observation and action parts, no game
-    (``per_unit``: a run with ``action_space.per_unit=true`` is taken too, a DSN array's skill that
-    commands the unit in turn alone; :func:`turn_marks` gives its turn channels)."""
+def minigame_parts(cfg: DictConfig, what: str = "a skill"):
+    """The MinigameEnv of a run config, built lazily: its observation and action parts, no game (a run
+    with ``action_space.per_unit=true`` too: a skill that commands the unit in turn alone, whose network
+    reads the turn channels of :func:`turn_marks` after the observation)."""
     if "map_name" not in cfg.env:
         raise ConfigError(f"{what} must be a minigame run (its env has no map_name)")
     if OmegaConf.select(cfg, "action_space.order_channel", default=False):
         # a skill acts on its observation part alone, which has no mark of the last command
         raise ConfigError(f"{what} cannot be a run with action_space.order_channel=true (its network "
                           "reads the mark of the last command, which a skill's observation does not have)")
-    if OmegaConf.select(cfg, "action_space.per_unit", default=False) and not per_unit:
-        raise ConfigError(f"{what} cannot be a run with action_space.per_unit=true (its network reads the "
-                          "mark of the unit in turn, and this one commands the whole army; a DSN array's skill "
-                          "can: agent.skills.kind=array with action_space.unit_commands=true)")
     if OmegaConf.select(cfg, "action_space.weapon_channel", default=False):
         raise ConfigError(f"{what} cannot be a run with action_space.weapon_channel=true (its network reads "
                           "the weapons' readiness, which a skill's observation does not have)")
@@ -61,17 +57,17 @@ def turn_marks(cfg: DictConfig, base) -> TurnMarks | None:
 
 
 def load_q_network(run: str | Path, which: str = "best", device: str | torch.device = "cpu",
-                   minigame: bool = True, per_unit: bool = False):
+                   minigame: bool = True):
     """(run config, its env's parts, its frozen online Q network in eval mode) of a DQN run.
     ``minigame=False`` also takes a toy-problem or gymnasium run (a distillation teacher): its
-    env is then built for its spaces only; ``per_unit``: a per-unit minigame run too (its network
-    reads the turn channels, :func:`turn_marks`, after its observation)."""
+    env is then built for its spaces only. A per-unit run's network reads the turn channels
+    (:func:`turn_marks`) after its observation."""
     run_dir, cfg = load_run_config(run)
     if "skills" in cfg.agent:
         raise ConfigError(f"{run_dir} is a hierarchical run; a skill must be a flat DQN run")
     if "policy" not in cfg.agent:
         raise ConfigError(f"{run_dir} is not a DQN run (agent {cfg.agent._target_}): a skill or teacher is a Q network")
-    base = minigame_parts(cfg, per_unit=per_unit) if minigame or "map_name" in cfg.env else build_env(cfg)
+    base = minigame_parts(cfg) if minigame or "map_name" in cfg.env else build_env(cfg)
     shape = list(base.observation_space.shape)
     if (marks := turn_marks(cfg, base)) is not None:
         shape[0] += marks.n
@@ -152,7 +148,7 @@ def array_skills(runs, objectives, checkpoint, max_steps, epsilon, geometry, dev
             skills.append(VectorPolicySkill(f"{Path(str(run)).name}_{i}", network, toy[1], max_steps, epsilon,
                                             device, seed + i))
             continue
-        cfg, base, network = load_q_network(run, checkpoint, device, per_unit=True)
+        cfg, base, network = load_q_network(run, checkpoint, device)
         _check_geometry(base, geometry, f"skill {run}")
         objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
         q_values = masked_q(network, run_action_mask(cfg, base))  # as it acted in training
@@ -178,7 +174,7 @@ def distilled_skills(student, objectives, max_steps, epsilon, geometry, device, 
             skills.append(VectorPolicySkill(f"head{i}", lambda x, h=i: net(x, h), toy[1], max_steps, epsilon,
                                             device, seed + i))
             continue
-        base = minigame_parts(cfg, per_unit=True)
+        base = minigame_parts(cfg)
         _check_geometry(base, geometry, f"head {i} of {student}")
         objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
         q_values = masked_q(lambda x, h=i: net(x, h), run_action_mask(cfg, base))  # as its teacher acted

@@ -94,7 +94,7 @@ def collect(network, cfg: DictConfig, n_states: int, epsilon: float, seed: int, 
 
 def load_teacher(run: str, cfg: DictConfig, device, progress, index: int) -> Teacher:
     d = cfg.distill
-    run_cfg, base, network = load_q_network(run, cfg.checkpoint, device, minigame=False, per_unit=True)
+    run_cfg, base, network = load_q_network(run, cfg.checkpoint, device, minigame=False)
     mask = run_action_mask(run_cfg, base)
     marks = turn_marks(run_cfg, base) if "map_name" in run_cfg.env else None
     states = collect(masked_q(network, mask), run_cfg, d.states_per_teacher + d.agreement_states, d.collect_epsilon,

@@ -8,7 +8,7 @@ from hydra import compose, initialize_config_dir
 
 from sc2hrl.agents.minigame_experts import NearestShardExpert
 from sc2hrl.build.envs import build_env
-from sc2hrl.build.skills import minigame_parts
+from sc2hrl.build.skills import minigame_parts, turn_marks
 from sc2hrl.config.schemas import register_configs
 from sc2hrl.config.validate import ConfigError
 from sc2hrl.engine import camera, make_env
@@ -188,11 +188,11 @@ def test_per_unit_on_the_facade_needs_feature_units():
         env.reset(seed=0)
 
 
-def test_per_unit_runs_are_refused_as_skills_and_the_config_builds_the_channel():
+def test_the_config_builds_the_channel_and_a_skill_reads_it_after_the_observation():
     cfg = compose_train(*CMS)
     assert build_env(cfg).observation_space.shape == (3, 20, 20)
-    with pytest.raises(ConfigError, match="per_unit"):
-        minigame_parts(cfg)
+    base = minigame_parts(cfg)  # a skill's parts: the observation without the channel, its turn marks beside
+    assert base.observation_space.shape == (2, 20, 20) and turn_marks(cfg, base).n == 1
 
 
 def test_train_on_the_batched_core_then_evaluate_on_the_facade(tmp_path):

@@ -9,15 +9,14 @@ import pytest
 import torch
 
 from sc2hrl.agents.skills import PolicySkill
-from sc2hrl.build.skills import array_skills, build_skills, load_q_network, minigame_parts, turn_marks
-from sc2hrl.config.validate import ConfigError
+from sc2hrl.build.skills import array_skills, build_skills, load_q_network, turn_marks
 from sc2hrl.envs import observations as ob
 from sc2hrl.envs.batched import BatchedMinigameEnv
 from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.target_actions import TargetActions
 from sc2hrl.runs import checkpoints as ckpt
 from tests.conftest import SKILL_TINY, run_entry
-from tests.minigame.test_per_unit import CMS, compose_train, marines
+from tests.minigame.test_per_unit import marines
 
 MOVE, ATTACK = 331, 12
 
@@ -106,10 +105,7 @@ def per_unit_skill(tmp_path_factory):
 
 
 def test_a_per_unit_run_is_a_dsn_array_skill_that_commands_the_unit_in_turn(per_unit_skill):
-    cfg = compose_train(*CMS)
-    with pytest.raises(ConfigError, match="per_unit"):  # a distillation teacher or a head: refused
-        minigame_parts(cfg)
-    cfg, base, network = load_q_network(per_unit_skill, per_unit=True)
+    cfg, base, network = load_q_network(per_unit_skill)
     marks = turn_marks(cfg, base)
     assert marks is not None and marks.n == 2
     c, h, w = base.observation_space.shape  # the turn channels after the observation

@@ -34,6 +34,10 @@ re-run are kept from their last run (the JSON), so seeds can run in separate com
 the hit points: ``"+env.observation.hp_levels=4"``; the complex-domain runs take theirs from the
 skills' saved configs).
 
+A skill trained with ``action_space.per_unit=true`` (``dqfd_cms_units``: one marine commanded per step)
+commands the unit in turn alone: the array and distilled runs then take ``action_space.unit_commands=true
+env.use_feature_units=true`` (``experiment=hdrln_array_units``; docs/hierarchy.md).
+
 ``--ablation NAME`` (one of ``ABLATIONS``) reruns only the complex-domain runs of ``--only`` with
 that ablation's overrides, on each seed's existing skills and student, into
 ``runs/hierarchy/s<s>/hdrln_<kind>_<NAME>``; it writes ``hierarchy_ablations.md`` (each run beside

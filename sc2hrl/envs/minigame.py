@@ -196,18 +196,24 @@ class MinigameEnv(gym.Env):
         return self.observation(timestep.observation), self._info(float(timestep.reward or 0.0), None, False)
 
     # -- helpers -------------------------------------------------------------------------
-    def _own_units(self, ts) -> np.ndarray:
-        """(n, 2) int pixels ``(x, y)`` of the own units in ``feature_units``, in the order of their tags."""
+    @staticmethod
+    def _own_rows(ts) -> np.ndarray:
+        """The ``feature_units`` rows of the own units, in the order of their tags."""
         from pysc2.lib.features import FeatureUnit as FU
 
         units = ts.observation.get("feature_units")
         if units is None:
             raise ValueError("action_space.per_unit=true and unit_commands=true need env.use_feature_units=true "
-                             "(the env finds each unit's pixel and tag in pysc2's feature_units)")
+                             "(the env finds each unit's pixel, tag and selection in pysc2's feature_units)")
         units = np.asarray(units).reshape(-1, len(FU))
         own = units[units[:, FU.alliance] == ob.SELF]
-        own = own[np.argsort(own[:, FU.tag], kind="stable")]
-        return own[:, [FU.x, FU.y]]
+        return own[np.argsort(own[:, FU.tag], kind="stable")]
+
+    def _own_units(self, ts) -> np.ndarray:
+        """(n, 2) int pixels ``(x, y)`` of the own units in ``feature_units``, in the order of their tags."""
+        from pysc2.lib.features import FeatureUnit as FU
+
+        return self._own_rows(ts)[:, [FU.x, FU.y]]
 
     def screen(self) -> np.ndarray:
         """The feature screen of the latest observation (pysc2's layers, (C, S, S)): the one the next
@@ -229,12 +235,7 @@ class MinigameEnv(gym.Env):
         one unit, a command to the army selects it whole first."""
         from pysc2.lib.features import FeatureUnit as FU
 
-        units = ts.observation.get("feature_units")
-        if units is None:
-            raise ValueError("action_space.unit_commands=true needs env.use_feature_units=true (the env finds "
-                             "each unit's pixel, tag and selection in pysc2's feature_units)")
-        units = np.asarray(units).reshape(-1, len(FU))
-        own = units[units[:, FU.alliance] == ob.SELF]
+        own = self._own_rows(ts)
         return bool(len(own)) and not own[:, FU.is_selected].all()
 
     def _turn_unit(self, ts) -> np.ndarray | None:

@@ -53,6 +53,8 @@ class ActionSpace:
     needs_army = True
     needs_enemies = False
     needs_screen = False
+    # whether some indices command the own unit in turn alone (TargetActions' unit_commands)
+    unit_commands = False
 
     def __init__(self, function: str = "Move_screen"):
         if function not in FUNCTION_IDS:
@@ -82,6 +84,10 @@ class ActionSpace:
     def action_for(self, army_xy, goal_xy) -> int:
         """The index that best moves the army from ``army_xy`` towards ``goal_xy`` (for experts)."""
         raise NotImplementedError
+
+    def is_unit(self, index: int) -> bool:
+        """Whether action ``index`` commands the unit in turn alone (only with ``unit_commands``)."""
+        return False
 
 
 class CompassActions(ActionSpace):

@@ -80,7 +80,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
                 raise ValueError(f"env.batched supports {supported}, not action_space.function={function}")
         self.actions = part.bind(self.geometry)
         # unit commands: this env selects (the unit in turn, or the army again after it) as the façade does
-        self.world.auto_select = not (self.per_unit or self._unit_commands)
+        self.world.auto_select = not (self.per_unit or self.actions.unit_commands)
         self.single_action_space = gym.spaces.Discrete(part.n)
         self.action_space = gym.spaces.MultiDiscrete([part.n] * self.num_envs)
         if self._drawn:  # a new part may read the army where the old one did not
@@ -96,16 +96,11 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         unit in turn alone (``select_step_mul`` game loops, as the façade's ``select_point``), then
         commands it; the army is no longer selected as a whole before every step."""
         self.per_unit, self.select_step_mul = bool(on), int(select_step_mul)
-        self.world.auto_select = not (self.per_unit or self._unit_commands)
+        self.world.auto_select = not (self.per_unit or self.actions.unit_commands)
         if self.per_unit:
             self.world.selected[:] = False
         if self._drawn:
             self._locate()
-
-    @property
-    def _unit_commands(self) -> bool:
-        """Whether the action space has commands for the unit in turn alone (``action_space.unit_commands``)."""
-        return bool(getattr(getattr(self, "actions", None), "unit_commands", False))
 
     # -- vector env API ------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -123,22 +118,23 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
     def step(self, actions):
         actions = np.asarray(actions, dtype=np.int64)
         commands = np.zeros((self.num_envs, 3), np.int64)
-        unit = np.array([self.actions.is_unit(int(a)) for a in actions], bool) if self._unit_commands else None
+        # per world, whether its command goes to the unit in turn alone (per unit: every command)
+        if self.actions.unit_commands:
+            unit = np.array([self.actions.is_unit(int(a)) for a in actions], bool)
+        else:
+            unit = np.ones(self.num_envs, bool) if self.per_unit else None
         for w, a in enumerate(actions):
             target = self.actions.target(int(a), self._scenes[w]["army_xy"], self._scenes[w].get("enemy_xy"),
                                          self.screen(w) if self.actions.needs_screen else None)
             if target is not None:
                 commands[w] = (COMMANDS[self.actions.function_of(int(a))], *target)
         before = list(self._scenes)
-        if unit is not None:
-            selected = self._select_mixed(commands, unit)
-        else:
-            selected = self._select_turns(commands) if self.per_unit else 0.0
+        selected = 0.0 if unit is None else self._select(commands, unit)
         scores, dones = self.world.step(commands)
         scores = scores + selected
         if unit is None:
             self._turns += 1
-        else:  # with unit commands the turn passes on a command to the unit
+        else:  # the turn passes on a command to the unit
             self._turns[unit] += 1
         self._render()
         if self.reward.uses_scene or self.reward.uses_damage:
@@ -166,24 +162,12 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
                 slots[w] = own[self._turns[w] % own.size]
         return slots
 
-    def _select_turns(self, commands: np.ndarray) -> np.ndarray:
-        """Select each commanding world's unit in turn alone and spend ``select_step_mul`` loops,
-        as the façade's ``select_point`` does; returns the score those loops earned."""
-        slots = self._turn_slots()
-        sel = (slots >= 0) & (commands[:, 0] != core.NOOP) & ~self.world.done
-        if not sel.any():
-            return np.zeros(self.num_envs, np.float32)
-        self.world.selected[sel] = False
-        self.world.selected[np.flatnonzero(sel), slots[sel]] = True
-        before = self.world.score.copy()
-        # only the worlds that select spend the loops (a no-op issues no select_point on the façade)
-        self.world.advance(self.select_step_mul, worlds=sel)
-        return (self.world.score - before).astype(np.float32)
-
-    def _select_mixed(self, commands: np.ndarray, unit: np.ndarray) -> np.ndarray:
-        """Unit commands: the worlds commanding the unit in turn select it alone, the worlds commanding
-        the army with one of its units unselected select the army whole (the façade's ``select_point``
-        and ``select_army``), all in ``select_step_mul`` loops; returns the score those loops earned."""
+    def _select(self, commands: np.ndarray, unit: np.ndarray) -> np.ndarray:
+        """Before the commands, as the façade's ``select_point`` / ``select_army``: the worlds commanding
+        the unit in turn (``unit``; per unit: every world) select it alone, the worlds commanding the army
+        with one of its units unselected (after a unit command) select the army whole, all in
+        ``select_step_mul`` loops; returns the score those loops earned. Only the worlds that select
+        spend the loops (a no-op issues no selection on the façade)."""
         slots, army = self._turn_slots(), self.world.own_army()
         acting = (commands[:, 0] != core.NOOP) & ~self.world.done
         one = acting & unit & (slots >= 0)
@@ -205,7 +189,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
             infos["screen"] = self._screens
         if self.info_screen or self.info_scene:
             infos["army_xy"] = [scene["army_xy"] for scene in self._scenes]
-        if self._unit_commands:  # the unit in turn's pixel and the other own units' (the façade's infos)
+        if self.actions.unit_commands:  # the unit in turn's pixel and the other own units' (the façade's infos)
             infos["unit_xy"] = [scene.get("unit_xy") for scene in self._scenes]
             infos["others_xy"] = [scene.get("others_xy", []) for scene in self._scenes]
         if self.info_scene:
@@ -225,7 +209,7 @@ class BatchedMinigameEnv(gym.vector.VectorEnv):
         """The scenes (army and target pixels) of ``worlds``, where a part reads them."""
         target_needed = self.reward.uses_scene or self.info_scene
         enemy_needed = self.actions.needs_enemies
-        units = self._unit_commands
+        units = self.actions.unit_commands
         army_needed = (self.actions.needs_army or enemy_needed or target_needed or self.info_screen or self.per_unit
                        or units)
         damage = self.world.damage if self.reward.uses_damage else None

@@ -107,11 +107,6 @@ class MinigameEnv(gym.Env):
         self.per_unit = bool(on)
 
     @property
-    def _unit_commands(self) -> bool:
-        """Whether the action space has commands for the unit in turn alone (``action_space.unit_commands``)."""
-        return bool(getattr(self.actions, "unit_commands", False))
-
-    @property
     def sc2_env(self):
         """The wrapped pysc2-style env (None before the first reset of a lazily built one)."""
         return self._env
@@ -142,8 +137,8 @@ class MinigameEnv(gym.Env):
                                      self.screen() if self.actions.needs_screen else None)
         function_id = self.actions.function_of(int(action))
         ts = self._timestep
-        unit_mode = self._unit_commands
-        is_unit = unit_mode and self.actions.is_unit(int(action))
+        unit_mode = self.actions.unit_commands
+        is_unit = self.actions.is_unit(int(action))
         if (self.per_unit or is_unit) and target is not None:
             ts, score, selected = self._select_turn(ts)
         elif unit_mode and target is not None and self._partly_selected(ts):
@@ -259,7 +254,7 @@ class MinigameEnv(gym.Env):
         screen = np.asarray(ts.observation["feature_screen"])
         others = None
         unit = None
-        if self.per_unit or self._unit_commands:  # the unit whose turn is next, at its pixel's centre, and the others'
+        if self.per_unit or self.actions.unit_commands:  # the unit whose turn is next, at its pixel's centre, and the others'
             own = self._own_units(ts) + 0.5
             turn = self._turn % len(own) if len(own) else -1
             unit = None if turn < 0 else own[turn]
@@ -274,7 +269,7 @@ class MinigameEnv(gym.Env):
                  "enemy_xy": None if enemy is None else tuple(map(float, enemy))}
         if others is not None:
             scene["others_xy"] = others
-        if self._unit_commands:
+        if self.actions.unit_commands:
             scene["unit_xy"] = None if unit is None else tuple(map(float, unit))
         return scene
 
@@ -286,9 +281,9 @@ class MinigameEnv(gym.Env):
                 "target_pixel": target_pixel, "selected_first": selected,
                 "game_loop": int(np.asarray(self._timestep.observation["game_loop"]).reshape(-1)[0]),
                 "action_space": self.actions}
-        if self.per_unit or self._unit_commands:  # the pixels of the own units whose turn it is not
+        if self.per_unit or self.actions.unit_commands:  # the pixels of the own units whose turn it is not
             info["others_xy"] = self._scene.get("others_xy", [])
-        if self._unit_commands:  # the pixel of the unit in turn (army_xy stays the army's)
+        if self.actions.unit_commands:  # the pixel of the unit in turn (army_xy stays the army's)
             info["unit_xy"] = self._scene.get("unit_xy")
         if self.info_screen:  # a copy: pysc2 envs may reuse their observation arrays
             info["screen"] = np.array(self._timestep.observation["feature_screen"])

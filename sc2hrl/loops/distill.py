@@ -96,7 +96,7 @@ def load_teacher(run: str, cfg: DictConfig, device, progress, index: int) -> Tea
     d = cfg.distill
     run_cfg, base, network = load_q_network(run, cfg.checkpoint, device, minigame=False)
     mask = run_action_mask(run_cfg, base)
-    marks = turn_marks(run_cfg, base) if "map_name" in run_cfg.env else None
+    marks = turn_marks(run_cfg, base)  # None but for a per-unit minigame run
     states = collect(masked_q(network, mask), run_cfg, d.states_per_teacher + d.agreement_states, d.collect_epsilon,
                      cfg.seed + 1000 * index, device, progress)
     obs = torch.as_tensor(states, device=device).float()

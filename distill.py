@@ -18,12 +18,13 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
-from sc2hrl.build.runtime import seed_everything, set_engine_kernel, set_threads
-from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError, resolve_device, validate_distill
+from sc2hrl.config.errors import ConfigError
+from sc2hrl.config.store import register_configs
+from sc2hrl.config.validate import resolve_device, validate_distill
 from sc2hrl.loops.distill import run_distill
 from sc2hrl.runs.checkpoints import CheckpointError
 from sc2hrl.runs.run_dir import RunInUse, RunLock, discard_if_untouched
+from sc2hrl.wiring.runtime import seed_everything, set_engine_kernel, set_threads
 
 register_configs()
 

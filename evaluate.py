@@ -16,9 +16,10 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
+from sc2hrl.config.errors import ConfigError
 from sc2hrl.config.run_config import load_run_config
-from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError, validate_evaluate
+from sc2hrl.config.store import register_configs
+from sc2hrl.config.validate import validate_evaluate
 from sc2hrl.loops.evaluation import evaluate_run
 from sc2hrl.runs.checkpoints import CheckpointError
 from sc2hrl.runs.run_dir import discard_if_untouched

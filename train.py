@@ -21,16 +21,17 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
-from sc2hrl.build.agents import build_agent
-from sc2hrl.build.envs import build_env, build_vector_env
-from sc2hrl.build.runtime import seed_everything, set_engine_kernel, set_threads
+from sc2hrl.config.errors import ConfigError
 from sc2hrl.config.run_config import record_resume, resume_config
-from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError, resolve_device, validate_train
+from sc2hrl.config.store import register_configs
+from sc2hrl.config.validate import resolve_device, validate_train
 from sc2hrl.loops.train import Trainer
 from sc2hrl.runs import checkpoints as ckpt
 from sc2hrl.runs.run_dir import RunInUse, RunLock, discard_if_untouched
 from sc2hrl.sweeps import trial
+from sc2hrl.wiring.agents import build_agent
+from sc2hrl.wiring.envs import build_env, build_vector_env
+from sc2hrl.wiring.runtime import seed_everything, set_engine_kernel, set_threads
 
 register_configs()
 SETUP_ERRORS = (ConfigError, ckpt.CheckpointError, FileNotFoundError, MemoryError, RunInUse)

@@ -167,9 +167,9 @@ def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
     run with the grid's retreat (``experiment=dqfd_dr_kite``) also how often it retreats, and how it
     agrees with ``KiteExpert`` (its demonstrator) in the states the policy itself reaches."""
     from sc2hrl.agents.minigame_experts import KiteExpert
-    from sc2hrl.build.agents import load_acting_agent
-    from sc2hrl.build.envs import build_batched_env
     from sc2hrl.config.run_config import load_run_config
+    from sc2hrl.wiring.agents import load_acting_agent
+    from sc2hrl.wiring.envs import build_batched_env
 
     run_dir, cfg = load_run_config(run)
     envs = build_batched_env(cfg, episodes)
@@ -231,7 +231,7 @@ def other_snap_score(cfg, agent, episodes: int, seed: int, snap: bool) -> float:
 
     from omegaconf import open_dict
 
-    from sc2hrl.build.envs import build_batched_env
+    from sc2hrl.wiring.envs import build_batched_env
 
     cfg = copy.deepcopy(cfg)
     with open_dict(cfg):
@@ -257,7 +257,7 @@ def mixed_score(cfg, agent, episodes: int, seed: int, mix: str) -> float:
     ``its clicks`` (the expert decides when to step back, the policy's best Attack_screen or no-op
     otherwise): which half of the policy falls short of its demonstrator."""
     from sc2hrl.agents.minigame_experts import KiteExpert
-    from sc2hrl.build.envs import build_batched_env
+    from sc2hrl.wiring.envs import build_batched_env
 
     envs = build_batched_env(cfg, episodes)
     actions, expert = envs.unwrapped.actions, KiteExpert(**_expert_kwargs(cfg))

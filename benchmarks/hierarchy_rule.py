@@ -59,10 +59,10 @@ def play(run_dir: Path, episodes: int, mode: str) -> dict:
     """Test episodes of ``run_dir``'s last checkpoint, its options chosen as ``mode`` says."""
 
     from sc2hrl.agents.base import epsilon_greedy
-    from sc2hrl.build.agents import load_acting_agent
-    from sc2hrl.build.envs import build_batched_env, build_env
     from sc2hrl.config.run_config import load_run_config
     from sc2hrl.loops.rollout import rollout_vector
+    from sc2hrl.wiring.agents import load_acting_agent
+    from sc2hrl.wiring.envs import build_batched_env, build_env
 
     _, cfg = load_run_config(run_dir)
     probe = build_env(cfg)

@@ -24,7 +24,7 @@ from pathlib import Path
 # torch._dynamo (2-3 s) is imported lazily by torch.optim's first optimiser, matplotlib (about 1 s) by
 # the first plot: both by nearly every command, so the server imports them once too. Neither import
 # starts a thread nor runs a torch op (the server's thread count stays as it was).
-PRELOAD = ["torch", "hydra", "pysc2.lib.actions", "tensorboard", "sc2hrl.build.agents", "sc2hrl.build.envs",
+PRELOAD = ["torch", "hydra", "pysc2.lib.actions", "tensorboard", "sc2hrl.wiring.agents", "sc2hrl.wiring.envs",
            "sc2hrl.loops.train", "sc2hrl.loops.evaluation", "sc2hrl.loops.distill", "sc2hrl.envs.batched",
            "sc2hrl.config.schemas", "torch.utils.tensorboard", "torch._dynamo", "matplotlib.backends.backend_agg",
            "matplotlib.pyplot"]

@@ -195,10 +195,11 @@ def test_a_replay_that_keeps_demonstrations_gets_them_marked_without_a_margin():
 def test_a_margin_without_demonstrations_is_refused_and_with_n_step_returns_builds():
     from hydra import compose, initialize_config_dir
 
-    from sc2hrl.build.agents import build_agent
-    from sc2hrl.build.envs import build_env
-    from sc2hrl.config.schemas import register_configs
-    from sc2hrl.config.validate import ConfigError, validate_train
+    from sc2hrl.config.errors import ConfigError
+    from sc2hrl.config.store import register_configs
+    from sc2hrl.config.validate import validate_train
+    from sc2hrl.wiring.agents import build_agent
+    from sc2hrl.wiring.envs import build_env
     from tests.conftest import ROOT
 
     register_configs()

@@ -9,13 +9,13 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from sc2hrl.agents.base import Actor, Agent, AgentSpec, epsilon_greedy
-from sc2hrl.build.agents import build_agent
-from sc2hrl.build.envs import build_env, build_vector_env
-from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError
+from sc2hrl.config.errors import ConfigError
+from sc2hrl.config.store import register_configs
 from sc2hrl.loops.evaluation import evaluate_run
 from sc2hrl.loops.rollout import rollout
 from sc2hrl.loops.train import Trainer
+from sc2hrl.wiring.agents import build_agent
+from sc2hrl.wiring.envs import build_env, build_vector_env
 from tests.conftest import ROOT
 
 CONF = ROOT / "conf"

@@ -5,10 +5,11 @@ import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-from sc2hrl.build.agents import build_agent
-from sc2hrl.build.envs import build_env, build_vector_env
-from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError, validate_train
+from sc2hrl.config.errors import ConfigError
+from sc2hrl.config.store import register_configs
+from sc2hrl.config.validate import validate_train
+from sc2hrl.wiring.agents import build_agent
+from sc2hrl.wiring.envs import build_env, build_vector_env
 from tests.conftest import ROOT, run_entry
 
 CONF = ROOT / "conf"

@@ -49,9 +49,9 @@ def test_evaluate_smoke(tiny_run, tmp_path):
 
 
 def test_load_acting_agent_restores_the_chosen_checkpoint(tiny_run):
-    from sc2hrl.build.agents import load_acting_agent
-    from sc2hrl.build.envs import build_env
     from sc2hrl.config.run_config import load_run_config
+    from sc2hrl.wiring.agents import load_acting_agent
+    from sc2hrl.wiring.envs import build_env
 
     run_dir, cfg = load_run_config(tiny_run)
     env = build_env(cfg)
@@ -135,10 +135,10 @@ def test_basic_multirun_sweep(tmp_path):
 def test_vectorised_collection_counts_every_env(tmp_path):
     from hydra import compose, initialize_config_dir
 
-    from sc2hrl.build.agents import build_agent
-    from sc2hrl.build.envs import build_env, build_vector_env
-    from sc2hrl.config.schemas import register_configs
+    from sc2hrl.config.store import register_configs
     from sc2hrl.loops.train import Trainer
+    from sc2hrl.wiring.agents import build_agent
+    from sc2hrl.wiring.envs import build_env, build_vector_env
 
     register_configs()  # the schemas the agent options extend (train.py registers them at import)
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):

@@ -229,7 +229,7 @@ def test_agent_greedy_through_numpy_is_the_torch_argmax():
 def test_keep_freed_memory_applies_once_on_linux():
     import sys
 
-    from sc2hrl.build.runtime import keep_freed_memory
+    from sc2hrl.wiring.runtime import keep_freed_memory
 
     assert keep_freed_memory() is keep_freed_memory()
     assert keep_freed_memory() == sys.platform.startswith("linux")
@@ -240,7 +240,7 @@ def test_set_threads_limits_numpy_blas_too():
     import torch
     from threadpoolctl import threadpool_info, threadpool_limits
 
-    from sc2hrl.build.runtime import set_threads
+    from sc2hrl.wiring.runtime import set_threads
 
     blas = [d for d in threadpool_info() if d["user_api"] == "blas"]
     if not blas:

@@ -142,8 +142,8 @@ def test_report_replay_of_screens_fits_in_8_gib_and_too_big_is_refused():
 
 
 def test_grid_preset_builds_the_frame_replay():
-    from sc2hrl.build.agents import build_agent
-    from sc2hrl.build.envs import build_vector_env
+    from sc2hrl.wiring.agents import build_agent
+    from sc2hrl.wiring.envs import build_vector_env
     from tests.test_config import compose_train
 
     cfg = compose_train("agent=grid", "env=move2beacon", "replay.capacity=100", "env.num_envs=2")

@@ -10,13 +10,13 @@ import torch
 from hydra import compose, initialize_config_dir
 
 from sc2hrl.agents.ppo import PPOAgent
-from sc2hrl.build.agents import build_agent
-from sc2hrl.build.envs import build_env, build_vector_env
-from sc2hrl.build.runtime import seed_everything
-from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.store import register_configs
 from sc2hrl.learning.ppo import clipped_loss, explained_variance, gae
 from sc2hrl.loops.rollout import rollout
 from sc2hrl.loops.train import Trainer
+from sc2hrl.wiring.agents import build_agent
+from sc2hrl.wiring.envs import build_env, build_vector_env
+from sc2hrl.wiring.runtime import seed_everything
 from tests.conftest import ROOT, run_entry
 
 register_configs()

@@ -6,7 +6,7 @@ from gymnasium.utils.env_checker import check_env
 import sc2hrl.envs  # noqa: F401 - registers ids
 from sc2hrl.agents.experts import AcrobotExpert, CartPoleExpert, PendulumExpert
 from sc2hrl.envs import TOY_IDS
-from sc2hrl.envs.factory import make_env
+from sc2hrl.wiring.envs import make_env
 
 
 @pytest.mark.filterwarnings("ignore:.*Box observation space (minimum|maximum) value is:UserWarning")

@@ -17,7 +17,7 @@ observation shape, number of actions, env streams, device, seed, the network fac
 group) and the env itself. Nested collaborator nodes (a policy module, skills) arrive as
 partials (``_partial_: true``) that ``from_spec`` completes with those sizes; the ``replay`` and
 ``schedule`` groups are handed in as ``replay`` and ``epsilon`` when the target accepts them
-(``sc2hrl.build.agents.build_agent``). Adding an agent is one class with ``from_spec`` plus one
+(``sc2hrl.wiring.agents.build_agent``). Adding an agent is one class with ``from_spec`` plus one
 YAML file naming it.
 """
 

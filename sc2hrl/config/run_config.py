@@ -7,10 +7,12 @@ from pathlib import Path
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from sc2hrl.config.validate import ConfigError
+from sc2hrl.config.errors import ConfigError
+from sc2hrl.config.schemas import EvalSection, TrainSection
 
 # _target_s of modules that moved since older run directories were written
-MOVED_TARGETS = {"sc2hrl.envs.wrappers.identity": "sc2hrl.envs.parts.identity"}
+MOVED_TARGETS = {"sc2hrl.envs.wrappers.identity": "sc2hrl.envs.parts.identity",
+                 "sc2hrl.build.": "sc2hrl.wiring."}
 # the flat agent keys of run directories written before agents were _target_ trees
 FLAT_POLICY = ("gamma", "loss", "double_dqn", "grad_clip")
 FLAT_SCHEDULE = {"eps_start": "start", "eps_end": "end", "eps_decay": "decay"}
@@ -107,7 +109,7 @@ def _upgrade_flat_agent(cfg: DictConfig) -> None:
         else:
             agent[key] = value
     if hdrln:
-        agent["skills"] = {"_target_": "sc2hrl.build.skills.build_skills", "_partial_": True, **agent["skills"]}
+        agent["skills"] = {"_target_": "sc2hrl.wiring.skills.build_skills", "_partial_": True, **agent["skills"]}
     OmegaConf.set_struct(cfg, False)
     cfg.agent, cfg.schedule, cfg.replay = agent, schedule, replay
 
@@ -115,8 +117,6 @@ def _upgrade_flat_agent(cfg: DictConfig) -> None:
 def upgrade(cfg: DictConfig) -> DictConfig:
     """Fill keys added to the schemas since the run was made with their defaults, and convert older
     layouts, so older run directories still evaluate and resume (their own values always win)."""
-    from sc2hrl.config.schemas import EvalSection, TrainSection
-
     if "agent" in cfg and "_target_" not in cfg.agent:
         _upgrade_flat_agent(cfg)
     for key, schema in (("train", TrainSection), ("eval", EvalSection)):

@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any
 
-from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
 
 
@@ -152,9 +151,9 @@ class DQNAgentConfig:
 
 @dataclass
 class SkillsConfig:
-    """:func:`sc2hrl.build.skills.build_skills`, completed with the env's screen geometry."""
+    """:func:`sc2hrl.wiring.skills.build_skills`, completed with the env's screen geometry."""
 
-    _target_: str = "sc2hrl.build.skills.build_skills"
+    _target_: str = "sc2hrl.wiring.skills.build_skills"
     _partial_: bool = True
     kind: SkillKind = SkillKind.array
     runs: list[str] = field(default_factory=list)  # kind=array: trained minigame run directories
@@ -279,28 +278,3 @@ class EvaluateConfig:
     mask_own_cell: bool | None = None
     # the same for action_space.mask_off_objective (true: only the clicks onto the objective's cells)
     mask_off_objective: bool | None = None
-
-
-def register_configs() -> None:
-    """Register every schema and the config resolvers (idempotent; called by the entry points
-    before composition)."""
-    from sc2hrl.config.distill_schema import register_distill_configs
-    from sc2hrl.config.run_config import register_resolvers
-    from sc2hrl.envs.minigame_schema import register_minigame_configs
-
-    register_resolvers()
-    cs = ConfigStore.instance()
-    cs.store(name="train_schema", node=TrainConfig)
-    cs.store(name="evaluate_schema", node=EvaluateConfig)
-    cs.store(group="env", name="base_env", node=EnvConfig)
-    cs.store(group="agent", name="base_dqn", node=DQNAgentConfig)
-    cs.store(group="agent", name="base_hdrln", node=HDRLNAgentConfig)
-    cs.store(group="agent", name="base_ppo", node=PPOAgentConfig)
-    cs.store(group="replay", name="base_uniform", node=UniformReplayConfig)
-    cs.store(group="replay", name="base_frames", node=FrameReplayConfig)
-    cs.store(group="schedule", name="base_exponential", node=ExponentialScheduleConfig)
-    cs.store(group="schedule", name="base_linear", node=LinearScheduleConfig)
-    cs.store(group="optim", name="base_adam", node=AdamConfig)
-    cs.store(group="optim", name="base_rmsprop", node=RMSpropConfig)
-    register_minigame_configs(cs)
-    register_distill_configs(cs)

@@ -14,11 +14,12 @@ import typing
 from collections.abc import Callable, Sequence
 
 import torch
+from hydra.utils import get_method
 from omegaconf import DictConfig, OmegaConf
 
-
-class ConfigError(ValueError):
-    """A config value that parses but makes no sense; the message names the key."""
+from sc2hrl.config.distill_schema import DistillConfig
+from sc2hrl.config.errors import ConfigError
+from sc2hrl.config.schemas import EvaluateConfig, TrainConfig
 
 
 def _check(ok: bool, message: str) -> None:
@@ -148,7 +149,6 @@ def _accepts(hint, value) -> bool:
 
 def check_signature_types(cfg: DictConfig, keys: Sequence[str] = SIGNATURE_CHECKED) -> None:
     """Each value of these ``_target_`` nodes fits its constructor parameter's annotation."""
-    from hydra.utils import get_method
 
     for key in keys:
         node = OmegaConf.select(cfg, key, default=None)
@@ -190,7 +190,6 @@ def check_values(cfg: DictConfig, checks: dict[str, tuple[Callable, str]] = CHEC
 
 def validate_evaluate(cfg: DictConfig) -> None:
     """``evaluate.py``'s values."""
-    from sc2hrl.config.schemas import EvaluateConfig
 
     check_known(cfg, EvaluateConfig)
     check_values(cfg, EVALUATE_CHECKS)
@@ -199,7 +198,6 @@ def validate_evaluate(cfg: DictConfig) -> None:
 
 def validate_distill(cfg: DictConfig) -> None:
     """``distill.py``'s values."""
-    from sc2hrl.config.distill_schema import DistillConfig
 
     check_known(cfg, DistillConfig)
     check_values(cfg, DISTILL_CHECKS)
@@ -208,7 +206,6 @@ def validate_distill(cfg: DictConfig) -> None:
 
 def validate_train(cfg: DictConfig) -> None:
     """Reject values that make no sense before any work is done."""
-    from sc2hrl.config.schemas import TrainConfig
 
     check_known(cfg, TrainConfig)
     check_signature_types(cfg)

@@ -20,6 +20,7 @@ All are truncated at 1500 steps by gymnasium's ``TimeLimit`` (registered ``max_e
 
 from __future__ import annotations
 
+import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 from gymnasium.envs.classic_control.acrobot import AcrobotEnv
@@ -111,3 +112,11 @@ TOY_IDS = {
     "sc2hrl/ToyPendulum-v0": ToyPendulum,
     "sc2hrl/ToyPendulum5-v0": ToyPendulum5,
 }
+
+
+def register_toys() -> None:
+    """Register the toy problems' gymnasium ids with the 1500-step limit (idempotent)."""
+    for env_id, cls in TOY_IDS.items():
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point=f"{cls.__module__}:{cls.__name__}",
+                         max_episode_steps=MAX_EPISODE_STEPS)

@@ -33,15 +33,15 @@ from torch.utils.tensorboard import SummaryWriter
 from tqdm.auto import tqdm
 
 from sc2hrl.agents.greedy import GreedyAgent
-from sc2hrl.build.envs import build_batched_env, build_env
-from sc2hrl.build.skills import load_q_network, load_student, masked_q, run_action_mask, turn_marks
-from sc2hrl.config.validate import ConfigError
+from sc2hrl.config.errors import ConfigError
 from sc2hrl.learning.distill import agreement, distillation_loss
 from sc2hrl.learning.optim import make_optimizer
 from sc2hrl.loops.rollout import rollout, rollout_vector
 from sc2hrl.networks.multihead import PRIMITIVE, MultiHeadNet, count_parameters
 from sc2hrl.runs import checkpoints as ckpt
 from sc2hrl.runs.results import CsvLog
+from sc2hrl.wiring.envs import build_batched_env, build_env
+from sc2hrl.wiring.skills import load_q_network, load_student, masked_q, run_action_mask, turn_marks
 
 FIELDS = ("head", "teacher", "map", "teacher_params", "teacher_score", "student_score", "score_ratio",
           "agreement", "agreement_before", "student_score_before", "new")

@@ -11,13 +11,14 @@ from tqdm.auto import tqdm
 
 from sc2hrl.agents.base import Actor
 from sc2hrl.agents.greedy import TestEpsilon
-from sc2hrl.build.agents import build_agent
-from sc2hrl.build.envs import build_batched_env, build_env
-from sc2hrl.build.runtime import seed_everything, set_engine_kernel, set_threads
-from sc2hrl.config.validate import ConfigError, resolve_device
+from sc2hrl.config.errors import ConfigError
+from sc2hrl.config.validate import resolve_device
 from sc2hrl.loops.rollout import rollout, rollout_vector
 from sc2hrl.runs import checkpoints as ckpt
 from sc2hrl.runs.results import CsvLog, plot_histogram, plot_progression
+from sc2hrl.wiring.agents import build_agent
+from sc2hrl.wiring.envs import build_batched_env, build_env
+from sc2hrl.wiring.runtime import seed_everything, set_engine_kernel, set_threads
 
 EVAL_FIELDS = ("checkpoint", "train_episode", "train_step", "test_episode", "return", "length", "score")
 

@@ -31,10 +31,10 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from sc2hrl.build.agents import load_acting_agent
-from sc2hrl.build.envs import build_env
 from sc2hrl.config.run_config import load_run_config
 from sc2hrl.loops.rollout import rollout
+from sc2hrl.wiring.agents import load_acting_agent
+from sc2hrl.wiring.envs import build_env
 
 KINDS = ("edge", "stuck", "oscillation")
 

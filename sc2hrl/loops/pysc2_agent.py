@@ -25,11 +25,12 @@ from pysc2.agents import base_agent  # noqa: E402
 from pysc2.lib import actions  # noqa: E402
 
 from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
-from sc2hrl.build.agents import load_acting_agent  # noqa: E402
-from sc2hrl.build.envs import build_env  # noqa: E402
+from sc2hrl.config.errors import ConfigError
 from sc2hrl.config.run_config import load_run_config  # noqa: E402
-from sc2hrl.config.validate import ConfigError, resolve_device  # noqa: E402
+from sc2hrl.config.validate import resolve_device  # noqa: E402
 from sc2hrl.envs.order_channel import OrderChannel  # noqa: E402
+from sc2hrl.wiring.agents import load_acting_agent  # noqa: E402
+from sc2hrl.wiring.envs import build_env  # noqa: E402
 
 NO_OP, SELECT_ARMY = 0, 7
 

@@ -9,7 +9,7 @@ from hydra.errors import HydraException
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.store import register_configs
 from sc2hrl.config.validate import (
     CHECKS,
     DISTILL_CHECKS,

@@ -21,7 +21,7 @@ from hydra import compose, initialize_config_dir
 from hydra.core.config_store import ConfigStore
 
 import sc2hrl  # noqa: F401 - pysc2 workarounds first
-from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.store import register_configs
 from sc2hrl.envs.minigame_schema import register_minigame_configs
 from tests.forked import run_script
 

@@ -5,14 +5,14 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 
-from sc2hrl.build.envs import build_env
-from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.store import register_configs
 from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.army_cells import ArmyCellMask, VectorArmyCellMasked, cell_actions
 from sc2hrl.envs.batched import BatchedMinigameEnv
 from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.objectives import ObjectiveChannels
 from sc2hrl.envs.observations import ScreenGeometry, UnitLayer
+from sc2hrl.wiring.envs import build_env
 from tests.conftest import ROOT
 
 
@@ -58,7 +58,7 @@ def test_the_batched_core_carries_the_same_mask_and_the_config_builds_it():
     assert np.array_equal(~allowed, (own[:, :, None] & blocked[None]).any(axis=1))
     cfg = compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true")
     env = build_env(cfg)
-    from sc2hrl.build.envs import action_mask_of
+    from sc2hrl.wiring.envs import action_mask_of
 
     assert isinstance(action_mask_of(env), ArmyCellMask)
     cfg = compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true", "env.batched=true",
@@ -75,7 +75,7 @@ def test_the_mask_needs_an_own_unit_channel_and_a_grid():
 
 
 def test_the_dqn_agent_acts_and_bootstraps_off_the_army_cells():
-    from sc2hrl.build.agents import build_agent
+    from sc2hrl.wiring.agents import build_agent
 
     cfg = compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true")
     env = build_env(cfg)
@@ -104,8 +104,8 @@ def test_the_dqn_agent_acts_and_bootstraps_off_the_army_cells():
 def test_a_masked_run_acts_masked_as_a_skill_a_teacher_and_a_distilled_head(tmp_path):
     """A shards run trained with the mask keeps to it wherever it acts: its DSN-array skill and its
     distilled head put -inf exactly on the actions the mask forbids; distill.py runs on it."""
-    from sc2hrl.build.skills import array_skills, distilled_skills, load_q_network, run_action_mask
     from sc2hrl.envs.observations import ScreenGeometry as Geometry
+    from sc2hrl.wiring.skills import array_skills, distilled_skills, load_q_network, run_action_mask
     from tests.conftest import DISTILL_TINY, SKILL_TINY, run_entry
 
     run, student = tmp_path / "shards", tmp_path / "student"
@@ -169,8 +169,8 @@ def test_the_objective_mode_allows_only_the_clicks_onto_a_roach_and_the_expert_t
 
 
 def test_the_objective_mode_is_built_from_config_and_refused_where_it_cannot_apply():
-    from sc2hrl.build.envs import action_mask_of
-    from sc2hrl.build.skills import run_action_mask
+    from sc2hrl.wiring.envs import action_mask_of
+    from sc2hrl.wiring.skills import run_action_mask
 
     cfg = compose_train("experiment=skill_roaches_dqfd", "action_space.mask_off_objective=true", "env.num_envs=2")
     mask = action_mask_of(build_env(cfg))

@@ -247,11 +247,11 @@ def test_supervised_episodes_turn_on_the_batched_infos_the_expert_reads():
     from hydra import compose, initialize_config_dir
 
     from sc2hrl.agents.minigame_experts import FocusFireExpert
-    from sc2hrl.build.agents import build_agent
-    from sc2hrl.build.envs import build_vector_env
-    from sc2hrl.config.schemas import register_configs
+    from sc2hrl.config.store import register_configs
     from sc2hrl.config.validate import validate_train
     from sc2hrl.loops.rollout import split_infos
+    from sc2hrl.wiring.agents import build_agent
+    from sc2hrl.wiring.envs import build_vector_env
     from tests.conftest import ROOT
 
     register_configs()

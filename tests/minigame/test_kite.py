@@ -5,15 +5,15 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from sc2hrl.agents.minigame_experts import KiteExpert
-from sc2hrl.build.envs import build_env, build_vector_env
-from sc2hrl.build.skills import minigame_parts
-from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError
+from sc2hrl.config.errors import ConfigError
+from sc2hrl.config.store import register_configs
 from sc2hrl.envs import weapon_channel as wc
 from sc2hrl.envs.action_spaces import FUNCTION_IDS, GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
 from sc2hrl.envs.observations import ScreenGeometry
 from sc2hrl.loops.rollout import split_infos
+from sc2hrl.wiring.envs import build_env, build_vector_env
+from sc2hrl.wiring.skills import minigame_parts
 from tests.conftest import ROOT
 
 register_configs()

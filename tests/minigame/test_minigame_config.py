@@ -8,8 +8,8 @@ import pytest
 import torch
 from omegaconf import OmegaConf
 
-from sc2hrl.build.agents import build_agent
-from sc2hrl.build.envs import build_env
+from sc2hrl.wiring.agents import build_agent
+from sc2hrl.wiring.envs import build_env
 
 from .conftest import TINY
 

@@ -5,15 +5,15 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 
-from sc2hrl.build.agents import build_agent
-from sc2hrl.build.envs import build_env, build_vector_env
-from sc2hrl.build.skills import minigame_parts
-from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError
+from sc2hrl.config.errors import ConfigError
+from sc2hrl.config.store import register_configs
 from sc2hrl.envs.action_spaces import CompassActions, GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
 from sc2hrl.envs.objectives import ObjectiveChannels
 from sc2hrl.envs.order_channel import VectorOrderChannel
+from sc2hrl.wiring.agents import build_agent
+from sc2hrl.wiring.envs import build_env, build_vector_env
+from sc2hrl.wiring.skills import minigame_parts
 from tests.conftest import ROOT
 
 register_configs()

@@ -7,10 +7,8 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from sc2hrl.agents.minigame_experts import NearestShardExpert
-from sc2hrl.build.envs import build_env
-from sc2hrl.build.skills import minigame_parts, turn_marks
-from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError
+from sc2hrl.config.errors import ConfigError
+from sc2hrl.config.store import register_configs
 from sc2hrl.engine import camera, make_env
 from sc2hrl.envs import observations as ob
 from sc2hrl.envs.action_spaces import GridActions
@@ -18,6 +16,8 @@ from sc2hrl.envs.batched import BatchedMinigameEnv
 from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.objectives import ObjectiveChannels
 from sc2hrl.envs.per_unit import TurnChannel, VectorTurnChannel
+from sc2hrl.wiring.envs import build_env
+from sc2hrl.wiring.skills import minigame_parts, turn_marks
 from tests.conftest import ROOT, SKILL_TINY, run_entry
 
 register_configs()
@@ -257,7 +257,7 @@ def test_the_dqn_agent_keeps_to_the_mask_in_acting_and_in_its_td_targets():
     target maximises over the allowed actions only; PPO refuses the mask."""
     import torch
 
-    from sc2hrl.build.agents import build_agent
+    from sc2hrl.wiring.agents import build_agent
 
     cfg = compose_train(*CMS, "action_space.mask_own_cell=true", "agent.supervised_episodes=0")
     env = build_env(cfg)

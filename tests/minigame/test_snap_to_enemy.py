@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from sc2hrl.build.envs import build_batched_env, build_env
-from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.store import register_configs
 from sc2hrl.engine import units
 from sc2hrl.engine.core import ATTACK_MOVE, ATTACK_UNIT
 from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.observations import ENEMY, PLAYER_RELATIVE, ScreenGeometry
+from sc2hrl.wiring.envs import build_batched_env, build_env
 from tests.conftest import ROOT
 
 ROACHES = ("experiment=skill_roaches_dqfd", "action_space.snap_to_enemy=true")
@@ -73,8 +73,8 @@ def test_the_facade_and_the_batched_core_play_the_same_snapped_episode():
 
 
 def test_a_snapping_skill_clicks_where_its_env_would(tmp_path):
-    from sc2hrl.build.skills import array_skills
     from sc2hrl.envs.observations import ScreenGeometry as Geometry
+    from sc2hrl.wiring.skills import array_skills
     from tests.conftest import SKILL_TINY, run_entry
 
     run = tmp_path / "roaches"

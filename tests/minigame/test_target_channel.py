@@ -4,15 +4,15 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from sc2hrl.build.envs import build_batched_env, build_env, build_vector_env
-from sc2hrl.build.skills import minigame_parts
-from sc2hrl.config.schemas import register_configs
-from sc2hrl.config.validate import ConfigError
+from sc2hrl.config.errors import ConfigError
+from sc2hrl.config.store import register_configs
 from sc2hrl.envs import target_channel as tc
 from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
 from sc2hrl.envs.observations import ScreenGeometry
 from sc2hrl.envs.order_channel import draw_pixel
+from sc2hrl.wiring.envs import build_batched_env, build_env, build_vector_env
+from sc2hrl.wiring.skills import minigame_parts
 from tests.conftest import ROOT
 
 register_configs()

@@ -9,12 +9,12 @@ import pytest
 import torch
 
 from sc2hrl.agents.skills import PolicySkill
-from sc2hrl.build.skills import array_skills, build_skills, load_q_network, turn_marks
 from sc2hrl.envs import observations as ob
 from sc2hrl.envs.batched import BatchedMinigameEnv
 from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.target_actions import TargetActions
 from sc2hrl.runs import checkpoints as ckpt
+from sc2hrl.wiring.skills import array_skills, build_skills, load_q_network, turn_marks
 from tests.conftest import SKILL_TINY, run_entry
 from tests.minigame.test_per_unit import marines
 
@@ -150,7 +150,7 @@ def test_a_student_zero_pads_the_turn_channels_of_the_whole_army_teachers_states
 
 
 def test_distil_a_per_unit_teacher_beside_a_whole_army_one_and_run_its_head_as_a_skill(per_unit_skill, tmp_path):
-    from sc2hrl.build.skills import load_student
+    from sc2hrl.wiring.skills import load_student
     from tests.conftest import DISTILL_TINY
     from tests.test_hierarchy_entrypoints import HDRLN_TINY
 

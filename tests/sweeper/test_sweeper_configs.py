@@ -8,7 +8,7 @@ from hydra import compose, initialize_config_dir
 from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
-from sc2hrl.config.schemas import register_configs
+from sc2hrl.config.store import register_configs
 from sc2hrl.sweeps.trial import build_pruner
 
 CONF = Path(__file__).resolve().parents[2] / "conf"

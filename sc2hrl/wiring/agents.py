@@ -20,9 +20,9 @@ from hydra.utils import get_method, instantiate
 from omegaconf import DictConfig
 
 from sc2hrl.agents.base import Agent, AgentSpec
-from sc2hrl.build.envs import action_mask_of, build_expert, first_env, spaces_of
-from sc2hrl.config.validate import ConfigError
+from sc2hrl.config.errors import ConfigError
 from sc2hrl.runs import checkpoints as ckpt
+from sc2hrl.wiring.envs import action_mask_of, build_expert, first_env, spaces_of
 
 SHARED_GROUPS = {"replay": "replay", "schedule": "epsilon"}  # config group -> from_spec argument
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import gymnasium as gym
@@ -9,8 +10,8 @@ from hydra.errors import InstantiationException
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from sc2hrl.config.validate import ConfigError
-from sc2hrl.envs.factory import make_env
+import sc2hrl.envs  # noqa: F401 - registers sc2hrl's gymnasium ids
+from sc2hrl.config.errors import ConfigError
 from sc2hrl.envs.vector import SyncVectorEnv
 
 LOOP_KEYS = ("expert", "num_envs", "batched")  # the training loop's business, not the env constructor's
@@ -19,12 +20,32 @@ BATCHED_KEYS = ("map_name", "screen_size", "step_mul", "game_steps_per_episode",
                 "info_screen")
 
 
+def make_env(id: str, kwargs: Mapping[str, Any] | None = None, max_episode_steps: int | None = None,
+             render_mode: str | None = None) -> gym.Env:  # noqa: A002 - gymnasium's own name
+    """``gymnasium.make`` with a clear one-line error for an unknown id.
+
+    Args:
+        id: a registered gymnasium id, e.g. ``sc2hrl/ToyCartPole-v0`` or ``CartPole-v1``.
+        kwargs: constructor arguments of the env.
+        max_episode_steps: overrides the registered time limit when given.
+        render_mode: gymnasium render mode (``rgb_array`` for GIFs).
+    """
+    if id not in gym.registry:
+        close = sorted(k for k in gym.registry if k.split("/")[-1].lower()[:4] == id.split("/")[-1].lower()[:4])
+        hint = f" (did you mean {', '.join(close[:5])}?)" if close else ""
+        raise ValueError(f"env.id: unknown gymnasium id {id!r}{hint}")
+    extra = {"max_episode_steps": max_episode_steps} if max_episode_steps else {}
+    if render_mode:
+        extra["render_mode"] = render_mode
+    return gym.make(id, **dict(kwargs or {}), **extra)
+
+
 def build_env(cfg: DictConfig, render_mode: str | None = None) -> gym.Env:
     """The env of ``cfg.env`` wrapped by the ``action_space`` and ``reward`` options.
 
     An env option with a ``_target_`` (the minigames) is instantiated (all keys but
     :data:`LOOP_KEYS` go to the constructor); one without (the ``EnvConfig`` schema: toy
-    problems, plain gymnasium ids) goes through :func:`~sc2hrl.envs.factory.make_env`.
+    problems, plain gymnasium ids) goes through :func:`make_env`.
     """
     env_cfg = cfg.env
     if "_target_" in env_cfg:

@@ -17,15 +17,15 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
 from sc2hrl.agents.skills import PolicySkill, ScriptedSkill, Skill, VectorPolicySkill
-from sc2hrl.build.envs import build_env
+from sc2hrl.config.errors import ConfigError
 from sc2hrl.config.run_config import load_run_config
-from sc2hrl.config.validate import ConfigError
 from sc2hrl.envs.army_cells import ArmyCellMask
 from sc2hrl.envs.maps import MINIGAMES
 from sc2hrl.envs.objectives import OBJECTIVES
 from sc2hrl.envs.per_unit import OwnCellMask, TurnMarks
 from sc2hrl.networks.multihead import MultiHeadNet
 from sc2hrl.runs import checkpoints as ckpt
+from sc2hrl.wiring.envs import build_env
 
 
 def minigame_parts(cfg: DictConfig, what: str = "a skill"):

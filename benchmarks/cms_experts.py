@@ -30,7 +30,7 @@ from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
 from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.objectives import ObjectiveChannels
-from sc2hrl.envs.per_unit import TurnChannel, VectorTurnChannel
+from sc2hrl.envs.view import see
 
 OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
 WAYS = {"army": (False, "nearest_neutral"), "per unit, nearest": (True, "nearest_neutral"),
@@ -38,13 +38,16 @@ WAYS = {"army": (False, "nearest_neutral"), "per unit, nearest": (True, "nearest
 SCENE = ("army_xy", "target_xy", "action_space")
 
 
-def parts():
-    return dict(action_space=GridActions(20, 20), observation=ObjectiveChannels("shards", 20, 20))
+def parts(per_unit: bool):
+    grid = GridActions(20, 20)
+    grid.per_unit = per_unit  # each step commands the marine in turn (action_space.per_unit)
+    return dict(action_space=grid, observation=ObjectiveChannels("shards", 20, 20))
 
 
 def batched(per_unit: bool, target: str, episodes: int) -> np.ndarray:
-    env = BatchedMinigameEnv("CollectMineralShards", episodes, target=target, seed=20000, info_scene=True, **parts())
-    env = VectorTurnChannel(env) if per_unit else env
+    env = BatchedMinigameEnv("CollectMineralShards", episodes, target=target, seed=20000, info_scene=True,
+                             **parts(per_unit))
+    env = see(env, ["turn"] if per_unit else [])
     obs, infos = env.reset(seed=20000)
     expert, total, done = NearestShardExpert(), np.zeros(episodes), np.zeros(episodes, bool)
     while not done.all():
@@ -56,8 +59,8 @@ def batched(per_unit: bool, target: str, episodes: int) -> np.ndarray:
 
 
 def facade(per_unit: bool, target: str, episodes: int = 5) -> np.ndarray:
-    env = make_minigame("CollectMineralShards", use_feature_units=per_unit, target=target, **parts())
-    env = TurnChannel(env) if per_unit else env
+    env = make_minigame("CollectMineralShards", use_feature_units=per_unit, target=target, **parts(per_unit))
+    env = see(env, ["turn"] if per_unit else [])
     return np.array(facade_scores(env, NearestShardExpert(), episodes))
 
 

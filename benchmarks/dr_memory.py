@@ -5,7 +5,7 @@
 ``KiteExpert`` (the demonstrator of ``experiment=dqfd_dr_kite``) reads every roach's exact hit points.
 A network sees them as the observation's HP channel does, ``round(ratio * hp_levels)`` (4 levels in the
 preset), and has no memory of which roach it clicked last, unless a channel shows it
-(``action_space.target_channel``). This script plays KiteExpert's rule through the same retreat grid
+(``env.channels: target``). This script plays KiteExpert's rule through the same retreat grid
 (20 x 20 Attack_screen cells, the no-op, the retreat; step_mul 2) on the batched engine core, test worlds
 20000+, with the hit points it compares quantised to ``--levels`` (0: exact) and the ties among the
 lowest broken in one of three ways:
@@ -25,10 +25,12 @@ from pathlib import Path
 import numpy as np
 
 from sc2hrl.agents.minigame_experts import KiteExpert
-from sc2hrl.envs import weapon_channel as wc
+from sc2hrl.engine.units import ENEMY, SELF
 from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
+from sc2hrl.envs.channels import weapon as wc
 from sc2hrl.envs.observations import ScreenGeometry
+from sc2hrl.envs.view import see
 
 OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
 ROACH_HP = 145.0
@@ -38,8 +40,8 @@ TARGETS = ("kill_time", "weakest")
 
 def click(units: np.ndarray, expert: KiteExpert, levels: int, ties: str, last, rng) -> np.ndarray:
     """The pixel of the roach KiteExpert's rule attacks, seeing hit points in ``levels`` levels."""
-    own = units[units[:, wc.ALLIANCE] == wc.SELF]
-    enemy = units[units[:, wc.ALLIANCE] == wc.ENEMY]
+    own = units[units[:, wc.ALLIANCE] == SELF]
+    enemy = units[units[:, wc.ALLIANCE] == ENEMY]
     hp = enemy[:, wc.HEALTH]
     if levels:
         hp = np.rint(hp / ROACH_HP * levels)
@@ -60,8 +62,7 @@ def click(units: np.ndarray, expert: KiteExpert, levels: int, ties: str, last, r
 def play(episodes: int, target: str, levels: int, ties: str, seed: int = 20000) -> np.ndarray:
     """The scores of ``episodes`` worlds, one episode each."""
     grid = GridActions(20, 20, "Attack_screen", noop=True, retreat=True).bind(ScreenGeometry(64))
-    env = wc.add_weapon_channel(BatchedMinigameEnv("DefeatRoaches", episodes, seed=seed, step_mul=2,
-                                                   action_space=grid))
+    env = see(BatchedMinigameEnv("DefeatRoaches", episodes, seed=seed, step_mul=2, action_space=grid), ["weapon"])
     expert, rng = KiteExpert(target=target), np.random.default_rng(seed)
     _, info = env.reset(seed=seed)
     last = [None] * episodes
@@ -70,7 +71,7 @@ def play(episodes: int, target: str, levels: int, ties: str, seed: int = 20000) 
         acts = []
         for w, u in enumerate(info["units"]):
             retreat, attack = expert.choices({"action_space": grid, "units": u, "army_xy": None})
-            fight = (u[:, wc.ALLIANCE] == wc.ENEMY).any() and (u[:, wc.ALLIANCE] == wc.SELF).any()
+            fight = (u[:, wc.ALLIANCE] == ENEMY).any() and (u[:, wc.ALLIANCE] == SELF).any()
             if retreat is None and fight:
                 last[w] = click(u, expert, levels, ties, last[w], rng)
                 attack = int(grid.action_for(None, (last[w][0] + 0.5, last[w][1] + 0.5)))

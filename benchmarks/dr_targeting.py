@@ -46,7 +46,9 @@ from pathlib import Path
 import numpy as np
 
 from sc2hrl.engine import camera, units
-from sc2hrl.envs.action_spaces import FUNCTION_IDS, GridActions
+from sc2hrl.engine.functions import SCREEN_FUNCTIONS
+from sc2hrl.envs import channels
+from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
 
 OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
@@ -100,7 +102,7 @@ class KiteActions(GridActions):
 
     def __init__(self, rows: int, cols: int):
         super().__init__(rows, cols, function="Attack_screen")
-        self.move_id = FUNCTION_IDS["Move_screen"]
+        self.move_id = SCREEN_FUNCTIONS["Move_screen"]
 
     @property
     def cells(self) -> int:
@@ -211,7 +213,8 @@ def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
            "noop": n["noop"] / n["actions"], "on_roach": n["on_roach"] / clicks, "changes": n["changes"] / clicks,
            "checkpoint": path.name}
     node = cfg.get("action_space") or {}
-    if isinstance(actions, GridActions) and not node.get("target_channel") and actions.function == "Attack_screen":
+    tracked = "target" in channels.names(cfg.env.get("channels"))
+    if isinstance(actions, GridActions) and not tracked and actions.function == "Attack_screen":
         out["snap"] = not bool(node.get("snap_to_enemy", False))  # the same greedy policy, its clicks snapped the other way
         out["snap_score"] = other_snap_score(cfg, agent, episodes, seed, out["snap"])
     if expert is not None:

@@ -30,7 +30,7 @@ from _entry import facade_scores, write_table
 from sc2hrl.agents.minigame_experts import FocusFireExpert, KiteExpert, MoveToBeaconExpert, NearestShardExpert
 from sc2hrl.envs.action_spaces import GridActions, ScreenActions
 from sc2hrl.envs.minigame import make_minigame
-from sc2hrl.envs.weapon_channel import add_weapon_channel
+from sc2hrl.envs.view import see
 
 OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
 EXPERTS = {"MoveToBeacon": (MoveToBeaconExpert, "Move_screen"),
@@ -49,8 +49,8 @@ def play(map_name: str, space: str, episodes: int, seed: int = 20000) -> np.ndar
     expert_class, function = EXPERTS[map_name]
     if space in KITES:
         expert = KiteExpert(target=KITES[space])
-        env = add_weapon_channel(make_minigame(map_name, step_mul=2, use_feature_units=True,
-                                               action_space=GridActions(20, 20, function=function, retreat=True)))
+        env = see(make_minigame(map_name, step_mul=2, use_feature_units=True,
+                                action_space=GridActions(20, 20, function=function, retreat=True)), ["weapon"])
     else:
         expert = expert_class()
         env = make_minigame(map_name, action_space={**SPACES, **SNAP}[space](function))

@@ -51,7 +51,7 @@ TASKS = {
     "dr_ppo": ("ppo_dr", ">= 100", "~30 mean (20x20 grid DQN)", "random 1, human 41, FullyConv 100, Reaver 72.5"),
 }
 # the DQfD agents' overrides (expert episodes kept in the replay, the large-margin loss), which their variants extend
-DQFD_DR = ["reward=combat", "action_space.noop=true", "action_space.order_channel=true",
+DQFD_DR = ["reward=combat", "action_space.noop=true", "env.channels=[order]",
            "agent.supervised_episodes=1280", "agent.policy.margin=0.8", "replay.capacity=500000"]
 # the same without the no-op and the order channel: the roach skill's (experiment=skill_roaches_dqfd)
 DQFD_DR_SKILL = ["reward=combat", "agent.supervised_episodes=1280", "agent.policy.margin=0.8",
@@ -60,18 +60,21 @@ DQFD_DR_SKILL = ["reward=combat", "agent.supervised_episodes=1280", "agent.polic
 
 # DefeatRoaches kited: DQFD_DR's agent (with the hit points channel) at step_mul 2, with the grid's retreat, the
 # weapon-ready channel and KiteExpert's demonstrations; evaluations every 128 episodes (122,880 env steps)
-def kite_dr(episodes: int = 192) -> list[str]:
-    """DefeatRoaches stutter-stepped at step_mul 2 from ``episodes`` of KiteExpert's episodes (DQfD's margin)."""
-    return ["reward=combat", "env.step_mul=2", "action_space.noop=true", "action_space.order_channel=true",
-            "action_space.retreat=true", "action_space.weapon_channel=true", "env.use_feature_units=true",
+def kite_dr(episodes: int = 192, channels: str = "order,weapon") -> list[str]:
+    """DefeatRoaches stutter-stepped at step_mul 2 from ``episodes`` of KiteExpert's episodes (DQfD's margin),
+    seeing ``channels`` after the observation."""
+    return ["reward=combat", "env.step_mul=2", "action_space.noop=true", f"env.channels=[{channels}]",
+            "action_space.retreat=true", "env.use_feature_units=true",
             "env.expert._target_=sc2hrl.agents.minigame_experts.KiteExpert", "+env.observation.hp_levels=4",
             f"agent.supervised_episodes={episodes}", "agent.policy.margin=0.8", "replay.capacity=500000",
             "eval.every_episodes=128", "train.model_save_period=128"]
 
 
 KITE_DR = kite_dr()
-# the kiting agent's target channel, snap and best.pt chosen on 100 evaluation episodes (experiment=dqfd_dr_kite)
-KITE_SNAP_EV100 = ["action_space.target_channel=true", "action_space.snap_to_enemy=true", "eval.episodes=100"]
+# the same seeing the target channel (the roach the last Attack_screen click landed on)
+KITE_TARGET = kite_dr(channels="order,weapon,target")
+# the kiting agent's snap and best.pt chosen on 100 evaluation episodes (experiment=dqfd_dr_kite, with KITE_TARGET)
+KITE_SNAP_EV100 = ["action_space.snap_to_enemy=true", "eval.episodes=100"]
 
 
 def dqfd_cms(episodes: int = 640) -> list[str]:
@@ -80,13 +83,15 @@ def dqfd_cms(episodes: int = 640) -> list[str]:
 
 
 DQFD_CMS = dqfd_cms()
-DISTANCE = "action_space.turn_channels=distance"
+DISTANCE = "env.channels=[turn_distance]"
 
 
 def dqfd_units(*extra: str, episodes: int = 640) -> list[str]:
     """The per-unit DQfD CollectMineralShards task's overrides with ``extra`` (``episodes`` expert episodes):
     one marine commanded per step, read from feature_units, the expert's target the shard nearest to the
-    marine in turn that the other is not nearer to."""
+    marine in turn that the other is not nearer to; the turn channel marks it (``extra`` may name another)."""
+    if not any(e.startswith("env.channels=") for e in extra):
+        extra = ("env.channels=[turn]", *extra)
     return [*dqfd_cms(episodes), "action_space.per_unit=true", *extra,
             "env.use_feature_units=true", "env.target=unclaimed_neutral"]
 
@@ -98,11 +103,11 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              "dr_dqn_fast_combat_hp": ("dr_dqn_fast", ["reward=combat", "+env.observation.hp_levels=4"]),
              "dr_dqn_fast_combat_noop": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true"]),
              "dr_dqn_fast_combat_order": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
-                                                          "action_space.order_channel=true"]),
+                                                          "env.channels=[order]"]),
              # the report's supervised mode: FocusFireExpert plays the first 1280 episodes (20 per world)
              "dr_dqn_fast_combat_expert": ("dr_dqn_fast", ["reward=combat", "agent.supervised_episodes=1280"]),
              "dr_dqn_fast_combat_order_expert": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
-                                                                 "action_space.order_channel=true",
+                                                                 "env.channels=[order]",
                                                                  "agent.supervised_episodes=1280"]),
              # DQfD: the expert's episodes kept for the whole run, imitated through the large-margin loss
              "dr_dqn_fast_combat_order_dqfd": ("dr_dqn_fast", DQFD_DR),
@@ -110,7 +115,7 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # plain run's evaluations peak at ~200k env steps, when they are half of the replay, and
              # fall as they thin out to a fifth
              "dr_dqn_fast_combat_order_dqfd_half": ("dr_dqn_fast", ["reward=combat", "action_space.noop=true",
-                                                                    "action_space.order_channel=true",
+                                                                    "env.channels=[order]",
                                                                     "agent.supervised_episodes=1280",
                                                                     "agent.policy.margin=0.8", "replay=uniform",
                                                                     "replay.obs_dtype=uint8", "replay.capacity=500000",
@@ -133,28 +138,28 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # the states where the expert attacks (dr_targeting.py --runs, dr_policies.md)
              "dr_dqn_fast_kite_dqfd_weakest": ("dr_dqn_fast", [*KITE_DR, "+env.expert.target=weakest"]),
              # the same with the channel of the roach the last click landed on, followed as it walks
-             # (action_space.target_channel): KiteExpert with 4 hit-point levels scores 38.67 breaking ties at
+             # (env.channels: target): KiteExpert with 4 hit-point levels scores 38.67 breaking ties at
              # random every step and 59.51 breaking them towards the roach it clicked last (dr_memory.md); the
              # kiting policies click the expert's roach in 38-52% of the states where it fires (dr_policies.md)
-             "dr_dqn_fast_kite_dqfd_target": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true"]),
+             "dr_dqn_fast_kite_dqfd_target": ("dr_dqn_fast", [*KITE_TARGET]),
              # the same with action_space.snap_to_enemy (the target channel follows the roach a click lands on):
              # the step_mul-8 roach skill gained 2.3 on the mean of 3 seeds from it (dr_dqn_fast_combat_dqfd_hp16_snap)
-             "dr_dqn_fast_kite_dqfd_target_snap": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
+             "dr_dqn_fast_kite_dqfd_target_snap": ("dr_dqn_fast", [*KITE_TARGET,
                                                                    "action_space.snap_to_enemy=true"]),
              # the same with best.pt chosen on 100 evaluation episodes (as the roach skill's _ev100): this agent's
              # test scores spread widely (seed 0: 43.20 +- 42.23), a 20-episode mean's error is ~9
-             "dr_dqn_fast_kite_dqfd_target_snap_ev100": ("dr_dqn_fast", [*KITE_DR, *KITE_SNAP_EV100]),
+             "dr_dqn_fast_kite_dqfd_target_snap_ev100": ("dr_dqn_fast", [*KITE_TARGET, *KITE_SNAP_EV100]),
              # the same from twice the demonstrations (384 episodes, 6 per world): every run's best checkpoint
              # comes right after the 192 expert episodes end, and its evaluations fall 5-10 points after them
-             "dr_dqn_fast_kite_dqfd_target_snap_ev100_demo384": ("dr_dqn_fast", [*kite_dr(384), *KITE_SNAP_EV100]),
+             "dr_dqn_fast_kite_dqfd_target_snap_ev100_demo384": ("dr_dqn_fast", [*kite_dr(384, "order,weapon,target"), *KITE_SNAP_EV100]),
              # the same with KiteExpert firing at the weakest roach: with the target channel its choice is what
              # the observation shows (the hit points channel, the mark of its last target; dr_memory.md)
-             "dr_dqn_fast_kite_dqfd_target_weakest": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
+             "dr_dqn_fast_kite_dqfd_target_weakest": ("dr_dqn_fast", [*KITE_TARGET,
                                                                       "+env.expert.target=weakest"]),
              # the same with DQfD's pre-training (agent.pretrain_steps): 20,000 gradient steps on the 192 expert
              # episodes alone when they end, more than the 15,600 of the whole run after them (one per 32 env
              # steps): the kiting policies click the expert's roach in only 46-52% of its attacking states
-             "dr_dqn_fast_kite_dqfd_target_pre": ("dr_dqn_fast", [*KITE_DR, "action_space.target_channel=true",
+             "dr_dqn_fast_kite_dqfd_target_pre": ("dr_dqn_fast", [*KITE_TARGET,
                                                                   "agent.pretrain_steps=20000"]),
              "dr_dqn_fast_combat_dqfd": ("dr_dqn_fast", DQFD_DR_SKILL),
              # the same (experiment=skill_roaches_dqfd, the hierarchy's roach skill) with DQfD's pre-training:
@@ -210,7 +215,7 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # of channel for the marine in turn (cms_dqn_fast_dqfd_units_dist). A skill can use it (the screen alone)
              "cms_dqn_fast_dqfd_army": ("cms_dqn_fast", [*DQFD_CMS, "+env.observation.army_reach=20"]),
              # the same without that channel, with action_space.mask_own_cell: no action onto a cell that holds a
-             # marine, in acting and in the TD target's max (sc2hrl/envs/army_cells.py). 21 of the army run's 100
+             # marine, in acting and in the TD target's max (sc2hrl/envs/masks.py). 21 of the army run's 100
              # seed-0 test episodes stand still (fault_states' `stuck`): the greedy click on the army's own cell
              "cms_dqn_fast_dqfd_mask": ("cms_dqn_fast", [*DQFD_CMS, "action_space.mask_own_cell=true"]),
              # both: the army run's seed-0 best.pt tested with the mask scores 82.28 (73.52 without), the run
@@ -228,13 +233,13 @@ ABLATIONS = {"cms_dqn_fast_dueling": ("cms_dqn_fast", ["network.dueling=true"]),
              # other marine is not nearer to (env.target=unclaimed_neutral: 122-129 through this grid,
              # against NearestShardExpert's 80-94 moving both marines as one)
              "cms_dqn_fast_dqfd_units": ("cms_dqn_fast", dqfd_units()),
-             # the same with action_space.turn_channels=distance: every cell's closeness to the marine in turn and
+             # the same with env.channels=[turn_distance]: every cell's closeness to the marine in turn and
              # to the other one, so that a 7 x 7 receptive field can tell the expert's shard anywhere on the grid
              "cms_dqn_fast_dqfd_units_dist": ("cms_dqn_fast", dqfd_units(DISTANCE)),
              # the same with the closeness reaching over the whole grid (turn_reach 29 > its diagonal of 26.9 cells):
              # with the default reach of 20, a marine in a corner sees the last shard in the far corner at 0,
              # as every cell there, and the seed-0 test's stuck episodes stand in a corner with it there
-             "cms_dqn_fast_dqfd_units_reach29": ("cms_dqn_fast", dqfd_units(DISTANCE, "action_space.turn_reach=29")),
+             "cms_dqn_fast_dqfd_units_reach29": ("cms_dqn_fast", dqfd_units("env.channels=[{name:turn_distance,reach:29}]")),
              # the same with action_space.mask_own_cell: the actions that send the marine in turn to its own cell
              # are not allowed, in acting and in the TD target's max (the fault state: the greedy argmax there)
              "cms_dqn_fast_dqfd_units_mask": ("cms_dqn_fast", dqfd_units(DISTANCE, "action_space.mask_own_cell=true")),

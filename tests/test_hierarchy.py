@@ -11,9 +11,10 @@ from omegaconf import OmegaConf
 from sc2hrl.agents.dqn import DQNAgent
 from sc2hrl.agents.hdrln import HDRLNAgent
 from sc2hrl.agents.skills import ActionSkill, PrimitiveSkill, ScriptedSkill, Skill, VectorPolicySkill
+from sc2hrl.engine.functions import SCREEN_FUNCTIONS
 from sc2hrl.envs import objectives
-from sc2hrl.envs.action_spaces import FUNCTION_IDS, CompassActions
-from sc2hrl.envs.observations import PLAYER_RELATIVE, ScreenGeometry
+from sc2hrl.envs.action_spaces import CompassActions
+from sc2hrl.envs.observations import PLAYER_RELATIVE, UNIT_TYPE, ScreenGeometry
 from sc2hrl.envs.target_actions import TargetActions
 from sc2hrl.learning import DQNPolicy, ReplayBuffer
 from sc2hrl.learning.distill import agreement, distillation_loss
@@ -22,17 +23,17 @@ from sc2hrl.networks import MLP
 from sc2hrl.networks.multihead import PRIMITIVE, MultiHeadNet, count_parameters
 
 GEOMETRY = ScreenGeometry(64)
-MOVE, ATTACK = FUNCTION_IDS["Move_screen"], FUNCTION_IDS["Attack_screen"]
+MOVE, ATTACK = SCREEN_FUNCTIONS["Move_screen"], SCREEN_FUNCTIONS["Attack_screen"]
 
 
 def screen(beacon=None, shards=(), enemies=(), army=(20, 20)):
     s = np.zeros((27, 64, 64), np.int32)
     s[PLAYER_RELATIVE][army[1], army[0]] = 1
     if beacon:
-        s[objectives.UNIT_TYPE][beacon[1], beacon[0]] = objectives.BEACON_TYPE
+        s[UNIT_TYPE][beacon[1], beacon[0]] = objectives.BEACON_TYPE
         s[PLAYER_RELATIVE][beacon[1], beacon[0]] = 3
     for x, y in shards:
-        s[objectives.UNIT_TYPE][y, x] = objectives.SHARD_TYPE
+        s[UNIT_TYPE][y, x] = objectives.SHARD_TYPE
         s[PLAYER_RELATIVE][y, x] = 3
     for x, y in enemies:
         s[PLAYER_RELATIVE][y, x] = 4

@@ -1,7 +1,7 @@
 # @package _global_
 # CollectMineralShards with per-unit control, learned from demonstrations: experiment=dqfd_cms with
 # action_space.per_unit=true (each step commands one marine, the two in turn; the façade reads them from
-# feature_units) and action_space.turn_channels=distance (two more channels: every cell's closeness to
+# feature_units) and env.channels=[turn_distance] (two more channels: every cell's closeness to
 # the marine in turn and to the other), the expert sending the marine in turn to the nearest shard the
 # other marine is not nearer to (env.target=unclaimed_neutral: 124 through this grid, against 88 for
 # NearestShardExpert moving both as one; benchmarks/results/cms_experts.md), and 10-step returns
@@ -17,9 +17,9 @@ defaults:
 env:
   use_feature_units: true
   target: unclaimed_neutral
+  channels: [turn_distance]
 action_space:
   per_unit: true
-  turn_channels: distance
 agent:
   n_step: 10
 train:

@@ -20,9 +20,9 @@ defaults:
 env:
   observation:
     hp_levels: 4
+  channels: [order]
 action_space:
   noop: true
-  order_channel: true
 agent:
   supervised_episodes: 1280
   policy:

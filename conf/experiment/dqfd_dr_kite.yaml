@@ -5,9 +5,9 @@
 # episode), with
 #   - the grid's retreat (action_space.retreat): one more action, Move_screen 8 px (3 world units) from
 #     the squad's centre away from the roaches' centre, along the wall where that leaves the area;
-#   - the weapon-ready channel (action_space.weapon_channel): the share of the marines whose weapon is
+#   - the weapon-ready channel (env.channels: weapon): the share of the marines whose weapon is
 #     ready, from feature_units (env.use_feature_units for the façades that evaluate it);
-#   - the target channel (action_space.target_channel): the cell of the roach the last Attack_screen click
+#   - the target channel (env.channels: target): the cell of the roach the last Attack_screen click
 #     landed on, followed as it walks, so the squad can click its target again after each step back
 #     (35.79 / worst 33.30 on 3 seeds with it; seeds 0, 1: 37.04 / 34.77, without it 33.09 / 31.61);
 #   - the snap (action_space.snap_to_enemy): a click lands on the roach pixel nearest to its cell's
@@ -25,12 +25,11 @@ defaults:
 env:
   step_mul: 2
   use_feature_units: true
+  channels: [order, weapon, target]
   expert:
     _target_: sc2hrl.agents.minigame_experts.KiteExpert
 action_space:
   retreat: true
-  weapon_channel: true
-  target_channel: true
   snap_to_enemy: true
 agent:
   supervised_episodes: 192

@@ -11,6 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from sc2hrl.engine.units import ENEMY, SELF
+from sc2hrl.envs.channels import weapon as wc
+
 
 class _MinigameExpert:
     """Move the army towards ``info["target_xy"]``; without a goal, the action space's default."""
@@ -49,7 +52,7 @@ class NearestObjectiveExpert(_MinigameExpert):
 
 class KiteExpert(_MinigameExpert):
     """Stutter-step on DefeatRoaches: ``benchmarks/dr_targeting.py``'s ``kite`` rule through a grid with
-    ``retreat=true``, read from ``info["units"]`` (``action_space.weapon_channel=true``).
+    ``retreat=true``, read from ``info["units"]`` (the ``weapon`` channel of ``env.channels``).
 
     While fewer than half of the marines have their weapon ready and a roach is within ``kite_near``
     world units (centre to centre) of a marine, the grid's retreat (Move_screen away from the roaches);
@@ -72,14 +75,12 @@ class KiteExpert(_MinigameExpert):
     def choices(self, info: dict) -> tuple[int | None, int]:
         """(the retreat's index where the rule steps back, else None; the Attack_screen index it clicks
         otherwise), apart, so that a benchmark can mix either with another policy's."""
-        from sc2hrl.envs import weapon_channel as wc
-
         actions, units = info["action_space"], info.get("units")
         if units is None or getattr(actions, "retreat_index", None) is None:
-            raise ValueError("KiteExpert needs action_space.retreat=true and action_space.weapon_channel=true "
+            raise ValueError("KiteExpert needs action_space.retreat=true and env.channels with weapon "
                              "(it reads the weapons' cooldowns from info['units'])")
-        own = units[units[:, wc.ALLIANCE] == wc.SELF]
-        enemy = units[units[:, wc.ALLIANCE] == wc.ENEMY]
+        own = units[units[:, wc.ALLIANCE] == SELF]
+        enemy = units[units[:, wc.ALLIANCE] == ENEMY]
         if not len(own) or not len(enemy):
             return None, int(actions.action_for(info.get("army_xy"), info.get("army_xy")))
         per_unit = actions.geometry.size / actions.geometry.width  # pixels per world unit

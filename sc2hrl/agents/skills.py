@@ -31,8 +31,9 @@ import numpy as np
 import torch
 
 from sc2hrl.agents.base import epsilon_greedy
+from sc2hrl.engine.functions import SCREEN_FUNCTIONS
 from sc2hrl.envs import objectives
-from sc2hrl.envs.action_spaces import FUNCTION_IDS, ActionSpace, CompassActions
+from sc2hrl.envs.action_spaces import ActionSpace, CompassActions
 from sc2hrl.envs.observations import Observation
 
 # (pysc2 function id, screen pixel[, True: to the unit in turn alone]); toy problems: an env action index
@@ -86,7 +87,7 @@ class PolicySkill(Skill):
         actions: the action space part it was trained with (bound to the screen).
         q_values: ``obs batch (float tensor) -> Q (batch, actions.n)``, already frozen.
         epsilon: probability of a uniformly random action of ``actions``.
-        marks: a per-unit run's :class:`~sc2hrl.envs.per_unit.TurnMarks` (None: the skill commands
+        marks: a per-unit run's :class:`~sc2hrl.envs.channels.TurnMarks` (None: the skill commands
             the whole army): its observation ends with the channels of the unit in turn
             (``info["unit_xy"]``, ``info["others_xy"]``), its commands go to that unit alone.
     """
@@ -144,9 +145,9 @@ class ScriptedSkill(Skill):
         objective = objectives.check(objective)
         super().__init__(f"scripted_{objective}", objective, max_steps)
         function = function or ("Attack_screen" if objective == "enemies" else "Move_screen")
-        if function not in FUNCTION_IDS:
-            raise ValueError(f"agent.skills.function: unknown {function!r}, choose one of {sorted(FUNCTION_IDS)}")
-        self.function_id = FUNCTION_IDS[function]
+        if function not in SCREEN_FUNCTIONS:
+            raise ValueError(f"agent.skills.function: unknown {function!r}, choose one of {sorted(SCREEN_FUNCTIONS)}")
+        self.function_id = SCREEN_FUNCTIONS[function]
         self.geometry = geometry
 
     def act_batch(self, infos):

@@ -19,6 +19,14 @@ FLAT_SCHEDULE = {"eps_start": "start", "eps_end": "end", "eps_decay": "decay"}
 FLAT_REPLAY = {"replay_capacity": "capacity", "replay_dtype": "obs_dtype"}
 
 
+# the action-space options that moved out of the classes' module, and their observation-channel keys
+# that became env.channels (in the order the old options stacked them)
+MOVED_OPTIONS = {"sc2hrl.envs.action_spaces.compass": "sc2hrl.envs.options.compass",
+                 "sc2hrl.envs.action_spaces.grid": "sc2hrl.envs.options.grid",
+                 "sc2hrl.envs.action_spaces.screen": "sc2hrl.envs.options.screen",
+                 "sc2hrl.envs.target_actions.targets": "sc2hrl.envs.options.targets"}
+CHANNEL_KEYS = ("order_channel", "turn_channels", "turn_reach", "weapon_channel", "target_channel")
+
 RESUME_GLOB = "resume_*.yaml"
 
 
@@ -114,11 +122,37 @@ def _upgrade_flat_agent(cfg: DictConfig) -> None:
     cfg.agent, cfg.schedule, cfg.replay = agent, schedule, replay
 
 
+def _upgrade_channels(cfg: DictConfig) -> None:
+    """``action_space.order_channel`` / ``per_unit``'s ``turn_channels`` and ``turn_reach`` /
+    ``weapon_channel`` / ``target_channel`` as today's ``env.channels`` list, and the options'
+    ``_target_`` in ``sc2hrl.envs.options``."""
+    a = cfg.action_space
+    if a.get("_target_") in MOVED_OPTIONS:
+        a._target_ = MOVED_OPTIONS[a._target_]
+    flags = {k: a[k] for k in CHANNEL_KEYS if k in a}
+    if not flags or "env" not in cfg or "channels" in cfg.env:
+        return
+    channels: list = ["order"] if flags.get("order_channel") else []
+    if a.get("per_unit", False):
+        kind, reach = flags.get("turn_channels", "mark"), flags.get("turn_reach")
+        if kind == "mark":
+            channels.append("turn")
+        else:
+            channels.append("turn_distance" if reach is None else {"name": "turn_distance", "reach": reach})
+    channels += [name for key, name in (("weapon_channel", "weapon"), ("target_channel", "target")) if flags.get(key)]
+    OmegaConf.set_struct(cfg, False)
+    for key in flags:
+        del a[key]
+    cfg.env.channels = channels
+
+
 def upgrade(cfg: DictConfig) -> DictConfig:
     """Fill keys added to the schemas since the run was made with their defaults, and convert older
     layouts, so older run directories still evaluate and resume (their own values always win)."""
     if "agent" in cfg and "_target_" not in cfg.agent:
         _upgrade_flat_agent(cfg)
+    if "action_space" in cfg and cfg.action_space is not None:
+        _upgrade_channels(cfg)
     for key, schema in (("train", TrainSection), ("eval", EvalSection)):
         if key in cfg:
             cfg[key] = OmegaConf.merge(OmegaConf.structured(schema), cfg[key])

@@ -17,14 +17,15 @@ import numpy as np
 from pysc2.lib import actions as sc_actions
 
 from sc2hrl.engine import camera, units
-from sc2hrl.engine.core import ATTACK_MOVE, ATTACK_UNIT, HOLD, IDLE, MOVE, PATROL
+from sc2hrl.engine import functions as fn
+from sc2hrl.engine.functions import ALWAYS, SELECT_ARMY, SELECT_UNIT, UNIT_COMMANDS
+from sc2hrl.engine.units import ATTACK_MOVE, ATTACK_UNIT, HOLD, IDLE, MOVE, PATROL
 
 FUNCTIONS = sc_actions.FUNCTIONS
-ALWAYS = (0, 1, 2, 3, 4)
-SELECT_UNIT, SELECT_ARMY = 5, 7
-UNIT_COMMANDS = (12, 13, 274, 331, 332, 333, 334, 451, 452, 453)
-_POINT_ORDERS = {12: ATTACK_MOVE, 13: ATTACK_MOVE, 331: MOVE, 332: MOVE, 333: PATROL, 334: PATROL,
-                 451: MOVE, 452: MOVE}
+_POINT_ORDERS = {fn.ATTACK_SCREEN: ATTACK_MOVE, fn.ATTACK_MINIMAP: ATTACK_MOVE, fn.MOVE_SCREEN: MOVE,
+                 fn.MOVE_MINIMAP: MOVE, fn.PATROL_SCREEN: PATROL, fn.PATROL_MINIMAP: PATROL,
+                 fn.SMART_SCREEN: MOVE, fn.SMART_MINIMAP: MOVE}
+_SCREEN_ORDERS = (fn.ATTACK_SCREEN, fn.MOVE_SCREEN, fn.PATROL_SCREEN, fn.SMART_SCREEN)
 
 
 def available_actions(world, w=0):
@@ -80,17 +81,17 @@ def validate(func_call, available, aif):
 def apply(world, w, func_id, args, screen_size, minimap_size):
     """Carry out a validated call on world ``w`` (sizes: int or (width, height))."""
     s, m = screen_size, minimap_size
-    if func_id in (0, 1):
+    if func_id in (fn.NO_OP, fn.MOVE_CAMERA):
         return
-    if func_id == 2:
+    if func_id == fn.SELECT_POINT:
         _select_point(world, w, args[0][0], camera.screen_to_world(*args[1], s), s)
-    elif func_id == 3:
+    elif func_id == fn.SELECT_RECT:
         _select_rect(world, w, args[0][0], args[1], args[2], s)
-    elif func_id == 4:
+    elif func_id == fn.SELECT_CONTROL_GROUP:
         _control_group(world, w, args[0][0], args[1][0])
-    elif func_id == 5:
+    elif func_id == SELECT_UNIT:
         _select_unit(world, w, args[0][0], args[1][0])
-    elif func_id == 7:
+    elif func_id == SELECT_ARMY:
         world.selected[w] = world.own_army()[w]  # "add" ends up the same: all of the army
     else:
         _command(world, w, func_id, args, s, m)
@@ -99,17 +100,17 @@ def apply(world, w, func_id, args, screen_size, minimap_size):
 def _command(world, w, func_id, args, s, m):
     queued = bool(args[0][0])
     sel = world.selected[w] & world.own_army()[w]
-    if func_id == 274:
+    if func_id == fn.HOLD_QUICK:
         return world.issue(w, sel, HOLD, queued=queued)
-    if func_id == 453:
+    if func_id == fn.STOP_QUICK:
         return world.issue(w, sel, IDLE)
-    screen = func_id in (12, 331, 333, 451)
+    screen = func_id in _SCREEN_ORDERS
     point = camera.screen_to_world(*args[1], s) if screen else camera.minimap_to_world(*args[1], m)
     kind = _POINT_ORDERS[func_id]
-    if screen and func_id in (12, 451):
+    if screen and func_id in (fn.ATTACK_SCREEN, fn.SMART_SCREEN):
         t = world.unit_at(w, point, tolerance=camera.click_tolerance(s))
         attackable = t >= 0 and units.COMBATANT[world.kind[w, t]]
-        if attackable and (func_id == 12 or world.alliance[w, t] == units.ENEMY):
+        if attackable and (func_id == fn.ATTACK_SCREEN or world.alliance[w, t] == units.ENEMY):
             sel = sel.copy()
             sel[t] = False  # a unit does not attack itself
             return world.issue(w, sel, ATTACK_UNIT, point, target=t, queued=queued)

@@ -17,7 +17,7 @@ import numpy as np
 
 LOOPS_PER_SECOND = 16
 
-SELF, NEUTRAL, ENEMY = 1, 3, 4  # pysc2 PlayerRelative values
+SELF, ALLY, NEUTRAL, ENEMY = 1, 2, 3, 4  # pysc2 PlayerRelative values
 OWNER = {SELF: 1, NEUTRAL: 16, ENEMY: 2}  # SC2 player id (16 = neutral)
 
 # Order kinds of a unit's queue (BatchedWorld.okind; slot 0 is the current order)

@@ -14,11 +14,13 @@ issues ``select_army`` first whenever the function is not available, so every in
   current order (on DefeatRoaches: keeps firing at the roach it was sent at); with ``retreat=true``
   one more after it, a Move_screen of ``retreat_length`` pixels from the army's centre away from the
   enemies' centre (along the wall where that leaves the playable area): the step back of a
-  stutter-stepping squad (``sc2hrl.envs.weapon_channel`` shows when its weapons are ready).
+  stutter-stepping squad (the ``weapon`` channel shows when its weapons are ready).
 - :class:`ScreenActions`: every playable pixel (a grid of the playable pixel rectangle).
 
-The ``compass``, ``grid`` and ``screen`` functions below are the ``action_space`` config
-options: ``_partial_`` callables ``env -> env`` that install the part into a MinigameEnv.
+Beside its targets a space says how its commands reach the units (``per_unit``: one own unit in
+turn takes each command; ``unit_commands``: some indices command that unit alone) and which of its
+actions the observation rules out (``mask_own_cell``, ``mask_off_objective``: ``sc2hrl.envs.masks``).
+The ``action_space`` config options that build and install them are in ``sc2hrl.envs.options``.
 """
 
 from __future__ import annotations
@@ -27,15 +29,10 @@ import math
 
 import numpy as np
 
-from sc2hrl.envs.army_cells import add_army_cell_mask
-from sc2hrl.envs.observations import ENEMY, PLAYER_RELATIVE, ScreenGeometry
-from sc2hrl.envs.order_channel import add_order_channel
-from sc2hrl.envs.parts import install_part
-from sc2hrl.envs.per_unit import add_per_unit
-from sc2hrl.envs.target_channel import add_target_channel
-from sc2hrl.envs.weapon_channel import add_weapon_channel
+from sc2hrl.engine.functions import SCREEN_FUNCTIONS
+from sc2hrl.engine.units import ENEMY
+from sc2hrl.envs.observations import PLAYER_RELATIVE, ScreenGeometry
 
-FUNCTION_IDS = {"Move_screen": 331, "Attack_screen": 12}  # pysc2 4.0.0 function ids
 DIRECTIONS = ((0, -1), (1, 0), (0, 1), (-1, 0))  # up, right, down, left (screen y grows down)
 _D = math.sqrt(0.5)
 DIAGONALS = ((_D, -_D), (_D, _D), (-_D, _D), (-_D, -_D))  # up-right, down-right, down-left, up-left
@@ -55,12 +52,18 @@ class ActionSpace:
     needs_screen = False
     # whether some indices command the own unit in turn alone (TargetActions' unit_commands)
     unit_commands = False
+    # whether every command goes to one own unit, the units taking turns in the order of their tags
+    per_unit = False
+    # the actions the observation rules out (sc2hrl.envs.masks): the army's (or the unit in turn's)
+    # own cells; every cell that does not hold the objective
+    mask_own_cell = False
+    mask_off_objective = False
 
     def __init__(self, function: str = "Move_screen"):
-        if function not in FUNCTION_IDS:
-            raise ValueError(f"action_space.function: unknown {function!r}, choose one of {sorted(FUNCTION_IDS)}")
+        if function not in SCREEN_FUNCTIONS:
+            raise ValueError(f"action_space.function: unknown {function!r}, choose one of {sorted(SCREEN_FUNCTIONS)}")
         self.function = function
-        self.function_id = FUNCTION_IDS[function]
+        self.function_id = SCREEN_FUNCTIONS[function]
         self.geometry = ScreenGeometry()
 
     def bind(self, geometry: ScreenGeometry) -> ActionSpace:
@@ -164,7 +167,7 @@ class GridActions(ActionSpace):
         return self.rows * self.cols + self.noop + self.retreat
 
     def function_of(self, index):
-        return FUNCTION_IDS["Move_screen"] if int(index) == self.retreat_index else self.function_id
+        return SCREEN_FUNCTIONS["Move_screen"] if int(index) == self.retreat_index else self.function_id
 
     def cell_center(self, index: int) -> tuple[float, float]:
         """Continuous screen point at the centre of cell ``index`` (row-major, row 0 on top)."""
@@ -250,74 +253,3 @@ class ScreenActions(GridActions):
         super().bind(geometry)
         self.rows, self.cols = geometry.shape
         return self
-
-
-# -- config options: env -> env ---------------------------------------------------------------
-def install(env, part: ActionSpace):
-    """Install an action space into the MinigameEnv under ``env`` (wrappers included)."""
-    return install_part(env, "set_action_space", "action_space", part)
-
-
-def compass(env, length: float = 8.0, function: str = "Move_screen", directions: int = 4,
-            per_unit: bool = False, turn_channels: str = "mark", turn_reach: int | None = None,
-            mask_own_cell: bool = False):
-    """``action_space=compass``: :class:`CompassActions` (``directions`` 4 or 8; ``per_unit``: the
-    own units take turns, each move from the unit in turn, ``sc2hrl.envs.per_unit``)."""
-    return _with_channels(install(env, CompassActions(length, function, directions)), False, per_unit,
-                          turn_channels, turn_reach, mask_own_cell)
-
-
-def grid(env, rows: int = 64, cols: int = 84, function: str = "Move_screen", noop: bool = False,
-         order_channel: bool = False, per_unit: bool = False, turn_channels: str = "mark",
-         turn_reach: int | None = None, mask_own_cell: bool = False, retreat: bool = False,
-         retreat_length: float = 8.0, weapon_channel: bool = False, target_channel: bool = False,
-         mask_off_objective: bool = False, snap_to_enemy: bool = False):
-    """``action_space=grid`` / ``grid20``: :class:`GridActions` (``noop``: one more action, no command;
-    ``retreat``: one more, the step back away from the enemies, ``retreat_length`` pixels;
-    ``weapon_channel``: the observation gains the share of the own units whose weapon is ready,
-    ``sc2hrl.envs.weapon_channel``;
-    ``target_channel``: the observation gains the mark of the enemy the last Attack_screen click landed
-    on, where it stands now, ``sc2hrl.envs.target_channel``;
-    ``order_channel``: the observation gains the mark of the last command, ``sc2hrl.envs.order_channel``;
-    ``per_unit``: each step commands one own unit in turn, marked in one more channel,
-    ``sc2hrl.envs.per_unit``; ``turn_channels``: ``mark`` or ``distance``, what marks that unit;
-    ``turn_reach``: the cells over which ``distance`` falls to 0, null: the larger side;
-    ``mask_own_cell``: the cell of the unit in turn is not an allowed action, ``OwnCellMask``; without
-    ``per_unit`` no cell that holds an own unit is, ``sc2hrl.envs.army_cells.ArmyCellMask``;
-    ``mask_off_objective``: only the cells that hold the objective (its channel in ``ObjectiveChannels``:
-    a shard, a roach) and the actions without a cell are allowed, all where none is in sight;
-    ``snap_to_enemy`` (Attack_screen): a click lands on the enemy pixel nearest to its cell's centre,
-    within a cell, ``GridActions``' ``snap``; the target channel follows the unit it lands on)."""
-    env = _with_channels(install(env, GridActions(rows, cols, function, noop, retreat, retreat_length, snap_to_enemy)),
-                         order_channel, per_unit, turn_channels, turn_reach, mask_own_cell, mask_off_objective)
-    if target_channel and per_unit:
-        raise ValueError("action_space.target_channel tracks the squad's target; with per_unit=true each "
-                         "unit has its own: not supported")
-    env = add_weapon_channel(env) if weapon_channel else env
-    return add_target_channel(env) if target_channel else env
-
-
-def screen(env, function: str = "Move_screen", order_channel: bool = False, per_unit: bool = False,
-           turn_channels: str = "mark", turn_reach: int | None = None, mask_own_cell: bool = False,
-           mask_off_objective: bool = False):
-    """``action_space=screen``: :class:`ScreenActions` (the keys as in :func:`grid`)."""
-    return _with_channels(install(env, ScreenActions(function)), order_channel, per_unit, turn_channels,
-                          turn_reach, mask_own_cell, mask_off_objective)
-
-
-def _with_channels(env, order_channel: bool, per_unit: bool, turn_channels: str = "mark",
-                   turn_reach: int | None = None, mask_own_cell: bool = False, mask_off_objective: bool = False):
-    """The wrappers that add observation channels, after install: they read the parts installed
-    here. The order channel comes first, the turn channel last."""
-    if order_channel:
-        env = add_order_channel(env)
-    if per_unit:
-        if mask_off_objective:
-            raise ValueError("action_space.mask_off_objective masks the army's clicks; with per_unit=true: "
-                             "not supported")
-        env = add_per_unit(env, turn_channels, turn_reach, mask_own_cell)
-    elif turn_channels != "mark" or turn_reach is not None:
-        raise ValueError("action_space.turn_channels and turn_reach apply only with action_space.per_unit=true")
-    elif mask_own_cell or mask_off_objective:  # the army commanded as one (sc2hrl.envs.army_cells)
-        env = add_army_cell_mask(env, mask_own_cell, mask_off_objective)
-    return env

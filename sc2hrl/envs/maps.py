@@ -1,10 +1,18 @@
-"""The one table of the minigames the env layer knows: per pysc2 map name, its gymnasium id, the
-rule that finds ``info["target_xy"]`` and a skill's objective on it (the engine's own registry,
-``sc2hrl.engine.maps.MAPS``, holds the same names; a test keeps the two equal)."""
+"""The minigames the env layer knows: the engine's maps (``sc2hrl.engine.MAP_NAMES``, the one list of
+names; ``env.backend=sc2`` maps the same names to the real game's maps), each with its gymnasium id,
+the rule that finds ``info["target_xy"]`` and a skill's objective on it."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+from sc2hrl.engine import MAP_NAMES
+
+# per map, what info["target_xy"] is (a key of sc2hrl.envs.observations.TARGETS) and a skill's
+# objective (sc2hrl.envs.objectives; None: several); maps not listed: nearest_other, None
+TARGETS = {"MoveToBeacon": "centroid_neutral", "CollectMineralShards": "nearest_neutral",
+           "DefeatRoaches": "weakest_enemy"}
+OBJECTIVES = {"MoveToBeacon": "beacon", "CollectMineralShards": "shards", "DefeatRoaches": "enemies"}
 
 
 @dataclass(frozen=True)
@@ -15,14 +23,12 @@ class Minigame:
 
 
 MINIGAMES: dict[str, Minigame] = {
-    "MoveToBeacon": Minigame("sc2hrl/MoveToBeacon-v0", "centroid_neutral", "beacon"),
-    "CollectMineralShards": Minigame("sc2hrl/CollectMineralShards-v0", "nearest_neutral", "shards"),
-    "DefeatRoaches": Minigame("sc2hrl/DefeatRoaches-v0", "weakest_enemy", "enemies"),
-    "ComplexDomain": Minigame("sc2hrl/ComplexDomain-v0", "nearest_other", None),
+    name: Minigame(f"sc2hrl/{name}-v0", TARGETS.get(name, "nearest_other"), OBJECTIVES.get(name))
+    for name in MAP_NAMES
 }
 
 
-def default_target(map_name: str) -> str:
+def default_target(map_name: str | None) -> str:
     """The map's own target rule (``nearest_other`` for maps not in the table)."""
     game = MINIGAMES.get(map_name)
     return game.target if game else "nearest_other"

@@ -4,7 +4,9 @@ It composes three swappable parts: an observation reduction (``sc2hrl.envs.obser
 discrete action space (``sc2hrl.envs.action_spaces``) and a reward (``sc2hrl.envs.rewards``).
 Only pysc2's interface is used (``reset()/step()`` returning tuples of ``TimeStep``s,
 ``FunctionCall`` actions), so pysc2's own ``SC2Env``, its ``mock_sc2_env.SC2TestEnv`` and
-``sc2hrl.engine``'s ``EmbeddedSC2Env`` all work. See docs/minigames.md.
+``sc2hrl.engine``'s ``EmbeddedSC2Env`` all work. What it shares with the batched core (the parts,
+the scenes, the infos, the end rule) is ``sc2hrl.envs.scene``; here are the pysc2 calls that select,
+command and read the screen. See docs/minigames.md.
 """
 
 from __future__ import annotations
@@ -14,25 +16,29 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from pysc2.env.environment import StepType
+from pysc2.lib import actions as sc_actions
+from pysc2.lib.features import FeatureUnit as FU
 
-from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
+from sc2hrl.engine.functions import NO_OP, SELECT_ARMY, SELECT_POINT
+from sc2hrl.engine.units import SELF
 from sc2hrl.envs import observations as ob
-from sc2hrl.envs.action_spaces import ActionSpace, CompassActions
+from sc2hrl.envs.action_spaces import ActionSpace
 from sc2hrl.envs.maps import MINIGAMES, default_target
-from sc2hrl.envs.rewards import Reward, Sparse
+from sc2hrl.envs.rewards import Reward
 from sc2hrl.envs.sc2_backend import BACKENDS
+from sc2hrl.envs.scene import MinigameParts, episode_end
 
-NO_OP, SELECT_POINT, SELECT_ARMY = 0, 2, 7
 PALETTE = np.array([[15, 15, 20], [80, 200, 80], [80, 80, 200], [230, 200, 60], [220, 60, 60]], np.uint8)
+NEEDS_FEATURE_UNITS = ("{what} needs env.use_feature_units=true (the env reads the units' pixels, tags, "
+                       "selection and cooldowns from pysc2's feature_units)")
 
 
 def _call(function_id: int, *args):
-    from pysc2.lib import actions
-
-    return actions.FunctionCall(function_id, list(args))
+    return sc_actions.FunctionCall(function_id, list(args))
 
 
-class MinigameEnv(gym.Env):
+class MinigameEnv(MinigameParts, gym.Env):
     """A pysc2 minigame as a gymnasium env with a Discrete action space and uint8 screens.
 
     Args:
@@ -49,9 +55,11 @@ class MinigameEnv(gym.Env):
 
     ``info`` of every step: ``score`` (the game's reward this step), ``army_xy`` and
     ``target_xy`` (continuous screen pixels or None), ``distance`` (pixels, None when unknown),
-    ``target_pixel`` (the pixel the action aimed at), ``selected_first`` (a ``select_army`` was
-    issued), ``game_loop``, ``action_space`` (the part, for experts: ``action_for``) and, with
-    ``info_screen``, ``screen`` (a copy of the raw ``(27, S, S)`` feature screen).
+    ``target_pixel`` (the pixel the action aimed at), ``selected_first`` (a selection was
+    issued first), ``game_loop``, ``action_space`` (the part, for experts: ``action_for``) and, with
+    ``info_screen``, ``screen`` (a copy of the raw ``(27, S, S)`` feature screen). With per-unit
+    control (``action_space.per_unit``) ``army_xy`` is the pixel of the unit whose turn is next and
+    ``others_xy`` those of the other own units; with unit commands ``unit_xy`` is that unit's.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
@@ -60,8 +68,6 @@ class MinigameEnv(gym.Env):
                  action_space: ActionSpace | None = None, reward: Reward | None = None,
                  target: str = "nearest_other", rebuild_on_seed: bool = True, select_step_mul: int = 1,
                  render_mode: str | None = None, info_screen: bool = False):
-        if target not in ob.TARGETS:
-            raise ValueError(f"env.target: unknown {target!r}, choose one of {sorted(ob.TARGETS)}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}, got {render_mode!r}")
         is_env = hasattr(sc2_env, "step") and hasattr(sc2_env, "observation_spec")
@@ -69,42 +75,21 @@ class MinigameEnv(gym.Env):
         self._env = sc2_env if is_env else None
         if is_env:
             screen_size = int(sc2_env.observation_spec()[0]["feature_screen"][-1])
-        self.geometry = ob.ScreenGeometry(int(screen_size))
-        self.target_rule = ob.TARGETS[target]
         self.rebuild_on_seed = bool(rebuild_on_seed)
         self.select_step_mul = int(select_step_mul)
         self.info_screen = bool(info_screen)
         self.render_mode = render_mode
-        self.set_observation(observation or ob.UnitLayer())
-        self.set_action_space(action_space or CompassActions())
-        self.set_reward(reward or Sparse())
+        self._init_parts(screen_size, None, target, observation, action_space, reward)
         self._timestep = None
         self._scene = {"army_xy": None, "target_xy": None}
         self._had_army = False
-        self.per_unit = False  # action_space.per_unit: one own unit in turn takes each command
         self._turn = 0
 
-    # -- parts ---------------------------------------------------------------------------
-    def set_observation(self, part: ob.Observation) -> None:
-        """Use this observation reduction."""
-        self.observation = part.bind(self.geometry)
-        self.observation_space = part.space
-
-    def set_action_space(self, part: ActionSpace) -> None:
-        """Use this action space (``self.action_space`` becomes ``Discrete(part.n)``)."""
-        self.actions = part.bind(self.geometry)
-        self.action_space = gym.spaces.Discrete(part.n)
-
-    def set_reward(self, part: Reward) -> None:
-        """Use this reward."""
-        self.reward = part
-
-    def set_per_unit(self, on: bool = True) -> None:
-        """``action_space.per_unit``: each step commands one own unit, the units taking turns in
-        the order of their tags (``sc2hrl.envs.per_unit``); ``info["army_xy"]`` is then the pixel of
-        the unit whose turn is next, ``info["others_xy"]`` those of the other own units. Needs
-        ``env.use_feature_units=true`` (the units' tags and pixels come from pysc2's ``feature_units``)."""
-        self.per_unit = bool(on)
+    def _spaces(self) -> None:
+        if hasattr(self, "observation"):
+            self.observation_space = self.observation.space
+        if hasattr(self, "actions"):
+            self.action_space = gym.spaces.Discrete(self.actions.n)
 
     @property
     def sc2_env(self):
@@ -128,8 +113,6 @@ class MinigameEnv(gym.Env):
         return self.observation(self._timestep.observation), self._info(0.0, None, False)
 
     def step(self, action):
-        from pysc2.env.environment import StepType
-
         if self._timestep is None:
             raise RuntimeError("MinigameEnv.step() before reset()")
         before, score, selected = self._scene, 0.0, False
@@ -139,17 +122,14 @@ class MinigameEnv(gym.Env):
         ts = self._timestep
         unit_mode = self.actions.unit_commands
         is_unit = self.actions.is_unit(int(action))
-        if (self.per_unit or is_unit) and target is not None:
+        if (self.actions.per_unit or is_unit) and target is not None:
             ts, score, selected = self._select_turn(ts)
         elif unit_mode and target is not None and self._partly_selected(ts):
             # the last command went to one unit: the whole army again (as after a cycle's reselection)
-            ts = self._env.step([_call(SELECT_ARMY, [0])], step_mul=self.select_step_mul)[0]
-            score, selected = float(ts.reward), True
+            ts, score, selected = self._select_army(ts)
         elif target is not None and function_id not in ts.observation["available_actions"]:
             if SELECT_ARMY in ts.observation["available_actions"]:
-                ts = self._env.step([_call(SELECT_ARMY, [0])], step_mul=self.select_step_mul)[0]
-                score += float(ts.reward)
-                selected = True
+                ts, score, selected = self._select_army(ts)
         if ts.step_type != StepType.LAST:
             ok = target is not None and function_id in ts.observation["available_actions"]
             call = _call(function_id, [0], list(target)) if ok else _call(NO_OP)
@@ -162,9 +142,7 @@ class MinigameEnv(gym.Env):
         army = self._scene["army_xy"] is not None
         self._had_army |= army
         reward = self.reward(score, before, self._scene, self.geometry.diagonal)
-        last = ts.step_type == StepType.LAST
-        terminated = bool(last and self._had_army and not army)  # all units died
-        truncated = bool(last and not terminated)  # out of time (game loop limit)
+        terminated, truncated = episode_end(ts.step_type == StepType.LAST, self._had_army, army)
         return self.observation(ts.observation), float(reward), terminated, truncated, \
             self._info(score, target, selected)
 
@@ -190,101 +168,73 @@ class MinigameEnv(gym.Env):
         self._scene = self._read_scene(timestep)
         return self.observation(timestep.observation), self._info(float(timestep.reward or 0.0), None, False)
 
-    # -- helpers -------------------------------------------------------------------------
-    @staticmethod
-    def _own_rows(ts) -> np.ndarray:
-        """The ``feature_units`` rows of the own units, in the order of their tags."""
-        from pysc2.lib.features import FeatureUnit as FU
-
-        units = ts.observation.get("feature_units")
-        if units is None:
-            raise ValueError("action_space.per_unit=true and unit_commands=true need env.use_feature_units=true "
-                             "(the env finds each unit's pixel, tag and selection in pysc2's feature_units)")
-        units = np.asarray(units).reshape(-1, len(FU))
-        own = units[units[:, FU.alliance] == ob.SELF]
-        return own[np.argsort(own[:, FU.tag], kind="stable")]
-
-    def _own_units(self, ts) -> np.ndarray:
-        """(n, 2) int pixels ``(x, y)`` of the own units in ``feature_units``, in the order of their tags."""
-        from pysc2.lib.features import FeatureUnit as FU
-
-        return self._own_rows(ts)[:, [FU.x, FU.y]]
-
-    def screen(self) -> np.ndarray:
+    # -- the per-world accessors the channels read (one world here: w = 0) ---------------
+    def screen(self, w: int = 0) -> np.ndarray:
         """The feature screen of the latest observation (pysc2's layers, (C, S, S)): the one the next
         action is chosen on."""
         if self._timestep is None:
             raise RuntimeError("MinigameEnv.screen() before reset()")
         return np.asarray(self._timestep.observation["feature_screen"])
 
-    def feature_units(self) -> np.ndarray:
+    def feature_units(self, w: int = 0) -> np.ndarray:
         """pysc2's ``feature_units`` of the latest observation (``env.use_feature_units=true``)."""
         units = None if self._timestep is None else self._timestep.observation.get("feature_units")
         if units is None:
-            raise ValueError("action_space.weapon_channel=true and target_channel=true need env.use_feature_units=true "
-                             "(the weapons' cooldowns and the units' tags come from pysc2's feature_units)")
+            raise ValueError(NEEDS_FEATURE_UNITS.format(what="this env's channels"))
         return np.asarray(units)
+
+    def scene(self, w: int = 0) -> dict:
+        """The scene of the latest observation (``sc2hrl.envs.scene``)."""
+        return self._scene
+
+    # -- select, command, read ------------------------------------------------------------
+    @staticmethod
+    def _own_rows(ts) -> np.ndarray:
+        """The ``feature_units`` rows of the own units, in the order of their tags."""
+        units = ts.observation.get("feature_units")
+        if units is None:
+            raise ValueError(NEEDS_FEATURE_UNITS.format(what="action_space.per_unit=true and unit_commands=true"))
+        units = np.asarray(units).reshape(-1, len(FU))
+        own = units[units[:, FU.alliance] == SELF]
+        return own[np.argsort(own[:, FU.tag], kind="stable")]
+
+    def _own_units(self, ts) -> np.ndarray:
+        """(n, 2) int pixels ``(x, y)`` of the own units in ``feature_units``, in the order of their tags."""
+        return self._own_rows(ts)[:, [FU.x, FU.y]]
 
     def _partly_selected(self, ts) -> bool:
         """Whether an own unit is not selected (``feature_units``' ``is_selected``): after a command to
         one unit, a command to the army selects it whole first."""
-        from pysc2.lib.features import FeatureUnit as FU
-
         own = self._own_rows(ts)
         return bool(len(own)) and not own[:, FU.is_selected].all()
 
-    def _turn_unit(self, ts) -> np.ndarray | None:
-        """``(x, y)`` of the own unit whose turn it is, None when there is none."""
-        own = self._own_units(ts)
-        return own[self._turn % len(own)] if len(own) else None
+    def _select_army(self, ts):
+        """pysc2's ``select_army`` (``select_step_mul`` game loops)."""
+        ts = self._env.step([_call(SELECT_ARMY, [0])], step_mul=self.select_step_mul)[0]
+        return ts, float(ts.reward), True
 
     def _select_turn(self, ts):
         """Select the unit in turn alone (pysc2's ``select_point``, ``select_step_mul`` game loops,
         every turn, so that a step lasts the same on every map and in the batched core)."""
-        from pysc2.env.environment import StepType
-
-        unit = self._turn_unit(ts)
-        if unit is None or ts.step_type == StepType.LAST:
+        own = self._own_units(ts)
+        if not len(own) or ts.step_type == StepType.LAST:
             return ts, 0.0, False
+        unit = own[self._turn % len(own)]
         ts = self._env.step([_call(SELECT_POINT, [0], [int(unit[0]), int(unit[1])])],
                             step_mul=self.select_step_mul)[0]
         return ts, float(ts.reward), True
 
     def _read_scene(self, ts) -> dict:
-        screen = np.asarray(ts.observation["feature_screen"])
-        others = None
-        unit = None
-        if self.per_unit or self.actions.unit_commands:  # the unit whose turn is next, at its pixel's centre, and the others'
-            own = self._own_units(ts) + 0.5
-            turn = self._turn % len(own) if len(own) else -1
-            unit = None if turn < 0 else own[turn]
-            others = [tuple(map(float, u)) for i, u in enumerate(own) if i != turn]
-        army = unit if self.per_unit else ob.army_position(screen)
-        target = self.target_rule(screen, army)
-        enemy = ob.enemy_position(screen) if self.actions.needs_enemies else None
         vital = ts.observation.get("score_by_vital")  # (dealt, taken, healed) x (life, shields, energy)
         damage = None if vital is None else (float(vital[0][0]), float(vital[1][0]))
-        scene = {"army_xy": None if army is None else tuple(map(float, army)),
-                 "target_xy": None if target is None else tuple(map(float, target)), "damage": damage,
-                 "enemy_xy": None if enemy is None else tuple(map(float, enemy))}
-        if others is not None:
-            scene["others_xy"] = others
-        if self.actions.unit_commands:
-            scene["unit_xy"] = None if unit is None else tuple(map(float, unit))
-        return scene
+        own = self._own_units(ts) + 0.5 if self.turns else None  # pixel centres
+        return self.read_scene(np.asarray(ts.observation["feature_screen"]), own, self._turn, damage)
 
     def _info(self, score: float, target_pixel, selected: bool) -> dict:
-        a, t = self._scene["army_xy"], self._scene["target_xy"]
-        dist = float(np.hypot(a[0] - t[0], a[1] - t[1])) if a is not None and t is not None else None
-        info = {"score": float(score), "army_xy": a, "target_xy": t, "enemy_xy": self._scene.get("enemy_xy"),
-                "distance": dist,
-                "target_pixel": target_pixel, "selected_first": selected,
+        info = {"score": float(score), **self.scene_info(self._scene), "target_pixel": target_pixel,
+                "selected_first": selected,
                 "game_loop": int(np.asarray(self._timestep.observation["game_loop"]).reshape(-1)[0]),
                 "action_space": self.actions}
-        if self.per_unit or self.actions.unit_commands:  # the pixels of the own units whose turn it is not
-            info["others_xy"] = self._scene.get("others_xy", [])
-        if self.actions.unit_commands:  # the pixel of the unit in turn (army_xy stays the army's)
-            info["unit_xy"] = self._scene.get("unit_xy")
         if self.info_screen:  # a copy: pysc2 envs may reuse their observation arrays
             info["screen"] = np.array(self._timestep.observation["feature_screen"])
         return info

@@ -49,6 +49,9 @@ class MinigameEnvConfig:
     target: Target | None = None  # what info["target_xy"] is; null: the map's own
     select_step_mul: int = 1  # game loops of the select_army issued before an unavailable action
     info_screen: bool = False  # a copy of the raw feature screen in info["screen"] (agent=hdrln's skills need it)
+    # what the agent sees after the observation part, in order: names or {name: ..., option: ...} of
+    # sc2hrl.envs.channels.CHANNELS (order, target, weapon, turn, turn_distance)
+    channels: list[Any] = field(default_factory=list)
     expert: Any = None  # _target_ node of a scripted expert (sc2hrl.agents.minigame_experts)
     num_envs: int = 1  # worlds stepped together by the training loop
     batched: bool = False  # num_envs worlds in one batched engine core instead of num_envs facades (embedded)

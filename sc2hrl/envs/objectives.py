@@ -20,19 +20,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from sc2hrl.engine import units
 from sc2hrl.envs import observations as ob
 
-UNIT_TYPE = 6  # feature_screen layer index (pysc2 4.0.0)
-BEACON_TYPE, SHARD_TYPE = 317, 1680
+BEACON_TYPE, SHARD_TYPE = (int(units.GAME_TYPE[k]) for k in (units.BEACON, units.SHARD))
 OBJECTIVES = ("beacon", "shards", "enemies")
 
 
 def mask(screen: np.ndarray, objective: str) -> np.ndarray:
     """Boolean (..., S, S) mask of the objective's pixels in (..., 27, S, S) feature screens."""
     if objective == "beacon":
-        return screen[..., UNIT_TYPE, :, :] == BEACON_TYPE
+        return screen[..., ob.UNIT_TYPE, :, :] == BEACON_TYPE
     if objective == "shards":
-        return screen[..., UNIT_TYPE, :, :] == SHARD_TYPE
+        return screen[..., ob.UNIT_TYPE, :, :] == SHARD_TYPE
     if objective == "enemies":
         return screen[..., ob.PLAYER_RELATIVE, :, :] == ob.ENEMY
     raise ValueError(f"unknown objective {objective!r}, choose one of {list(OBJECTIVES)}")
@@ -60,7 +60,7 @@ def goal(screen: np.ndarray, objective: str, army_xy) -> tuple[float, float] | N
     if objective == "beacon":
         return tuple(ob._centroid(m))
     if objective == "enemies":
-        hp = screen[8]  # unit_hit_points
+        hp = screen[ob.HP]
         m = m & (hp == hp[m].min())
     return tuple(ob._nearest_blob(m, army_xy))
 

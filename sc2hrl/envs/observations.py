@@ -27,14 +27,15 @@ from functools import cached_property
 
 import numpy as np
 from gymnasium import spaces
+from pysc2.lib.features import SCREEN_FEATURES
 
-PLAYABLE = (22.0, 20.0, 44.0, 36.0)  # x0, y0, x1, y1 in world units
-CAMERA_CENTER = (33.0, 25.0)
-CAMERA_WIDTH = 24.0
+from sc2hrl.engine.camera import CAMERA_CENTER, CAMERA_WIDTH, PLAYABLE  # noqa: F401 - the minigames' camera, re-exported
+from sc2hrl.engine.units import ALLY, ENEMY, NEUTRAL, SELF  # noqa: F401 - pysc2's PlayerRelative, re-exported
 
 # feature_screen layer indices (pysc2 4.0.0, FACTS section 3)
-PLAYER_RELATIVE, SELECTED, HP_RATIO = 5, 7, 9
-SELF, ALLY, NEUTRAL, ENEMY = 1, 2, 3, 4
+PLAYER_RELATIVE, SELECTED = SCREEN_FEATURES.player_relative.index, SCREEN_FEATURES.selected.index
+HP, HP_RATIO = SCREEN_FEATURES.unit_hit_points.index, SCREEN_FEATURES.unit_hit_points_ratio.index
+UNIT_TYPE = SCREEN_FEATURES.unit_type.index
 
 
 @dataclass(frozen=True)
@@ -339,7 +340,7 @@ def target_weakest_enemy(screen, origin):
     mask = screen[PLAYER_RELATIVE] == ENEMY
     if not mask.any():
         return None
-    hp = screen[8]  # unit_hit_points
+    hp = screen[HP]
     return _nearest_blob(mask & (hp == hp[mask].min()), origin)
 
 

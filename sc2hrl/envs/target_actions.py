@@ -17,7 +17,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from sc2hrl.envs.action_spaces import FUNCTION_IDS, ActionSpace, install
+from sc2hrl.engine.functions import SCREEN_FUNCTIONS
+from sc2hrl.envs.action_spaces import ActionSpace
 
 
 class TargetActions(ActionSpace):
@@ -31,10 +32,10 @@ class TargetActions(ActionSpace):
             raise ValueError("action_space.functions must name at least one function")
         super().__init__(functions[0])
         for f in functions:
-            if f not in FUNCTION_IDS:
-                raise ValueError(f"action_space.functions: unknown {f!r}, choose from {sorted(FUNCTION_IDS)}")
+            if f not in SCREEN_FUNCTIONS:
+                raise ValueError(f"action_space.functions: unknown {f!r}, choose from {sorted(SCREEN_FUNCTIONS)}")
         self.functions = functions
-        self.function_ids = [FUNCTION_IDS[f] for f in functions]
+        self.function_ids = [SCREEN_FUNCTIONS[f] for f in functions]
         self.unit_commands = bool(unit_commands)
 
     @property
@@ -69,7 +70,7 @@ class TargetActions(ActionSpace):
         if unit and not self.unit_commands:
             raise ValueError("a command to one unit needs action_space.unit_commands=true")
         if function_id not in self.function_ids:
-            names = {v: k for k, v in FUNCTION_IDS.items()}
+            names = {v: k for k, v in SCREEN_FUNCTIONS.items()}
             raise ValueError(f"function {names.get(function_id, function_id)} is not among action_space.functions "
                              f"{self.functions}")
         x, y = self.geometry.clamp(*pixel)
@@ -80,8 +81,3 @@ class TargetActions(ActionSpace):
     def action_for(self, army_xy, goal_xy):
         return self.index_of(self.function_ids[0], goal_xy if goal_xy is not None else (army_xy or (0, 0)))
 
-
-def targets(env, functions: Sequence[str] = ("Move_screen", "Attack_screen"), unit_commands: bool = False):
-    """``action_space=targets``: :class:`TargetActions` (``unit_commands``: and each command for the
-    unit in turn alone; the env must list its units: ``env.use_feature_units=true`` on the façade)."""
-    return install(env, TargetActions(functions, unit_commands))

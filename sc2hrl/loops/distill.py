@@ -250,7 +250,7 @@ def student_for(teachers: list[Teacher], student: MultiHeadNet | None, cfg: Dict
     turns = {t.turn_channels for t in teachers} - {0}
     if len(turns) > 1:
         raise ValueError(f"the per-unit teachers mark the unit in turn with {sorted(turns)} channels: distil "
-                         "teachers of one action_space.turn_channels")
+                         "teachers of one turn channel (env.channels: turn or turn_distance)")
     extra = turns.pop() if turns else 0
     shapes = {(t.obs.shape[1] - t.turn_channels, *t.obs.shape[2:]) for t in teachers}
     vectors = all(len(s) == 1 for s in shapes)

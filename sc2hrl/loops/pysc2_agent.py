@@ -21,18 +21,16 @@ from pathlib import Path
 
 import numpy as np
 from omegaconf import OmegaConf
-from pysc2.agents import base_agent  # noqa: E402
-from pysc2.lib import actions  # noqa: E402
+from pysc2.agents import base_agent
+from pysc2.lib import actions
 
-from sc2hrl import pysc2_compat  # noqa: F401 - before pysc2
 from sc2hrl.config.errors import ConfigError
-from sc2hrl.config.run_config import load_run_config  # noqa: E402
-from sc2hrl.config.validate import resolve_device  # noqa: E402
-from sc2hrl.envs.order_channel import OrderChannel  # noqa: E402
-from sc2hrl.wiring.agents import load_acting_agent  # noqa: E402
-from sc2hrl.wiring.envs import build_env  # noqa: E402
-
-NO_OP, SELECT_ARMY = 0, 7
+from sc2hrl.config.run_config import load_run_config
+from sc2hrl.config.validate import resolve_device
+from sc2hrl.engine.functions import NO_OP, SELECT_ARMY
+from sc2hrl.envs import channels as ch
+from sc2hrl.wiring.agents import load_acting_agent
+from sc2hrl.wiring.envs import build_env
 
 
 class TrainedAgent(base_agent.BaseAgent):
@@ -47,17 +45,10 @@ class TrainedAgent(base_agent.BaseAgent):
         if OmegaConf.select(cfg, "action_space.per_unit", default=False):
             raise ConfigError(f"run: {run_dir} has action_space.per_unit=true: each of its steps is a "
                               "select_point and a command, two pysc2 actions; play it with evaluate.py")
-        if OmegaConf.select(cfg, "action_space.weapon_channel", default=False):
-            raise ConfigError(f"run: {run_dir} has action_space.weapon_channel=true: its observation reads "
-                              "feature_units beside the screen; play it with evaluate.py")
-        if OmegaConf.select(cfg, "action_space.target_channel", default=False):
-            raise ConfigError(f"run: {run_dir} has action_space.target_channel=true: its observation reads "
-                              "feature_units beside the screen; play it with evaluate.py")
         env = build_env(cfg)  # built lazily: only its parts are used here, no game starts
         self.minigame = env.unwrapped
-        # action_space.order_channel: the observation ends with the mark of the last command sent
-        self.marks = env.marks if isinstance(env, OrderChannel) else None
-        self.order = None if self.marks is None else np.zeros(self.marks.shape, np.uint8)
+        # env.channels: the planes the run's observation ends with, drawn here from each pysc2 timestep
+        self.channels = ch.build(cfg.env.get("channels"), self.minigame, 1)
         self.actor, _ = load_acting_agent(run_dir, cfg, env, checkpoint, resolve_device(device),
                                           best_falls_back=False)
         self.map_name = str(cfg.env.map_name)
@@ -65,7 +56,8 @@ class TrainedAgent(base_agent.BaseAgent):
     def reset(self):
         super().reset()
         self.actor.reset_streams([0])
-        self.order = None if self.marks is None else np.zeros(self.marks.shape, np.uint8)
+        for channel in self.channels:
+            channel.reset(0)
 
     def step(self, obs):
         super().step(obs)
@@ -75,12 +67,15 @@ class TrainedAgent(base_agent.BaseAgent):
             return actions.FunctionCall(SELECT_ARMY if SELECT_ARMY in available else NO_OP,
                                         [[0]] if SELECT_ARMY in available else [])
         observation, info = self.minigame.observe(obs)
-        if self.marks is not None:
-            observation = np.concatenate([observation, self.order[None]])
+        if self.channels:
+            planes = [c.draw(0, info) for c in self.channels]
+            observation = np.concatenate([observation, *(p.astype(observation.dtype) for p in planes)])
         index = int(self.actor.act_batch(observation[None], [info], streams=[0])[0])
-        function_id, target = parts.function_of(index), parts.target(index, info["army_xy"], info.get("enemy_xy"))
+        screen = self.minigame.screen() if parts.needs_screen else None
+        function_id = parts.function_of(index)
+        target = parts.target(index, info["army_xy"], info.get("enemy_xy"), screen)
+        for channel in self.channels:  # the action taken (the order channel's mark of the last command)
+            channel.before_step(0, index)
         if target is None or function_id not in available:
             return actions.FunctionCall(NO_OP, [])
-        if self.marks is not None:
-            self.order = self.marks(index)
         return actions.FunctionCall(function_id, [[0], list(target)])

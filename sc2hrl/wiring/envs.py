@@ -12,9 +12,13 @@ from omegaconf import DictConfig, OmegaConf
 
 import sc2hrl.envs  # noqa: F401 - registers sc2hrl's gymnasium ids
 from sc2hrl.config.errors import ConfigError
+from sc2hrl.envs.batched import BatchedMinigameEnv
+from sc2hrl.envs.minigame_schema import MinigameEnvConfig
 from sc2hrl.envs.vector import SyncVectorEnv
+from sc2hrl.envs.view import see
 
-LOOP_KEYS = ("expert", "num_envs", "batched")  # the training loop's business, not the env constructor's
+# the training loop's business (expert, num_envs, batched) and this module's (channels), not the env constructor's
+LOOP_KEYS = ("expert", "num_envs", "batched", "channels")
 # MinigameEnvConfig keys the batched core uses; the others must keep their defaults with env.batched=true
 BATCHED_KEYS = ("map_name", "screen_size", "step_mul", "game_steps_per_episode", "observation", "target",
                 "info_screen")
@@ -41,7 +45,8 @@ def make_env(id: str, kwargs: Mapping[str, Any] | None = None, max_episode_steps
 
 
 def build_env(cfg: DictConfig, render_mode: str | None = None) -> gym.Env:
-    """The env of ``cfg.env`` wrapped by the ``action_space`` and ``reward`` options.
+    """The env of ``cfg.env`` with the ``action_space`` option installed, seen through ``env.channels``
+    (and the action space's mask, ``sc2hrl.envs.view``), with the ``reward`` option.
 
     An env option with a ``_target_`` (the minigames) is instantiated (all keys but
     :data:`LOOP_KEYS` go to the constructor); one without (the ``EnvConfig`` schema: toy
@@ -58,9 +63,20 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> gym.Env:
             raise
     else:
         env = make_env(env_cfg.id, OmegaConf.to_container(env_cfg.kwargs), env_cfg.max_episode_steps, render_mode)
+    return _compose(cfg, env)
+
+
+def _compose(cfg: DictConfig, env):
+    """What the actions do, what the agent sees and may do, what it is rewarded for, in that order:
+    a channel reads the installed action space, a mask the channels' planes."""
     env = instantiate(cfg.action_space)(env)
-    env = instantiate(cfg.reward)(env)
-    return env
+    env = see(env, _channels(cfg))
+    return instantiate(cfg.reward)(env)
+
+
+def _channels(cfg: DictConfig) -> list:
+    entries = cfg.env.get("channels")
+    return [] if entries is None else OmegaConf.to_container(entries, resolve=True)
 
 
 def build_vector_env(cfg: DictConfig) -> gym.vector.VectorEnv:
@@ -78,9 +94,6 @@ def build_batched_env(cfg: DictConfig, n: int) -> gym.vector.VectorEnv:
 
     Every env key the core does not use must keep its default: a changed one is an error naming
     it (it would be silently dropped otherwise)."""
-    from sc2hrl.envs.batched import BatchedMinigameEnv
-    from sc2hrl.envs.minigame_schema import MinigameEnvConfig
-
     if "map_name" not in cfg.env:
         raise ConfigError("env.batched=true needs a minigame env (env=move2beacon, ...)")
     defaults = OmegaConf.structured(MinigameEnvConfig)
@@ -96,9 +109,7 @@ def build_batched_env(cfg: DictConfig, n: int) -> gym.vector.VectorEnv:
     kwargs = {k: instantiate(cfg.env[k]) if k == "observation" else cfg.env[k] for k in BATCHED_KEYS}
     # supervised episodes: the scripted expert reads army and target from each step's info
     scene = int(OmegaConf.select(cfg, "agent.supervised_episodes", default=0) or 0) > 0
-    envs = BatchedMinigameEnv(num_envs=n, seed=cfg.seed, info_scene=scene, **kwargs)
-    envs = instantiate(cfg.action_space)(envs)
-    return instantiate(cfg.reward)(envs)
+    return _compose(cfg, BatchedMinigameEnv(num_envs=n, seed=cfg.seed, info_scene=scene, **kwargs))
 
 
 def first_env(env: gym.Env) -> gym.Env:

@@ -19,10 +19,10 @@ from omegaconf import DictConfig, OmegaConf
 from sc2hrl.agents.skills import PolicySkill, ScriptedSkill, Skill, VectorPolicySkill
 from sc2hrl.config.errors import ConfigError
 from sc2hrl.config.run_config import load_run_config
-from sc2hrl.envs.army_cells import ArmyCellMask
+from sc2hrl.envs import channels as ch
 from sc2hrl.envs.maps import MINIGAMES
+from sc2hrl.envs.masks import ArmyCellMask, OwnCellMask
 from sc2hrl.envs.objectives import OBJECTIVES
-from sc2hrl.envs.per_unit import OwnCellMask, TurnMarks
 from sc2hrl.networks.multihead import MultiHeadNet
 from sc2hrl.runs import checkpoints as ckpt
 from sc2hrl.wiring.envs import build_env
@@ -34,26 +34,24 @@ def minigame_parts(cfg: DictConfig, what: str = "a skill"):
     reads the turn channels of :func:`turn_marks` after the observation)."""
     if "map_name" not in cfg.env:
         raise ConfigError(f"{what} must be a minigame run (its env has no map_name)")
-    if OmegaConf.select(cfg, "action_space.order_channel", default=False):
-        # a skill acts on its observation part alone, which has no mark of the last command
-        raise ConfigError(f"{what} cannot be a run with action_space.order_channel=true (its network "
-                          "reads the mark of the last command, which a skill's observation does not have)")
-    if OmegaConf.select(cfg, "action_space.weapon_channel", default=False):
-        raise ConfigError(f"{what} cannot be a run with action_space.weapon_channel=true (its network reads "
-                          "the weapons' readiness, which a skill's observation does not have)")
-    if OmegaConf.select(cfg, "action_space.target_channel", default=False):
-        raise ConfigError(f"{what} cannot be a run with action_space.target_channel=true (its network reads "
-                          "the mark of its last target, which a skill's observation does not have)")
+    seen = [n for n in ch.names(cfg.env.get("channels")) if n not in ch.TURN]
+    if seen:
+        # a skill acts on its observation part (and the turn planes of its info) alone
+        raise ConfigError(f"{what} cannot be a run with env.channels {seen} (its network reads planes "
+                          "that a skill's observation does not have; only the turn channels are computed "
+                          "from a skill's info)")
     return build_env(cfg).unwrapped
 
 
-def turn_marks(cfg: DictConfig, base) -> TurnMarks | None:
-    """The turn channels of a run trained with ``action_space.per_unit=true`` over its parts ``base``
-    (what its network reads after its observation), None for any other run."""
-    if not OmegaConf.select(cfg, "action_space.per_unit", default=False):
-        return None
-    return TurnMarks(base, str(OmegaConf.select(cfg, "action_space.turn_channels", default="mark")),
-                     OmegaConf.select(cfg, "action_space.turn_reach", default=None))
+def turn_marks(cfg: DictConfig, base) -> ch.TurnMarks | None:
+    """The turn planes of a run trained with a turn channel (``env.channels=[turn]`` or
+    ``turn_distance``, with ``action_space.per_unit=true``) over its parts ``base``: what its network
+    reads after its observation; None for any other run."""
+    for entry in cfg.env.get("channels") or ():
+        name, options = ch.spec(OmegaConf.to_container(entry) if OmegaConf.is_config(entry) else entry)
+        if name in ch.TURN:
+            return ch.TurnMarks(base, ch.CHANNELS[name].kind, options.get("reach"))
+    return None
 
 
 def load_q_network(run: str | Path, which: str = "best", device: str | torch.device = "cpu",
@@ -90,8 +88,8 @@ def run_action_mask(cfg: DictConfig, base) -> ArmyCellMask | None:
         return None
     own, objective = (bool(OmegaConf.select(cfg, f"action_space.{k}", default=False))
                       for k in ("mask_own_cell", "mask_off_objective"))
-    if (marks := turn_marks(cfg, base)) is not None:  # per unit: the cells of the unit in turn
-        return OwnCellMask(marks, base.actions) if own else None
+    if (marks := turn_marks(cfg, base)) is not None:  # per unit: the cells of the unit in turn, its first plane
+        return OwnCellMask(marks, base.actions, base.observation_space.shape[0]) if own else None
     return ArmyCellMask(base.observation, base.actions, own, objective) if own or objective else None
 
 

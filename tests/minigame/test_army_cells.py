@@ -1,4 +1,4 @@
-"""action_space.mask_own_cell=true with the army commanded as one (sc2hrl/envs/army_cells.py)."""
+"""action_space.mask_own_cell=true with the army commanded as one (sc2hrl/envs/masks.py)."""
 
 import numpy as np
 import pytest
@@ -7,11 +7,12 @@ from hydra import compose, initialize_config_dir
 
 from sc2hrl.config.store import register_configs
 from sc2hrl.envs.action_spaces import GridActions
-from sc2hrl.envs.army_cells import ArmyCellMask, VectorArmyCellMasked, cell_actions
 from sc2hrl.envs.batched import BatchedMinigameEnv
+from sc2hrl.envs.masks import ArmyCellMask, cell_actions
 from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.objectives import ObjectiveChannels
 from sc2hrl.envs.observations import ScreenGeometry, UnitLayer
+from sc2hrl.envs.view import see
 from sc2hrl.wiring.envs import build_env
 from tests.conftest import ROOT
 
@@ -48,8 +49,10 @@ def test_the_army_may_not_be_sent_to_a_cell_it_stands_in():
 
 
 def test_the_batched_core_carries_the_same_mask_and_the_config_builds_it():
-    envs = VectorArmyCellMasked(BatchedMinigameEnv("CollectMineralShards", 3, action_space=GridActions(20, 20),
-                                                   observation=ObjectiveChannels("shards", 20, 20), seed=2))
+    grid = GridActions(20, 20)
+    grid.mask_own_cell = True
+    envs = see(BatchedMinigameEnv("CollectMineralShards", 3, action_space=grid,
+                                  observation=ObjectiveChannels("shards", 20, 20), seed=2))
     obs, _ = envs.reset(seed=3)
     allowed = envs.action_mask(torch.as_tensor(obs).float()).numpy()
     assert allowed.shape == (3, 400) and (~allowed).any(axis=1).all()  # each world: its marines' cells

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from sc2hrl.engine import camera
-from sc2hrl.envs.action_spaces import FUNCTION_IDS, GridActions
+from sc2hrl.engine.functions import SCREEN_FUNCTIONS
+from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -30,8 +31,8 @@ def test_kite_actions_are_the_attack_grid_then_the_same_cells_with_move(bench):
     kite, grid = env.actions, GridActions(20, 20, function="Attack_screen").bind(env.actions.geometry)
     assert kite.n == 800 and kite.cells == 400
     for cell in (0, 37, 399):
-        assert kite.function_of(cell) == FUNCTION_IDS["Attack_screen"]
-        assert kite.function_of(400 + cell) == FUNCTION_IDS["Move_screen"]
+        assert kite.function_of(cell) == SCREEN_FUNCTIONS["Attack_screen"]
+        assert kite.function_of(400 + cell) == SCREEN_FUNCTIONS["Move_screen"]
         assert kite.target(cell, None) == kite.target(400 + cell, None) == grid.target(cell, None)
     assert kite.action_for(None, (30, 40)) == grid.action_for(None, (30, 40))
 

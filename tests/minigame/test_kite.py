@@ -7,10 +7,13 @@ from hydra import compose, initialize_config_dir
 from sc2hrl.agents.minigame_experts import KiteExpert
 from sc2hrl.config.errors import ConfigError
 from sc2hrl.config.store import register_configs
-from sc2hrl.envs import weapon_channel as wc
-from sc2hrl.envs.action_spaces import FUNCTION_IDS, GridActions
+from sc2hrl.engine.functions import SCREEN_FUNCTIONS
+from sc2hrl.engine.units import SELF
+from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
+from sc2hrl.envs.channels import weapon as wc
 from sc2hrl.envs.observations import ScreenGeometry
+from sc2hrl.envs.view import see
 from sc2hrl.loops.rollout import split_infos
 from sc2hrl.wiring.envs import build_env, build_vector_env
 from sc2hrl.wiring.skills import minigame_parts
@@ -18,7 +21,7 @@ from tests.conftest import ROOT
 
 register_configs()
 KITE = ["experiment=dqn_fast_dr", "reward=combat", "env.step_mul=2", "action_space.noop=true",
-        "action_space.retreat=true", "action_space.weapon_channel=true", "env.use_feature_units=true",
+        "action_space.retreat=true", "env.channels=[weapon]", "env.use_feature_units=true",
         "env.expert._target_=sc2hrl.agents.minigame_experts.KiteExpert"]
 
 
@@ -34,7 +37,7 @@ def kite_grid():
 def test_the_retreat_is_the_last_action_a_move_away_from_the_enemies():
     grid = kite_grid()
     assert grid.n == 402 and grid.retreat_index == 401 and grid.needs_enemies and not grid.needs_army
-    assert grid.function_of(401) == FUNCTION_IDS["Move_screen"] and grid.function_of(0) == FUNCTION_IDS["Attack_screen"]
+    assert grid.function_of(401) == SCREEN_FUNCTIONS["Move_screen"] and grid.function_of(0) == SCREEN_FUNCTIONS["Attack_screen"]
     assert grid.target(400, (32.0, 30.0)) is None  # the no-op
     assert grid.target(401, (32.0, 30.0), (42.0, 30.0)) == (24, 30)  # 8 pixels straight away
     assert grid.target(401, (32.0, 30.0), (32.0, 20.0)) == (32, 38)
@@ -49,7 +52,7 @@ def test_the_retreat_is_the_last_action_a_move_away_from_the_enemies():
 
 
 def test_the_batched_core_retreats_its_squad_and_the_channel_shows_the_weapons_cooling():
-    env = wc.add_weapon_channel(BatchedMinigameEnv("DefeatRoaches", 2, seed=5, step_mul=2, action_space=kite_grid()))
+    env = see(BatchedMinigameEnv("DefeatRoaches", 2, seed=5, step_mul=2, action_space=kite_grid()), ["weapon"])
     obs, info = env.reset(seed=5)
     assert obs.shape == (2, 2, 64, 64) and env.single_observation_space.shape == (2, 64, 64)
     assert (obs[:, 1] == wc.LEVELS).all()  # every weapon ready at the start
@@ -83,10 +86,10 @@ def test_one_env_reads_the_cooldowns_from_feature_units_as_the_batched_core_buil
     env = build_env(cfg)
     obs, info = env.reset(seed=0)
     assert obs.shape[0] == env.observation_space.shape[0] and (obs[-1] == wc.LEVELS).all()
-    assert info["units"].shape[1] == 5 and (info["units"][:, wc.ALLIANCE] == wc.SELF).sum() == 9
+    assert info["units"].shape[1] == 5 and (info["units"][:, wc.ALLIANCE] == SELF).sum() == 9
     for _ in range(30):
         obs, _, _, _, info = env.step(int(env.unwrapped.actions.action_for(None, info["enemy_xy"])))
-    own = info["units"][info["units"][:, wc.ALLIANCE] == wc.SELF]
+    own = info["units"][info["units"][:, wc.ALLIANCE] == SELF]
     assert obs[-1, 0, 0] == wc.ready_level(info["units"]) == np.floor(4 * np.mean(own[:, wc.COOLDOWN] <= 0))
     with pytest.raises(ValueError, match="use_feature_units"):
         build_env(compose_train(*KITE, "env.use_feature_units=false")).reset(seed=0)
@@ -137,5 +140,5 @@ def test_a_batched_kite_run_composes_with_two_extra_q_values_and_its_expert_play
     expert = KiteExpert()
     acts = [expert(o, i) for o, i in zip(obs, split_infos(info, 4))]
     assert all(0 <= a < 402 for a in acts)
-    with pytest.raises(ConfigError, match="weapon_channel"):
+    with pytest.raises(ConfigError, match="weapon"):
         minigame_parts(cfg)

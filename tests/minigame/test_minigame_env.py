@@ -16,10 +16,15 @@ from sc2hrl.envs.observations import Egocentric, UnitChannels
 SPEED_PX = 2.25 / 16 * 8 * 64 / 24  # marine speed per agent step at step_mul 8, screen 64: 3 px
 
 
-def test_the_env_layer_knows_exactly_the_engine_maps():
-    from sc2hrl.engine.maps import MAPS
+def test_the_env_layer_takes_its_maps_from_the_engine_and_its_per_map_rules_name_known_ones():
+    from sc2hrl.engine import MAP_NAMES
+    from sc2hrl.envs import maps, objectives
+    from sc2hrl.envs.observations import TARGETS
 
-    assert set(MINIGAMES) == set(MAPS)
+    assert list(MINIGAMES) == list(MAP_NAMES)
+    assert set(maps.TARGETS) | set(maps.OBJECTIVES) <= set(MAP_NAMES)  # no rule for a map the engine lacks
+    assert {g.target for g in MINIGAMES.values()} <= set(TARGETS)
+    assert {g.objective for g in MINIGAMES.values()} - {None} <= set(objectives.OBJECTIVES)
 
 
 @pytest.mark.parametrize("env_id", [g.env_id for g in MINIGAMES.values()])

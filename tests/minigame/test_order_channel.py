@@ -1,4 +1,4 @@
-"""action_space.order_channel: the mark of the last command as one more observation channel."""
+"""env.channels=[order]: the mark of the last command as one more observation channel."""
 
 import numpy as np
 import pytest
@@ -9,15 +9,16 @@ from sc2hrl.config.errors import ConfigError
 from sc2hrl.config.store import register_configs
 from sc2hrl.envs.action_spaces import CompassActions, GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
+from sc2hrl.envs.channels import OrderChannel
 from sc2hrl.envs.objectives import ObjectiveChannels
-from sc2hrl.envs.order_channel import VectorOrderChannel
+from sc2hrl.envs.view import see
 from sc2hrl.wiring.agents import build_agent
 from sc2hrl.wiring.envs import build_env, build_vector_env
 from sc2hrl.wiring.skills import minigame_parts
 from tests.conftest import ROOT
 
 register_configs()
-DR = ["experiment=best_grid_dr", "action_space.noop=true", "action_space.order_channel=true"]
+DR = ["experiment=best_grid_dr", "action_space.noop=true", "env.channels=[order]"]
 
 
 def compose_train(*overrides):
@@ -28,7 +29,7 @@ def compose_train(*overrides):
 def batched_dr(n=3, seed=3):
     env = BatchedMinigameEnv("DefeatRoaches", n, action_space=GridActions(20, 20, "Attack_screen", noop=True),
                              observation=ObjectiveChannels("enemies", 20, 20), seed=seed)
-    return VectorOrderChannel(env)
+    return see(env, ["order"])
 
 
 def test_the_mark_is_the_clicked_cell_and_no_ops_keep_it():
@@ -55,7 +56,7 @@ def test_single_and_batched_envs_mark_the_same_cell():
     env = build_env(compose_train(*DR))
     obs, _ = env.reset(seed=0)
     assert obs.shape == (3, 20, 20) and not obs[2].any()
-    marks, last = batched_dr(1).marks, None
+    marks, last = batched_dr(1).channels[0].mark, None
     for a in (0, 137, 400, 399):
         obs, *_ = env.step(a)
         last = last if a == 400 else a  # the no-op keeps the last click's mark
@@ -74,12 +75,13 @@ def test_a_batched_run_builds_the_agent_on_the_wider_observation_and_acts():
 
 def test_a_compass_action_space_is_refused():
     env = BatchedMinigameEnv("MoveToBeacon", 2, action_space=CompassActions(8.0), seed=0)
-    with pytest.raises(ValueError, match="order_channel needs an action space with fixed targets"):
-        VectorOrderChannel(env)
+    with pytest.raises(ValueError, match="order needs an action space with fixed targets"):
+        see(env, ["order"])
+    assert issubclass(OrderChannel, object)
 
 
 def test_a_skill_with_the_order_channel_is_refused():
-    with pytest.raises(ConfigError, match="order_channel"):
+    with pytest.raises(ConfigError, match=r"env.channels \['order'\]"):
         minigame_parts(compose_train(*DR))
 
 
@@ -108,7 +110,7 @@ def test_a_trained_order_channel_run_plays_through_pysc2_run_loop(tmp_path):
     env = make_env("DefeatRoaches", random_seed=1, game_steps_per_episode=400)
     run_loop.run_loop([agent], env, max_episodes=1)
     env.close()
-    marks = agent.marks
+    marks = agent.channels[0].mark
     assert len(seen) >= 10 and not seen[0].any()  # the first observation has no order yet
     assert all(np.array_equal(s, marks(137)) for s in seen[1:6])
     assert all(np.array_equal(s, marks(250)) for s in seen[6:])

@@ -15,13 +15,13 @@ from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
 from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.objectives import ObjectiveChannels
-from sc2hrl.envs.per_unit import TurnChannel, VectorTurnChannel
+from sc2hrl.envs.view import see
 from sc2hrl.wiring.envs import build_env
 from sc2hrl.wiring.skills import minigame_parts, turn_marks
 from tests.conftest import ROOT, SKILL_TINY, run_entry
 
 register_configs()
-CMS = ["experiment=best_grid_cms", "action_space.per_unit=true", "env.use_feature_units=true"]
+CMS = ["experiment=best_grid_cms", "action_space.per_unit=true", "env.use_feature_units=true", "env.channels=[turn]"]
 
 
 def compose_train(*overrides):
@@ -29,16 +29,37 @@ def compose_train(*overrides):
         return compose("train", overrides=list(overrides))
 
 
+def per_unit_grid(noop=False, mask_own_cell=False):
+    """The 20 x 20 grid in per-unit mode (action_space.per_unit=true)."""
+    grid = GridActions(20, 20, noop=noop)
+    grid.per_unit, grid.mask_own_cell = True, mask_own_cell
+    return grid
+
+
+def turn_channel(channels="mark", reach=None):
+    """The env.channels entry of the turn channels of ``channels`` (mark or distance)."""
+    if channels == "mark":
+        return "turn"
+    return {"name": "turn_distance", "reach": reach} if reach is not None else "turn_distance"
+
+
+def with_turns(env, channels="mark", reach=None):
+    """``env`` (its action space in per-unit mode) seen through the turn channel, with its mask."""
+    view = see(env, [turn_channel(channels, reach)])
+    view.marks = view.channels[0].marks
+    return view
+
+
 def batched_cms(n=2, seed=4, noop=False, channels="mark"):
-    env = BatchedMinigameEnv("CollectMineralShards", n, action_space=GridActions(20, 20, noop=noop),
+    env = BatchedMinigameEnv("CollectMineralShards", n, action_space=per_unit_grid(noop),
                              observation=ObjectiveChannels("shards", 20, 20), seed=seed, info_scene=True)
-    return VectorTurnChannel(env, channels)
+    return with_turns(env, channels)
 
 
 def facade_cms(target="nearest_neutral", channels="mark"):
-    env = make_minigame("CollectMineralShards", use_feature_units=True, action_space=GridActions(20, 20),
+    env = make_minigame("CollectMineralShards", use_feature_units=True, action_space=per_unit_grid(),
                         observation=ObjectiveChannels("shards", 20, 20), target=target)
-    return TurnChannel(env, channels)
+    return with_turns(env, channels)
 
 
 def marines(world, w=0):
@@ -116,22 +137,24 @@ def test_distance_channels_hold_every_cells_closeness_to_the_unit_in_turn_and_to
 
 
 def test_a_reach_over_the_diagonal_leaves_no_cell_at_zero():
-    env = VectorTurnChannel(BatchedMinigameEnv("CollectMineralShards", 1, action_space=GridActions(20, 20),
-                                               observation=ObjectiveChannels("shards", 20, 20)),
-                            "distance", reach=29)  # the grid's diagonal is 26.9 cells
+    env = with_turns(BatchedMinigameEnv("CollectMineralShards", 1, action_space=per_unit_grid(),
+                                        observation=ObjectiveChannels("shards", 20, 20)),
+                     "distance", reach=29)  # the grid's diagonal is 26.9 cells
     obs, _ = env.reset(seed=4)
     assert obs[0, 2].max() == 29 and obs[0, 2].min() >= 2 and obs[0, 3].min() >= 2
     assert env.observation_space.contains(obs)
 
 
 def test_turn_channels_need_per_unit_and_a_known_kind():
-    for key in ("action_space.turn_channels=distance", "action_space.turn_reach=29"):
-        with pytest.raises(ValueError, match="apply only with action_space.per_unit=true"):
+    for key in ("env.channels=[turn_distance]", "env.channels=[{name:turn_distance,reach:29}]", "env.channels=[turn]"):
+        with pytest.raises(ValueError, match="unit in turn of action_space.per_unit=true"):
             build_env(compose_train("experiment=best_grid_cms", key))
-    with pytest.raises(ValueError, match="turn_reach must be in"):
-        VectorTurnChannel(BatchedMinigameEnv("CollectMineralShards", 1), "distance", reach=0)
-    with pytest.raises(ValueError, match="unknown 'fields'"):
-        batched_cms(channels="fields")
+    with pytest.raises(ValueError, match="reach must be in"):
+        with_turns(BatchedMinigameEnv("CollectMineralShards", 1, action_space=per_unit_grid()), "distance", reach=0)
+    with pytest.raises(ValueError, match="unknown channel 'turn_fields'"):
+        see(BatchedMinigameEnv("CollectMineralShards", 1, action_space=per_unit_grid()), ["turn_fields"])
+    with pytest.raises(ValueError, match="choose one"):
+        see(BatchedMinigameEnv("CollectMineralShards", 1, action_space=per_unit_grid()), ["turn", "turn_distance"])
 
 
 def test_the_unclaimed_shard_is_left_to_the_marine_nearer_to_it():
@@ -164,8 +187,8 @@ def test_the_unclaimed_expert_beats_the_one_that_moves_the_army_as_one():
     parts = dict(action_space=GridActions(20, 20), observation=ObjectiveChannels("shards", 20, 20), seed=11,
                  info_scene=True)
     together = play(BatchedMinigameEnv("CollectMineralShards", 16, **parts))
-    in_turn = play(VectorTurnChannel(BatchedMinigameEnv("CollectMineralShards", 16, target="unclaimed_neutral",
-                                                        **parts)))
+    in_turn = play(with_turns(BatchedMinigameEnv("CollectMineralShards", 16, target="unclaimed_neutral",
+                                                 **{**parts, "action_space": per_unit_grid()})))
     assert in_turn > together + 15, (in_turn, together)
 
 
@@ -182,8 +205,8 @@ def test_feature_units_carry_the_units_tags():
 
 
 def test_per_unit_on_the_facade_needs_feature_units():
-    env = TurnChannel(make_minigame("CollectMineralShards", action_space=GridActions(20, 20),
-                                    observation=ObjectiveChannels("shards", 20, 20)))
+    env = with_turns(make_minigame("CollectMineralShards", action_space=per_unit_grid(),
+                                   observation=ObjectiveChannels("shards", 20, 20)))
     with pytest.raises(ValueError, match="env.use_feature_units=true"):
         env.reset(seed=0)
 
@@ -221,18 +244,18 @@ def test_the_own_cell_mask_blocks_the_cell_of_the_unit_in_turn(channels):
     import torch
 
     rng = np.random.default_rng(0)
-    env = VectorTurnChannel(BatchedMinigameEnv("CollectMineralShards", 3, action_space=GridActions(20, 20),
-                                               observation=ObjectiveChannels("shards", 20, 20), seed=2),
-                            channels, mask_own_cell=True)
-    facade = TurnChannel(make_minigame("CollectMineralShards", use_feature_units=True, action_space=GridActions(20, 20),
-                                       observation=ObjectiveChannels("shards", 20, 20)), channels, mask_own_cell=True)
+    env = with_turns(BatchedMinigameEnv("CollectMineralShards", 3, action_space=per_unit_grid(mask_own_cell=True),
+                                        observation=ObjectiveChannels("shards", 20, 20), seed=2), channels)
+    facade = with_turns(make_minigame("CollectMineralShards", use_feature_units=True,
+                                      action_space=per_unit_grid(mask_own_cell=True),
+                                      observation=ObjectiveChannels("shards", 20, 20)), channels)
     base = env.unwrapped
     obs, _ = env.reset(seed=3)
     f_obs, info = facade.reset(seed=5)
     blocked_counts = set()
     for _ in range(30):
         allowed = env.action_mask(torch.as_tensor(obs).float()).numpy()
-        for w, xy in enumerate(base.army_pixels()):
+        for w, xy in enumerate(base.scene(w)["army_xy"] for w in range(3)):
             assert not allowed[w, base.actions.action_for(None, xy)]
             blocked_counts.add(int(400 - allowed[w].sum()))
         f_allowed = facade.action_mask(torch.as_tensor(f_obs[None]).float())[0].numpy()
@@ -245,8 +268,8 @@ def test_the_own_cell_mask_blocks_the_cell_of_the_unit_in_turn(channels):
 
 
 def test_the_own_cell_mask_needs_a_grid():
-    with pytest.raises(ValueError, match="apply only with action_space.per_unit=true"):
-        build_env(compose_train("experiment=best_grid_cms", "action_space.turn_channels=distance"))
+    with pytest.raises(ValueError, match="reads the unit in turn from its channel"):
+        build_env(compose_train("experiment=best_grid_cms", "action_space.per_unit=true", "action_space.mask_own_cell=true"))
     with pytest.raises(ValueError, match="grid and screen actions"):
         build_env(compose_train(*CMS, "action_space=compass", "action_space.per_unit=true",
                                 "action_space.mask_own_cell=true"))

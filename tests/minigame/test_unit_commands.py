@@ -100,7 +100,7 @@ def per_unit_skill(tmp_path_factory):
     """A tiny per-unit CollectMineralShards run (grid, distance turn channels): a skill, not judged."""
     run = tmp_path_factory.mktemp("per_unit") / "shards"
     run_entry("train.py", "experiment=skill_shards", "action_space.per_unit=true", "env.use_feature_units=true",
-              "action_space.turn_channels=distance", *SKILL_TINY, f"hydra.run.dir={run}")
+              "env.channels=[turn_distance]", *SKILL_TINY, f"hydra.run.dir={run}")
     return run
 
 

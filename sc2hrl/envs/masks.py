@@ -1,24 +1,26 @@
-"""``action_space.mask_own_cell=true`` without per-unit control: the army may not be sent to a cell
-that holds one of its own units.
+"""The allowed actions as a function of the observation: ``action_space.mask_own_cell`` and
+``mask_off_objective``.
 
 A grid agent that commands the whole army stands still when its greedy action is the cell the army
 already stands in: the next screen is the same, so is the argmax, and the army idles for the rest
 of the episode (the report's fault state; ``sc2hrl.loops.fault_states`` counts it as ``stuck``). On
 CollectMineralShards a shard in such a cell is already picked up, so those actions are never worth
-taking. :class:`ArmyCellMask` forbids them as a function of the observation alone (its own-unit
-channel), so acting and the TD target's max read the same mask from the replay's observations
-(``DQNPolicy.action_mask``), and a skill trained with it applies it wherever it acts
-(``sc2hrl.agents.skills.PolicySkill``). In per-unit mode the same key masks the cell of the unit in
-turn instead (``sc2hrl.envs.per_unit.OwnCellMask``).
+taking. A mask forbids them as a function of the observation alone, so acting and the TD target's
+max read the same mask from the replay's observations (``DQNPolicy.action_mask``), and a skill
+trained with it applies it wherever it acts (``sc2hrl.agents.skills.PolicySkill``).
+
+- :class:`ArmyCellMask`: the army commanded as one: no cell of its own units (``own``), only cells of
+  the objective (``objective``), read from the observation part's channels.
+- :class:`OwnCellMask`: per-unit control: no command of the unit in turn to its own cell, read from
+  its turn channel.
 """
 
 from __future__ import annotations
 
-import gymnasium as gym
 import numpy as np
 import torch
 
-from sc2hrl.envs.order_channel import draw_pixel
+from sc2hrl.envs.channels import TurnMarks, draw_pixel
 
 
 def cell_actions(part, actions) -> np.ndarray:
@@ -36,6 +38,12 @@ def cell_actions(part, actions) -> np.ndarray:
                 r, c = np.unravel_index(int(np.argmax(mark)), mark.shape)
                 blocked[r * w + c, actions.action_for(None, (x + 0.5, y + 0.5))] = True
     return blocked
+
+
+def _check_cells(actions, key: str) -> None:
+    if not hasattr(actions, "action_for") or getattr(actions, "needs_army", True):
+        raise ValueError(f"action_space.{key} applies to grid and screen actions (a cell per "
+                         f"action), not {type(actions).__name__}")
 
 
 class ArmyCellMask:
@@ -63,10 +71,7 @@ class ArmyCellMask:
         if objective and part.objective_channel is None:
             raise ValueError(f"action_space.mask_off_objective needs an observation with an objective-unit "
                              f"channel (ObjectiveChannels), not {type(part).__name__}")
-        if not hasattr(actions, "action_for") or getattr(actions, "needs_army", True):
-            key = "mask_own_cell" if own else "mask_off_objective"
-            raise ValueError(f"action_space.{key} applies to grid and screen actions (a cell per "
-                             f"action), not {type(actions).__name__}")
+        _check_cells(actions, "mask_own_cell" if own else "mask_off_objective")
         self.own = int(part.own_channel) if own else None
         self.objective = int(part.objective_channel) if objective else None
         cells = cell_actions(part, actions)
@@ -88,30 +93,48 @@ class ArmyCellMask:
         return allowed
 
 
-class ArmyCellMasked(gym.Wrapper):
-    """One minigame env whose ``action_mask`` is an :class:`ArmyCellMask` (observations unchanged)."""
+class OwnCellMask:
+    """``action_space.mask_own_cell=true`` in per-unit mode: the actions that send the unit in turn to
+    its own cell are not allowed, read from its turn channel (observation index ``channel``).
 
-    def __init__(self, env: gym.Env, own: bool = True, objective: bool = False):
-        super().__init__(env)
-        base = env.unwrapped
-        self.action_mask = ArmyCellMask(base.observation, base.actions, own, objective)
+    A per-unit grid agent whose greedy argmax falls on the unit's own cell commands it to stand where it
+    stands, and the next turns see the same screen: the report's fault state, the marines idle for the
+    rest of the episode (docs/minigames.md). Called on a float batch ``(B, C, H, W)`` of observations
+    it returns the allowed actions, bool ``(B, n_actions)``; a row without a unit in turn allows every
+    action. The observation's cells and the action grid's do not share every edge, so the actions
+    blocked for a unit are those of every action cell its observation cell overlaps: one, or two or
+    four where an edge is shifted (CollectMineralShards' 20 x 20 grids: 144, 192 and 64 of the 400 cells).
+    """
+
+    def __init__(self, marks: TurnMarks, actions, channel: int):
+        _check_cells(actions, "mask_own_cell")
+        self.channel = int(channel)  # the plane of the unit in turn: the first turn plane
+        self.high = float(marks.high)  # its value at the unit's cell (mark 1, distance the reach)
+        blocked = cell_actions(marks.base.observation, actions)
+        # one more row, allowing everything: observations without a unit in turn
+        self.allowed = torch.as_tensor(np.vstack([~blocked, np.ones((1, blocked.shape[1]), bool)]))
+
+    def __call__(self, obs: torch.Tensor) -> torch.Tensor:
+        turn = obs[:, self.channel].flatten(1)
+        value, cell = turn.max(dim=1)
+        if self.allowed.device != obs.device:
+            self.allowed = self.allowed.to(obs.device)
+        return self.allowed[torch.where(value >= self.high - 0.5, cell, len(self.allowed) - 1)]
 
 
-class VectorArmyCellMasked(gym.vector.VectorWrapper):
-    """The same for the batched engine core."""
-
-    def __init__(self, envs: gym.vector.VectorEnv, own: bool = True, objective: bool = False):
-        super().__init__(envs)
-        base = envs.unwrapped
-        self.action_mask = ArmyCellMask(base.observation, base.actions, own, objective)
-
-
-def add_army_cell_mask(env, own: bool = True, objective: bool = False):
-    """``env`` with an ``action_mask`` that keeps the army off its own cells (``own``) and on the
-    objective's (``objective``)."""
-    if isinstance(env, gym.vector.VectorEnv):
-        return VectorArmyCellMasked(env, own, objective)
-    if not hasattr(env.unwrapped, "observation") or not hasattr(env.unwrapped, "actions"):
-        key = "mask_own_cell" if own else "mask_off_objective"
-        raise ValueError(f"action_space.{key}=true needs a minigame env, not {type(env.unwrapped).__name__}")
-    return ArmyCellMasked(env, own, objective)
+def view_mask(view, base):
+    """The mask of ``base.actions``' ``mask_own_cell`` / ``mask_off_objective`` for the observations of
+    ``view`` (an :class:`~sc2hrl.envs.channels.AgentView` over ``base``), or None."""
+    actions = base.actions
+    own, objective = bool(getattr(actions, "mask_own_cell", False)), bool(getattr(actions, "mask_off_objective", False))
+    if not (own or objective):
+        return None
+    if getattr(actions, "per_unit", False):
+        if objective:
+            raise ValueError("action_space.mask_off_objective masks the army's clicks; with per_unit=true: not supported")
+        turn = [c for c in view.channels if isinstance(getattr(c, "marks", None), TurnMarks)]
+        if not turn:
+            raise ValueError("action_space.mask_own_cell with per_unit=true reads the unit in turn from its channel: "
+                             "add env.channels=[turn] (or turn_distance)")
+        return OwnCellMask(turn[0].marks, actions, view.channel_index(turn[0]))
+    return ArmyCellMask(base.observation, actions, own, objective)

@@ -21,6 +21,8 @@ import os
 import random
 import sys
 
+from absl import flags
+
 os.environ.setdefault("PROTOCOL_BUFFERS_PYTHON_IMPLEMENTATION", "python")
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # pysc2 imports pygame, which prints a banner
 
@@ -48,14 +50,13 @@ _install_shuffle_shim()
 
 def ensure_absl_flags() -> None:
     """Mark absl flags as parsed so pysc2's run configs can be used outside ``absl.app``."""
-    from absl import flags
-
     if not flags.FLAGS.is_parsed():
         flags.FLAGS([sys.argv[0] if sys.argv else "sc2hrl"], known_only=True)
 
 
 def protobuf_backend() -> str:
     """The protobuf backend in use ('python' when the workaround is active)."""
+    # here, not at the top: the backend variable above must be set before protobuf's first import
     from google.protobuf.internal import api_implementation
 
     return api_implementation.Type()

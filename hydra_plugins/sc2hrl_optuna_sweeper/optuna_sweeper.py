@@ -15,7 +15,7 @@ class OptunaSweeper(Sweeper):
     """Ask Optuna for trials, launch them as Hydra jobs, tell Optuna how they ended."""
 
     def __init__(self, **settings: Any) -> None:
-        from ._impl import OptunaSweeperImpl
+        from ._impl import OptunaSweeperImpl  # here: it imports optuna, which only a sweep needs
 
         self.sweeper = OptunaSweeperImpl(**settings)
 

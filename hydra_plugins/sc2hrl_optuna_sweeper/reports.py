@@ -18,6 +18,9 @@ from typing import Any
 import optuna
 from omegaconf import OmegaConf
 from optuna.trial import TrialState
+from torch.utils.tensorboard import SummaryWriter
+
+from sc2hrl.runs.results import pyplot
 
 log = logging.getLogger(__name__)
 
@@ -57,11 +60,8 @@ def write(study: optuna.Study, sweep_dir: str, url: str, plots: bool = True) -> 
 
 
 def _plots(study: optuna.Study, complete: list, out: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from optuna.visualization import matplotlib as vis
+    plt = pyplot()
+    from optuna.visualization import matplotlib as vis  # it imports pyplot: after the backend is chosen
 
     if not complete:
         return
@@ -86,7 +86,6 @@ def _plots(study: optuna.Study, complete: list, out: Path) -> None:
 
 def hparams_writer(sweep_dir: str) -> Any:
     """A TensorBoard writer for the HParams of the sweep's trials, in ``<sweep dir>/tb``."""
-    from torch.utils.tensorboard import SummaryWriter
 
     return SummaryWriter(log_dir=str(Path(sweep_dir) / "tb"))
 

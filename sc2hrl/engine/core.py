@@ -13,6 +13,7 @@ import numpy as np
 
 from sc2hrl.engine import camera, fastforward, mechanics, units
 from sc2hrl.engine.maps import get_map
+from sc2hrl.engine.render_features import player_relative_screens
 from sc2hrl.engine.units import ATTACK_MOVE, ATTACK_UNIT, HOLD, IDLE, MOVE, PATROL  # noqa: F401 - the order kinds, re-exported (actions.py, tests)
 
 QUEUE = 8  # orders per unit
@@ -287,6 +288,4 @@ class BatchedWorld:
 
     def screens(self):
         """player_relative screens (n_worlds, S, S) uint8 (0 none, 1 self, 3 neutral, 4 enemy)."""
-        from sc2hrl.engine.render_features import player_relative_screens
-
         return player_relative_screens(self, self.screen_size)

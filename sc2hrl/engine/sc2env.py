@@ -18,6 +18,7 @@ from pysc2.lib import (
 from sc2hrl.engine import actions as engine_actions
 from sc2hrl.engine import observation
 from sc2hrl.engine.core import BatchedWorld
+from sc2hrl.engine.render import render_frame
 
 MAP_SIZE = point.Point(64, 64)
 
@@ -124,8 +125,6 @@ class EmbeddedSC2Env(environment.Base):
 
     def render_rgb(self, size=256):
         """An RGB frame (size, size, 3) uint8 of the current world (see :mod:`.render`)."""
-        from sc2hrl.engine.render import render_frame
-
         return render_frame(self._world, 0, size)
 
     def close(self):

@@ -14,8 +14,11 @@ from collections.abc import Callable
 from typing import Any
 
 from hydra.utils import get_class
+from pysc2 import maps, run_configs
+from pysc2.lib import sc_process
 
 from sc2hrl import pysc2_compat
+from sc2hrl.engine import get_map, make_env
 
 Factory = Callable[[Any], Any]  # random_seed (int | None) -> pysc2-style env
 FIX = ("install the StarCraft II Linux package (https://github.com/Blizzard/s2client-proto#downloads) "
@@ -30,8 +33,6 @@ class SC2NotFoundError(FileNotFoundError):
 def embedded(map_name: str, screen_size: int = 64, minimap_size: int = 64, step_mul: int = 8,
              game_steps_per_episode: int | None = None, use_feature_units: bool = False) -> Factory:
     """Factory of the embedded engine's ``EmbeddedSC2Env`` (no game binary needed)."""
-    from sc2hrl.engine import get_map, make_env
-
     get_map(map_name)  # unknown map: ValueError listing the known ones, now rather than at reset
 
     def make(random_seed=None):
@@ -45,9 +46,6 @@ def embedded(map_name: str, screen_size: int = 64, minimap_size: int = 64, step_
 def check_game(map_name: str) -> str:
     """The installed map's path; :class:`SC2NotFoundError` (one line) when game or map is missing."""
     pysc2_compat.ensure_absl_flags()
-    from pysc2 import maps, run_configs
-    from pysc2.lib import sc_process
-
     try:
         map_path = maps.get(map_name).path
     except maps.lib.NoMapError:
@@ -75,7 +73,7 @@ def sc2(map_name: str, screen_size: int = 64, minimap_size: int = 64, step_mul: 
     check runs only for the real class.
     """
     pysc2_compat.ensure_absl_flags()
-    from pysc2.env import sc2_env
+    from pysc2.env import sc2_env  # here: it costs ~0.6 s to import, which only the real game's path pays
 
     cls = get_class(env_class) if isinstance(env_class, str) else (env_class or sc2_env.SC2Env)
     if cls is sc2_env.SC2Env:

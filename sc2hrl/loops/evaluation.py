@@ -13,6 +13,7 @@ from sc2hrl.agents.base import Actor
 from sc2hrl.agents.greedy import TestEpsilon
 from sc2hrl.config.errors import ConfigError
 from sc2hrl.config.validate import resolve_device
+from sc2hrl.engine.render import save_gif
 from sc2hrl.loops.rollout import rollout, rollout_vector
 from sc2hrl.runs import checkpoints as ckpt
 from sc2hrl.runs.results import CsvLog, plot_histogram, plot_progression
@@ -110,7 +111,6 @@ def save_episode_gif(actor: Actor, train_cfg: DictConfig, seed: int, reset_optio
                      max_frames: int = 600) -> Path:
     """One greedy test episode (the same seed as test episode ``seed``) as an animated GIF,
     played by the same rollout loop as the test episodes."""
-    from sc2hrl.engine.render import save_gif
 
     frames: list = []
 

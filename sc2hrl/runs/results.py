@@ -65,7 +65,9 @@ def read_csv(path: Path) -> dict[str, np.ndarray]:
     return {k: np.array([float(r[k]) if r[k] not in ("", None) else np.nan for r in rows]) for k in rows[0]}
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib's pyplot on the Agg backend (no screen). Imported on the first plot, not at the top:
+    matplotlib costs ~0.2 s of every start-up, and the backend must be chosen before pyplot's import."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -82,7 +84,7 @@ def plot_training(run_dir: Path, window: int = 20) -> Path | None:
     ep = read_csv(results / "episodes.csv")
     if not ep:
         return None
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     ax.plot(ep["episode"], ep["return"], lw=0.6, alpha=0.4, label="episode return")
     if len(ep["return"]) >= window:
@@ -106,7 +108,7 @@ def plot_training(run_dir: Path, window: int = 20) -> Path | None:
 def plot_progression(episodes: Sequence[int], means: Sequence[float], stds: Sequence[float], path: Path,
                      title: str = "") -> Path:
     """Mean and std of test returns per saved checkpoint (the report's performance progression)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4))
     m, s = np.asarray(means, float), np.asarray(stds, float)
     ax.plot(episodes, m, "o-", ms=3)
@@ -123,7 +125,7 @@ def plot_progression(episodes: Sequence[int], means: Sequence[float], stds: Sequ
 
 def plot_histogram(returns: Sequence[float], path: Path, title: str = "") -> Path:
     """Histogram of test returns."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.hist(np.asarray(returns, float), bins=min(50, max(5, len(returns) // 10)))
     ax.set_xlabel("test return")

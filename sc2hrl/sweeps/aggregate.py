@@ -18,6 +18,8 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
+from sc2hrl.runs.results import pyplot
+
 SEED_KEY = re.compile(r"^\+{0,2}seed=")
 
 
@@ -61,11 +63,7 @@ def aggregate(runs: list[Path], eval_curve: bool = False, window: int = 10) -> p
 
 def plot(curves: pd.DataFrame, path: Path, ylabel: str) -> None:
     """One line per group with a mean +- std band."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for group, df in curves.groupby("group", sort=False):
         line, = ax.plot(df["episode"], df["mean"], label=f"{group} (n={df['n'].iloc[0]})")

@@ -35,7 +35,7 @@ import warnings
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # optuna is imported lazily: a plain training run never pays for it
-    import optuna
+    import optuna  # lazily, as above
 
 ENV_STORAGE = "SC2HRL_OPTUNA_STORAGE"
 ENV_STUDY = "SC2HRL_OPTUNA_STUDY"
@@ -64,7 +64,7 @@ def open_storage(url: str, heartbeat_interval: int | None = None) -> Any:
     several processes can write to one file). ``heartbeat_interval`` (seconds, RDB only) lets
     other processes fail the running trials of a process that died.
     """
-    import optuna
+    import optuna  # lazily, as above
 
     with _lock:
         if url in _storages:
@@ -88,8 +88,8 @@ def open_storage(url: str, heartbeat_interval: int | None = None) -> Any:
 def _rdb_storage(url: str, heartbeat_interval: int | None, attempts: int = 5) -> Any:
     """Optuna's RDB storage; retried because processes that meet on an empty database race to
     create its tables (PostgreSQL: a UniqueViolation on CREATE TYPE) and only one wins."""
-    import optuna
-    import sqlalchemy.exc
+    import optuna  # lazily, as above
+    import sqlalchemy.exc  # optuna's RDB storage's, lazily with it
 
     kwargs = {"connect_args": {"timeout": 60}} if url.startswith("sqlite") else {}
     for attempt in range(attempts):
@@ -106,7 +106,7 @@ def build_pruner(spec: dict | None) -> optuna.pruners.BasePruner:
 
     Only classes of ``optuna.pruners`` are accepted: the spec is read from a shared storage.
     """
-    import optuna
+    import optuna  # lazily, as above
 
     if not spec:
         return optuna.pruners.NopPruner()
@@ -133,7 +133,7 @@ def current() -> optuna.trial.Trial | None:
         return None
     if _current is not None and _current[0] == identity:
         return _current[1]
-    import optuna
+    import optuna  # lazily, as above
 
     url, name, number = identity
     storage = open_storage(url)
@@ -155,7 +155,7 @@ def report(value: float, step: int) -> bool:
     handle = current()
     if handle is None:
         return False
-    import optuna
+    import optuna  # lazily, as above
 
     try:
         handle.report(float(value), int(step))
@@ -189,6 +189,6 @@ def conclude(pruned: bool, stop_signal: str = "", episodes: int = 0, last_eval: 
     if stop_signal:
         stop_requested(stop_signal)
     if pruned:
-        import optuna
+        import optuna  # lazily, as above
 
         raise optuna.TrialPruned(f"pruned at episode {episodes} (eval {last_eval:.3f})")

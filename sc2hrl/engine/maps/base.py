@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from sc2hrl.engine import units
+
 
 class MinigameMap:
     """Base class of the minigame maps (spawn rules, per-loop triggers, end condition).
@@ -64,8 +66,6 @@ def reach_margin(world, kinds_reach):
 
     ``kinds_reach`` maps unit kinds to the distance at which an own unit triggers them.
     """
-    from sc2hrl.engine import units
-
     own = world.alive & (world.alliance == units.SELF)
     out = np.full(world.n_worlds, np.inf)
     oc = np.nonzero(own.any(axis=0))[0]

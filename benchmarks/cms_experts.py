@@ -8,7 +8,7 @@ ceiling of what they learn (docs/minigames.md). Three ways to play the same grid
 and on 5 façade episodes (pysc2 calls, as ``evaluate.py`` plays):
 
 - ``army``: NearestShardExpert moves both marines as one to the shard nearest to their centre
-  (``experiment=dqfd_cms``'s demonstrations);
+  (``experiment=ablations/dqfd_cms``'s demonstrations);
 - ``per unit, nearest``: ``action_space.per_unit=true``, the marine in turn to the shard nearest to it;
 - ``per unit, unclaimed``: the same with ``env.target=unclaimed_neutral``: the nearest shard that the
   other marine is not nearer to (task ``cms_dqn_fast_dqfd_units``).

@@ -2,7 +2,7 @@
 
     python benchmarks/dr_memory.py [--episodes 100] [--levels 0,16,4] [--targets kill_time,weakest]
 
-``KiteExpert`` (the demonstrator of ``experiment=dqfd_dr_kite``) reads every roach's exact hit points.
+``KiteExpert`` (the demonstrator of ``experiment=ablations/dqfd_dr_kite``) reads every roach's exact hit points.
 A network sees them as the observation's HP channel does, ``round(ratio * hp_levels)`` (4 levels in the
 preset), and has no memory of which roach it clicked last, unless a channel shows it
 (``env.channels: target``). This script plays KiteExpert's rule through the same retreat grid

@@ -166,7 +166,7 @@ def roach_cells(world, w: int, actions: GridActions) -> set[int]:
 
 def policy_stats(run: Path, episodes: int, seed: int = 20000) -> dict:
     """Score and click statistics of a grid run's greedy policy (best.pt), one world per episode; for a
-    run with the grid's retreat (``experiment=dqfd_dr_kite``) also how often it retreats, and how it
+    run with the grid's retreat (``experiment=ablations/dqfd_dr_kite``) also how often it retreats, and how it
     agrees with ``KiteExpert`` (its demonstrator) in the states the policy itself reaches."""
     from sc2hrl.agents.minigame_experts import KiteExpert
     from sc2hrl.config.run_config import load_run_config

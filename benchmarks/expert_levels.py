@@ -12,7 +12,7 @@ Two action spaces per map: the 20 x 20 grid of the ``dqn_fast_*`` / ``dqfd_*`` a
 playable pixel (``screen``), with Move_screen, or Attack_screen on DefeatRoaches. The army moves as
 one (the experts' and the hierarchy's mode; per-unit CollectMineralShards: ``cms_experts.py``).
 DefeatRoaches has two more rows: ``KiteExpert`` (stutter-step) through the grid with its retreat and the
-weapon-ready channel at step_mul 2, the demonstrator of ``experiment=dqfd_dr_kite``, firing at the soonest
+weapon-ready channel at step_mul 2, the demonstrator of ``experiment=ablations/dqfd_dr_kite``, firing at the soonest
 kill (its default) and at the weakest roach (``target=weakest``).
 
 Writes ``benchmarks/results/expert_levels.md``.

@@ -31,12 +31,12 @@ re-run are kept from their last run (the JSON), so seeds can run in separate com
 ``--train-extra`` / ``--distill-extra`` add overrides to every ``train.py`` / ``distill.py`` call
 (a smoke run: ``"train.episodes=2"``, ``"distill.steps=20 distill.states_per_teacher=100"``);
 ``--skill-extra`` adds overrides to the three skills' ``train.py`` calls alone (the skills seeing
-the hit points: ``"+env.observation.hp_levels=4"``; the complex-domain runs take theirs from the
+the hit points: ``"env.observation.hp_levels=4"``; the complex-domain runs take theirs from the
 skills' saved configs).
 
 A skill trained with ``action_space.per_unit=true`` (``dqfd_cms_units``: one marine commanded per step)
 commands the unit in turn alone: the array and distilled runs then take ``action_space.unit_commands=true
-env.use_feature_units=true`` (``experiment=hdrln_array_units``; docs/hierarchy.md).
+env.use_feature_units=true`` (``experiment=ablations/hdrln_array_units``; docs/hierarchy.md).
 
 ``--ablation NAME`` (one of ``ABLATIONS``) reruns only the complex-domain runs of ``--only`` with
 that ablation's overrides, on each seed's existing skills and student, into
@@ -71,11 +71,13 @@ ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
 RUNS = OUT / "runs" / "hierarchy"  # runs/hierarchy_<tag> with --tag
 STEM = "hierarchy"  # the results files' stem: hierarchy_<tag> with --tag
-DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")
+DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")  # the final skills' presets
+PRESETS = {"flat": "hdrln_flat", "array": "hdrln_array", "distilled": "hdrln_distilled",
+           "scripted": "ablations/hdrln_scripted"}  # each kind's complex-domain preset
 KINDS = {"flat": "flat DQN (4 compass attack-moves)", "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
          "scripted": "HDRLN, scripted skills (reference)"}
-# The controller the ablations vary: as the series ran before experiment=hdrln_array|distilled took
+# The controller the ablations vary: as the series ran before experiment=ablations/hdrln_array|distilled took
 # initiation sets and a deliberation cost of 0.3 as defaults (from deliberation_sets_0.3 below), so
 # every ablation keeps measuring what it measured; each run's overrides are these, then its own.
 ABLATION_BASE = ["agent.initiation_sets=false", "agent.deliberation_cost=0"]
@@ -254,7 +256,9 @@ def unit_overrides(skill_dirs) -> list[str]:
     from sc2hrl.config.run_config import load_run_config
 
     per_unit = any(OmegaConf.select(load_run_config(d)[1], "action_space.per_unit", default=False) for d in skill_dirs)
-    return ["action_space.unit_commands=true", "env.use_feature_units=true"] if per_unit else []
+    # the presets command units (their shards skill does); skills that never do leave the space as it was
+    return ["action_space.unit_commands=true", "env.use_feature_units=true"] if per_unit else \
+        ["action_space.unit_commands=false"]
 
 
 def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episodes: int, extra: list[str],
@@ -269,7 +273,7 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
         shutil.rmtree(run_dir, ignore_errors=True)
         own = {"array": [f"agent.skills.runs=[{skill_runs}]", *units],
                "distilled": [f"agent.skills.student={RUNS / f's{seed}' / 'student'}", *units]}.get(kind, [])
-        wall = run_entry("train.py", f"experiment=hdrln_{kind}", f"seed={seed}", f"train.max_steps={max_steps}",
+        wall = run_entry("train.py", f"experiment={PRESETS[kind]}", f"seed={seed}", f"train.max_steps={max_steps}",
                          *own, "train.progress=false", *extra, f"hydra.run.dir={run_dir}")
         mean, std = test_score(run_dir, episodes)
         ep = read_rows(run_dir / "results" / "episodes.csv")

@@ -49,12 +49,12 @@ SKILL_TINY = ["train.episodes=2", "env.game_steps_per_episode=400", "agent.learn
 
 @pytest.fixture(scope="session")
 def skill_runs(tmp_path_factory) -> dict[str, Path]:
-    """Tiny ``experiment=skill_beacon`` and ``skill_roaches`` runs and a student distilled from them."""
+    """Tiny ``experiment=ablations/skill_beacon`` and ``skill_roaches`` runs and a student distilled from them."""
     root = tmp_path_factory.mktemp("skills")
     runs = {}
     for name in ("beacon", "roaches"):
         runs[name] = root / name
-        run_entry("train.py", f"experiment=skill_{name}", *SKILL_TINY, f"hydra.run.dir={runs[name]}")
+        run_entry("train.py", f"experiment=ablations/skill_{name}", *SKILL_TINY, f"hydra.run.dir={runs[name]}")
     runs["student"] = root / "student"
     run_entry("distill.py", f"skills=[{runs['beacon']},{runs['roaches']}]", *DISTILL_TINY,
               f"hydra.run.dir={runs['student']}")

@@ -60,13 +60,17 @@ def test_compose_and_instantiate_each_option(group, option):
     assert 0 <= agent.act(obs, info) < env.action_space.n
 
 
-@pytest.mark.parametrize("name", sorted(p.stem for p in (CONF / "experiment").glob("*.yaml")))
+EXPERIMENTS = sorted(str(p.relative_to(CONF / "experiment").with_suffix("")) for p in (CONF / "experiment").rglob("*.yaml")
+                     if "overlay" not in p.parts and not ("report" in p.parts and p.stem == "dqn"))  # fragments
+
+
+@pytest.mark.parametrize("name", EXPERIMENTS)
 def test_experiment_files_compose_and_build(name, request):
     extra = []
-    if name in ("hdrln_array", "hdrln_array_units", "hdrln_distilled"):  # their skill runs: benchmarks/hierarchy.py
+    if name.split("/")[-1] in ("hdrln_array", "hdrln_array_units", "hdrln_distilled"):  # their skill runs: zoo/
         runs = request.getfixturevalue("skill_runs")
         extra = [f"agent.skills.runs=[{runs['beacon']},{runs['roaches']}]", f"agent.skills.student={runs['student']}"]
-    small = [] if name.startswith("ppo") else ["replay.capacity=1000"]  # report replays need GBs; ppo has none
+    small = [] if "ppo" in name or name == "cartpole_v1" else ["replay.capacity=1000"]  # report replays need GBs; ppo has none
     cfg = compose_train(f"experiment={name}", *small, *extra)
     validate_train(cfg)
     env = build_vector_env(cfg) if cfg.env.get("batched", False) else build_env(cfg)
@@ -120,7 +124,7 @@ def test_cli_fails_before_any_work(tmp_path, overrides, expect):
 
 
 def test_experiment_overrides_the_primary_config():
-    cfg = compose_train("experiment=report_cartpole")
+    cfg = compose_train("experiment=report/cartpole")
     assert cfg.eval.every_episodes == 300 and cfg.eval.episodes == 50
     assert cfg.replay.capacity == 2_000_000 and cfg.optim.lr == 1e-4
-    assert compose_train("experiment=report_cartpole", "eval.episodes=5").eval.episodes == 5
+    assert compose_train("experiment=report/cartpole", "eval.episodes=5").eval.episodes == 5

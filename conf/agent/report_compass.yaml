@@ -2,8 +2,8 @@
 # The report's compass agent: DQN over 4 compass moves with the `diff` reward and the report's
 # one minigame network (network=report_conv: 3 conv + 3 FC), uint8 replay; hyperparameters of its MoveToBeacon run (FACTS section 1 appendix: batch 32,
 # lr 2e-4, eps 0.95 -> 0.05 over 80000 steps). Its replay of 1e6 screens needs 3.9 GiB, so the
-# preset keeps 1e5 (experiment=report_compass_m2b restores 1e6).
-#   python train.py agent=report_compass env=move2beacon   (experiment=report_compass_m2b: the full run)
+# preset keeps 1e5 (experiment=report/compass_m2b restores 1e6).
+#   python train.py agent=report_compass env=move2beacon   (experiment=report/compass_m2b: the full run)
 # Needs train.yaml to list `agent` after network/optim/action_space/reward (Hydra applies a
 # group file's `override` only to groups listed before it).
 defaults:

@@ -1,21 +1,41 @@
 # @package _global_
-# HDRLN with a DSN array: the controller chooses among 4 compass attack-moves and three frozen
-# skills trained on the minigames (experiment=skill_beacon, skill_shards, skill_roaches; the run
-# directories below are where benchmarks/hierarchy.py trains them).
-#   python train.py experiment=hdrln_array [agent.skills.runs=[<beacon run>,<shards run>,<roaches run>]]
+# HDRLN with a DSN array on the complex domain: the controller chooses among 4 compass attack-moves and the
+# three trained skills of zoo/ (experiment=skill_beacon, skill_shards, skill_roaches; the shards skill
+# commands the marine in turn: action_space.unit_commands); 200k env steps, about 10 min on 2 cores.
+# A skill may start only where its objective is on screen, and each decision costs 0.3 in the controller's
+# return (Harb et al. 2018). Other skills: agent.skills.runs=[<beacon run>,<shards run>,<roaches run>].
+#   python train.py experiment=hdrln_array
 defaults:
-  - hdrln_flat
+  - override /env: complex_domain
+  - override /network: small_conv
+  - override /action_space: targets
+  - override /reward: sparse
+  - override /schedule: linear
+  - override /agent: hdrln
   - _self_
+env:
+  use_feature_units: true
+  observation:
+    height: 32
+    width: 32
+  num_envs: 32
+  batched: true
 agent:
-  # a skill may start only where its objective is on screen, and each decision costs 0.3 in the
-  # controller's return (Harb et al. 2018): without them the greedy controller loops on one-step
-  # choices and the gain over the flat DQN fell to 1.16x / 1.01x on a seed (docs/hierarchy.md;
-  # benchmarks/results/hierarchy_dqfd_ablations.md, ablation deliberation_sets_0.3)
+  learning_starts: 5000
+  train_frequency: 16
+  target_update_period: 2000
+  skills:
+    runs: [zoo/skill_beacon, zoo/skill_shards, zoo/skill_roaches]
   initiation_sets: true
   deliberation_cost: 0.3
-  skills:
-    kind: array
-    runs:
-      - benchmarks/results/runs/hierarchy/s0/skill_beacon
-      - benchmarks/results/runs/hierarchy/s0/skill_shards
-      - benchmarks/results/runs/hierarchy/s0/skill_roaches
+action_space:
+  unit_commands: true
+replay:
+  capacity: 100000
+schedule:
+  decay: 50000.0
+train:
+  episodes: 100000
+  max_steps: 200000
+  model_save_period: 320
+num_threads: 2

@@ -1,18 +1,40 @@
 # @package _global_
-# HDRLN with the distilled multi-skill network: one student (shared trunk, one head per skill)
-# distilled from the three skills of hdrln_array by
-#   python distill.py skills=[<beacon run>,<shards run>,<roaches run>]
-#   python train.py experiment=hdrln_distilled [agent.skills.student=<distill run>]
+# HDRLN with the distilled multi-skill network: as hdrln_array, the three skills being the heads of one
+# student distilled from zoo/'s skills (zoo/student: python distill.py skills=[zoo/skill_beacon,...]).
+# Another student: agent.skills.student=<distill run>.
+#   python train.py experiment=hdrln_distilled
 defaults:
-  - hdrln_flat
+  - override /env: complex_domain
+  - override /network: small_conv
+  - override /action_space: targets
+  - override /reward: sparse
+  - override /schedule: linear
+  - override /agent: hdrln
   - _self_
+env:
+  use_feature_units: true
+  observation:
+    height: 32
+    width: 32
+  num_envs: 32
+  batched: true
 agent:
-  # a skill may start only where its objective is on screen, and each decision costs 0.3 in the
-  # controller's return (Harb et al. 2018): without them the greedy controller loops on one-step
-  # choices and the gain over the flat DQN fell to 1.16x / 1.01x on a seed (docs/hierarchy.md;
-  # benchmarks/results/hierarchy_dqfd_ablations.md, ablation deliberation_sets_0.3)
-  initiation_sets: true
-  deliberation_cost: 0.3
+  learning_starts: 5000
+  train_frequency: 16
+  target_update_period: 2000
   skills:
     kind: distilled
-    student: benchmarks/results/runs/hierarchy/s0/student
+    student: zoo/student
+  initiation_sets: true
+  deliberation_cost: 0.3
+action_space:
+  unit_commands: true
+replay:
+  capacity: 100000
+schedule:
+  decay: 50000.0
+train:
+  episodes: 100000
+  max_steps: 200000
+  model_save_period: 320
+num_threads: 2

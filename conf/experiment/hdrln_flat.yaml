@@ -1,12 +1,16 @@
 # @package _global_
-# The complex domain's flat baseline: the HDRLN controller with no skills, i.e. a DQN over the
-# same 4 compass attack-moves, same network, hyperparameters and budget as the hierarchical runs.
-#   python train.py experiment=hdrln_flat            (benchmarks/hierarchy.py runs all hdrln_*)
-# 200,000 env steps on 32 worlds of the batched engine core (about 10 min on 2 cores); the
-# controller's schedule, replay ratio and target period are set for that budget.
+# The complex domain's flat baseline: the HDRLN controller with no skills, a DQN over 4 compass attack-moves,
+# with the observation, network, hyperparameters and 200k-env-step budget of the hierarchical runs (about 10
+# min on 2 cores). benchmarks/hierarchy.py compares it with hdrln_array and hdrln_distilled.
+#   python train.py experiment=hdrln_flat
 defaults:
   - override /env: complex_domain
+  - override /network: small_conv
+  - override /action_space: targets
+  - override /reward: sparse
+  - override /schedule: linear
   - override /agent: hdrln
+  - _self_
 env:
   observation:
     height: 32
@@ -14,19 +18,17 @@ env:
   num_envs: 32
   batched: true
 agent:
+  learning_starts: 5000
+  train_frequency: 16
+  target_update_period: 2000
   skills:
     kind: none
-  learning_starts: 5000
-  train_frequency: 16        # env steps over all worlds per update of batch 64 (4 samples per env step)
-  target_update_period: 2000  # env steps
-schedule:
-  decay: 50000               # epsilon 0.95 -> 0.05 linearly over the first quarter of the budget
 replay:
   capacity: 100000
-num_threads: 2
+schedule:
+  decay: 50000.0
 train:
   episodes: 100000
-  max_steps: 200000          # the same env-step budget for every hdrln_* experiment
+  max_steps: 200000
   model_save_period: 320
-eval:
-  num_envs: 8
+num_threads: 2

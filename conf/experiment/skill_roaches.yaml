@@ -1,40 +1,54 @@
 # @package _global_
-# A skill for the hierarchical agent: DefeatRoaches with the skill observation (own units and the
-# enemies only, 20 x 20), FullyConv Q map over a 20 x 20 grid of Attack_screen, the game's reward
-# (+10 per roach, -1 per marine); 250 episodes: about 10k env steps like the other skills, since
-# the squad often dies within 50 steps.
+# The hierarchy's roach skill: focus fire learned from demonstrations at step_mul 8 (no kiting: the complex
+# domain runs at step_mul 8), 38.93 (worst 38.40) on 3 seeds of its minigame, over FocusFireExpert's 37.6.
+# The 20 x 20 Attack_screen grid with snapped clicks, the roaches' hit points in 16 levels, reward=combat,
+# FocusFireExpert's first 1280 episodes kept in the replay and imitated through DQfD's margin.
 #   python train.py experiment=skill_roaches
 defaults:
   - override /env: defeat_roaches
-  - override /agent: grid
+  - override /network: fully_conv
   - override /action_space: grid20
-  - override /reward: sparse
+  - override /reward: combat
+  - override /replay: frames
+  - override /agent: grid
+  - _self_
 env:
   observation:
     _target_: sc2hrl.envs.objectives.ObjectiveChannels
-    objective: enemies
     height: 20
     width: 20
-action_space:
-  function: Attack_screen
+    objective: enemies
+    hp_levels: 16
+    army_reach: 0
+  num_envs: 64
+  batched: true
 agent:
   batch_size: 64
-  learning_starts: 500
-  train_frequency: 2
-  target_update_period: 250
+  learning_starts: 5000
+  train_frequency: 32
+  target_update_period: 4000
   target_update_unit: steps
+  supervised_episodes: 1280
   policy:
     gamma: 0.9
-schedule:
-  decay: 2000
-replay:
-  capacity: 20000
+    margin: 0.8
+network:
+  channels: [8, 16]
 optim:
-  lr: 1.0e-3
+  lr: 0.001
+action_space:
+  function: Attack_screen
+  snap_to_enemy: true
+replay:
+  capacity: 500000
+schedule:
+  decay: 60000.0
 train:
-  episodes: 250
-  model_save_period: 50
+  episodes: 1000000
+  max_steps: 500000
+  model_save_period: 640
 eval:
-  every_episodes: 50
-  episodes: 10
-  num_envs: 4
+  every_episodes: 640
+  episodes: 100
+  num_envs: 10
+num_threads: 2

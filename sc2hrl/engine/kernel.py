@@ -2,7 +2,7 @@
 
 The numpy loop (``mechanics.advance_loop``) pays numpy's per-call overhead some 150 times per game
 loop on arrays of a few dozen units, whatever the number of worlds: a profile of
-``experiment=dqn_fast_dr`` on 16 batched worlds put 11.8 s of a 26 s run in it (47%; the gradient
+``experiment=ablations/dqn_fast_dr`` on 16 batched worlds put 11.8 s of a 26 s run in it (47%; the gradient
 steps 5.8 s). Here the same phases run as plain loops over worlds and units, compiled once per
 machine (numba's on-disk cache), for every map.
 

@@ -59,12 +59,12 @@ def test_the_batched_core_carries_the_same_mask_and_the_config_builds_it():
     own = obs[:, 0].reshape(3, -1) > 0
     blocked = cell_actions(envs.unwrapped.observation, envs.unwrapped.actions)
     assert np.array_equal(~allowed, (own[:, :, None] & blocked[None]).any(axis=1))
-    cfg = compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true")
+    cfg = compose_train("experiment=ablations/best_grid_cms", "action_space.mask_own_cell=true")
     env = build_env(cfg)
     from sc2hrl.wiring.envs import action_mask_of
 
     assert isinstance(action_mask_of(env), ArmyCellMask)
-    cfg = compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true", "env.batched=true",
+    cfg = compose_train("experiment=ablations/best_grid_cms", "action_space.mask_own_cell=true", "env.batched=true",
                         "env.num_envs=2")
     assert isinstance(action_mask_of(build_env(cfg)), ArmyCellMask)
 
@@ -74,13 +74,13 @@ def test_the_mask_needs_an_own_unit_channel_and_a_grid():
     with pytest.raises(ValueError, match="own-unit channel"):
         ArmyCellMask(env.observation, env.actions)
     with pytest.raises(ValueError, match="grid and screen actions"):
-        build_env(compose_train("experiment=best_grid_cms", "action_space=compass", "action_space.mask_own_cell=true"))
+        build_env(compose_train("experiment=ablations/best_grid_cms", "action_space=compass", "action_space.mask_own_cell=true"))
 
 
 def test_the_dqn_agent_acts_and_bootstraps_off_the_army_cells():
     from sc2hrl.wiring.agents import build_agent
 
-    cfg = compose_train("experiment=best_grid_cms", "action_space.mask_own_cell=true")
+    cfg = compose_train("experiment=ablations/best_grid_cms", "action_space.mask_own_cell=true")
     env = build_env(cfg)
     agent = build_agent(cfg, env, torch.device("cpu"))
     mask = agent.action_mask
@@ -112,7 +112,7 @@ def test_a_masked_run_acts_masked_as_a_skill_a_teacher_and_a_distilled_head(tmp_
     from tests.conftest import DISTILL_TINY, SKILL_TINY, run_entry
 
     run, student = tmp_path / "shards", tmp_path / "student"
-    run_entry("train.py", "experiment=skill_shards", "action_space.mask_own_cell=true", *SKILL_TINY,
+    run_entry("train.py", "experiment=ablations/skill_shards", "action_space.mask_own_cell=true", *SKILL_TINY,
               f"hydra.run.dir={run}")
     run_entry("distill.py", f"skills=[{run}]", *DISTILL_TINY, f"hydra.run.dir={student}")
     assert (student / "results" / "distill.csv").exists()
@@ -175,15 +175,15 @@ def test_the_objective_mode_is_built_from_config_and_refused_where_it_cannot_app
     from sc2hrl.wiring.envs import action_mask_of
     from sc2hrl.wiring.skills import run_action_mask
 
-    cfg = compose_train("experiment=skill_roaches_dqfd", "action_space.mask_off_objective=true", "env.num_envs=2")
+    cfg = compose_train("experiment=ablations/skill_roaches_dqfd", "action_space.mask_off_objective=true", "env.num_envs=2")
     mask = action_mask_of(build_env(cfg))
     assert isinstance(mask, ArmyCellMask) and mask.objective == 1 and mask.own is None
-    skill_mask = run_action_mask(cfg, build_env(compose_train("experiment=skill_roaches_dqfd",
+    skill_mask = run_action_mask(cfg, build_env(compose_train("experiment=ablations/skill_roaches_dqfd",
                                                               "env.batched=false", "env.num_envs=1")).unwrapped)
     assert skill_mask.objective == 1 and skill_mask.own is None  # a skill trained with it acts with it
     env = make_minigame("CollectMineralShards", action_space=GridActions(20, 20), observation=UnitLayer(20, 20))
     with pytest.raises(ValueError, match="objective-unit channel"):
         ArmyCellMask(env.observation, env.actions, own=False, objective=True)
     with pytest.raises(ValueError, match="per_unit=true: not supported"):
-        build_env(compose_train("experiment=best_grid_cms", "action_space.per_unit=true", "env.use_feature_units=true",
+        build_env(compose_train("experiment=ablations/best_grid_cms", "action_space.per_unit=true", "env.use_feature_units=true",
                                 "action_space.mask_off_objective=true"))

@@ -256,8 +256,8 @@ def test_supervised_episodes_turn_on_the_batched_infos_the_expert_reads():
 
     register_configs()
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose("train", overrides=["experiment=dqn_fast_dr", "env.num_envs=2"])
-        supervised = compose("train", overrides=["experiment=dqn_fast_dr", "env.num_envs=2",
+        cfg = compose("train", overrides=["experiment=ablations/dqn_fast_dr", "env.num_envs=2"])
+        supervised = compose("train", overrides=["experiment=ablations/dqn_fast_dr", "env.num_envs=2",
                                                  "agent.supervised_episodes=4"])
     assert not build_vector_env(cfg).unwrapped.info_scene
     envs = build_vector_env(supervised)

@@ -20,7 +20,7 @@ from sc2hrl.wiring.skills import minigame_parts
 from tests.conftest import ROOT
 
 register_configs()
-KITE = ["experiment=dqn_fast_dr", "reward=combat", "env.step_mul=2", "action_space.noop=true",
+KITE = ["experiment=ablations/dqn_fast_dr", "reward=combat", "env.step_mul=2", "action_space.noop=true",
         "action_space.retreat=true", "env.channels=[weapon]", "env.use_feature_units=true",
         "env.expert._target_=sc2hrl.agents.minigame_experts.KiteExpert"]
 
@@ -133,7 +133,7 @@ def test_kite_expert_steps_back_while_most_weapons_cool_with_a_roach_near_else_a
 def test_a_batched_kite_run_composes_with_two_extra_q_values_and_its_expert_plays():
     cfg = compose_train(*KITE, "env.num_envs=4", "replay.capacity=1000", "agent.supervised_episodes=4")
     assert cfg.network.extra_actions == 2
-    assert compose_train("experiment=dqn_fast_dr", "action_space.noop=true").network.extra_actions == 1
+    assert compose_train("experiment=ablations/dqn_fast_dr", "action_space.noop=true").network.extra_actions == 1
     envs = build_vector_env(cfg)
     obs, info = envs.reset(seed=0)
     assert obs.shape == (4, 3, 20, 20)  # the enemies' and own channels, the weapons

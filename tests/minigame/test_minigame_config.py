@@ -10,8 +10,11 @@ from omegaconf import OmegaConf
 
 from sc2hrl.wiring.agents import build_agent
 from sc2hrl.wiring.envs import build_env
+from tests.conftest import ROOT
 
 from .conftest import TINY
+
+ROOT_CONF = ROOT / "conf"
 
 ENVS = ["move2beacon", "collect_mineral_shards", "defeat_roaches", "complex_domain"]
 
@@ -44,7 +47,7 @@ def test_agent_presets_carry_the_reports_hyperparameters(compose_train):
     assert (c.action_space._target_.rsplit(".", 1)[1], c.reward._target_.rsplit(".", 1)[1]) == ("compass", "diff")
     assert (c.action_space.directions, c.reward.weight, c.network._target_) == (4, 1.0, "sc2hrl.networks.ReportConvNet")
     assert c.env.observation._target_.endswith("UnitLayer") and c.replay.obs_dtype == "uint8"
-    r = compose_train("experiment=report_compass_m2b")
+    r = compose_train("experiment=report/compass_m2b")
     assert (r.replay.capacity, r.agent.policy.gamma, r.action_space.directions) == (1000000, 0.99, 4)
     assert r.env.observation._target_.endswith("UnitLayer") and r.network._target_.endswith("ReportConvNet")
     n = compose_train("agent=compass", "env=move2beacon")  # ours: egocentric, 8 directions, MLP
@@ -106,8 +109,8 @@ def test_train_without_the_game_fails_with_one_line(run_train, tmp_path):
     assert "Traceback" not in proc.stderr
 
 
-@pytest.mark.parametrize("name", ["report_compass_m2b", "report_grid_m2b", "report_grid_cms", "report_grid_dr",
-                                  "best_compass_m2b", "best_grid_m2b"])
+@pytest.mark.parametrize("name", ["report/compass_m2b", "report/grid_m2b", "report/grid_cms", "report/grid_dr",
+                                  "ablations/best_compass_m2b", "ablations/best_grid_m2b", "move2beacon"])
 def test_minigame_experiment_files_compose_and_build(compose_train, name):
     from sc2hrl.config.validate import validate_train
 
@@ -122,28 +125,33 @@ def test_minigame_experiment_files_compose_and_build(compose_train, name):
     assert env.action_space.n == n
 
 
-@pytest.mark.parametrize("preset, task, max_steps", [
-    ("dqfd_dr", "dr_dqn_fast_combat_order_dqfd_hp", 500_000),
-    ("dqfd_dr_kite", "dr_dqn_fast_kite_dqfd_target_snap_ev100", 500_000),
-    ("dqfd_m2b", "mtb_dqn_fast_dqfd", 300_000),
-    ("dqfd_cms", "cms_dqn_fast_dqfd", 1_000_000),
-    ("dqfd_cms_units", "cms_dqn_fast_dqfd_units_n10_ev100", 500_000),
-    ("skill_roaches_dqfd", "dr_dqn_fast_combat_dqfd", 500_000),
-    ("skill_roaches_snap +env.observation.hp_levels=16", "dr_dqn_fast_combat_dqfd_hp16_snap_ev100", 500_000),
-])
-def test_dqfd_presets_are_the_benchmark_tasks_they_quote(compose_train, monkeypatch, preset, task, max_steps):
-    """Each preset's header quotes a benchmarks/minigame_learning.py task: it must compose to the
-    very config that task trains (its experiment, its overrides, the --max-steps of its rows); a
-    preset's header command may add overrides (after the name)."""
+def _benchmark_tasks():
     import importlib
+    import sys
 
     from tests.conftest import ROOT
 
-    monkeypatch.syspath_prepend(str(ROOT / "benchmarks"))
-    bench = importlib.import_module("minigame_learning")
-    experiment = bench.TASKS[task][0]
-    overrides = bench.ABLATIONS[task][1]
-    want = compose_train(f"experiment={experiment}", *overrides, f"train.max_steps={max_steps}")
-    name, *extra = preset.split()
-    got = compose_train(f"experiment={name}", *extra)
-    assert OmegaConf.to_container(got, resolve=True) == OmegaConf.to_container(want, resolve=True)
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    try:
+        return importlib.import_module("minigame_learning")
+    finally:
+        sys.path.remove(str(ROOT / "benchmarks"))
+
+
+def test_every_benchmark_task_is_a_preset_with_a_few_overrides(compose_train):
+    """benchmarks/minigame_learning.py names presets, never re-spells one: each task composes from its
+    preset and at most a few overrides, the recommended ones from their preset alone, every preset of
+    a task exists, and no two tasks train the same config."""
+    from omegaconf import OmegaConf
+
+    bench = _benchmark_tasks()
+    seen = {}
+    for name, task in bench.TASKS.items():
+        assert (ROOT_CONF / "experiment" / f"{task.preset}.yaml").is_file(), name
+        assert len(task.overrides) <= 7 and task.map in bench.MAPS, name
+        cfg = OmegaConf.to_yaml(compose_train(*task.command()))
+        assert cfg not in seen, f"{name} trains the config of {seen.get(cfg)}"
+        seen[cfg] = name
+    for name in bench.RECOMMENDED:
+        assert bench.TASKS[name].preset == name and not bench.TASKS[name].overrides
+    assert set(bench.RENAMED.values()) <= set(bench.TASKS)

@@ -31,7 +31,7 @@ def test_compass_preset_beats_random_within_8_episodes(run_train, tmp_path):
                     reason="learning check: set SC2HRL_LEARNING_TESTS=1 (about 80 s)")
 def test_compass_agent_nears_the_expert_on_move_to_beacon(run_train, tmp_path):
     run = tmp_path / "run"
-    run_train("experiment=best_compass_m2b", "train.progress=false", f"hydra.run.dir={run}", timeout=400)
+    run_train("experiment=ablations/best_compass_m2b", "train.progress=false", f"hydra.run.dir={run}", timeout=400)
     rows = list(csv.DictReader(open(run / "results" / "train_evaluations.csv")))
     greedy = float(rows[-1]["mean_score"])  # 20 greedy test episodes after 30 training episodes
     assert greedy >= 18.0 > 40 * RANDOM_COMPASS_M2B, greedy  # the 8-direction expert: 24.9

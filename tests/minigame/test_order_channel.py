@@ -18,7 +18,7 @@ from sc2hrl.wiring.skills import minigame_parts
 from tests.conftest import ROOT
 
 register_configs()
-DR = ["experiment=best_grid_dr", "action_space.noop=true", "env.channels=[order]"]
+DR = ["experiment=ablations/best_grid_dr", "action_space.noop=true", "env.channels=[order]"]
 
 
 def compose_train(*overrides):

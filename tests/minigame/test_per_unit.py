@@ -21,7 +21,7 @@ from sc2hrl.wiring.skills import minigame_parts, turn_marks
 from tests.conftest import ROOT, SKILL_TINY, run_entry
 
 register_configs()
-CMS = ["experiment=best_grid_cms", "action_space.per_unit=true", "env.use_feature_units=true", "env.channels=[turn]"]
+CMS = ["experiment=ablations/best_grid_cms", "action_space.per_unit=true", "env.use_feature_units=true", "env.channels=[turn]"]
 
 
 def compose_train(*overrides):
@@ -148,7 +148,7 @@ def test_a_reach_over_the_diagonal_leaves_no_cell_at_zero():
 def test_turn_channels_need_per_unit_and_a_known_kind():
     for key in ("env.channels=[turn_distance]", "env.channels=[{name:turn_distance,reach:29}]", "env.channels=[turn]"):
         with pytest.raises(ValueError, match="unit in turn of action_space.per_unit=true"):
-            build_env(compose_train("experiment=best_grid_cms", key))
+            build_env(compose_train("experiment=ablations/best_grid_cms", key))
     with pytest.raises(ValueError, match="reach must be in"):
         with_turns(BatchedMinigameEnv("CollectMineralShards", 1, action_space=per_unit_grid()), "distance", reach=0)
     with pytest.raises(ValueError, match="unknown channel 'turn_fields'"):
@@ -269,7 +269,7 @@ def test_the_own_cell_mask_blocks_the_cell_of_the_unit_in_turn(channels):
 
 def test_the_own_cell_mask_needs_a_grid():
     with pytest.raises(ValueError, match="reads the unit in turn from its channel"):
-        build_env(compose_train("experiment=best_grid_cms", "action_space.per_unit=true", "action_space.mask_own_cell=true"))
+        build_env(compose_train("experiment=ablations/best_grid_cms", "action_space.per_unit=true", "action_space.mask_own_cell=true"))
     with pytest.raises(ValueError, match="grid and screen actions"):
         build_env(compose_train(*CMS, "action_space=compass", "action_space.per_unit=true",
                                 "action_space.mask_own_cell=true"))

@@ -12,7 +12,7 @@ from sc2hrl.envs.observations import ENEMY, PLAYER_RELATIVE, ScreenGeometry
 from sc2hrl.wiring.envs import build_batched_env, build_env
 from tests.conftest import ROOT
 
-ROACHES = ("experiment=skill_roaches_dqfd", "action_space.snap_to_enemy=true")
+ROACHES = ("experiment=ablations/skill_roaches_dqfd", "action_space.snap_to_enemy=true")
 
 
 def compose_train(*overrides):
@@ -40,7 +40,7 @@ def test_a_click_near_an_enemy_pixel_lands_on_it_and_one_far_from_every_enemy_on
 def test_a_click_beside_a_roach_orders_the_squad_onto_it_on_the_batched_core():
     """Without the snap a click on a cell beside a roach's is an attack-move; with it an order on the roach."""
     for snap, order in ((False, ATTACK_MOVE), (True, ATTACK_UNIT)):
-        cfg = compose_train("experiment=skill_roaches_dqfd", f"action_space.snap_to_enemy={snap}")
+        cfg = compose_train("experiment=ablations/skill_roaches_dqfd", f"action_space.snap_to_enemy={snap}")
         envs = build_batched_env(cfg, 1)
         envs.reset(seed=7)
         base = envs.unwrapped
@@ -92,7 +92,7 @@ def test_the_target_channel_follows_the_roach_a_snapped_click_lands_on_alike_on_
     """A click on a cell beside a roach's lands on it and the target channel marks it (unsnapped, such a
     click is an attack-move and clears the mark: test_a_click_beside_a_roach_orders_the_squad_onto_it...);
     the façade and a one-world batched core play the same episode, marks included."""
-    kite = ("experiment=dqfd_dr_kite", "action_space.snap_to_enemy=true")
+    kite = ("experiment=ablations/dqfd_dr_kite", "action_space.snap_to_enemy=true")
     one = build_env(compose_train(*kite, "env.batched=false", "env.num_envs=1"))
     batched = build_batched_env(compose_train(*kite), 1)
     o1, _ = one.reset(seed=20002)

@@ -17,7 +17,7 @@ from sc2hrl.wiring.skills import minigame_parts
 from tests.conftest import ROOT
 
 register_configs()
-KITE_BASE = ["experiment=dqn_fast_dr", "reward=combat", "env.step_mul=2", "action_space.noop=true",
+KITE_BASE = ["experiment=ablations/dqn_fast_dr", "reward=combat", "env.step_mul=2", "action_space.noop=true",
              "action_space.retreat=true", "env.use_feature_units=true"]
 KITE = [*KITE_BASE, "env.channels=[target]"]
 
@@ -114,13 +114,13 @@ def test_the_channel_needs_attack_clicks_and_skills_refuse_it():
     with pytest.raises(ConfigError, match="'target'"):
         minigame_parts(cfg)
     with pytest.raises(ValueError, match="per_unit"):
-        build_env(compose_train("experiment=dqn_fast_cms", "action_space.per_unit=true",
+        build_env(compose_train("experiment=ablations/dqn_fast_cms", "action_space.per_unit=true",
                                 "env.channels=[target]", "action_space.function=Attack_screen"))
 
 
 def test_one_env_and_the_batched_core_see_the_same_kiting_episode_for_the_same_seed():
     """A world of the batched core reset with seed s is the façade's episode of seed s, channels included."""
-    cfg = compose_train(*KITE_BASE, "env.channels=[order,weapon,target]", "+env.observation.hp_levels=4")
+    cfg = compose_train(*KITE_BASE, "env.channels=[order,weapon,target]", "env.observation.hp_levels=4")
     one, batched = build_env(cfg), build_batched_env(cfg, 1)
     rng = np.random.default_rng(0)
     o1, _ = one.reset(seed=20003)

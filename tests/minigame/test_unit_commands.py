@@ -99,7 +99,7 @@ def test_unit_commands_on_the_facade_need_feature_units():
 def per_unit_skill(tmp_path_factory):
     """A tiny per-unit CollectMineralShards run (grid, distance turn channels): a skill, not judged."""
     run = tmp_path_factory.mktemp("per_unit") / "shards"
-    run_entry("train.py", "experiment=skill_shards", "action_space.per_unit=true", "env.use_feature_units=true",
+    run_entry("train.py", "experiment=ablations/skill_shards", "action_space.per_unit=true", "env.use_feature_units=true",
               "env.channels=[turn_distance]", *SKILL_TINY, f"hydra.run.dir={run}")
     return run
 
@@ -155,7 +155,7 @@ def test_distil_a_per_unit_teacher_beside_a_whole_army_one_and_run_its_head_as_a
     from tests.test_hierarchy_entrypoints import HDRLN_TINY
 
     beacon, student = tmp_path / "beacon", tmp_path / "student"
-    run_entry("train.py", "experiment=skill_beacon", *SKILL_TINY, f"hydra.run.dir={beacon}")
+    run_entry("train.py", "experiment=ablations/skill_beacon", *SKILL_TINY, f"hydra.run.dir={beacon}")
     run_entry("distill.py", f"skills=[{beacon},{per_unit_skill}]", *DISTILL_TINY, f"hydra.run.dir={student}")
     net, state = load_student(student)
     beacon_shape = load_q_network(beacon)[1].observation_space.shape

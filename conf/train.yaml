@@ -10,7 +10,7 @@ defaults:
   - replay: uniform
   - schedule: exponential
   - agent: dqn          # after the groups an agent preset may override (agent=compass sets its net)
-  - optional experiment: null   # last: an experiment file overrides everything above
+  - experiment: null   # last: an experiment file overrides everything above (a misspelt name fails)
 
 # Every default (seed, device, num_threads, resume, train.*, eval.*) lives in the schema
 # sc2hrl/config/schemas.py (TrainConfig, TrainSection, EvalSection), documented field by field;

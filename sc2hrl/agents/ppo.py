@@ -225,7 +225,8 @@ class PPOAgent:
 
     def set_state(self, state: dict) -> None:
         self.network.load_state_dict(state["network"])
-        self.optimizer.load_state_dict(state["optimizer"])
+        if "optimizer" in state:  # a trained agent kept for acting (zoo/) has none
+            self.optimizer.load_state_dict(state["optimizer"])
         self.gen.set_state(state["generator"])
         self.eval_gen.set_state(state["eval_generator"])
         self.steps, self.episodes, self.updates = int(state["steps"]), int(state["episodes"]), int(state["updates"])

@@ -1,7 +1,10 @@
-"""World <-> feature-layer coordinates, with the minigames' fixed camera.
+"""World <-> feature-layer coordinates, with each world's camera.
 
-The map scripts pan the camera to the playable region's centre moved 3 units down, (33, 25), and
-lock it; pysc2's camera is 24 world units wide. The view is 24 x 24 world units (pysc2 scales each screen axis by its own
+The map scripts pan the camera to the playable region's centre moved 3 units down ((33, 25) on the
+22 x 16 region of the first minigames) and most lock it; pysc2's camera is 24 world units wide. A
+world's camera (``BatchedWorld.camera``) starts there (``MinigameMap.camera_start``) and moves where a
+map leaves it free (``move_camera``); every function takes the camera centre ``cam`` (default: the
+first minigames'). The view is 24 x 24 world units (pysc2 scales each screen axis by its own
 size / 24). Sizes are an int (square) or (width, height); feature arrays are indexed (y, x),
 action points are (x, y).
 """
@@ -64,9 +67,23 @@ def minimap_to_world(px, py, size):
     return (np.asarray(px) + 0.5) * (MAP_SIZE / w), MAP_SIZE - (np.asarray(py) + 0.5) * (MAP_SIZE / h)
 
 
-def clamp_to_playable(pos, radius):
-    """Clip positions (..., 2) so that units of ``radius`` (...) stay inside the playable region."""
-    x0, y0, x1, y1 = PLAYABLE
+def clamp_to_playable(pos, radius, box=PLAYABLE):
+    """Clip positions (..., 2) so that units of ``radius`` (...) stay inside the playable region ``box``."""
+    x0, y0, x1, y1 = box
     pos[..., 0] = np.clip(pos[..., 0], x0 + radius, x1 - radius)
     pos[..., 1] = np.clip(pos[..., 1], y0 + radius, y1 - radius)
     return pos
+
+
+def camera_box(cam, width=CAMERA_WIDTH):
+    """(x0, y0, x1, y1) of the world area the camera centred at ``cam`` shows."""
+    h = width / 2
+    return cam[0] - h, cam[1] - h, cam[0] + h, cam[1] + h
+
+
+def clamp_camera(cam, box, width=CAMERA_WIDTH):
+    """The camera centre ``cam`` moved as little as needed to keep it within the playable ``box`` (a
+    view at the region's edge still shows it whole; the region is at least as large as the view or the
+    camera is locked, so the centre stays in the region)."""
+    x0, y0, x1, y1 = box
+    return (float(np.clip(cam[0], x0, x1)), float(np.clip(cam[1], y0, y1)))

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sc2hrl.engine import camera, fastforward, mechanics, units
+from sc2hrl.engine import camera, economy, fastforward, fog, mechanics, units
 from sc2hrl.engine.maps import get_map
 from sc2hrl.engine.render_features import player_relative_screens
 from sc2hrl.engine.units import ATTACK_MOVE, ATTACK_UNIT, HOLD, IDLE, MOVE, PATROL  # noqa: F401 - the order kinds, re-exported (actions.py, tests)
@@ -50,7 +50,9 @@ class BatchedWorld:
         self.episode_loops = int(episode_loops or self.map.episode_loops)
         self.auto_reset = auto_reset
         self.auto_select = auto_select
-        self.fast_forward = fast_forward
+        # the closed-form stretches know walking and fighting only, not the economy, fog or bursts
+        self.fast_forward = fast_forward and not (self.map.economy or self.map.fog or self.map.splash)
+        self.box = tuple(float(v) for v in self.map.playable)
         if seed is None:
             seed = int(np.random.SeedSequence().entropy % (2**31))
         self.seed = int(seed)
@@ -88,6 +90,9 @@ class BatchedWorld:
         self.done = np.zeros(n, dtype=bool)
         self.map_ended = np.zeros(n, dtype=bool)  # ended by the map (time up / all dead)
         self._next_tag = np.ones(n, dtype=np.int64)
+        self.camera = np.tile(np.asarray(self.map.camera_start, float), (n, 1))  # per world: its centre
+        self.visibility = np.zeros((n, camera.MAP_SIZE, camera.MAP_SIZE), dtype=np.uint8)  # fog: 0/1/2 per cell
+        economy.alloc(self)
         self.map_state = self.map.alloc_state(n)
 
     def reset(self, worlds=None):
@@ -99,6 +104,8 @@ class BatchedWorld:
             self._clear_world(w)
             self._episodes[w] += 1
             self.map.spawn(self, int(w))
+        if self.map.fog and len(idx):
+            fog.update(self, np.isin(np.arange(self.n_worlds), idx))
         if self.auto_select:
             self.select_army_all()
 
@@ -112,6 +119,9 @@ class BatchedWorld:
         self.damage[w] = 0.0
         self.done[w] = False
         self.map_ended[w] = False
+        self.camera[w] = self.map.camera_start
+        self.visibility[w] = 0 if self.map.fog else 2
+        economy.clear(self, w)
 
     def add_unit(self, w, kind, alliance, x, y, hp=None):
         """Create a unit in the first free slot of world ``w``; returns the slot."""
@@ -122,7 +132,7 @@ class BatchedWorld:
         self.alive[w, s] = True
         self.kind[w, s] = kind
         self.alliance[w, s] = alliance
-        self.pos[w, s] = camera.clamp_to_playable(np.array([x, y], dtype=float), units.RADIUS[kind])
+        self.pos[w, s] = camera.clamp_to_playable(np.array([x, y], dtype=float), units.RADIUS[kind], self.box)
         self.hp[w, s] = units.HP_MAX[kind] if hp is None else hp
         self.cd[w, s] = 0.0
         self.selected[w, s] = False
@@ -131,7 +141,19 @@ class BatchedWorld:
         self.atgt[w, s] = -1
         self.tag[w, s] = self._next_tag[w]
         self._next_tag[w] += 1
+        self._clear_economy(w, s)
+        if units.RESOURCE[kind]:
+            self.amount[w, s] = economy.MINERAL_AMOUNT if kind == units.MINERAL_FIELD else economy.GEYSER_AMOUNT
         return s
+
+    def _clear_economy(self, w, s):
+        """A new unit in slot ``s`` inherits nothing of the slot's last unit."""
+        for a in (self.carry, self.phase, self.timer, self.amount, self.qprog):
+            a[w, s] = 0
+        self.carry_gas[w, s] = self.has_rally[w, s] = self.spawned[w, s] = False
+        self.occupant[w, s] = self.builder[w, s] = self.rally_target[w, s] = -1
+        self.queue[w, s] = -1
+        self.progress[w, s] = 1.0
 
     def remove_unit(self, w, s):
         """Remove a unit without a death (map scripts' ``UnitRemove``)."""
@@ -150,7 +172,12 @@ class BatchedWorld:
         self.groups[w, :, s] = False
 
     def own_army(self):
-        """Mask (n_worlds, n_units) of alive own units that can take orders."""
+        """Mask (n_worlds, n_units) of alive own army units (units that move and are no workers:
+        pysc2's select_army)."""
+        return self.own_mobile() & ~units.WORKER[self.kind]
+
+    def own_mobile(self):
+        """Mask (n_worlds, n_units) of alive own units that can take move orders (workers included)."""
         return self.alive & (self.alliance == units.SELF) & (units.SPEED[self.kind] > 0)
 
     def select_army_all(self, worlds=None):
@@ -169,12 +196,12 @@ class BatchedWorld:
         ATTACK_UNIT. ``queued`` appends to each unit's queue (dropped when the queue is full);
         otherwise the queue is replaced. STOP is ``kind=IDLE`` with ``queued=False``.
         """
-        mask = mask & self.own_army()[w]
+        mask = mask & self.own_mobile()[w]
         if not mask.any():
             return
         pt = np.zeros(2) if point is None else np.asarray(point, dtype=float)
         # A point off the playable region: the unit walks to the nearest reachable point.
-        pt = camera.clamp_to_playable(pt.copy(), units.RADIUS[units.MARINE])
+        pt = camera.clamp_to_playable(pt.copy(), units.RADIUS[units.MARINE], self.box)
         for s in np.nonzero(mask)[0]:
             if queued and kind != IDLE:
                 free = np.nonzero(self.okind[w, s] == IDLE)[0]
@@ -218,7 +245,7 @@ class BatchedWorld:
             # Loops until the first running world's timer runs out: until then only the map's
             # own end condition (all marines dead: only after a death) can end an episode.
             timer = int((end - self.game_loop[running]).min())
-            if mechanics.is_static(self, running):
+            if mechanics.is_static(self, running) and not (self.map.economy and economy.busy(self, running)):
                 # Nothing moves or fights, so every loop of the stretch sees the same state: run
                 # the triggers once; if none fired, jump to the end of the step (same result).
                 before = self.score.copy()
@@ -247,6 +274,9 @@ class BatchedWorld:
                     running = self._end_episodes(running)
                 continue
             mechanics.advance_loop(self, running)
+            if self.map.economy:
+                economy.step(self, running)
+                economy.place_arrived(self, running)
             self.map.on_loop(self, running)
             self.game_loop[running] += 1
             i += 1
@@ -262,6 +292,12 @@ class BatchedWorld:
         self.map_ended |= map_over
         self.done |= map_over | (running & (self.game_loop >= self.episode_loops))
         return running & ~self.done
+
+    def observe_fog(self, worlds=None):
+        """Bring the visibility of ``worlds`` (bool mask; None: all) up to date (maps with fog of war;
+        the fog is updated once per agent step, when the observation is made: see docs/engine.md)."""
+        if self.map.fog:
+            fog.update(self, np.ones(self.n_worlds, bool) if worlds is None else np.asarray(worlds, bool))
 
     def step(self, commands):
         """One agent step in every world: apply ``commands``, advance ``step_mul`` loops.
@@ -280,6 +316,7 @@ class BatchedWorld:
         mechanics.apply_commands(self, np.asarray(commands, dtype=np.int64))
         before = self.score.copy()
         self.advance(self.step_mul)
+        self.observe_fog()
         rewards = (self.score - before).astype(np.float32)
         dones = self.done.copy()
         if self.auto_reset and dones.any():

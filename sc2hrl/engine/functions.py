@@ -31,3 +31,11 @@ UNIT_COMMANDS = (ATTACK_SCREEN, ATTACK_MINIMAP, HOLD_QUICK, MOVE_SCREEN, MOVE_MI
                  PATROL_MINIMAP, SMART_SCREEN, SMART_MINIMAP, STOP_QUICK)
 # the screen functions an action space of the env layer clicks with, by name
 SCREEN_FUNCTIONS = {"Move_screen": MOVE_SCREEN, "Attack_screen": ATTACK_SCREEN}
+
+# the economy's (pysc2's general ids, as the game lists them with hide_specific_actions)
+HARVEST_GATHER_SCREEN, HARVEST_RETURN_QUICK = function_id("Harvest_Gather_screen"), function_id("Harvest_Return_quick")
+BUILD_COMMAND_CENTER_SCREEN = function_id("Build_CommandCenter_screen")
+BUILD_SUPPLY_DEPOT_SCREEN = function_id("Build_SupplyDepot_screen")
+BUILD_BARRACKS_SCREEN, BUILD_REFINERY_SCREEN = function_id("Build_Barracks_screen"), function_id("Build_Refinery_screen")
+TRAIN_SCV_QUICK, TRAIN_MARINE_QUICK = function_id("Train_SCV_quick"), function_id("Train_Marine_quick")
+RALLY_WORKERS_SCREEN = function_id("Rally_Workers_screen")

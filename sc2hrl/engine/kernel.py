@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sc2hrl.engine import camera, units
+from sc2hrl.engine import units
 from sc2hrl.engine.units import ATTACK_MOVE, ATTACK_UNIT, HOLD, IDLE, MOVE, PATROL
 
 try:  # numba: https://numba.pydata.org (the engine runs without it, on the numpy loop)
@@ -32,7 +32,6 @@ except ImportError:  # pragma: no cover - numba is a dependency; this keeps a ba
 
 AVAILABLE = numba is not None
 
-_X0, _Y0, _X1, _Y1 = camera.PLAYABLE
 
 
 def _jit(fn):
@@ -111,7 +110,7 @@ def _retarget(alive, kind, alliance, tag, okind, atgt, atag, w, hi, edge, acquir
 
 @_jit
 def _fire(kind, alliance, hp, cd, okind, otgt, atgt, damage, w, hi, edge, can, acquiring, combatant, rng_t,
-          damage_t, armor_t, cooldown_t, self_id, tgt, in_range, attacker):
+          damage_t, armor_t, cooldown_t, fires_t, self_id, tgt, in_range, attacker):
     """Targets, range and the shots of world ``w``; returns whether anyone fired (``attacker[v]``:
     the last hostile unit, in slot order, that shot ``v``, as numpy's fancy assignment leaves it)."""
     total = np.zeros(hi)
@@ -124,7 +123,7 @@ def _fire(kind, alliance, hp, cd, okind, otgt, atgt, damage, w, hi, edge, can, a
             t = otgt[w, u, 0] if okind[w, u, 0] == ATTACK_UNIT else (atgt[w, u] if acquiring[u] else -1)
         tgt[w, u] = t
         in_range[w, u] = t >= 0 and edge[u, t] <= rng_t[kind[w, u]]
-        if in_range[w, u] and cd[w, u] <= 0:
+        if in_range[w, u] and cd[w, u] <= 0 and fires_t[kind[w, u]]:
             fired = True
             dmg = max(damage_t[kind[w, u]] - armor_t[kind[w, t]], 0.5)
             total[t] += dmg  # summed per victim first, then taken off its hit points (bincount)
@@ -162,8 +161,8 @@ def _alert(alliance, tag, okind, atgt, atag, w, hi, dist, acquiring, attacker, a
 
 @_jit
 def _combat(alive, kind, alliance, pos, hp, cd, tag, okind, otgt, atgt, atag, damage, running, hi,
-            radius_t, rng_t, can_attack_t, combatant_t, damage_t, armor_t, cooldown_t, self_id, neutral_id,
-            scan_margin, leash, alert_radius, tgt, in_range):
+            radius_t, rng_t, can_attack_t, combatant_t, damage_t, armor_t, cooldown_t, fires_t, scan_t, self_id,
+            neutral_id, leash, alert_radius, tgt, in_range):
     """mechanics._combat on the slots below ``hi`` of every world; writes ``tgt`` and ``in_range``."""
     dist = np.empty((hi, hi))
     edge = np.empty((hi, hi))
@@ -180,11 +179,11 @@ def _combat(alive, kind, alliance, pos, hp, cd, tag, okind, otgt, atgt, atag, da
             can[u] = alive[w, u] and can_attack_t[k] and running[w]
             acquiring[u] = can[u] and (cur == IDLE or cur == ATTACK_MOVE or cur == PATROL or cur == HOLD)
             combatant[u] = alive[w, u] and combatant_t[k] and alliance[w, u] != neutral_id
-            scan[u] = rng_t[k] if cur == HOLD else rng_t[k] + scan_margin
+            scan[u] = rng_t[k] if cur == HOLD else scan_t[k]
         _retarget(alive, kind, alliance, tag, okind, atgt, atag, w, hi, edge, acquiring, combatant, scan, rng_t,
                   leash)
         if _fire(kind, alliance, hp, cd, okind, otgt, atgt, damage, w, hi, edge, can, acquiring, combatant, rng_t,
-                 damage_t, armor_t, cooldown_t, self_id, tgt, in_range, attacker):
+                 damage_t, armor_t, cooldown_t, fires_t, self_id, tgt, in_range, attacker):
             _alert(alliance, tag, okind, atgt, atag, w, hi, dist, acquiring, attacker, alert_radius)
         for u in range(hi):
             if cd[w, u] > 0:
@@ -194,8 +193,8 @@ def _combat(alive, kind, alliance, pos, hp, cd, tag, okind, otgt, atgt, atag, da
 @_jit
 def _advance(alive, kind, alliance, pos, hp, cd, tag, okind, opos, otgt, otag, ppos, atgt, atag, damage,
              running, fighting, collisions, rng_t, can_attack_t, combatant_t, damage_t, armor_t, cooldown_t,
-             speed_t, radius_t, collides_t, self_id, neutral_id, scan_margin, leash, alert_radius,
-             blocked_radius):
+             fires_t, scan_t, speed_t, radius_t, collides_t, self_id, neutral_id, leash, alert_radius,
+             blocked_radius, box):
     """mechanics.advance_loop up to the deaths; returns False where it returns early (nothing moved)."""
     n, u_n = alive.shape
     tgt = np.full((n, u_n), -1, np.int64)
@@ -214,18 +213,18 @@ def _advance(alive, kind, alliance, pos, hp, cd, tag, okind, opos, otgt, otag, p
                     hi = u + 1
                     break
         _combat(alive, kind, alliance, pos, hp, cd, tag, okind, otgt, atgt, atag, damage, running, hi,
-                radius_t, rng_t, can_attack_t, combatant_t, damage_t, armor_t, cooldown_t, self_id, neutral_id,
-                scan_margin, leash, alert_radius, tgt, in_range)
+                radius_t, rng_t, can_attack_t, combatant_t, damage_t, armor_t, cooldown_t, fires_t, scan_t, self_id,
+                neutral_id, leash, alert_radius, tgt, in_range)
 
     still = np.zeros((n, u_n), np.bool_)
     old = pos.copy()
     goal = np.zeros((n, u_n, 2))
     moved = _move(alive, kind, pos, okind, opos, otgt, otag, ppos, atgt, running, fighting, tgt, in_range, speed_t,
-                  radius_t, old, goal, still)
+                  radius_t, old, goal, still, box)
     if not moved and not fighting:
         return False
     if collisions:
-        _separate(alive, kind, pos, collides_t, radius_t)
+        _separate(alive, kind, pos, collides_t, radius_t, box)
         if moved:
             _finish_blocked(kind, pos, okind, opos, otgt, otag, ppos, atgt, old, goal, still, speed_t, blocked_radius)
     return True
@@ -233,7 +232,7 @@ def _advance(alive, kind, alliance, pos, hp, cd, tag, okind, opos, otgt, otag, p
 
 @_jit
 def _move(alive, kind, pos, okind, opos, otgt, otag, ppos, atgt, running, fighting, tgt, in_range, speed_t,
-          radius_t, old, goal, still):
+          radius_t, old, goal, still, box):
     """mechanics._move: units walk towards their chase targets (at ``old``, the positions before the
     move) or order points; arrived walks finish. Every unit in a slot that moves in any world is
     rewritten and clamped, as numpy's column-wise update does. Returns whether any unit moved;
@@ -273,8 +272,8 @@ def _move(alive, kind, pos, okind, opos, otgt, otag, ppos, atgt, running, fighti
             sp = speed_t[k]
             scale = min(sp / max(d, 1e-12), 1.0) if mv[w, u] else 0.0
             r = radius_t[k]
-            pos[w, u, 0] = _clamp(old[w, u, 0] + dx * scale, _X0 + r, _X1 - r)
-            pos[w, u, 1] = _clamp(old[w, u, 1] + dy * scale, _Y0 + r, _Y1 - r)
+            pos[w, u, 0] = _clamp(old[w, u, 0] + dx * scale, box[0] + r, box[2] - r)
+            pos[w, u, 1] = _clamp(old[w, u, 1] + dy * scale, box[1] + r, box[3] - r)
             walk = walking[w, u] and mv[w, u]
             if walk and d <= sp:  # arrived (a unit's finish touches its own orders only)
                 _finish_walk(okind, opos, otgt, otag, ppos, atgt, w, u)
@@ -299,7 +298,7 @@ def _finish_blocked(kind, pos, okind, opos, otgt, otag, ppos, atgt, old, goal, s
 
 
 @_jit
-def _separate(alive, kind, pos, collides_t, radius_t):
+def _separate(alive, kind, pos, collides_t, radius_t, box):
     """mechanics._separate: overlapping ground units pushed apart by half their overlap each."""
     n, u_n = alive.shape
     slots = np.empty(u_n, np.int64)
@@ -344,8 +343,8 @@ def _separate(alive, kind, pos, collides_t, radius_t):
         for a in range(c):
             i = slots[a]
             r = radius_t[kind[w, i]]
-            pos[w, i, 0] = _clamp(pos[w, i, 0] - push[w, a, 0], _X0 + r, _X1 - r)
-            pos[w, i, 1] = _clamp(pos[w, i, 1] - push[w, a, 1], _Y0 + r, _Y1 - r)
+            pos[w, i, 0] = _clamp(pos[w, i, 0] - push[w, a, 0], box[0] + r, box[2] - r)
+            pos[w, i, 1] = _clamp(pos[w, i, 1] - push[w, a, 1], box[1] + r, box[3] - r)
 
 
 @_jit
@@ -384,5 +383,5 @@ def advance(world, running, fighting: bool, blocked_radius: float) -> bool:
                     world.okind, world.opos, world.otgt, world.otag, world.ppos, world.atgt, world.atag,
                     world.damage, np.ascontiguousarray(running, dtype=np.bool_), bool(fighting), bool(m.collisions),
                     units.RANGE, units.CAN_ATTACK, units.COMBATANT, units.DAMAGE, units.ARMOR, units.COOLDOWN,
-                    units.SPEED, units.RADIUS, units.COLLIDES, units.SELF, units.NEUTRAL, units.SCAN_MARGIN,
-                    units.LEASH, units.ALERT_RADIUS, blocked_radius)
+                    units.FIRES, units.SCAN, units.SPEED, units.RADIUS, units.COLLIDES, units.SELF, units.NEUTRAL,
+                    units.LEASH, units.ALERT_RADIUS, blocked_radius, np.asarray(world.box, np.float64))

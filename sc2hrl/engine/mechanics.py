@@ -94,7 +94,7 @@ def _combat(v, running, dist, edge):
     beyond = at >= at.shape[1]  # a target in a slot past the view is dead
     ats = np.where(has & ~beyond, at, 0)
     e_at = _gather_pair(edge, ats)
-    scan = np.where(cur == HOLD, rng, rng + units.SCAN_MARGIN)
+    scan = np.where(cur == HOLD, rng, units.SCAN[kind])
     bad = has & (beyond | ~_gather(alive, ats) | (_gather(v.tag, ats) != v.atag) | ~acquiring
                  | (e_at > scan + units.LEASH) | ((cur == HOLD) & (e_at > rng)))
     at[bad] = -1
@@ -112,7 +112,7 @@ def _combat(v, running, dist, edge):
     ts = np.where(has_t, tgt, 0)
     e = _gather_pair(edge, ts)
     in_range = has_t & (e <= rng)
-    fire = in_range & (v.cd <= 0)
+    fire = in_range & (v.cd <= 0) & units.FIRES[kind]
     if fire.any():
         wf, uf = np.nonzero(fire)
         vf = ts[wf, uf]
@@ -184,7 +184,7 @@ def _move(world, running, tgt, in_range):
     sp = units.SPEED[world.kind[:, cols]]
     scale = np.where(mv, np.minimum(sp / np.maximum(dist, 1e-12), 1.0), 0.0)
     world.pos[:, cols] = camera.clamp_to_playable(pos + d * scale[:, :, None],
-                                                  units.RADIUS[world.kind[:, cols]])
+                                                  units.RADIUS[world.kind[:, cols]], world.box)
     walking &= mv
     arrived = walking & (dist <= sp)
     still = np.zeros(world.alive.shape, dtype=bool)
@@ -227,7 +227,7 @@ def _separate(world):
     fallback = np.sign(idx[None, :] - idx[:, None])[None, :, :, None] * np.array([1.0, 0.0])
     direction = np.where(dist[..., None] > 1e-9, diff / safe, fallback)
     push = (direction * (np.where(pair, -edge, 0.0) / 2)[..., None]).sum(axis=2)
-    world.pos[:, cols] = camera.clamp_to_playable(pos - push, units.RADIUS[world.kind[:, cols]])
+    world.pos[:, cols] = camera.clamp_to_playable(pos - push, units.RADIUS[world.kind[:, cols]], world.box)
 
 
 def _pairwise(pos, kind):
@@ -271,6 +271,8 @@ def advance_loop(world, running):
         if not fighting and world.died.any():  # deaths are reported for the loop they happen in only
             world.died[:] = False
         if kernel.advance(world, running, fighting, BLOCKED_RADIUS) and fighting:
+            if m.splash:
+                bursts(world, running)
             _deaths(world)
         return
     if fighting:
@@ -302,7 +304,38 @@ def advance_loop(world, running):
             blocked[:, cols] = near & (moved < 0.5 * units.SPEED[world.kind[:, cols]])
             _finish_walks(world, walking & blocked)
     if fighting:
+        if m.splash:
+            bursts(world, running)
         _deaths(world)
+
+
+def bursts(world, running):
+    """Units with a burst (banelings) that have reached a hostile unit (edge distance within their range)
+    burst: every hostile ground unit that is no structure within the burst's radius of its centre takes
+    its damage (plus its bonus against Light, less armour), and the burster dies. Several bursts in one
+    loop add up; a burster caught in another's burst bursts too, as in SC2."""
+    burster = world.alive & running[:, None] & (units.SPLASH[world.kind, 0] > 0)
+    if not burster.any():
+        return
+    hostile = world.alive & units.COMBATANT[world.kind] & (world.alliance != units.NEUTRAL)
+    for w, b in zip(*np.nonzero(burster)):
+        others = hostile[w] & (world.alliance[w] != world.alliance[w, b])
+        if not others.any():
+            continue
+        d = np.linalg.norm(world.pos[w] - world.pos[w, b], axis=1)
+        edge = d - units.RADIUS[world.kind[w]] - units.RADIUS[world.kind[w, b]]
+        if not (others & (edge <= units.RANGE[world.kind[w, b]])).any():
+            continue
+        radius, damage, light = units.SPLASH[world.kind[w, b]]
+        hit = others & ~units.STRUCTURE[world.kind[w]] & (d <= radius + units.RADIUS[world.kind[w]])
+        dmg = np.maximum(damage + light * units.LIGHT[world.kind[w]] - units.ARMOR[world.kind[w]], 0.5)
+        dealt = np.where(hit, dmg, 0.0)
+        world.hp[w] -= dealt
+        own = world.alliance[w] == units.SELF
+        if world.alliance[w, b] == units.SELF:
+            world.damage[w, 0] += dealt.sum()
+        world.damage[w, 1] += dealt[own].sum()
+        world.hp[w, b] = 0.0
 
 
 def _deaths(world):
@@ -324,9 +357,9 @@ def apply_commands(world, commands):
     live = ~world.done
     sel = world.selected & world.own_army() & live[:, None]
     s = world.screen_size
-    wx, wy = camera.screen_to_world(commands[:, 1], commands[:, 2], s)
+    wx, wy = camera.screen_to_world(commands[:, 1], commands[:, 2], s, (world.camera[:, 0], world.camera[:, 1]))
     clicked = np.stack([wx, wy], axis=1)
-    point = camera.clamp_to_playable(clicked.copy(), units.RADIUS[units.MARINE])
+    point = camera.clamp_to_playable(clicked.copy(), units.RADIUS[units.MARINE], world.box)
     army = cmd == 3
     if army.any():
         world.select_army_all(army & live)

@@ -7,10 +7,14 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from sc2hrl.engine import camera, units
+from sc2hrl.engine import camera, fog, units
 
-COLORS = {units.MARINE: (60, 140, 255), units.ROACH: (220, 50, 40),
-          units.BEACON: (80, 220, 120), units.SHARD: (120, 230, 250)}
+COLORS = {units.MARINE: (60, 140, 255), units.ROACH: (220, 50, 40), units.ZERGLING: (230, 90, 60),
+          units.BANELING: (150, 230, 60), units.BEACON: (80, 220, 120), units.SHARD: (120, 230, 250),
+          units.SCV: (200, 200, 90), units.COMMAND_CENTER: (90, 110, 160), units.SUPPLY_DEPOT: (110, 120, 150),
+          units.BARRACKS: (100, 100, 140), units.REFINERY: (60, 160, 90), units.MINERAL_FIELD: (70, 170, 255),
+          units.VESPENE_GEYSER: (40, 180, 80)}
+UNDERLAY = (units.BEACON, units.SHARD, units.MINERAL_FIELD, units.VESPENE_GEYSER)
 SELECTED = (255, 255, 255)
 BACKGROUND, PLAYABLE = (15, 15, 20), (45, 45, 50)
 
@@ -19,17 +23,18 @@ def render_frame(world, w=0, size=256):
     """An RGB frame (size, size, 3) uint8 of world ``w`` through the screen camera."""
     img = Image.new("RGB", (size, size), BACKGROUND)
     d = ImageDraw.Draw(img)
-    x0, y0, x1, y1 = camera.PLAYABLE
-    (ax, ay), (bx, by) = [camera.world_to_screen(x, y, size) for x, y in ((x0, y1), (x1, y0))]
+    cam = world.camera[w]
+    x0, y0, x1, y1 = world.box
+    (ax, ay), (bx, by) = [camera.world_to_screen(x, y, size, cam) for x, y in ((x0, y1), (x1, y0))]
     d.rectangle([float(ax), float(ay), float(bx), float(by)], fill=PLAYABLE)
     scale = size / camera.CAMERA_WIDTH
-    order = np.argsort([0 if k in (units.BEACON, units.SHARD) else 1 for k in world.kind[w]],
-                       kind="stable")
+    order = np.argsort([0 if k in UNDERLAY else 1 for k in world.kind[w]], kind="stable")
+    seen = fog.seen(world, w, np.arange(world.alive.shape[1]))
     for s in order:
-        if not world.alive[w, s]:
+        if not world.alive[w, s] or not seen[s]:
             continue
         k = int(world.kind[w, s])
-        cx, cy = (float(v) for v in camera.world_to_screen(*world.pos[w, s], size))
+        cx, cy = (float(v) for v in camera.world_to_screen(*world.pos[w, s], size, cam))
         r = units.RADIUS[k] * scale
         box = [cx - r, cy - r, cx + r, cy + r]
         if k == units.BEACON:

@@ -1,7 +1,9 @@
 """Feature layers of the batched world: units drawn as discs of their radius.
 
 A unit covers every pixel whose centre lies inside its disc, and always the pixel holding its
-centre. Neutral units (beacon, shards) are drawn first, so own and enemy units lie on top.
+centre. Neutral units (resources, beacon, shards) are drawn first, then structures, so units lie on
+top. The screen shows each world through its own camera; on maps with fog of war the units of other
+players are drawn only on visible cells, and ``visibility_map`` is the world's fog.
 """
 
 from __future__ import annotations
@@ -10,9 +12,11 @@ import functools
 
 import numpy as np
 
-from sc2hrl.engine import camera, units
+from sc2hrl.engine import camera, economy, fog, units
 
-DRAW_ORDER = (units.BEACON, units.SHARD, units.ROACH, units.MARINE)
+DRAW_ORDER = (units.MINERAL_FIELD, units.VESPENE_GEYSER, units.BEACON, units.SHARD, units.COMMAND_CENTER,
+              units.SUPPLY_DEPOT, units.BARRACKS, units.REFINERY, units.ZERGLING, units.BANELING, units.ROACH,
+              units.SCV, units.MARINE)
 _RANK = np.zeros(len(units.UNITS), dtype=np.int64)
 _RANK[list(DRAW_ORDER)] = np.arange(len(DRAW_ORDER))
 _OWNER = np.zeros(5, dtype=np.int32)
@@ -29,8 +33,9 @@ def _stencil(r_px):
     return dx, dy, dx + 0.5, dy + 0.5, (dx == 0) & (dy == 0), k
 
 
-def _cover(x, y, kind, size, minimap):
-    """Pixels covered by units at world (x, y) of ``kind`` (1-D arrays, already in draw order).
+def _cover(x, y, kind, size, minimap, cam=camera.CAMERA_CENTER):
+    """Pixels covered by units at world (x, y) of ``kind`` (1-D arrays, already in draw order), seen by
+    the screen's camera at ``cam`` (a pair of numbers or of arrays, one per unit).
 
     Returns (index into the units, py, px) of every covered pixel.
     """
@@ -39,7 +44,7 @@ def _cover(x, y, kind, size, minimap):
         cx, cy = camera.world_to_minimap(x, y, size)
         sx, sy = sw / camera.MAP_SIZE, sh / camera.MAP_SIZE
     else:
-        cx, cy = camera.world_to_screen(x, y, size)
+        cx, cy = camera.world_to_screen(x, y, size, cam)
         sx, sy = sw / camera.CAMERA_WIDTH, sh / camera.CAMERA_WIDTH
     r = units.RADIUS[kind]
     rx, ry = r * sx, r * sy  # an ellipse if the layer is stretched
@@ -64,6 +69,8 @@ def rasterize(world, size, worlds=None, minimap=False):
     ``worlds`` (bool (n_worlds,)) restricts the worlds drawn.
     """
     alive = world.alive if worlds is None else world.alive & worlds[:, None]
+    if world.map.fog:
+        alive = alive & _seen_all(world)
     wi, ui = np.nonzero(alive)
     if wi.size == 0:
         e = np.zeros(0, dtype=np.int64)
@@ -71,20 +78,30 @@ def rasterize(world, size, worlds=None, minimap=False):
     kind = world.kind[wi, ui]
     order = np.argsort(_RANK[kind], kind="stable")
     wi, ui, kind = wi[order], ui[order], kind[order]
-    j, py, px = _cover(world.pos[wi, ui, 0], world.pos[wi, ui, 1], kind, size, minimap)
+    cam = (world.camera[wi, 0], world.camera[wi, 1])
+    j, py, px = _cover(world.pos[wi, ui, 0], world.pos[wi, ui, 1], kind, size, minimap, cam)
     return wi[j], ui[j], py, px
+
+
+def _seen_all(world):
+    """bool (n_worlds, n_units): own units, and the others on visible cells."""
+    x = np.clip(world.pos[:, :, 0].astype(np.int64), 0, world.visibility.shape[2] - 1)
+    y = np.clip(world.pos[:, :, 1].astype(np.int64), 0, world.visibility.shape[1] - 1)
+    vis = np.take_along_axis(world.visibility.reshape(world.n_worlds, -1), y * world.visibility.shape[2] + x, axis=1)
+    return (world.alliance == units.SELF) | (vis == fog.VISIBLE)
 
 
 def rasterize_world(world, w, size, minimap=False):
     """Like :func:`rasterize` for the one world ``w``: arrays (u, py, px)."""
     ui = np.nonzero(world.alive[w])[0]
+    ui = ui[fog.seen(world, w, ui)]
     if ui.size == 0:
         e = np.zeros(0, dtype=np.int64)
         return e, e, e
     kind = world.kind[w, ui]
     order = np.argsort(_RANK[kind], kind="stable")
     ui, kind = ui[order], kind[order]
-    j, py, px = _cover(world.pos[w, ui, 0], world.pos[w, ui, 1], kind, size, minimap)
+    j, py, px = _cover(world.pos[w, ui, 0], world.pos[w, ui, 1], kind, size, minimap, world.camera[w])
     return ui[j], py, px
 
 
@@ -96,19 +113,33 @@ def player_relative_screens(world, size):
     return out
 
 
-@functools.lru_cache(maxsize=16)
-def static_layers(size, minimap):
-    """(height_map, visibility_map, pathable) of the playable region at ``size`` pixels."""
+@functools.lru_cache(maxsize=64)
+def static_layers(size, minimap, box=camera.PLAYABLE, cam=camera.CAMERA_CENTER):
+    """(height_map, visibility_map, pathable) of the playable region ``box`` at ``size`` pixels (the
+    screen: seen by the camera at ``cam``)."""
     sw, sh = camera.wh(size)
     if minimap:
         x, y = camera.minimap_to_world(np.arange(sw), np.arange(sh), size)
     else:
-        x, y = camera.screen_to_world(np.arange(sw), np.arange(sh), size)
-    x0, y0, x1, y1 = camera.PLAYABLE
+        x, y = camera.screen_to_world(np.arange(sw), np.arange(sh), size, cam)
+    x0, y0, x1, y1 = box
     inside = ((y[:, None] >= y0) & (y[:, None] <= y1)) & ((x[None, :] >= x0) & (x[None, :] <= x1))
     height = np.where(inside, 127, 0).astype(np.int32)  # the minigames are flat
     vis = np.where(inside, 2, 0).astype(np.int32)  # the scripts reveal the region: visible
     return height, vis, inside.astype(np.int32)
+
+
+@functools.lru_cache(maxsize=64)
+def _cells(size, minimap, cam):
+    """(row, col) indices into the 64 x 64 world grid of each pixel's centre."""
+    sw, sh = camera.wh(size)
+    if minimap:
+        x, y = camera.minimap_to_world(np.arange(sw), np.arange(sh), size)
+    else:
+        x, y = camera.screen_to_world(np.arange(sw), np.arange(sh), size, cam)
+    cx = np.clip(np.floor(x).astype(np.int64), 0, camera.MAP_SIZE - 1)
+    cy = np.clip(np.floor(y).astype(np.int64), 0, camera.MAP_SIZE - 1)
+    return cy[:, None], cx[None, :]
 
 
 @functools.lru_cache(maxsize=8)
@@ -123,7 +154,7 @@ def unit_layers(world, w, size, layers, names, minimap=False):
     arrives zeroed (the observation builds a fresh array per step), so only the static layers and
     the covered pixels are written.
     """
-    _static(layers[None], names, size, minimap)
+    _static(layers[None], names, size, minimap, world, [w], [0])
     u, py, px = rasterize_world(world, w, size, minimap)
     if u.size:
         _scatter(world, np.full(u.size, w), u, py, px, np.zeros(u.size, np.int64), layers[None], names, size,
@@ -137,17 +168,34 @@ def unit_layers_batch(world, size, layers, names, worlds=None):
     drawn; the others keep their layers. Screen layers only (no minimap)."""
     sel = np.ones(world.n_worlds, bool) if worlds is None else np.asarray(worlds, bool)
     layers[sel] = 0
-    _static(layers, names, size, False, sel)
+    _static(layers, names, size, False, world, np.flatnonzero(sel), np.flatnonzero(sel))
     w, u, py, px = rasterize(world, size, sel)
     if w.size:
         _scatter(world, w, u, py, px, w, layers, names, size, False, sel)
 
 
-def _static(layers, names, size, minimap, rows=slice(None)) -> None:
-    """The map's static layers into ``layers[rows]`` ((slots, n_layers, H, W))."""
+def _static(layers, names, size, minimap, world, worlds, slots) -> None:
+    """The layers that units do not draw, for ``worlds`` (indices) into ``layers[slots]`` ((slots,
+    n_layers, H, W), zeroed): height, visibility (the world's fog where the map has it), pathable and,
+    on economy maps, buildable (the screen's)."""
     idx = _layer_index(names)
-    for name, layer in zip(("height_map", "visibility_map", "pathable"), static_layers(size, minimap)):
-        layers[rows, idx[name]] = layer
+    worlds, slots = np.asarray(worlds, np.int64), np.asarray(slots, np.int64)
+    cams = {tuple(world.camera[w]) for w in worlds}
+    if len(cams) == 1 and not world.map.fog:  # one camera for all (the locked ones): one table for all
+        tables = static_layers(size, minimap, world.box, cams.pop())
+        for name, layer in zip(("height_map", "visibility_map", "pathable"), tables):
+            layers[slots, idx[name]] = layer
+    else:
+        for w, slot in zip(worlds, slots):
+            cam = tuple(world.camera[w])
+            height, vis, path = static_layers(size, minimap, world.box, cam)
+            layers[slot, idx["height_map"]] = height
+            layers[slot, idx["pathable"]] = path
+            layers[slot, idx["visibility_map"]] = (world.visibility[w][_cells(size, minimap, cam)]
+                                                   if world.map.fog else vis)
+    if world.map.economy and not minimap and "buildable" in idx:
+        for w, slot in zip(worlds, slots):
+            layers[slot, idx["buildable"]] = economy.buildable(world, w, layers.shape[2:], tuple(world.camera[w]))
 
 
 def _scatter(world, w, u, py, px, slot, layers, names, size, minimap, rows=slice(None)) -> None:
@@ -166,6 +214,9 @@ def _scatter(world, w, u, py, px, slot, layers, names, size, minimap, rows=slice
     flat[slot, idx["selected"], pix] = world.selected[w, u]
     if minimap:
         return
+    if world.map.economy and "build_progress" in idx:
+        flat[slot, idx["build_progress"], pix] = np.where(units.STRUCTURE[kind],
+                                                          np.floor(world.progress[w, u] * 100), 0)
     hp = world.hp[w, u]
     hmax = units.HP_MAX[kind]
     flat[slot, idx["unit_hit_points"], pix] = hp

@@ -6,7 +6,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sc2hrl.engine import MAP_NAMES
+from sc2hrl.engine import MAP_NAMES, camera
+from sc2hrl.engine.maps import MAPS
+from sc2hrl.envs.observations import ScreenGeometry
 
 # per map, what info["target_xy"] is (a key of sc2hrl.envs.observations.TARGETS) and a skill's
 # objective (sc2hrl.envs.objectives; None: several); maps not listed: nearest_other, None
@@ -32,3 +34,17 @@ def default_target(map_name: str | None) -> str:
     """The map's own target rule (``nearest_other`` for maps not in the table)."""
     game = MINIGAMES.get(map_name)
     return game.target if game else "nearest_other"
+
+
+def geometry(map_name: str | None, size: int) -> ScreenGeometry:
+    """The screen geometry of a map at ``size`` pixels: its camera's start (the map scripts pan it there)
+    and the part of its playable region that view shows (all of the view where the region is larger,
+    FindAndDefeatZerglings'). Maps the engine does not know get the first minigames' geometry."""
+    game = MAPS.get(map_name)
+    if game is None:
+        return ScreenGeometry(int(size))
+    vx0, vy0, vx1, vy1 = camera.camera_box(game.camera_start)
+    x0, y0, x1, y1 = game.playable
+    box = (max(x0, vx0), max(y0, vy0), min(x1, vx1), min(y1, vy1))
+    return ScreenGeometry(int(size), playable=tuple(float(v) for v in box),
+                          camera=tuple(float(v) for v in game.camera_start))

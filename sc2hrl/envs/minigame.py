@@ -52,6 +52,8 @@ class MinigameEnv(MinigameParts, gym.Env):
             function is not available (the selection is part of the same agent step).
         info_screen: put a copy of the raw feature screen in every ``info["screen"]`` (the
             hierarchical agent's skills compute their own observations from it).
+        map_name: the map (its screen geometry: its camera's start and playable region; None: the
+            first minigames').
 
     ``info`` of every step: ``score`` (the game's reward this step), ``army_xy`` and
     ``target_xy`` (continuous screen pixels or None), ``distance`` (pixels, None when unknown),
@@ -67,7 +69,7 @@ class MinigameEnv(MinigameParts, gym.Env):
     def __init__(self, sc2_env: Any, screen_size: int = 64, observation: ob.Observation | None = None,
                  action_space: ActionSpace | None = None, reward: Reward | None = None,
                  target: str = "nearest_other", rebuild_on_seed: bool = True, select_step_mul: int = 1,
-                 render_mode: str | None = None, info_screen: bool = False):
+                 render_mode: str | None = None, info_screen: bool = False, map_name: str | None = None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}, got {render_mode!r}")
         is_env = hasattr(sc2_env, "step") and hasattr(sc2_env, "observation_spec")
@@ -79,7 +81,7 @@ class MinigameEnv(MinigameParts, gym.Env):
         self.select_step_mul = int(select_step_mul)
         self.info_screen = bool(info_screen)
         self.render_mode = render_mode
-        self._init_parts(screen_size, None, target, observation, action_space, reward)
+        self._init_parts(screen_size, map_name, target, observation, action_space, reward)
         self._timestep = None
         self._scene = {"army_xy": None, "target_xy": None}
         self._had_army = False
@@ -265,8 +267,7 @@ def make_minigame(map_name: str, backend: str = "embedded", screen_size: int = 6
     return MinigameEnv(factory, screen_size, observation=observation, action_space=action_space, reward=reward,
                        target=target or default_target(map_name),
                        rebuild_on_seed=backend == "embedded", select_step_mul=select_step_mul,
-                       info_screen=info_screen,
-                       render_mode=render_mode)
+                       info_screen=info_screen, render_mode=render_mode, map_name=map_name)
 
 
 def register_minigames() -> None:

@@ -37,12 +37,12 @@ class MinigameEnvConfig:
     """A pysc2 minigame as a gymnasium env (:class:`~sc2hrl.envs.minigame.MinigameEnv`)."""
 
     _target_: str = "sc2hrl.envs.minigame.make_minigame"
-    map_name: str = MISSING  # MoveToBeacon | CollectMineralShards | DefeatRoaches | ComplexDomain (embedded only)
+    map_name: str = MISSING  # a SC2LE minigame (MoveToBeacon, ..., BuildMarines) or ComplexDomain (embedded only)
     backend: Backend = Backend.embedded  # embedded engine or the real game
     screen_size: int = 64  # feature screen S x S
     minimap_size: int = 64  # feature minimap
     step_mul: int = 8  # game loops per agent step
-    game_steps_per_episode: int | None = None  # episode limit in game loops; null: the map's 1920
+    game_steps_per_episode: int | None = None  # episode limit in game loops; null: the map's own
     use_feature_units: bool = False  # request pysc2 feature_units (not needed by the wrapper)
     sc2_env_class: str | None = None  # replaces pysc2's SC2Env on backend=sc2 (tests: mock_sc2_env.SC2TestEnv)
     observation: Any = field(default_factory=_unit_layer)  # _target_ node: UnitLayer or UnitChannels

@@ -19,7 +19,7 @@ import numpy as np
 
 from sc2hrl.envs import observations as ob
 from sc2hrl.envs.action_spaces import ActionSpace, CompassActions
-from sc2hrl.envs.maps import default_target
+from sc2hrl.envs.maps import default_target, geometry
 from sc2hrl.envs.rewards import Reward, Sparse
 
 
@@ -54,7 +54,7 @@ class MinigameParts:
         target = getattr(target, "value", target) or default_target(map_name)
         if target not in ob.TARGETS:
             raise ValueError(f"env.target: unknown {target!r}, choose one of {sorted(ob.TARGETS)}")
-        self.geometry = ob.ScreenGeometry(int(screen_size))
+        self.geometry = geometry(map_name, int(screen_size))
         self.target_rule = ob.TARGETS[target]
         self.set_observation(observation or ob.UnitLayer())
         self.set_action_space(action_space or CompassActions())

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sc2hrl.engine import units
+from sc2hrl.engine import camera, units
 
 
 class MinigameMap:
@@ -17,6 +17,14 @@ class MinigameMap:
       collisions: whether separation is needed (more than one ground unit).
       episode_loops: the map's episode timer (120 game seconds = 1920 loops).
       can_end: whether :meth:`is_over` can end an episode before the timer.
+      playable: the playable region (x0, y0, x1, y1), the script's Region 1.
+      camera_start: where the script pans the camera (the region's centre, 3 units south).
+      camera_locked: whether the camera stays there (``move_camera`` changes nothing).
+      fog: fog of war (units of other players drawn only where the own units see).
+      economy: workers, resources, buildings and production (``sc2hrl.engine.economy``).
+      splash: units that burst on contact (banelings) fight here.
+      builds: the structures a worker may build (its command card on this map).
+      start_minerals: the player's minerals at the start.
     """
 
     name = "base"
@@ -25,6 +33,14 @@ class MinigameMap:
     collisions = False
     episode_loops = 1920
     can_end = False  # whether is_over can end an episode before the timer
+    playable = camera.PLAYABLE
+    camera_start = camera.CAMERA_CENTER
+    camera_locked = True
+    fog = False
+    economy = False
+    splash = False
+    builds: tuple[int, ...] = ()
+    start_minerals = 0
 
     def alloc_state(self, n_worlds):
         """Per-world map state (a dict of arrays) kept in ``world.map_state``."""
@@ -79,3 +95,17 @@ def reach_margin(world, kinds_reach):
         ok = own[:, oc, None] & tgt[:, None, tc]
         out = np.minimum(out, np.where(ok, d, np.inf).min(axis=(1, 2)))
     return out
+
+
+def clump(point, n, radius):
+    """Where SC2 puts ``n`` units of ``radius`` created on one ``point``: each on the free spot nearest to
+    it (here: the point, then hexagonal rings of spacing ``2 * radius`` around it, nearest first), so
+    the group stands as a clump, not on one spot that separation would spread into a line."""
+    spots = [np.asarray(point, float)]
+    ring = 1
+    while len(spots) < n:
+        for i in range(6 * ring):
+            a = 2 * np.pi * i / (6 * ring)
+            spots.append(np.asarray(point, float) + 2 * radius * ring * np.array([np.cos(a), np.sin(a)]))
+        ring += 1
+    return spots[:n]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sc2hrl.engine import camera, kernel, mechanics, units
+from sc2hrl.engine import kernel, mechanics, units
 from sc2hrl.engine.maps.base import MinigameMap, reach_margin, uniform
 
 SHARD_BOX = (23.0, 21.0, 43.0, 35.0)
@@ -60,7 +60,7 @@ class CollectMineralShards(MinigameMap):
 
     def spawn(self, world, w):
         rng = world.rngs[w]
-        marines = [world.add_unit(w, units.MARINE, units.SELF, *uniform(rng, camera.PLAYABLE))
+        marines = [world.add_unit(w, units.MARINE, units.SELF, *uniform(rng, self.playable))
                    for _ in range(N_MARINES)]
         spawn_shards(world, w, N_SHARDS, SHARD_BOX, marines)
 

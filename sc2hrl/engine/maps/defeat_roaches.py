@@ -45,7 +45,7 @@ def line_up(world, w, slots, point):
     """Place the units ``slots`` at ``point`` with the scripts' y offsets 0, +1, -1, ..."""
     for s, dy in zip(slots, line_offsets(len(slots))):
         world.pos[w, s] = camera.clamp_to_playable(np.array([point[0], point[1] + dy]),
-                                                   units.RADIUS[world.kind[w, s]])
+                                                   units.RADIUS[world.kind[w, s]], world.box)
 
 
 def count_deaths(world, running):

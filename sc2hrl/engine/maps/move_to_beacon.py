@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sc2hrl.engine import camera, units
+from sc2hrl.engine import units
 from sc2hrl.engine.maps.base import MinigameMap, reach_margin, uniform
 
 BEACON_BOX = (23.5, 21.5, 42.5, 34.5)
@@ -38,7 +38,7 @@ class MoveToBeacon(MinigameMap):
 
     def spawn(self, world, w):
         rng = world.rngs[w]
-        m = world.add_unit(w, units.MARINE, units.SELF, *uniform(rng, camera.PLAYABLE))
+        m = world.add_unit(w, units.MARINE, units.SELF, *uniform(rng, self.playable))
         world.add_unit(w, units.BEACON, units.NEUTRAL, *beacon_point(rng, world.pos[w, m]))
 
     def on_loop(self, world, running):

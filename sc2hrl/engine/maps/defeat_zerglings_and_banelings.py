@@ -1,0 +1,95 @@
+"""DefeatZerglingsAndBanelings: 9 marines against 6 zerglings and 4 banelings, in waves.
+
+Rules (map script): a coin flip puts the marines in the left box (x 23.97-27.98, y 25.06-31.05) or
+the right one (x 38.02-42.04, y 25.04-31.08) and the enemies in the other. Nine marines stand at one
+random point of their box with y offsets 0, +1, -1, ..., +4, -4, selected; the 6 zerglings and 4
+banelings are all created on one random point of theirs (the game places them on the free spots
+nearest to it: a clump). +5 for every
+enemy death (a baneling's own burst included), -1 for every marine lost. When the last enemy of a
+wave dies the marines keep their HP but are re-created (no orders, no control groups), 4 new marines
+join them, all are re-lined at a new random point by the same rule, 6 + 4 new enemies appear and the
+marines are selected. The episode ends when all marines are dead or after 120 game seconds.
+
+The enemy (player 2, no AI) only auto-acquires: a zergling or baneling attacks a marine within 5
+(its scan range, an engine assumption) or one that fires at it or at a neighbour (the "help" alert);
+a baneling that reaches a marine bursts (``sc2hrl.engine.mechanics.bursts``).
+
+Engine limit: a world holds at most ``MAX_MARINES`` marines (10 waves); beyond that no new marines
+join (the real map keeps adding them).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sc2hrl.engine import units
+from sc2hrl.engine.maps.base import MinigameMap, clump, uniform
+from sc2hrl.engine.maps.defeat_roaches import line_up, renew_marines
+
+LEFT = (23.9748, 25.0637, 27.9787, 31.0483)
+RIGHT = (38.0207, 25.0427, 42.0351, 31.0773)
+REGION_CENTER = (33.0, 28.0)
+N_MARINES, N_REINFORCE, N_ZERGLINGS, N_BANELINGS = 9, 4, 6, 4
+MAX_MARINES = N_MARINES + 10 * N_REINFORCE
+
+
+def sides(rng):
+    """(marine point, enemy point) after the script's coin flip."""
+    if rng.integers(1, 3) == 1:
+        return uniform(rng, LEFT), uniform(rng, RIGHT)
+    return uniform(rng, RIGHT), uniform(rng, LEFT)
+
+
+def spawn_enemies(world, w, point):
+    """6 zerglings and 4 banelings created on one point: a clump around it (the game's placement)."""
+    kinds = [units.ZERGLING] * N_ZERGLINGS + [units.BANELING] * N_BANELINGS
+    for kind, spot in zip(kinds, clump(point, len(kinds), units.RADIUS[units.ZERGLING])):
+        world.add_unit(w, kind, units.ENEMY, *spot)
+
+
+class DefeatZerglingsAndBanelings(MinigameMap):
+    """The DefeatZerglingsAndBanelings minigame."""
+
+    name = "DefeatZerglingsAndBanelings"
+    max_units = MAX_MARINES + N_ZERGLINGS + N_BANELINGS
+    has_combat = True
+    can_end = True
+    collisions = True
+    splash = True
+
+    def spawn(self, world, w):
+        mp, ep = sides(world.rngs[w])
+        marines = [world.add_unit(w, units.MARINE, units.SELF, *mp) for _ in range(N_MARINES)]
+        line_up(world, w, marines, mp)
+        spawn_enemies(world, w, ep)
+        world.selected[w, marines] = True
+
+    def on_loop(self, world, running):
+        if not world.died.any():
+            return
+        died = world.died & running[:, None]
+        enemies = (died & (world.died_alliance == units.ENEMY)).sum(axis=1)
+        marines = (died & (world.died_alliance == units.SELF)).sum(axis=1)
+        world.score += 5 * enemies - marines
+        left = (world.alive & (world.alliance == units.ENEMY)).sum(axis=1)
+        for w in np.nonzero(running & (enemies > 0) & (left == 0))[0]:
+            self.next_wave(world, w)
+
+    def next_wave(self, world, w):
+        """Wave cleared: re-create and re-line the marines, add 4, spawn 6 + 4 enemies."""
+        marines = renew_marines(world, w)
+        if not marines:
+            return
+        for _ in range(min(N_REINFORCE, MAX_MARINES - len(marines))):
+            marines.append(world.add_unit(w, units.MARINE, units.SELF, *REGION_CENTER))
+        mp, ep = sides(world.rngs[w])
+        line_up(world, w, marines, mp)
+        spawn_enemies(world, w, ep)
+        world.selected[w] = False
+        world.selected[w, marines] = True
+
+    def trigger_margin(self, world):
+        return np.full(world.n_worlds, np.inf)  # its triggers are deaths only
+
+    def is_over(self, world):
+        return ~(world.alive & (world.alliance == units.SELF)).any(axis=1)

@@ -3,8 +3,13 @@
     python benchmarks/engine_fidelity.py [--episodes 100]
 
 Runs pysc2's RandomAgent and the scripted agents through ``pysc2.env.run_loop.run_loop`` on
-each map (64x64 features, step_mul 8) and writes benchmarks/results/engine_fidelity.md. The
-engine's parameters come from game data; nothing here is fitted to these scores.
+each of the seven SC2LE minigames and our complex domain (64x64 features, step_mul 8): pysc2's own
+scripts where pysc2 has one, ours (``sc2hrl.agents.sc2le_scripts``, pysc2 agents too) for the other
+four, and writes benchmarks/results/engine_fidelity/README.md. The engine's parameters come from game
+data; nothing here is fitted to these scores (the one calibrated constant, the workers' hand-in
+time, is fitted to a measured gathering rate: sc2hrl/engine/economy.py).
+
+    python benchmarks/engine_fidelity.py --only FindAndDefeatZerglings,BuildMarines --episodes 20
 """
 
 from __future__ import annotations  # noqa: I001 - sc2hrl (pysc2 workarounds) before pysc2
@@ -12,6 +17,7 @@ from __future__ import annotations  # noqa: I001 - sc2hrl (pysc2 workarounds) be
 import argparse
 import contextlib
 import io
+import json
 import time
 from pathlib import Path
 
@@ -21,20 +27,35 @@ import sc2hrl  # noqa: F401 - pysc2 workarounds first
 from pysc2.agents import base_agent, random_agent, scripted_agent
 from pysc2.env import run_loop
 
+from sc2hrl.agents import sc2le_scripts
 from sc2hrl.engine import make_env
 
-OUT = Path(__file__).resolve().parent / "results" / "engine_fidelity.md"
-# map -> published (random, DeepMind human, GrandMaster) means (SC2LE paper, FACTS section 4)
+OUT = Path(__file__).resolve().parent / "results" / "engine_fidelity" / "README.md"
+# map -> published (random, DeepMind human, GrandMaster) means (SC2LE paper, FACTS sections 4 and 7)
 PUBLISHED = {"MoveToBeacon": (1, 26, 28), "CollectMineralShards": (17, 133, 177),
-             "DefeatRoaches": (1, 41, 215), "ComplexDomain": (None, None, None)}
+             "FindAndDefeatZerglings": (4, 46, 61), "DefeatRoaches": (1, 41, 215),
+             "DefeatZerglingsAndBanelings": (23, 729, 727), "CollectMineralsAndGas": (12, 6880, 7566),
+             "BuildMarines": ("< 1", 138, 133), "ComplexDomain": (None, None, None)}
+# what the scripts of the new maps should score in the real game, estimated from the game data before
+# they ran (docs/engine.md says how)
+EXPECTED = {"FindAndDefeatZerglingsScript": "20-35", "DefeatZerglingsAndBanelingsScript": "150-300",
+            "CollectMineralsAndGasScript": "4500-5800", "BuildMarinesScript": "100-140"}
 RUNS = [
     ("MoveToBeacon", random_agent.RandomAgent, False),
     ("MoveToBeacon", scripted_agent.MoveToBeacon, False),
     ("CollectMineralShards", random_agent.RandomAgent, False),
     ("CollectMineralShards", scripted_agent.CollectMineralShards, False),
     ("CollectMineralShards", scripted_agent.CollectMineralShardsFeatureUnits, True),
+    ("FindAndDefeatZerglings", random_agent.RandomAgent, False),
+    ("FindAndDefeatZerglings", sc2le_scripts.FindAndDefeatZerglingsScript, True),
     ("DefeatRoaches", random_agent.RandomAgent, False),
     ("DefeatRoaches", scripted_agent.DefeatRoaches, False),
+    ("DefeatZerglingsAndBanelings", random_agent.RandomAgent, False),
+    ("DefeatZerglingsAndBanelings", sc2le_scripts.DefeatZerglingsAndBanelingsScript, True),
+    ("CollectMineralsAndGas", random_agent.RandomAgent, False),
+    ("CollectMineralsAndGas", sc2le_scripts.CollectMineralsAndGasScript, True),
+    ("BuildMarines", random_agent.RandomAgent, False),
+    ("BuildMarines", sc2le_scripts.BuildMarinesScript, True),
     ("ComplexDomain", random_agent.RandomAgent, False),
     ("ComplexDomain", scripted_agent.DefeatRoaches, False),
 ]
@@ -74,27 +95,44 @@ def run(map_name, agent_cls, feature_units, episodes, seed=0):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=100)
+    ap.add_argument("--only", default="", help="maps, comma-separated (default: all)")
     args = ap.parse_args()
-    lines = ["# Embedded engine fidelity: pysc2's agents vs published real-game scores", "",
-             f"`python benchmarks/engine_fidelity.py --episodes {args.episodes}`; "
-             f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; 64x64 features, step_mul 8, "
-             "random_seed 0.", "",
-             "| Map | Agent | episodes | mean | std | min | max | published random | "
-             "published DM human | published GrandMaster |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    only = set(filter(None, args.only.split(",")))
+    store = OUT.with_name("rows.json")
+    rows = json.loads(store.read_text()) if store.exists() else {}
     for map_name, cls, fu in RUNS:
+        if only and map_name not in only:
+            continue
         t = time.time()
         s = run(map_name, cls, fu, args.episodes)
+        rows[f"{map_name}/{cls.__name__}"] = {
+            "map": map_name, "agent": cls.__name__, "episodes": len(s), "mean": float(s.mean()), "std": float(s.std()),
+            "min": float(s.min()), "max": float(s.max()), "seconds": round(time.time() - t),
+            "date": time.strftime("%Y-%m-%d", time.gmtime()),
+            "command": f"python benchmarks/engine_fidelity.py --only {map_name} --episodes {args.episodes}"}
+        print(rows[f"{map_name}/{cls.__name__}"], flush=True)
+        OUT.parent.mkdir(parents=True, exist_ok=True)
+        store.write_text(json.dumps(rows, indent=1))
+    lines = ["# Embedded engine fidelity: pysc2's agents vs published real-game scores", "",
+             "- **Status**: current. **Command**: `python benchmarks/engine_fidelity.py --episodes 100` (each row: "
+             "`--only <map>`). 64x64 features, step_mul 8, random_seed 0, a 2-core CPU machine.",
+             "- Random: pysc2's RandomAgent; the scripts: pysc2's own (MoveToBeacon, CollectMineralShards, "
+             "DefeatRoaches) or ours for the four maps pysc2 has none for (`sc2hrl/agents/sc2le_scripts.py`), "
+             "with their expected real-game level, estimated from the game data before they ran (docs/engine.md).",
+             "", "| Map | Agent | episodes | mean | std | min | max | expected | published random | "
+             "published DM human | published GrandMaster | wall s |", "|" + "---|" * 12]
+    for map_name, cls, _ in RUNS:
+        r = rows.get(f"{map_name}/{cls.__name__}")
+        if r is None:
+            continue
         pub = ["-" if v is None else str(v) for v in PUBLISHED[map_name]]
-        row = (f"| {map_name} | {cls.__name__} | {len(s)} | {s.mean():.1f} | {s.std():.1f} | "
-               f"{s.min():.0f} | {s.max():.0f} | {' | '.join(pub)} |")
-        lines.append(row)
-        print(row, f"({time.time() - t:.0f}s)", flush=True)
-    lines += ["", "Published: SC2LE paper (Vinyals et al. 2017), mean score per episode. The "
-              "scripted agents are pysc2's; the paper did not report them, so they are compared "
-              "with the human columns. ComplexDomain is our own map (no published numbers).", ""]
-    OUT.parent.mkdir(parents=True, exist_ok=True)
+        lines.append(f"| {map_name} | {cls.__name__} | {r['episodes']} | {r['mean']:.1f} | {r['std']:.1f} | "
+                     f"{r['min']:.0f} | {r['max']:.0f} | {EXPECTED.get(cls.__name__, '')} | {' | '.join(pub)} | "
+                     f"{r['seconds']} |")
+    lines += ["", "Published: SC2LE paper (Vinyals et al. 2017), mean score per episode. The scripted agents were "
+              "not in the paper: compare them with the human columns. ComplexDomain is our own map.", ""]
     OUT.write_text("\n".join(lines))
+    print("\n".join(lines))
 
 
 if __name__ == "__main__":

@@ -444,7 +444,9 @@ def _step(alive, kind, alliance, pos, hp, cd, tag, selected, groups, okind, opos
             if alive[w, b] and structure_t[kind[w, b]] and progress[w, b] < 1:
                 s = builder[w, b]
                 if s >= 0 and alive[w, s] and okind[w, s, 0] == BUILD:
-                    progress[w, b] = min(1.0, progress[w, b] + 1.0 / build_t[kind[w, b]])
+                    progress[w, b] = progress[w, b] + 1.0 / build_t[kind[w, b]]
+                    if progress[w, b] >= 1.0 - 1e-9:  # the sum of build_t steps of 1 / build_t
+                        progress[w, b] = 1.0
                     hp[w, b] = max(hp[w, b], progress[w, b] * hp_t[kind[w, b]])
                     if progress[w, b] >= 1:
                         builder[w, b] = -1

@@ -24,6 +24,7 @@ _ORDER_ABILITY = {1: 16, 2: 23, 3: 23, 4: 17, 5: 18, 6: 3666, 7: 3667, 8: 319}
 _ORDER_FUNC = np.array([0] + [sc_actions.RAW_ABILITY_ID_TO_FUNC_ID.get(_ORDER_ABILITY[k], 0)
                               for k in range(1, 9)], dtype=np.int64)
 _TRAIN_ABILITY = {made: int(sc_actions.FUNCTIONS[f].ability_id) for f, (_, made) in TRAINS.items()}
+_TRAIN_RAW = {made: int(sc_actions.RAW_ABILITY_ID_TO_FUNC_ID.get(a, 0)) for made, a in _TRAIN_ABILITY.items()}
 
 
 _INDEX_NAMES = {}
@@ -98,6 +99,15 @@ def feature_units(world, w, size):
                                       or k[i] == units.REFINERY else 0 for i, s in enumerate(slots)]
     for i, col in enumerate((FU.order_id_0, FU.order_id_1, FU.order_id_2, FU.order_id_3)):
         out[:, col] = np.where(own, _ORDER_FUNC[ok[:, i]], 0)
+    queue = world.queue[w, slots]
+    training = queue[:, 0] >= 0
+    if training.any():  # a structure's orders are its production queue, as the game reports them
+        out[training, FU.order_length] = (queue[training] >= 0).sum(axis=1)
+        for i, col in enumerate((FU.order_id_0, FU.order_id_1, FU.order_id_2, FU.order_id_3)):
+            out[training, col] = [_TRAIN_RAW.get(int(q), 0) for q in queue[training, i]]
+        made = queue[training, 0]
+        out[training, FU.order_progress_0] = np.floor(100 * world.qprog[w, slots[training]]
+                                                      / np.maximum(units.BUILD_LOOPS[made], 1))
     out[:, FU.is_on_screen] = 1
     out[:, FU.tag] = world.tag[w, slots]
     return _named(out, [None, FU])

@@ -54,3 +54,13 @@ def seen(world, w, slots) -> np.ndarray:
     x = np.clip(world.pos[w, slots, 0].astype(np.int64), 0, world.visibility.shape[2] - 1)
     y = np.clip(world.pos[w, slots, 1].astype(np.int64), 0, world.visibility.shape[1] - 1)
     return (world.alliance[w, slots] == units.SELF) | (world.visibility[w, y, x] == VISIBLE)
+
+
+def seen_all(world) -> np.ndarray:
+    """bool (n_worlds, n_units): :func:`seen` of every slot of every world."""
+    if not world.map.fog:
+        return np.ones(world.alive.shape, bool)
+    x = np.clip(world.pos[:, :, 0].astype(np.int64), 0, world.visibility.shape[2] - 1)
+    y = np.clip(world.pos[:, :, 1].astype(np.int64), 0, world.visibility.shape[1] - 1)
+    vis = np.take_along_axis(world.visibility.reshape(world.n_worlds, -1), y * world.visibility.shape[2] + x, axis=1)
+    return (world.alliance == units.SELF) | (vis == VISIBLE)

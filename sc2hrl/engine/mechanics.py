@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sc2hrl.engine import camera, kernel, units
+from sc2hrl.engine import camera, fog, kernel, units
 from sc2hrl.engine.units import ATTACK_MOVE, ATTACK_UNIT, HOLD, IDLE, MOVE, PATROL
 
 KERNELS = ("auto", "numba", "numpy")
@@ -382,6 +382,7 @@ def _attack_units_under(world, att, point, sel, tolerance):
     widened by ``tolerance``, holds the clicked point (the façade's ``Attack_screen`` lookup)."""
     d = np.linalg.norm(world.pos - point[:, None, :], axis=2)
     ok = world.alive & units.COMBATANT[world.kind] & (d <= units.RADIUS[world.kind] + tolerance)
+    ok &= fog.seen_all(world)  # a unit the fog hides is not found under the cursor
     cand = np.where(ok, d, np.inf)
     tgt = np.argmin(cand, axis=1)
     hit = att & np.isfinite(cand[np.arange(len(tgt)), tgt])

@@ -70,7 +70,7 @@ def rasterize(world, size, worlds=None, minimap=False):
     """
     alive = world.alive if worlds is None else world.alive & worlds[:, None]
     if world.map.fog:
-        alive = alive & _seen_all(world)
+        alive = alive & fog.seen_all(world)
     wi, ui = np.nonzero(alive)
     if wi.size == 0:
         e = np.zeros(0, dtype=np.int64)
@@ -81,14 +81,6 @@ def rasterize(world, size, worlds=None, minimap=False):
     cam = (world.camera[wi, 0], world.camera[wi, 1])
     j, py, px = _cover(world.pos[wi, ui, 0], world.pos[wi, ui, 1], kind, size, minimap, cam)
     return wi[j], ui[j], py, px
-
-
-def _seen_all(world):
-    """bool (n_worlds, n_units): own units, and the others on visible cells."""
-    x = np.clip(world.pos[:, :, 0].astype(np.int64), 0, world.visibility.shape[2] - 1)
-    y = np.clip(world.pos[:, :, 1].astype(np.int64), 0, world.visibility.shape[1] - 1)
-    vis = np.take_along_axis(world.visibility.reshape(world.n_worlds, -1), y * world.visibility.shape[2] + x, axis=1)
-    return (world.alliance == units.SELF) | (vis == fog.VISIBLE)
 
 
 def rasterize_world(world, w, size, minimap=False):

@@ -109,6 +109,7 @@ class EmbeddedSC2Env(environment.Base):
 
     def _observe(self, last_actions):
         w = self._world
+        w.observe_fog()  # the fog of the moment of the observation (maps with fog of war)
         self._obs = observation.build(w, 0, self._aif, self._map_name, last_actions)
         score = int(w.score[0])
         reward = 0 if self._state == environment.StepType.FIRST else score - self._last_score

@@ -1,9 +1,12 @@
 """The batched-core vector env (env.batched=true)."""
 
 import numpy as np
+import pytest
 import torch
 
+from sc2hrl.engine import MAP_NAMES
 from sc2hrl.engine.render_features import unit_layers, unit_layers_batch
+from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.action_spaces import CompassActions, GridActions
 from sc2hrl.envs.batched import SCREEN_NAMES, BatchedMinigameEnv
 from sc2hrl.envs.objectives import ObjectiveChannels, ObjectiveMap
@@ -74,7 +77,7 @@ def _stepped_world(map_name="DefeatRoaches", n=6, steps=12, seed=1):
 
 
 def test_batched_rendering_equals_world_by_world_rendering():
-    for map_name in ("DefeatRoaches", "CollectMineralShards", "MoveToBeacon"):
+    for map_name in MAP_NAMES:
         env = _stepped_world(map_name)
         want = np.zeros_like(env._screens)
         for w in range(env.num_envs):
@@ -268,3 +271,33 @@ def test_supervised_episodes_turn_on_the_batched_infos_the_expert_reads():
     infos = split_infos(info, 2)
     assert agent.supervised and agent.needs_infos
     assert list(agent.act_batch(obs, infos)) == [FocusFireExpert()(o, i) for o, i in zip(obs, infos)]
+
+
+# the maps whose army starts selected or that have none (elsewhere the façade spends a loop on its first
+# select_army, which the batched core's auto-selection does not: the per-map tests pin those down)
+PRESELECTED = ("FindAndDefeatZerglings", "DefeatRoaches", "DefeatZerglingsAndBanelings", "CollectMineralsAndGas",
+               "BuildMarines")
+
+
+@pytest.mark.parametrize("map_name", PRESELECTED)
+def test_the_facade_and_the_batched_core_play_the_same_episode_on_every_map(map_name):
+    """Same seed, same grid actions (Attack_screen clicks, no-ops): the same observations, rewards and
+    game loops step for step, on every map (the fog and the moving camera's maps, the economy's). The
+    selection channel aside: the batched core selects the army at a reset, the façade at its first click."""
+    grid = dict(rows=8, cols=8, function="Attack_screen", noop=True)
+    facade = make_minigame(map_name, action_space=GridActions(**grid), observation=UnitChannels(24, 24))
+    batched = BatchedMinigameEnv(map_name, 1, action_space=GridActions(**grid), observation=UnitChannels(24, 24),
+                                 seed=0)
+    rng = np.random.default_rng(3)
+    o1, _ = facade.reset(seed=11)
+    ob, _ = batched.reset(seed=11)
+    keep = [0, 1, 2, 3, 5]  # UnitChannels without "selected"
+    for t in range(60):
+        assert np.array_equal(o1[keep], ob[0][keep]), t
+        a = int(rng.integers(65))
+        o1, r1, te1, tr1, i1 = facade.step(a)
+        ob, rb, teb, trb, ib = batched.step(np.array([a]))
+        assert r1 == pytest.approx(float(rb[0])) and i1["game_loop"] == batched.world.game_loop[0], t
+        assert (te1, tr1) == (bool(teb[0]), bool(trb[0]))
+        if te1 or tr1:
+            break

@@ -6,9 +6,9 @@ import torch
 
 from sc2hrl.engine import MAP_NAMES
 from sc2hrl.engine.render_features import unit_layers, unit_layers_batch
-from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.action_spaces import CompassActions, GridActions
 from sc2hrl.envs.batched import SCREEN_NAMES, BatchedMinigameEnv
+from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.objectives import ObjectiveChannels, ObjectiveMap
 from sc2hrl.envs.observations import Egocentric, ScreenGeometry, UnitChannels, UnitLayer, resize_max
 from sc2hrl.envs.rewards import Sparse

@@ -318,16 +318,17 @@ def bursts(world, running):
     if not burster.any():
         return
     hostile = world.alive & units.COMBATANT[world.kind] & (world.alliance != units.NEUTRAL)
-    for w, b in zip(*np.nonzero(burster)):
-        others = hostile[w] & (world.alliance[w] != world.alliance[w, b])
-        if not others.any():
-            continue
-        d = np.linalg.norm(world.pos[w] - world.pos[w, b], axis=1)
-        edge = d - units.RADIUS[world.kind[w]] - units.RADIUS[world.kind[w, b]]
-        if not (others & (edge <= units.RANGE[world.kind[w, b]])).any():
-            continue
+    # Who bursts depends on positions and on who is alive only, neither of which a burst changes
+    # within the loop: decide it for all bursters at once, then apply the bursts in slot order.
+    wi, bi = np.nonzero(burster)
+    others = hostile[wi] & (world.alliance[wi] != world.alliance[wi, bi][:, None])
+    d = np.linalg.norm(world.pos[wi] - world.pos[wi, bi][:, None], axis=2)
+    edge = d - units.RADIUS[world.kind[wi]] - units.RADIUS[world.kind[wi, bi]][:, None]
+    fire = (others & (edge <= units.RANGE[world.kind[wi, bi]][:, None])).any(axis=1)
+    for k in np.flatnonzero(fire):
+        w, b = wi[k], bi[k]
         radius, damage, light = units.SPLASH[world.kind[w, b]]
-        hit = others & ~units.STRUCTURE[world.kind[w]] & (d <= radius + units.RADIUS[world.kind[w]])
+        hit = others[k] & ~units.STRUCTURE[world.kind[w]] & (d[k] <= radius + units.RADIUS[world.kind[w]])
         dmg = np.maximum(damage + light * units.LIGHT[world.kind[w]] - units.ARMOR[world.kind[w]], 0.5)
         dealt = np.where(hit, dmg, 0.0)
         world.hp[w] -= dealt

@@ -48,7 +48,21 @@ def _cover(x, y, kind, size, minimap, cam=camera.CAMERA_CENTER):
         sx, sy = sw / camera.CAMERA_WIDTH, sh / camera.CAMERA_WIDTH
     r = units.RADIUS[kind]
     rx, ry = r * sx, r * sy  # an ellipse if the layer is stretched
-    dx, dy, hx, hy, centre, k = _stencil(round(float(r.max() * max(sx, sy)), 6))
+    # One stencil per radius: a command centre's 19 x 19 stencil would otherwise test every SCV.
+    radii, group = np.unique(r, return_inverse=True)
+    if len(radii) == 1:
+        return _cover_group(np.arange(len(kind)), cx, cy, rx, ry, radii[0] * max(sx, sy), sw, sh)
+    parts = [_cover_group(np.flatnonzero(group == g), cx, cy, rx, ry, radii[g] * max(sx, sy), sw, sh)
+             for g in range(len(radii))]
+    j, py, px = (np.concatenate(a) for a in zip(*parts))
+    order = np.argsort(j, kind="stable")  # back to draw order; each unit's pixels keep their order
+    return j[order], py[order], px[order]
+
+
+def _cover_group(idx, cx, cy, rx, ry, r_px, sw, sh):
+    """:func:`_cover` for the units ``idx`` of one radius (``r_px`` pixels)."""
+    cx, cy, rx, ry = cx[idx], cy[idx], rx[idx], ry[idx]
+    dx, dy, hx, hy, centre, k = _stencil(round(float(r_px), 6))
     bx, by = np.floor(cx), np.floor(cy)
     fx = ((bx - cx)[:, None] + hx[None, :]) / rx[:, None]
     fy = ((by - cy)[:, None] + hy[None, :]) / ry[:, None]
@@ -59,7 +73,7 @@ def _cover(x, y, kind, size, minimap, cam=camera.CAMERA_CENTER):
     if bx.min() < k or by.min() < k or bx.max() + k >= sw or by.max() + k >= sh:
         inside &= (px >= 0) & (px < sw) & (py >= 0) & (py < sh)
     n = inside.sum(axis=1)
-    return np.repeat(np.arange(len(kind)), n), py[inside], px[inside]
+    return np.repeat(idx, n), py[inside], px[inside]
 
 
 def rasterize(world, size, worlds=None, minimap=False):

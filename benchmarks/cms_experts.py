@@ -79,7 +79,7 @@ def main() -> None:
                 f"`python benchmarks/cms_experts.py --episodes {args.episodes}`: NearestShardExpert, batched core "
                 f"({args.episodes} worlds, seeds 20000+) and 5 façade episodes (seeds 20000-20004). Published: "
                 "random 17, human 133, FullyConv 103; pysc2's CollectMineralShardsFeatureUnits (a select and a move, "
-                "two agent steps per command) 97.9 on this engine (`engine_fidelity.md`).",
+                "two agent steps per command) 97.9 on this engine (`engine_fidelity/README.md`).",
                 ["way", "batched mean +- std", "min", "max", "façade mean (episodes)", "wall s"], rows)
 
 

@@ -28,12 +28,12 @@ OUT = ROOT / "benchmarks" / "results"
 
 # problem -> (experiment, failure rule, target in words, report's result)
 PROBLEMS = {
-    "cartpole": ("best_cartpole", lambda r, n: r < 1500, "1500 in every episode", "1500 in all 1000"),
-    "acrobot": ("best_acrobot", lambda r, n: n >= 1500, "mean >= -75, none at the 1500 limit",
+    "cartpole": ("cartpole", lambda r, n: r < 1500, "1500 in every episode", "1500 in all 1000"),
+    "acrobot": ("acrobot", lambda r, n: n >= 1500, "mean >= -70, none at the 1500 limit",
                 "about -70; 10 outliers, 2 failures"),
-    "pendulum5": ("best_pendulum5", lambda r, n: r <= 0, "no zero-reward episode (down start incl.)",
+    "pendulum5": ("pendulum", lambda r, n: r <= 0, "no zero-reward episode (down start incl.)",
                   "mostly swung up; zero-reward outliers from the down start"),
-    "cartpole_v1_ppo": ("ppo_cartpole", lambda r, n: r < 475, "CleanRL ppo.py: 488.75 +- 18.40 (training return)",
+    "cartpole_v1_ppo": ("cartpole_v1", lambda r, n: r < 475, "CleanRL ppo.py: 488.75 +- 18.40 (training return)",
                         "(gymnasium CartPole-v1, not the report's toy)"),
 }
 
@@ -105,7 +105,8 @@ def main() -> None:
         "# Toy problems: best settings, greedy test episodes of best.pt\n\n"
         f"`python benchmarks/toy_learning.py` runs the report's three; each row came from:\n{commands}\n\n"
         f"2-core CPU machine, torch {__import__('torch').__version__}, experiment files "
-        "`conf/experiment/best_<problem>.yaml` and `ppo_cartpole.yaml`.\n"
+        "`conf/experiment/{cartpole,acrobot,pendulum,cartpole_v1}.yaml`; test episodes are evaluate.py's "
+        "seeds 12345 on, which no choice of settings looked at (sweeps and best.pt use seeds 10000 + training seed).\n"
         "Failures: CartPole below 1500 (CartPole-v1: below 475); Acrobot at the 1500-step limit; Pendulum a "
         "zero-reward episode (the straight-down start is deterministic, so one episode stands for all of them).\n\n"
         + table + "\n")

@@ -19,7 +19,7 @@ The trip times come from the game data and one calibration: a worker occupies a 
 114 gas a game minute), and the hand-in at the Command Center (with the turning and the acceleration
 of the walks, which straight walking at full speed leaves out) is chosen so that 16 workers on the 8
 home mineral fields of CollectMineralsAndGas gather about 672 minerals a game minute, the measured
-rate (FACTS section 7; ``tests/engine/test_economy.py`` checks it).
+rate (FACTS section 7; ``tests/engine/test_sc2le_maps.py`` checks it).
 """
 
 from __future__ import annotations

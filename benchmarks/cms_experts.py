@@ -13,7 +13,7 @@ and on 5 façade episodes (pysc2 calls, as ``evaluate.py`` plays):
 - ``per unit, unclaimed``: the same with ``env.target=unclaimed_neutral``: the nearest shard that the
   other marine is not nearer to (task ``cms_dqn_fast_dqfd_units``).
 
-Writes ``benchmarks/results/cms_experts.md``.
+Writes ``benchmarks/results/experts/cms_experts.md``.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.objectives import ObjectiveChannels
 from sc2hrl.envs.view import see
 
-OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "experts"
 WAYS = {"army": (False, "nearest_neutral"), "per unit, nearest": (True, "nearest_neutral"),
         "per unit, unclaimed": (True, "unclaimed_neutral")}
 SCENE = ("army_xy", "target_xy", "action_space")

@@ -9,7 +9,7 @@ gradient steps, target period, linear exploration), then our own best settings (
 overrides and a budget of their own). It reports env
 steps/s of training, wall seconds and env steps until the rolling mean of 20 episode returns first
 reaches the threshold (475 CartPole, -100 Acrobot), and a final greedy evaluation (20 episodes),
-and writes ``benchmarks/results/dqn_speed.md`` (or ``--out``) with ratios ours / SB3 from the same run.
+and writes ``benchmarks/results/dqn_speed/dqn_speed.md`` (or ``--out``) with ratios ours / SB3 from the same run.
 ``--scale`` shrinks every budget (0.1 for a quick look; the table says which scale ran).
 ``--threads N`` gives both peers N torch CPU threads (default 1; ours ``num_threads=N``, SB3's
 worker ``torch.set_num_threads(N)``).
@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-OUT = ROOT / "benchmarks" / "results"
+OUT = ROOT / "benchmarks" / "results" / "dqn_speed"
 
 # rl-baselines3-zoo's hyperparameters (hyperparams/dqn.yml) for both peers.
 ZOO = {

@@ -14,7 +14,7 @@ lowest broken in one of three ways:
 - ``random``: a uniformly drawn roach among the tied ones, every step;
 - ``last target``: the tied roach nearest to where the roach it clicked last stands (its memory).
 
-The retreat's timing is KiteExpert's own in every row. Writes ``benchmarks/results/dr_memory.md``.
+The retreat's timing is KiteExpert's own in every row. Writes ``benchmarks/results/defeat_roaches/dr_memory.md``.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from sc2hrl.envs.channels import weapon as wc
 from sc2hrl.envs.observations import ScreenGeometry
 from sc2hrl.envs.view import see
 
-OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "defeat_roaches"
 ROACH_HP = 145.0
 TIES = ("first", "random", "last target")
 TARGETS = ("kill_time", "weakest")

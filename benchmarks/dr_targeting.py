@@ -27,7 +27,7 @@ at the roach nearest to it. The rules read the true unit positions and hit point
 ``kill time``, ``most in range`` and ``line end`` ask whether a smarter squad-level choice than the
 weakest roach pays; ``kite`` whether orders beside the choice of target do, and at which step_mul.
 
-Writes ``benchmarks/results/dr_targeting.md``.
+Writes ``benchmarks/results/defeat_roaches/dr_targeting.md``.
 
     python benchmarks/dr_targeting.py --runs dr_dqn_fast_combat_s0,dr_dqn_fast_combat_order_s0 [--episodes 100]
 
@@ -51,8 +51,8 @@ from sc2hrl.envs import channels
 from sc2hrl.envs.action_spaces import GridActions
 from sc2hrl.envs.batched import BatchedMinigameEnv
 
-OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
-RUNS = OUT / "runs"
+OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "defeat_roaches"
+RUNS = OUT.parent / "runs"
 RULES = ("weakest", "first", "nearest", "random roach", "centroid", "random cell", "kill time", "most in range",
          "line end", "kite")
 NEAR = 5.9  # a marine this close (centre to centre) to a roach has it in range (5 + the two radii 0.375 + 0.5)

@@ -15,7 +15,7 @@ DefeatRoaches has two more rows: ``KiteExpert`` (stutter-step) through the grid 
 weapon-ready channel at step_mul 2, the demonstrator of ``experiment=ablations/dqfd_dr_kite``, firing at the soonest
 kill (its default) and at the weakest roach (``target=weakest``).
 
-Writes ``benchmarks/results/expert_levels.md``.
+Writes ``benchmarks/results/experts/expert_levels.md``.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from sc2hrl.envs.action_spaces import GridActions, ScreenActions
 from sc2hrl.envs.minigame import make_minigame
 from sc2hrl.envs.view import see
 
-OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "experts"
 EXPERTS = {"MoveToBeacon": (MoveToBeaconExpert, "Move_screen"),
            "CollectMineralShards": (NearestShardExpert, "Move_screen"),
            "DefeatRoaches": (FocusFireExpert, "Attack_screen")}

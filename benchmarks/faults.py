@@ -2,7 +2,7 @@
 
     python benchmarks/faults.py [--tries 20] [--seed 0] [--only train1,train4,sweep]
 
-Scenarios (each a table row in ``benchmarks/results/faults.md``):
+Scenarios (each a table row in ``benchmarks/results/faults/faults.md``):
 
 - ``train1``: a CartPole run (1 env, ``train.save_replay=true``, a checkpoint every episode) killed
   ``--tries`` times at random moments (checkpoint writes included) and resumed after each kill;
@@ -32,8 +32,8 @@ from pathlib import Path
 import numpy as np
 from _entry import ROOT, read_rows, run_entry
 
-OUT = ROOT / "benchmarks" / "results"
-RUNS = OUT / "runs" / "faults"
+OUT = ROOT / "benchmarks" / "results" / "faults"
+RUNS = OUT.parent / "runs" / "faults"
 TRAIN = ["train.episodes=400", "agent.learning_starts=50", "agent.batch_size=16", "replay.capacity=20000",
          "train.model_save_period=1", "train.progress=false", "seed=7"]
 COLUMNS = ("episode", "step", "return", "length", "epsilon", "loss", "mean_q", "score")

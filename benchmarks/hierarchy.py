@@ -24,7 +24,7 @@ against skills as good as that seed makes them):
    uniform option per decision with probability E, the DQN Atari protocol at its own decisions).
    ``--only flat,scripted`` trains no skill (a seed's saved skills and student rows stay).
 
-Writes ``benchmarks/results/hierarchy.md`` (per-seed tables: skills, distillation, flat vs HDRLN
+Writes ``benchmarks/results/hierarchy/hierarchy.md`` (per-seed tables: skills, distillation, flat vs HDRLN
 with each seed's ratio, the mean and the worst seed), ``hierarchy.png`` (learning curves: game
 score per training episode against env steps, mean over seeds) and ``hierarchy.json``. Seeds not
 re-run are kept from their last run (the JSON), so seeds can run in separate commands.
@@ -68,8 +68,8 @@ import numpy as np
 from _entry import read_rows, run_entry
 
 ROOT = Path(__file__).resolve().parents[1]
-OUT = ROOT / "benchmarks" / "results"
-RUNS = OUT / "runs" / "hierarchy"  # runs/hierarchy_<tag> with --tag
+OUT = ROOT / "benchmarks" / "results" / "hierarchy"
+RUNS = OUT.parent / "runs" / "hierarchy"  # runs/hierarchy_<tag> with --tag
 STEM = "hierarchy"  # the results files' stem: hierarchy_<tag> with --tag
 DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")  # the final skills' presets
 PRESETS = {"flat": "hdrln_flat", "array": "hdrln_array", "distilled": "hdrln_distilled",
@@ -535,7 +535,7 @@ def main() -> None:
         STEM = series(args.tag)
     except ValueError as e:
         parser.error(str(e))
-    RUNS = OUT / "runs" / STEM
+    RUNS = OUT.parent / "runs" / STEM
     names = tuple(args.skills.split(","))
     if len(names) != 3:
         parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")

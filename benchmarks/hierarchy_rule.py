@@ -16,7 +16,7 @@ with its options chosen by a rule instead of by its controller:
   move. The skills and the primitive moves are the run's own, so the rule differs from the
   learned controller only in when it starts a skill.
 
-Writes ``benchmarks/results/hierarchy_rule.md`` and ``hierarchy_rule.json`` (runs not repeated are
+Writes ``benchmarks/results/hierarchy/hierarchy_rule.md`` and ``hierarchy_rule.json`` (runs not repeated are
 kept from the JSON, so kinds and seeds can run in separate commands; ``--kinds flat`` gives the
 flat DQN's epsilon row, its rule being its own greedy choice). ``--tag NAME`` reads the series of
 ``hierarchy.py --tag NAME`` (``runs/hierarchy_<NAME>/``) and writes ``hierarchy_<NAME>_rule.*``.
@@ -32,7 +32,7 @@ import numpy as np
 from hierarchy import series
 
 ROOT = Path(__file__).resolve().parents[1]
-OUT = ROOT / "benchmarks" / "results"
+OUT = ROOT / "benchmarks" / "results" / "hierarchy"
 PRIORITY = ("enemies", "shards", "beacon")  # by reward: +10 per roach, +1 per shard, +1 per beacon
 
 
@@ -90,7 +90,7 @@ def main() -> None:
         stem = series(args.tag)
     except ValueError as e:
         parser.error(str(e))
-    runs = OUT / "runs" / stem
+    runs = OUT.parent / "runs" / stem
     import torch
 
     torch.set_num_threads(1)

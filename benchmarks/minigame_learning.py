@@ -51,7 +51,7 @@ TEST_SEED = 20000  # evaluate.py's test episodes: seeds 20000-20099
 class Map:
     name: str
     fullyconv: float  # SC2LE's FullyConv (FACTS section 4)
-    expert: float  # our scripted expert through the 20 x 20 grid, army as one (benchmarks/results/expert_levels.md)
+    expert: float  # our scripted expert through the 20 x 20 grid, army as one (benchmarks/results/experts/expert_levels.md)
     target: str
     report: str
     published: str

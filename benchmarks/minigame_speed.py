@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-OUT = ROOT / "benchmarks" / "results"
+OUT = ROOT / "benchmarks" / "results" / "minigame_speed"
 CONFIGS = {
     "1 env": ["env.num_envs=1", "env.batched=false"],
     "16 envs façades": ["env.num_envs=16", "env.batched=false"],

@@ -13,14 +13,14 @@ seeds kept apart from training, and counts the report's "fault states" (army stu
 standing still, oscillating; :mod:`sc2hrl.loops.fault_states`) in ``--fault-episodes`` test
 episodes of the minigame runs. Beside each: the report's figure (FACTS section 1) and ours at our
 best settings (the rows of ``toy_learning.json`` and ``minigame_learning.json``, mean over seeds).
-Writes ``benchmarks/results/report_reproduction.md`` (+ ``.json``) and per run the progression
+Writes ``benchmarks/results/report_reproduction/report_reproduction.md`` (+ ``.json``) and per run the progression
 plot (test returns during training) and the histogram of test returns the report drew, under
 ``benchmarks/results/report_reproduction/``. Rows of runs not re-run are kept from their last run.
 ``--recount`` trains nothing: it counts the fault states of the kept run directories again (with
 the greedy policy's action concentration, :mod:`sc2hrl.loops.fault_states`) into their rows.
 ``--toy-student`` distils the three kept toy-problem runs (CartPole, Acrobot, Pendulum: one
 normalised 3-action space) into one MLP student with the report's primitive-action head, each head
-tested on its own problem, into ``benchmarks/results/report_toy_student.md``.
+tested on its own problem, into ``benchmarks/results/report_reproduction/report_toy_student.md``.
 """
 
 from __future__ import annotations
@@ -41,18 +41,18 @@ from omegaconf import OmegaConf
 from sc2hrl.loops.fault_states import count_fault_states
 from sc2hrl.runs.results import plot_histogram, plot_progression
 
-OUT = ROOT / "benchmarks" / "results"
-FIGURES = OUT / "report_reproduction"
-REPORT_RUNS = OUT / "runs" / "report"  # the run directories, kept for --recount and --toy-student
+OUT = ROOT / "benchmarks" / "results" / "report_reproduction"
+FIGURES = OUT
+REPORT_RUNS = OUT.parent / "runs" / "report"  # the run directories, kept for --recount and --toy-student
 # experiment -> (the report's result, where our best settings' rows are: file, task prefixes)
 RUNS = {
-    "report_cartpole": ("1500 in all 1000 test runs after ~1500 episodes", "toy_learning", ("cartpole/",)),
-    "report_acrobot": ("about -70; 10 outliers, 2 failures in 1000", "toy_learning", ("acrobot/",)),
-    "report_pendulum": ("mostly swung up; zero-reward outliers from the down start", "toy_learning", ("pendulum5/",)),
-    "report_compass_m2b": ("~21-22 beacons at best", "minigame_learning", ("mtb_compass/", "mtb_ppo/")),
-    "report_grid_m2b": ("~8 beacons on average", "minigame_learning", ("mtb_grid/", "mtb_ppo/")),
-    "report_grid_cms": ("~8 shards per episode, below random (17)", "minigame_learning", ("cms_grid/", "cms_ppo/")),
-    "report_grid_dr": ("~30 per episode on average, max 250", "minigame_learning", ("dr_grid/", "dr_ppo/")),
+    "report_cartpole": ("1500 in all 1000 test runs after ~1500 episodes", "toy_learning/toy_learning", ("cartpole/",)),
+    "report_acrobot": ("about -70; 10 outliers, 2 failures in 1000", "toy_learning/toy_learning", ("acrobot/",)),
+    "report_pendulum": ("mostly swung up; zero-reward outliers from the down start", "toy_learning/toy_learning", ("pendulum5/",)),
+    "report_compass_m2b": ("~21-22 beacons at best", "minigame_learning/rows", ("move2beacon/", "m2b/compass/", "m2b/ppo/")),
+    "report_grid_m2b": ("~8 beacons on average", "minigame_learning/rows", ("move2beacon/", "m2b/grid/", "m2b/ppo/")),
+    "report_grid_cms": ("~8 shards per episode, below random (17)", "minigame_learning/rows", ("collect_mineral_shards/", "cms/grid/", "cms/ppo/")),
+    "report_grid_dr": ("~30 per episode on average, max 250", "minigame_learning/rows", ("defeat_roaches/", "dr/grid/", "dr/ppo/")),
 }
 
 
@@ -73,7 +73,7 @@ def train_with_budget(name: str, run_dir: Path, minutes: float) -> float:
 
 def best_settings(source: str, prefixes: tuple[str, ...]) -> str:
     """Our best settings' figure: the task with the highest mean over its seeds, as 'mean (task, n seeds)'."""
-    path = OUT / f"{source}.json"
+    path = OUT.parent / f"{source}.json"  # another series' rows
     if not path.exists():
         return "not run"
     rows = json.loads(path.read_text())

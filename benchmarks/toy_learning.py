@@ -5,7 +5,7 @@
 
 For each problem and training seed it runs ``train.py experiment=<its file> seed=<s>`` and then
 ``evaluate.py checkpoint=best episodes=1000`` (the report tested its best model on 1000
-episodes), and writes the table to ``benchmarks/results/toy_learning.md``. Pendulum is also
+episodes), and writes the table to ``benchmarks/results/toy_learning/toy_learning.md``. Pendulum is also
 tested from the straight-down start (deterministic: one episode tells all of them).
 ``cartpole_v1_ppo`` is gymnasium's CartPole-v1 with PPO at CleanRL's settings, beside CleanRL's
 published figure, which is the average return of its training episodes (a sampled policy): the
@@ -24,7 +24,7 @@ import numpy as np
 from _entry import read_rows, run_entry
 
 ROOT = Path(__file__).resolve().parents[1]
-OUT = ROOT / "benchmarks" / "results"
+OUT = ROOT / "benchmarks" / "results" / "toy_learning"
 
 # problem -> (experiment, failure rule, target in words, report's result)
 PROBLEMS = {
@@ -40,7 +40,7 @@ PROBLEMS = {
 
 def bench(name: str, episodes: int, seed: int) -> dict:
     experiment, failed, target, report = PROBLEMS[name]
-    run_dir = OUT / "runs" / f"{name}_s{seed}"
+    run_dir = OUT.parent / "runs" / f"{name}_s{seed}"
     shutil.rmtree(run_dir, ignore_errors=True)  # a fresh run every time
     train_s = run_entry("train.py", f"experiment={experiment}", f"seed={seed}", f"hydra.run.dir={run_dir}",
                         "train.progress=false")

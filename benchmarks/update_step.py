@@ -15,7 +15,7 @@ parameter, gradient and moment buffers). The env-step rows time
 rows one episode's TensorBoard scalars. The script holds torch to one thread and leaves numpy's
 BLAS on its default (a thread per core); the "now" rows hold that to one thread too, as a run's
 ``set_threads`` does.
-Writes ``benchmarks/results/update_step.md``. Absolute times depend on the machine and its load;
+Writes ``benchmarks/results/dqn_speed/update_step.md``. Absolute times depend on the machine and its load;
 only the ratios of one run are meant to be compared.
 """
 
@@ -40,7 +40,7 @@ from sc2hrl.learning import DQNPolicy, LinearEpsilon, ReplayBuffer
 from sc2hrl.learning.optim import clip_grad_norm
 from sc2hrl.networks import MLP
 
-OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "update_step.md"
+OUT = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "dqn_speed" / "update_step.md"
 BATCH, BURST, OBS, ACTIONS = 64, 128, 4, 2
 
 

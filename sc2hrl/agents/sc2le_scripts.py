@@ -86,7 +86,7 @@ class FindAndDefeatZerglingsScript(_Script):
         if len(enemies) and len(own):
             centre = own[:, [FU.x, FU.y]].mean(axis=0)
             d = np.hypot(*(enemies[:, [FU.x, FU.y]] - centre).T)
-            return FN.Attack_screen("now", xy(enemies[np.argmin(d)]))
+            return FN.Attack_screen("now", clip(xy(enemies[np.argmin(d)]), self.size))
         mini = np.asarray(obs.observation["feature_minimap"][F.MINIMAP_FEATURES.player_relative.index])
         ys, xs = np.nonzero(mini == SELF)
         if not len(xs):
@@ -155,7 +155,7 @@ class DefeatZerglingsAndBanelingsScript(_Script):
             target = banes[np.argmin(np.hypot(*(banes[:, [FU.x, FU.y]] - centre).T))]
         else:
             target = enemies[np.argmin(enemies[:, FU.health] + 0.01 * np.hypot(*(enemies[:, [FU.x, FU.y]] - centre).T))]
-        return FN.Attack_screen("now", xy(target))
+        return FN.Attack_screen("now", clip(xy(target), self.size))
 
 
 def free_spot(obs, cells: int, anchor, size: int):

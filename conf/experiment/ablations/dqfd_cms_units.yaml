@@ -4,7 +4,7 @@
 # feature_units) and env.channels=[turn_distance] (two more channels: every cell's closeness to
 # the marine in turn and to the other), the expert sending the marine in turn to the nearest shard the
 # other marine is not nearer to (env.target=unclaimed_neutral: 124 through this grid, against 88 for
-# NearestShardExpert moving both as one; benchmarks/results/cms_experts.md), and 10-step returns
+# NearestShardExpert moving both as one; benchmarks/results/experts/cms_experts.md), and 10-step returns
 # (agent.n_step=10, DQfD's n: 100.77 over 3 seeds against 93.83 one-step). 500,000 env steps, so the
 # 640 demonstration episodes (136,960 steps) stay in the replay for the whole run. best.pt is chosen on
 # 100 evaluation episodes, not 20 (a 20-episode mean's error is ~5 here): 98.64 / 106.31 / 101.45 on seeds

@@ -15,7 +15,7 @@
 #     (eval.episodes=100; a 20-episode mean of this agent, std ~50 per episode, errs by ~11):
 #     47.41, 47.97 and 46.34 on 3 seeds (47.24 / worst 46.34; 27-28 min each);
 #   - KiteExpert (benchmarks/dr_targeting.py's kite rule through this space: 61.91 on the
-#     100 façade test seeds, benchmarks/results/expert_levels.md)
+#     100 façade test seeds, benchmarks/results/experts/expert_levels.md)
 #     playing the first 192 episodes (3 per world), kept in the replay.
 # Same as benchmarks/minigame_learning.py's task dr_dqn_fast_kite_dqfd_target_snap_ev100 (docs/minigames.md).
 #   python train.py experiment=ablations/dqfd_dr_kite

@@ -5,7 +5,7 @@ and must click its target again when it fires again. Which roach it clicks decid
 scripted ``KiteExpert`` firing at the weakest roach scores 61.06 on 100 batched test worlds when it
 sees the hit points in the 4 levels of the observation's HP channel and breaks the ties by unit slot,
 59.51 when it breaks them towards the roach it clicked last, and 38.67 when it breaks them at random
-every step (``benchmarks/dr_memory.py``, ``benchmarks/results/dr_memory.md``): what a focus-firing squad
+every step (``benchmarks/dr_memory.py``, ``benchmarks/results/defeat_roaches/dr_memory.md``): what a focus-firing squad
 needs is a choice that stays put, which a network that sees no unit slots gets from a memory of its
 target. The feature screen holds none, and the order channel (the cell of the last click) loses it as
 the roach walks off that cell. This channel marks, at every step, the cell where the unit the last

@@ -2,7 +2,7 @@
 
 A squad that stutter-steps (fires, steps back while its weapons cool down, fires again) outranges
 roaches at equal speed: the scripted ``kite`` rule scores 77.8 on DefeatRoaches at step_mul 2 against
-39 for the best rule that only chooses targets (``benchmarks/results/dr_targeting.md``). The feature
+39 for the best rule that only chooses targets (``benchmarks/results/defeat_roaches/dr_targeting.md``). The feature
 screen does not show a weapon's cooldown; pysc2's ``feature_units`` does (``weapon_cooldown``, game
 loops, for the own units). This channel is one plane, constant over the screen, of the share of the
 own units whose weapon is ready, ``floor(LEVELS * share)`` in ``0..LEVELS`` (0 without own units):

@@ -36,10 +36,25 @@ PUBLISHED = {"MoveToBeacon": (1, 26, 28), "CollectMineralShards": (17, 133, 177)
              "FindAndDefeatZerglings": (4, 46, 61), "DefeatRoaches": (1, 41, 215),
              "DefeatZerglingsAndBanelings": (23, 729, 727), "CollectMineralsAndGas": (12, 6880, 7566),
              "BuildMarines": ("< 1", 138, 133), "ComplexDomain": (None, None, None)}
-# what the scripts of the new maps should score in the real game, estimated from the game data before
-# they ran (docs/engine.md says how)
+# what the scripts of the new maps should score in the real game (EXPECTED_WHY says how it was estimated)
 EXPECTED = {"FindAndDefeatZerglingsScript": "20-35", "DefeatZerglingsAndBanelingsScript": "150-300",
             "CollectMineralsAndGasScript": "4500-5800", "BuildMarinesScript": "100-140"}
+# How those levels were estimated, from the game data (sc2hrl/engine/units.py), while the scripts were written.
+EXPECTED_WHY = [
+    "FindAndDefeatZerglings (20-35): the army tours the 44 x 32 region at the marines' 2.25 units/s, about 150 "
+    "units a round, so a round takes some 70 of the 180 game seconds; three marines kill a zergling (35 HP, 6 "
+    "damage) in about 2 s, and a zergling pack that reaches them costs a marine (-1). Two rounds, most zerglings "
+    "found, some marines lost.",
+    "DefeatZerglingsAndBanelings (150-300): split marines lose one or two to each baneling instead of the "
+    "clump; focus fire kills the four banelings (30 HP) before they arrive and the six zerglings after, +50 a "
+    "wave; each wave adds 4 marines, so the waves go faster until the clock ends them: 3-6 waves in 120 s.",
+    "CollectMineralsAndGas (4500-5800): 12 SCVs grow to about 22 (one every 12 s from 50 minerals) on 16 "
+    "fields at ~42 minerals a worker-minute (the measured 672 a minute for 16 on 8 fields), plus two "
+    "refineries at ~114 gas a minute each once built (~60 s in), over 420 s.",
+    "BuildMarines (100-140): the first depot at 100 minerals, the Barracks after it (46 s to build), up to "
+    "five Barracks each training a Marine per 18 s while the income of 16 SCVs (~670 a minute) pays for "
+    "marines (50), depots (100 per 8 supply) and SCVs; the DeepMind human made 138, the GrandMaster 133.",
+]
 RUNS = [
     ("MoveToBeacon", random_agent.RandomAgent, False),
     ("MoveToBeacon", scripted_agent.MoveToBeacon, False),
@@ -118,7 +133,7 @@ def main():
              "`--only <map>`). 64x64 features, step_mul 8, random_seed 0, a 2-core CPU machine.",
              "- Random: pysc2's RandomAgent; the scripts: pysc2's own (MoveToBeacon, CollectMineralShards, "
              "DefeatRoaches) or ours for the four maps pysc2 has none for (`sc2hrl/agents/sc2le_scripts.py`), "
-             "with their expected real-game level, estimated from the game data before they ran (docs/engine.md).",
+             "with their expected real-game level, estimated from the game data (below).",
              "", "| Map | Agent | episodes | mean | std | min | max | expected | published random | "
              "published DM human | published GrandMaster | wall s |", "|" + "---|" * 12]
     for map_name, cls, _ in RUNS:
@@ -130,7 +145,9 @@ def main():
                      f"{r['min']:.0f} | {r['max']:.0f} | {EXPECTED.get(cls.__name__, '')} | {' | '.join(pub)} | "
                      f"{r['seconds']} |")
     lines += ["", "Published: SC2LE paper (Vinyals et al. 2017), mean score per episode. The scripted agents were "
-              "not in the paper: compare them with the human columns. ComplexDomain is our own map.", ""]
+              "not in the paper: compare them with the human columns. ComplexDomain is our own map.", "",
+              "Expected levels of our scripts, estimated from the game data while they were written:", "",
+              *(f"- {why}" for why in EXPECTED_WHY), ""]
     OUT.write_text("\n".join(lines))
     print("\n".join(lines))
 

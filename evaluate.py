@@ -34,6 +34,9 @@ def main(cfg: DictConfig) -> float:
         validate_evaluate(cfg)
         run_dir, train_cfg = load_run_config(cfg.run)
         summaries = evaluate_run(run_dir, train_cfg, cfg, out_dir)
+    except KeyboardInterrupt:  # a second Ctrl-C while stopping: what had finished is written already
+        print("interrupted", file=sys.stderr)
+        sys.exit(130)
     except (ConfigError, CheckpointError, FileNotFoundError, ValueError) as e:
         if out_dir.resolve() != Path.cwd().resolve():
             discard_if_untouched(out_dir, stop_at=Path(str(cfg.run)))
@@ -42,7 +45,7 @@ def main(cfg: DictConfig) -> float:
     for s in summaries:
         print(f"{s['checkpoint']:>16}  episode {s['train_episode']:>6}  return {s['mean']:9.2f} +- {s['std']:7.2f}"
               f"  min {s['min']:8.2f}  max {s['max']:8.2f}")
-    return summaries[-1]["mean"]
+    return summaries[-1]["mean"] if summaries else float("nan")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,8 @@ write results and GIFs. The agent is built for acting only: no replay, no optimi
 
 from __future__ import annotations
 
+import sys
+
 import copy
 from pathlib import Path
 
@@ -14,6 +16,7 @@ from sc2hrl.agents.greedy import TestEpsilon
 from sc2hrl.config.errors import ConfigError
 from sc2hrl.config.validate import resolve_device
 from sc2hrl.engine.render import save_gif
+from sc2hrl.loops.interrupt import StopRequest
 from sc2hrl.loops.rollout import rollout, rollout_vector
 from sc2hrl.runs import checkpoints as ckpt
 from sc2hrl.runs.results import CsvLog, plot_histogram, plot_progression
@@ -63,8 +66,12 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     summaries, last = [], None
     bar = tqdm(total=len(paths) * cfg.episodes, desc="evaluate", unit="ep", dynamic_ncols=True,
                disable=None if cfg.progress is None else not cfg.progress)
+    stop = StopRequest()  # Ctrl-C / SIGTERM: keep the finished test episodes, write them, stop
     try:
+        stop.__enter__()
         for path in paths:
+            if stop.requested:
+                break
             state = first if path == paths[0] else ckpt.load(path, map_location=device)
             if any(s["train_step"] == state["agent"]["steps"] for s in summaries):
                 bar.update(cfg.episodes)  # latest.pt is the same weights as the last periodic file
@@ -74,22 +81,33 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
                 res = rollout_vector(actor, build_batched_env(train_cfg, cfg.episodes), seed=cfg.seed, progress=bar)
             else:
                 res = rollout(actor, make_env, cfg.episodes, cfg.num_envs, seed=cfg.seed,
-                              reset_options=dict(cfg.reset_options), progress=bar)
+                              reset_options=dict(cfg.reset_options), progress=bar,
+                              should_stop=lambda: stop.requested)
             a = state["agent"]
-            for i, (r, n, s) in enumerate(zip(res.returns, res.lengths, res.scores)):
-                log.write(checkpoint=path.name, train_episode=a["episodes"], train_step=a["steps"], test_episode=i,
-                          **{"return": float(r)}, length=int(n), score=float(s))
+            ids = res.ids if res.ids is not None else range(len(res.returns))
+            for i, r, n, s in zip(ids, res.returns, res.lengths, res.scores):
+                log.write(checkpoint=path.name, train_episode=a["episodes"], train_step=a["steps"],
+                          test_episode=int(i), **{"return": float(r)}, length=int(n), score=float(s))
+            if res.interrupted:
+                tqdm.write(f"{stop.signal_name}: stopped with {len(res.returns)} of {cfg.episodes} test episodes of "
+                           f"{path.name} finished; evaluations.csv holds them", file=sys.stderr)
+                if not len(res.returns):
+                    break
             summaries.append({"checkpoint": path.name, "train_episode": a["episodes"], "train_step": a["steps"],
                               "mean": res.mean, "std": res.std, "min": float(res.returns.min()),
                               "max": float(res.returns.max()), "mean_length": float(res.lengths.mean()),
                               "mean_score": float(res.scores.mean())})
             last = res
     finally:
+        stop.__exit__(None, None, None)
         bar.close()
         log.close()
-    names = ["evaluations.csv", *write_plots(summaries, last.returns, train_cfg, cfg, paths[-1].name, out_dir)]
-    names += [save_episode_gif(agent, train_cfg, cfg.seed + i, dict(cfg.reset_options), out_dir / f"episode_{i:03d}.gif").name
-              for i in range(cfg.gif)]
+    names = ["evaluations.csv"]
+    if last is not None:
+        names += write_plots(summaries, last.returns, train_cfg, cfg, paths[-1].name, out_dir)
+    if not stop.requested:
+        names += [save_episode_gif(agent, train_cfg, cfg.seed + i, dict(cfg.reset_options),
+                                   out_dir / f"episode_{i:03d}.gif").name for i in range(cfg.gif)]
     results.mkdir(exist_ok=True)
     for name in names:
         (results / name).write_bytes((out_dir / name).read_bytes())

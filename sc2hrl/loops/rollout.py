@@ -21,6 +21,8 @@ class EvalResult:
     returns: np.ndarray
     lengths: np.ndarray
     scores: np.ndarray  # the game's own score where the env reports info["score"], else the return
+    interrupted: bool = False  # ``should_stop`` ended the rollout: the finished episodes only
+    ids: np.ndarray | None = None  # their episode indices (None: 0, 1, ...)
 
     @property
     def mean(self) -> float:
@@ -31,19 +33,22 @@ class EvalResult:
         return float(self.returns.std())
 
 def rollout(actor: Actor, make_env: Callable[[], gym.Env], episodes: int, num_envs: int = 8, seed: int = 0,
-            reset_options: dict | None = None, progress=None, observer: Observer | None = None) -> EvalResult:
+            reset_options: dict | None = None, progress=None, observer: Observer | None = None,
+            should_stop: Callable[[], bool] | None = None) -> EvalResult:
     """Run ``episodes`` episodes of ``actor`` in testing mode (no updates, no replay writes).
 
     Episode ``i`` is reset with seed ``seed + i``, so results do not depend on ``num_envs``.
     ``observer`` sees every observation (see :data:`Observer`); when it returns True the rollout
     ends and the result holds the episodes started so far (unfinished ones partly counted).
+    ``should_stop`` is asked before every step (a stop signal): when it says True the rollout ends
+    at once and the result holds the finished episodes only (``interrupted``, ``ids``).
     """
     if episodes < 1 or num_envs < 1:
         raise ValueError(f"a rollout needs episodes >= 1 and num_envs >= 1, got {episodes} and {num_envs}")
     was_learning = actor.learning
     actor.eval()
     pool = _Pool(actor, [make_env() for _ in range(min(num_envs, episodes))], episodes, seed, reset_options,
-                 observer, progress)
+                 observer, progress, should_stop)
     try:
         pool.run()
     finally:
@@ -51,18 +56,25 @@ def rollout(actor: Actor, make_env: Callable[[], gym.Env], episodes: int, num_en
             env.close()
         if was_learning:
             actor.train()
-    n = pool.started if pool.stopped else episodes
-    return EvalResult(pool.returns[:n], pool.lengths[:n], pool.scores[:n])
+    returns, lengths, scores = np.array(pool.returns), np.array(pool.lengths, dtype=np.int64), np.array(pool.scores)
+    if pool.interrupted:
+        ids = np.flatnonzero(pool.finished)
+        return EvalResult(returns[ids], lengths[ids], scores[ids], interrupted=True, ids=ids)
+    return EvalResult(returns, lengths, scores)
 
 
 class _Pool:
     """The envs of one rollout: slot ``j`` plays episode ``episode[j]`` (-1: idle)."""
 
-    def __init__(self, actor, envs, episodes, seed, reset_options, observer, progress):
+    def __init__(self, actor, envs, episodes, seed, reset_options, observer, progress, should_stop=None):
         self.actor, self.envs, self.episodes, self.seed = actor, envs, episodes, seed
         self.reset_options, self.observer, self.progress = reset_options or None, observer, progress
-        self.returns, self.scores = np.zeros(episodes), np.zeros(episodes)
-        self.lengths = np.zeros(episodes, dtype=np.int64)
+        self.should_stop, self.interrupted = should_stop, False
+        # per started episode, grown as episodes start (a huge ``episodes`` allocates nothing up front)
+        self.returns: list[float] = []
+        self.scores: list[float] = []
+        self.lengths: list[int] = []
+        self.finished: list[bool] = []
         self.episode = [-1] * len(envs)
         self.obs, self.infos = [None] * len(envs), [{}] * len(envs)
         self.started, self.stopped = 0, False
@@ -73,6 +85,10 @@ class _Pool:
 
     def start(self, j: int) -> None:
         self.episode[j] = self.started
+        self.returns.append(0.0)
+        self.scores.append(0.0)
+        self.lengths.append(0)
+        self.finished.append(False)
         self.obs[j], self.infos[j] = self.envs[j].reset(seed=self.seed + self.started, options=self.reset_options)
         self.actor.reset_streams([j])
         self.started += 1
@@ -82,6 +98,9 @@ class _Pool:
         for j in range(len(self.envs)):
             self.start(j)
         while not self.stopped and any(e >= 0 for e in self.episode):
+            if self.should_stop is not None and self.should_stop():
+                self.stopped = self.interrupted = True
+                break
             active = [j for j, e in enumerate(self.episode) if e >= 0]
             actions = self.actor.act_batch(np.stack([self.obs[j] for j in active]),
                                            [self.infos[j] for j in active] if self.actor.needs_infos else None,
@@ -98,6 +117,7 @@ class _Pool:
         self.obs[j], self.infos[j] = obs, info
         self._observe(j, terminated or truncated)
         if terminated or truncated:
+            self.finished[i] = True
             if self.progress is not None:
                 self.progress.update(1)
             if self.started < self.episodes and not self.stopped:

@@ -68,6 +68,7 @@ class Trainer:
         self.recent = deque(maxlen=20)
         self.env_rng_state: list | None = None  # restored sub-env rng states, applied when the run starts
         self.pruned, self.stop_signal, self.solved = False, "", False
+        self._stop: StopRequest | None = None  # the running loop's stop request
 
     # -- checkpoints ---------------------------------------------------------------------
     def state(self) -> dict:
@@ -140,6 +141,7 @@ class Trainer:
     def _collect(self, stop: StopRequest, max_steps: int, seed, bar, episodes_csv, evals_csv, tb) -> None:
         """Step all envs together until a budget is spent, a stop is requested or the trial is pruned."""
         agent, env, t = self.agent, self.env, self.cfg.train
+        self._stop = stop  # a periodic evaluation ends early on it too
         n, episodes = env.num_envs, int(t.episodes)  # plain ints: OmegaConf lookups are slow in a hot loop
         obs, infos = env.reset(seed=seed)
         env_infos = split_infos(infos, n)  # per env: its latest step's (or reset's) info
@@ -218,8 +220,13 @@ class Trainer:
     def _evaluate(self, evals_csv: CsvLog, tb: SummaryWriter) -> bool:
         """Greedy evaluation; saves best.pt on improvement; tells ``on_evaluation``. True: stop (prune)."""
         e, agent = self.cfg.eval, self.agent
+        stop = self._stop
         res = rollout(agent, self.make_eval_env, e.episodes, e.num_envs, seed=self.cfg.seed + 10_000,
-                      reset_options=dict(e.reset_options))
+                      reset_options=dict(e.reset_options), should_stop=lambda: stop is not None and stop.requested)
+        if res.interrupted:  # a stop signal: the run ends now with its checkpoint, the evaluation is dropped
+            tqdm.write(f"{stop.signal_name} during the evaluation at episode {agent.episodes}: it is dropped "
+                       f"({len(res.returns)} of {e.episodes} episodes had finished)", file=sys.stderr)
+            return False
         self.last_eval = res.mean
         evals_csv.write(episode=agent.episodes, step=agent.steps, mean_return=res.mean, std_return=res.std,
                         mean_score=float(res.scores.mean()))

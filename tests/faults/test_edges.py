@@ -1,0 +1,72 @@
+"""Signals and hostile input at the edges: each defect reproduced by its command, and kept fixed."""
+
+import csv
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from tests.conftest import ROOT
+
+pytestmark = pytest.mark.faults
+
+
+def rows(path):
+    if not path.exists():
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def start(script, *overrides):
+    return subprocess.Popen([sys.executable, str(ROOT / script), *overrides], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def wait_for(condition, timeout=90.0):
+    deadline = time.time() + timeout
+    while not condition():
+        if time.time() > deadline:
+            pytest.fail("timed out waiting")
+        time.sleep(0.1)
+
+
+# -- a stop signal during the periodic evaluation ---------------------------------------------------
+def test_sigterm_during_a_periodic_evaluation_stops_at_once_with_a_checkpoint(tmp_path):
+    run = tmp_path / "run"
+    proc = start("train.py", "env=cartpole", "train.episodes=10", "eval.every_episodes=5", "eval.episodes=100000",
+                 "eval.num_envs=1", "train.progress=false", f"hydra.run.dir={run}")
+    try:
+        wait_for(lambda: len(rows(run / "results" / "episodes.csv")) >= 5)  # the evaluation starts now
+        time.sleep(1.0)
+        proc.send_signal(signal.SIGTERM)
+        t0 = time.time()
+        out, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert time.time() - t0 < 20, "the stop waited for the evaluation's 100000 episodes"
+    assert proc.returncode == 0 and "Traceback" not in err, err
+    assert "SIGTERM during the evaluation" in err
+    assert (run / "checkpoints" / "latest.pt").exists()
+    assert rows(run / "results" / "train_evaluations.csv") == []  # the cut-short evaluation is dropped
+    assert len(rows(run / "results" / "episodes.csv")) == 5
+
+
+# -- Ctrl-C in evaluate.py ------------------------------------------------------------------------
+def test_ctrl_c_in_evaluate_keeps_the_finished_test_episodes(tiny_run):
+    proc = start("evaluate.py", f"run={tiny_run}", "episodes=1000000000", "num_envs=1", "progress=false")
+    try:
+        wait_for(lambda: any((tiny_run / "evaluations").glob("*/.hydra/config.yaml")))
+        time.sleep(4.0)  # some episodes finish (a tiny CartPole run's episodes are short)
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0 and "Traceback" not in err, err
+    assert "SIGINT: stopped with" in err
+    (csv_path,) = (tiny_run / "evaluations").glob("*/evaluations.csv")
+    done = rows(csv_path)
+    assert len(done) >= 1 and [int(r["test_episode"]) for r in done] == list(range(len(done)))
+    assert rows(tiny_run / "results" / "evaluations.csv") == done

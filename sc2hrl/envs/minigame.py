@@ -6,7 +6,7 @@ Only pysc2's interface is used (``reset()/step()`` returning tuples of ``TimeSte
 ``FunctionCall`` actions), so pysc2's own ``SC2Env``, its ``mock_sc2_env.SC2TestEnv`` and
 ``sc2hrl.engine``'s ``EmbeddedSC2Env`` all work. What it shares with the batched core (the parts,
 the scenes, the infos, the end rule) is ``sc2hrl.envs.scene``; here are the pysc2 calls that select,
-command and read the screen. See docs/minigames.md.
+command and read the screen. See docs/envs.md.
 """
 
 from __future__ import annotations

@@ -3,9 +3,8 @@ write results and GIFs. The agent is built for acting only: no replay, no optimi
 
 from __future__ import annotations
 
-import sys
-
 import copy
+import sys
 from pathlib import Path
 
 from omegaconf import DictConfig, open_dict

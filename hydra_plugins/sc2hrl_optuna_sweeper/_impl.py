@@ -28,6 +28,12 @@ from .config import Direction
 log = logging.getLogger(__name__)
 
 
+class SweepError(ValueError):
+    """A sweep that cannot start as asked (the plugin class prints it as one line, exit 2)."""
+
+SIGNATURE_ATTR = "sc2hrl_sweep"  # the creating sweep's search space and fixed overrides (a join must match)
+
+
 def storage_url(storage: str | None, sweep_dir: str) -> str:
     """The storage URL the jobs get: default SQLite file in the sweep dir, paths made absolute."""
     if storage is None:
@@ -64,7 +70,7 @@ class OptunaSweeperImpl(Sweeper):
         self.pruner_spec = OmegaConf.to_container(pruner, resolve=True) if pruner else None
         self.direction = direction.name if isinstance(direction, Direction) else str(direction)
         self.storage, self.study_name = storage, study_name
-        self.n_trials, self.n_jobs = n_trials, max(1, n_jobs)
+        self.n_trials, self.n_jobs, self.n_jobs_asked = n_trials, max(1, n_jobs), n_jobs
         self.params = params
         self.trial_subdir, self.plots, self.tensorboard = trial_subdir, plots, tensorboard
         self.heartbeat_interval = heartbeat_interval
@@ -78,7 +84,52 @@ class OptunaSweeperImpl(Sweeper):
         )
         self.sweep_dir = str(config.hydra.sweep.dir)
 
-    def _open_study(self, url: str) -> optuna.Study:
+    def _validate_fixed(self, fixed: list[str]) -> None:
+        """Compose the trials' config with the fixed settings alone and run the task's own checks once,
+        so that settings no trial could run with stop the sweep before its first trial."""
+        try:
+            from sc2hrl.config.errors import ConfigError
+            from sc2hrl.config.validate import validate_train
+        except ImportError:  # the plugin serves another task
+            return
+        try:
+            cfg = self.hydra_context.config_loader.load_sweep_config(self.config, list(fixed))
+        except Exception as e:  # noqa: BLE001 - Hydra's composition errors, one line
+            raise SweepError(f"the sweep's fixed settings do not compose: {e}") from e
+        if "train" not in cfg or "agent" not in cfg:  # not train.py's config
+            return
+        try:
+            validate_train(cfg)
+        except ConfigError as e:
+            raise SweepError(f"no trial can run with the sweep's fixed settings: {e}") from e
+
+    @staticmethod
+    def _check_signature(study: optuna.Study, signature: dict) -> None:
+        """A joining sweep must search the same space with the same fixed settings as the study's
+        creator: otherwise its trials would be mixed with incompatible ones (another agent, space or
+        budget) and the best trial taken across them. Studies written before signatures get this one."""
+        old = study.user_attrs.get(SIGNATURE_ATTR)
+        if old is None:
+            study.set_user_attr(SIGNATURE_ATTR, signature)
+            return
+        if old == signature:
+            return
+        diffs = []
+        for name in sorted(set(old["space"]) | set(signature["space"])):
+            a, b = old["space"].get(name), signature["space"].get(name)
+            if a != b:
+                diffs.append(f"{name}: {a or 'not searched'} in the study, {b or 'not searched'} now")
+        gone = sorted(set(old["fixed"]) - set(signature["fixed"]))
+        new = sorted(set(signature["fixed"]) - set(old["fixed"]))
+        if gone:
+            diffs.append(f"fixed in the study, not now: {' '.join(gone)}")
+        if new:
+            diffs.append(f"fixed now, not in the study: {' '.join(new)}")
+        raise SweepError(f"study {study.study_name!r} was created by another sweep ({'; '.join(diffs)}): "
+                         "its trials would be mixed with this one's; choose another hydra.sweeper.study_name "
+                         "or hydra.sweep.dir")
+
+    def _open_study(self, url: str, signature: dict | None = None) -> optuna.Study:
         storage = trial_api.open_storage(url, heartbeat_interval=self.heartbeat_interval)
         pruner = trial_api.build_pruner(self.pruner_spec)
         seed = self.sampler_cfg.get("seed")
@@ -95,8 +146,13 @@ class OptunaSweeperImpl(Sweeper):
             sampler = instantiate(self.sampler_cfg, **({} if seed is None else {"seed": seed}))
             study = optuna.load_study(study_name=self.study_name, storage=storage, sampler=sampler, pruner=pruner)
             if study.direction.name.lower() != self.direction:
-                raise ValueError(f"study {self.study_name!r} exists with direction {study.direction.name}") from exists
+                raise SweepError(f"study {self.study_name!r} exists with direction {study.direction.name}") from exists
+            if signature is not None:
+                self._check_signature(study, signature)
             log.info("Joined study %r in %s (%d trials so far)", self.study_name, url, len(study.trials))
+        else:
+            if signature is not None:
+                study.set_user_attr(SIGNATURE_ATTR, signature)
         study.set_user_attr(trial_api.PRUNER_ATTR, self.pruner_spec)
         return study
 
@@ -145,13 +201,23 @@ class OptunaSweeperImpl(Sweeper):
     def sweep(self, arguments: list[str]) -> None:
         """Run batches of ``n_jobs`` trials until the study has spent ``n_trials``."""
         budget.quiet_heartbeat_warnings()
+        if self.n_trials < 1:
+            raise SweepError(f"hydra.sweeper.n_trials must be >= 1, got {self.n_trials}")
+        if self.n_jobs_asked < 1:
+            raise SweepError(f"hydra.sweeper.n_jobs must be >= 1, got {self.n_jobs_asked}")
         params = [f"{k}={v}" for k, v in (self.params or {}).items()]
-        space, fixed = search_space.parse(params + list(arguments))
+        try:
+            space, fixed = search_space.parse(params + list(arguments))
+        except ValueError as e:  # Optuna's check of a distribution (log scale with low <= 0, low > high)
+            raise SweepError(str(e)) from e
+        self._validate_fixed(fixed)
         Path(self.sweep_dir).mkdir(parents=True, exist_ok=True)
         url = storage_url(self.storage, self.sweep_dir)
         if url.startswith(trial_api.INMEMORY_PREFIX):
             trial_api.register_storage(url, optuna.storages.InMemoryStorage())
-        study = self._open_study(url)
+        signature = {"space": {name: search_space.describe(dist) for name, dist in sorted(space.items())},
+                     "fixed": sorted(fixed)}
+        study = self._open_study(url, signature)
         log.info("Search space: %s; fixed: %s", space, fixed)
         heartbeat = budget.Heartbeat(study._storage, self.heartbeat_interval)
         writer = reports.hparams_writer(self.sweep_dir) if self.tensorboard else None

@@ -4,6 +4,7 @@ Hydra imports every module of every ``hydra_plugins`` package when it scans for 
 module stays light: Optuna is imported only when the sweeper is built.
 """
 
+import sys
 from typing import Any
 
 from hydra.plugins.sweeper import Sweeper
@@ -25,4 +26,10 @@ class OptunaSweeper(Sweeper):
 
     def sweep(self, arguments: list[str]) -> Any | None:
         """Run the study until ``n_trials`` trials are spent; ``arguments`` extend ``params``."""
-        return self.sweeper.sweep(arguments)
+        from ._impl import SweepError
+
+        try:
+            return self.sweeper.sweep(arguments)
+        except SweepError as e:  # nothing ran: one line, as train.py's own setup errors
+            print(f"error: {e}", file=sys.stderr)
+            sys.exit(2)

@@ -64,7 +64,10 @@ def parse(arguments: list[str]) -> tuple[dict[str, BaseDistribution], list[str]]
         key = override.get_key_element()
         space.pop(key, None)
         fixed.pop(key, None)
-        value: Any = None if override.is_delete() else distribution(override)
+        try:
+            value: Any = None if override.is_delete() else distribution(override)
+        except ValueError as e:  # Optuna refuses the distribution: name the override
+            raise ValueError(f"{override.input_line}: {e}") from e
         assert override.input_line is not None
         if isinstance(value, BaseDistribution):
             # the parameter is named as written, with a +/++ prefix if any, so that it can be set
@@ -72,6 +75,15 @@ def parse(arguments: list[str]) -> tuple[dict[str, BaseDistribution], list[str]]
         else:
             fixed[key] = override.input_line
     return dict(space.values()), list(fixed.values())
+
+
+def describe(dist: BaseDistribution) -> str:
+    """A short, stable text of a distribution: ``float [0.0001, 0.01] log``, ``choice(32, 64)``."""
+    if isinstance(dist, CategoricalDistribution):
+        return f"choice({', '.join(map(str, dist.choices))})"
+    kind = "int" if isinstance(dist, IntDistribution) else "float"
+    extra = (" log" if dist.log else "") + (f" step {dist.step}" if dist.step not in (None, 1) else "")
+    return f"{kind} [{dist.low}, {dist.high}]{extra}"
 
 
 def format_value(value: Any) -> str:

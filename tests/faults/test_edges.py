@@ -70,3 +70,16 @@ def test_ctrl_c_in_evaluate_keeps_the_finished_test_episodes(tiny_run):
     done = rows(csv_path)
     assert len(done) >= 1 and [int(r["test_episode"]) for r in done] == list(range(len(done)))
     assert rows(tiny_run / "results" / "evaluations.csv") == done
+
+
+# -- a sweep whose fixed settings no trial can run with ---------------------------------------------
+def test_a_sweep_with_invalid_fixed_settings_stops_before_its_first_trial(tmp_path):
+    from tests.conftest import run_entry
+
+    sweep = tmp_path / "sweep"
+    proc = run_entry("train.py", "-m", "+sweep=lr_eps_decay", "schedule.end=0.99", f"hydra.sweep.dir={sweep}",
+                     check=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert proc.stderr.strip() == ("error: no trial can run with the sweep's fixed settings: schedule.end (0.99) "
+                                   "must not exceed schedule.start (0.95)")
+    assert not (sweep / "0").exists()

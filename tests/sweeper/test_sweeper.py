@@ -60,7 +60,7 @@ def test_failing_trials_do_not_stop_the_sweep(tmp_path):
     assert "RuntimeError: trial 1 fails on purpose" in study.trials[1].user_attrs["fail_reason"]
     assert "nan" in study.trials[2].user_attrs["fail_reason"]
     assert "Trial 1 failed" in proc.stderr + proc.stdout
-    run_app(sweep)  # failed trials are spent: a rerun does not redo them
+    run_app(sweep, "fail_on=[1]", "nan_on=[2]")  # failed trials are spent: the same sweep again does not redo them
     assert len(load_study(sqlite(sweep)).trials) == 4
 
 
@@ -80,7 +80,7 @@ def test_ctrl_c_keeps_finished_trials_and_rerun_redoes_the_interrupted(tmp_path)
     assert study.trials[1].user_attrs["discarded"].startswith("interrupted")
     assert "stopped=True" in (sweep / "1" / "results" / "done.txt").read_text()  # ended politely
     assert (sweep / "optimization_results.yaml").exists()
-    run_app(sweep, "hydra.sweeper.n_trials=3")
+    run_app(sweep, "hydra.sweeper.n_trials=3", "sleep=0.5")  # the same sweep again
     assert [s for s in states(load_study(sqlite(sweep))).values()].count("COMPLETE") == 3
 
 
@@ -102,3 +102,26 @@ def test_in_memory_storage_with_the_basic_launcher(tmp_path):
     results = yaml.safe_load((sweep / "optimization_results.yaml").read_text())
     assert results["n_trials"] == {"COMPLETE": 1, "PRUNED": 2} and results["storage"].startswith("inmemory:")
     assert not (sweep / "optuna.db").exists()
+
+
+def test_a_sweep_joining_a_study_of_another_sweep_is_refused_naming_the_difference(tmp_path):
+    sweep = tmp_path / "sweep"
+    run_app(sweep, "hydra.sweeper.n_trials=1")
+    proc = run_app(sweep, "hydra.sweeper.n_trials=2", "sleep=0.01", check=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert "created by another sweep" in proc.stderr and "sleep=0.01" in proc.stderr
+    assert len(load_study(sqlite(sweep)).trials) == 1  # nothing of the second sweep ran
+
+
+@pytest.mark.parametrize("overrides,words", [
+    (["hydra.sweeper.n_trials=-3"], "n_trials"),
+    (["hydra.sweeper.n_jobs=0"], "n_jobs"),
+    (["x=tag(log, interval(1e-2, 1e-5))"], "x=tag(log, interval(1e-2, 1e-5))"),
+    (["x=tag(log, interval(0, 1))"], "low > 0"),
+])
+def test_a_sweep_that_cannot_start_says_why_in_one_line_and_runs_nothing(tmp_path, overrides, words):
+    sweep = tmp_path / "sweep"
+    proc = run_app(sweep, *overrides, check=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert proc.stderr.strip().startswith("error: ") and words in proc.stderr
+    assert not (sweep / "0").exists()

@@ -2,9 +2,9 @@
 
     python benchmarks/cms_experts.py [--episodes 100]
 
-The DQfD agents imitate the expert that plays their supervised episodes, so its level is about the
-ceiling of what they learn (benchmarks/results/minigame_learning/notes.md). Three ways to play the same grid, each on
-``--episodes`` worlds of the batched engine core (test seeds 20000+, as the learning benchmark's tests)
+The DQfD agents imitate the expert that plays their supervised episodes, so its level is about the ceiling
+of what they learn (benchmarks/results/minigame_learning/notes.md). Three ways to play the same grid, each
+on ``--episodes`` worlds of the batched engine core (test seeds 20000+, as the learning benchmark's tests)
 and on 5 façade episodes (pysc2 calls, as ``evaluate.py`` plays):
 
 - ``army``: NearestShardExpert moves both marines as one to the shard nearest to their centre

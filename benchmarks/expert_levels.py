@@ -2,11 +2,11 @@
 
     python benchmarks/expert_levels.py [--episodes 100] [--maps MoveToBeacon,CollectMineralShards,DefeatRoaches]
 
-The experts play the DQfD agents' demonstrations and set the issue's "beats our own expert" bars, so
+The experts play the DQfD agents' demonstrations and set the "beats our own expert" bars of the learning benchmark, so
 their levels need the learning benchmark's protocol: ``--episodes`` façade episodes (pysc2 calls, as
 ``evaluate.py`` plays) on the test seeds 20000+, one expert action per agent step, the game's score summed.
-The experts' table in benchmarks/results/minigame_learning/notes.md has one episode per seed 0-2 (DefeatRoaches: 46, 46, 36),
-too few on a map whose episodes range from 11 to 56.
+The experts' table in benchmarks/results/minigame_learning/notes.md has one episode per seed 0-2
+(DefeatRoaches: 46, 46, 36), too few on a map whose episodes range from 11 to 56.
 
 Two action spaces per map: the 20 x 20 grid of the ``dqn_fast_*`` / ``dqfd_*`` agents and every
 playable pixel (``screen``), with Move_screen, or Attack_screen on DefeatRoaches. The army moves as

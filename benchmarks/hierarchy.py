@@ -36,7 +36,8 @@ skills' saved configs).
 
 A skill trained with ``action_space.per_unit=true`` (``dqfd_cms_units``: one marine commanded per step)
 commands the unit in turn alone: the array and distilled runs then take ``action_space.unit_commands=true
-env.use_feature_units=true`` (``experiment=ablations/hdrln_array_units``; docs/hierarchy.md).
+env.use_feature_units=true`` (``experiment=ablations/hdrln_array_units``; docs/agents.md, "Skills that
+command one unit at a time").
 
 ``--ablation NAME`` (one of ``ABLATIONS``) reruns only the complex-domain runs of ``--only`` with
 that ablation's overrides, on each seed's existing skills and student, into

@@ -1,7 +1,6 @@
 """Every report_* experiment carries the values of the report's appendix table it cites.
 
-The tables below are the report's (section 7.6, Tables 1-5, as FACTS section 1 and the
-reproduction issue quote them); each experiment file cites its table in a comment. Values the
+The tables below are the report's (section 7.6, Tables 1-5, as quoted to us); each experiment file cites its table in a comment. Values the
 report leaves open are not listed here: the files say what they chose.
 """
 

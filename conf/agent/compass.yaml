@@ -1,7 +1,8 @@
 # @package _global_
-# A compass agent that learns MoveToBeacon in a few minutes on 2 CPU cores (benchmarks/results/minigame_learning/notes.md,
-# "Learning check"). `agent=report_compass` is the 2019 report's preset (single player_relative
-# layer, SmallConv, weight-1 `diff`, eps decay 80000), which barely learns in that budget.
+# A compass agent that learns MoveToBeacon in a few minutes on 2 CPU cores
+# (benchmarks/results/minigame_learning/notes.md, "Learning check"). `agent=report_compass` is the
+# 2019 report's preset (single player_relative layer, SmallConv, weight-1 `diff`, eps decay 80000),
+# which barely learns in that budget.
 #   python train.py agent=compass env=move2beacon
 # What makes it learn:
 # - an egocentric observation (sc2hrl.envs.observations.Egocentric): the army is always the

@@ -99,11 +99,12 @@ class OwnCellMask:
 
     A per-unit grid agent whose greedy argmax falls on the unit's own cell commands it to stand where it
     stands, and the next turns see the same screen: the report's fault state, the marines idle for the
-    rest of the episode (benchmarks/results/minigame_learning/notes.md). Called on a float batch ``(B, C, H, W)`` of observations
-    it returns the allowed actions, bool ``(B, n_actions)``; a row without a unit in turn allows every
-    action. The observation's cells and the action grid's do not share every edge, so the actions
-    blocked for a unit are those of every action cell its observation cell overlaps: one, or two or
-    four where an edge is shifted (CollectMineralShards' 20 x 20 grids: 144, 192 and 64 of the 400 cells).
+    rest of the episode (benchmarks/results/minigame_learning/notes.md). Called on a float batch
+    ``(B, C, H, W)`` of observations it returns the allowed actions, bool ``(B, n_actions)``; a row without
+    a unit in turn allows every action. The observation's cells and the action grid's do not share every
+    edge, so the actions blocked for a unit are those of every action cell its observation cell overlaps:
+    one, or two or four where an edge is shifted (CollectMineralShards' 20 x 20 grids: 144, 192 and 64 of
+    the 400 cells).
     """
 
     def __init__(self, marks: TurnMarks, actions, channel: int):

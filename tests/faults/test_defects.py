@@ -1,4 +1,4 @@
-"""The hardening issue's eight defects, each reproduced as its report gave it, and kept fixed."""
+"""Eight defects found by hardening, each reproduced by its command, and kept fixed."""
 
 import signal
 import subprocess

@@ -12,7 +12,8 @@ import os
 
 import pytest
 
-# mean beacons per episode of uniform random compass actions on seeds 20000-20099 (benchmarks/results/minigame_learning/notes.md)
+# mean beacons per episode of uniform random compass actions on seeds 20000-20099
+# (benchmarks/results/minigame_learning/notes.md)
 RANDOM_COMPASS_M2B = 0.37
 
 

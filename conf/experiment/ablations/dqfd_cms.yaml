@@ -5,7 +5,8 @@
 # through the grid, both marines moved together as the agent moves them) plays the first 640 episodes
 # (10 per world, 153,600 env steps), and DQfD's large-margin loss on those transitions makes the greedy
 # action the expert's; the replay keeps them for the whole run.
-# Same as benchmarks/minigame_learning.py's task cms_dqn_fast_dqfd (benchmarks/results/minigame_learning/notes.md): about 13 min
+# Same as benchmarks/minigame_learning.py's task cms_dqn_fast_dqfd
+# (benchmarks/results/minigame_learning/notes.md): about 13 min
 # for 1,000,000 env steps on 2 cores. Same observation and action space as the other skills.
 #   python train.py experiment=ablations/dqfd_cms
 defaults:

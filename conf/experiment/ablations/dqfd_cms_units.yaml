@@ -9,7 +9,8 @@
 # 640 demonstration episodes (136,960 steps) stay in the replay for the whole run. best.pt is chosen on
 # 100 evaluation episodes, not 20 (a 20-episode mean's error is ~5 here): 98.64 / 106.31 / 101.45 on seeds
 # 0-2 (mean 102.13) against 94.55 / 106.31 / 101.45.
-# Same as benchmarks/minigame_learning.py's task cms_dqn_fast_dqfd_units_n10_ev100 (benchmarks/results/minigame_learning/notes.md).
+# Same as benchmarks/minigame_learning.py's task cms_dqn_fast_dqfd_units_n10_ev100
+# (benchmarks/results/minigame_learning/notes.md).
 #   python train.py experiment=ablations/dqfd_cms_units
 defaults:
   - /experiment/ablations/dqfd_cms

@@ -10,7 +10,8 @@
 #   - the roaches' hit points in a third observation channel (env.observation.hp_levels: 4), so the
 #     weakest roach the expert clicks can be told from the others: 32.92 / worst 32.35 on 3 seeds
 #     against 30.48 / 30.30 on 2 without it.
-# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_combat_order_dqfd_hp (benchmarks/results/minigame_learning/notes.md):
+# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_combat_order_dqfd_hp
+# (benchmarks/results/minigame_learning/notes.md):
 # about 12 min for 500,000 env steps on 2 cores.
 #   python train.py experiment=ablations/dqfd_dr
 defaults:

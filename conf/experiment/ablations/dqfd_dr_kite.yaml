@@ -17,7 +17,8 @@
 #   - KiteExpert (benchmarks/dr_targeting.py's kite rule through this space: 61.91 on the
 #     100 façade test seeds, benchmarks/results/experts/expert_levels.md)
 #     playing the first 192 episodes (3 per world), kept in the replay.
-# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_kite_dqfd_target_snap_ev100 (benchmarks/results/minigame_learning/notes.md).
+# Same as benchmarks/minigame_learning.py's task dr_dqn_fast_kite_dqfd_target_snap_ev100
+# (benchmarks/results/minigame_learning/notes.md).
 #   python train.py experiment=ablations/dqfd_dr_kite
 defaults:
   - /experiment/ablations/dqfd_dr

@@ -5,7 +5,8 @@
 # first 320 episodes (5 per world, 76,800 env steps), and DQfD's large-margin loss on those transitions
 # makes the greedy action the expert's; the replay keeps them for the whole run. Without them the same
 # agent oscillates between two cells (mtb_dqn_fast: 0.78 and 15.38 on seeds 0 and 1).
-# Same as benchmarks/minigame_learning.py's task mtb_dqn_fast_dqfd (benchmarks/results/minigame_learning/notes.md): about 3 min for
+# Same as benchmarks/minigame_learning.py's task mtb_dqn_fast_dqfd
+# (benchmarks/results/minigame_learning/notes.md): about 3 min for
 # 300,000 env steps on 2 cores. Same observation and action space as the other skills (a beacon skill).
 #   python train.py experiment=ablations/dqfd_m2b
 defaults:

@@ -2,7 +2,7 @@
 # PPO on MoveToBeacon at speed: 64 worlds in the batched engine core, the objective observation
 # (own units + the beacon, 20 x 20, as experiment=ablations/skill_beacon), Move_screen to a 20 x 20 grid,
 # spatial logits straight from a narrow FullyConv map ([8, 16]: the update is ~70% of the time at
-# [16, 32] with 4 epochs, profiled in the closing note of session 3), one epoch of 4 minibatches
+# [16, 32] with 4 epochs, profiled with pyinstrument), one epoch of 4 minibatches
 # per rollout and 2 torch threads (2 epochs: 1,565 env steps/s, 2 threads: 1,914, 1 epoch + 2
 # threads: 2,943, 32k-step runs one after the other on a 2-core machine; with 1 epoch the
 # 100-episode test score was 26.18, with 2 epochs 26.22); the game's own sparse reward.

@@ -5,7 +5,7 @@
 # summary: 60 agent steps per episode); the report's network (network=report_conv) on the one
 # unit layer, 84 x 64. The learning rule: experiment=report/dqn. It reached ~8 beacons on average.
 # Its spec summary also lists supervised episodes (a scripted expert fills the replay first); their
-# number is not in the sources this project holds (FACTS, the issue quoting Table 3), so
+# number is not in the sources this project holds (the report's Table 3 as quoted to us), so
 # agent.supervised_episodes stays 0 here: set it to the report's value where known.
 # Where Table 3 is silent: gamma 0.99, target period 5 episodes (Tables 1 and 5). The uint8
 # frame replay of 1.5e6 screens preallocates about 7.7 GiB; lower replay.capacity on a small machine.

@@ -1,11 +1,11 @@
 """``order``: the army's standing order, the cell where the last command was sent.
 
-A click of ``Attack_screen`` on a roach focuses the squad's fire on it until the next click, and a
-grid action space with ``noop=true`` lets the agent keep that order. But the feature screen does
-not show which unit the order is on, so ``Q(s, no-op)`` cannot tell a good order from a bad one
-(benchmarks/results/minigame_learning/notes.md, DefeatRoaches). This channel marks where the last command was sent: the
-observation cell of the last action's target pixel, kept through no-ops, cleared by a reset. It is
-the agent's own previous action, so it means the same on the embedded engine and on the real game
+A click of ``Attack_screen`` on a roach focuses the squad's fire on it until the next click, and a grid
+action space with ``noop=true`` lets the agent keep that order. But the feature screen does not show which
+unit the order is on, so ``Q(s, no-op)`` cannot tell a good order from a bad one
+(benchmarks/results/minigame_learning/notes.md, DefeatRoaches). This channel marks where the last command
+was sent: the observation cell of the last action's target pixel, kept through no-ops, cleared by a reset.
+It is the agent's own previous action, so it means the same on the embedded engine and on the real game
 (an agent that feeds its last action back, as IMPALA and R2D2 do).
 
 The mark is drawn exactly as a unit on that pixel would be: one pixel on the (S, S) screen, cropped

@@ -1,5 +1,5 @@
 # @package _global_
-# The speed settings of the DQN grid agents (issue: >= 1,000 env steps/s with learning included
+# The speed settings of the DQN grid agents (aim: >= 1,000 env steps/s with learning included
 # on 2 cores): an overlay listed after a best_grid_* experiment (experiment=ablations/dqn_fast_m2b|cms|dr),
 # not an experiment alone. 64 worlds in the batched engine core, a narrow FullyConv ([8, 16]:
 # 21 ms per Double-DQN update of batch 64 against 65 ms at [16, 32], one thread), one gradient

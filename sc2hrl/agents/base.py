@@ -100,6 +100,8 @@ class AgentSpec:
         action_mask: the env's allowed actions as a function of the observation alone, ``float
             obs batch (tensor) -> bool (batch, n_actions)`` (``action_space.mask_own_cell``,
             ``mask_off_objective``), or None.
+        interface: the env's pysc2-call interface (``action_space=pysc2``: ``sc2hrl.envs.sc2le``;
+            ``n_actions`` is then its number of functions), or None for a discrete action space.
     """
 
     obs_shape: tuple[int, ...]
@@ -112,6 +114,7 @@ class AgentSpec:
     expert: Callable[[Any, dict], int] | None = None
     env: Any = None
     action_mask: Callable[[torch.Tensor], torch.Tensor] | None = None
+    interface: Any = None
 
     def refuse_action_mask(self, agent: str) -> None:
         """A clear error for an agent that does not read :attr:`action_mask`."""

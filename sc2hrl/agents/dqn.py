@@ -108,6 +108,9 @@ class DQNAgent:
         """
         if n_step < 1:
             raise ValueError(f"agent.n_step must be >= 1, got {n_step}")
+        if spec.interface is not None:
+            raise ValueError("action_space=pysc2 (pysc2 calls: a function and its arguments) needs an actor-critic: "
+                             "agent=ppo network=sc2le (experiment=sc2le)")
         network = spec.build_network()
         memory = None if replay is None else replay(obs_shape=spec.obs_shape, device=spec.device, seed=spec.seed,
                                                     streams=spec.num_envs, lookback=n_step)

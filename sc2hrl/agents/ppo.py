@@ -7,7 +7,8 @@ the clipped surrogate, the value error and an entropy bonus on GAE(lambda) advan
 annealed to 0 over ``anneal_steps``. A time-limit truncation bootstraps from the value of the
 episode's final state (:func:`sc2hrl.learning.ppo.gae`). In testing mode the agent takes the most
 likely action (``sample_in_eval``: samples instead). The network is any ``obs -> (logits, value)``
-module (``network=actor_critic``).
+module (``network=actor_critic``); a network with an ``interface`` (``network=sc2le`` over
+``action_space=pysc2``) acts with pysc2 calls, a vector per step (``sc2hrl.learning.calls``).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import torch
 from torch.distributions import Categorical
 
 from sc2hrl.agents.base import AgentSpec, check_diverged
+from sc2hrl.learning.calls import call_distribution
 from sc2hrl.learning.optim import make_optimizer
 from sc2hrl.learning.ppo import clipped_loss, explained_variance, gae
 
@@ -39,6 +41,9 @@ class PPOAgent:
         normalize_advantages: advantages to zero mean, unit std per minibatch.
         anneal_steps: anneal the learning rate linearly to 0 over this many env steps (null: constant).
         sample_in_eval: testing mode samples from the policy instead of taking its argmax.
+        make_dist: ``logits -> distribution`` for structured actions (``sample``, ``mode``, ``log_prob``,
+            ``entropy(actions)``); None: a categorical over ``n_actions``.
+        action_shape: the shape of one action (``()`` for a categorical one).
     """
 
     needs_infos = False
@@ -48,7 +53,8 @@ class PPOAgent:
                  minibatches: int = 4, gamma: float = 0.99, gae_lambda: float = 0.95, clip: float = 0.2,
                  value_coef: float = 0.5, entropy_coef: float = 0.01, max_grad_norm: float = 0.5,
                  clip_value: bool = True, normalize_advantages: bool = True, anneal_steps: int | None = None,
-                 sample_in_eval: bool = False, device: str | torch.device = "cpu", seed: int = 0):
+                 sample_in_eval: bool = False, device: str | torch.device = "cpu", seed: int = 0,
+                 make_dist=None, action_shape: tuple[int, ...] = ()):
         if rollout_steps < 1 or epochs < 1 or minibatches < 1:
             raise ValueError("agent.rollout_steps, agent.epochs and agent.minibatches must be >= 1")
         if minibatches > rollout_steps * num_envs:
@@ -68,7 +74,8 @@ class PPOAgent:
         self.eval_gen = torch.Generator(device=self.device).manual_seed(int(seed) + 1)
         shape = (self.T, self.num_envs)
         self.obs: torch.Tensor | None = None  # allocated at the first step, in the observations' dtype
-        self.actions = torch.zeros(shape, dtype=torch.int64, device=self.device)
+        self.make_dist, self.action_shape = make_dist, tuple(action_shape)
+        self.actions = torch.zeros((*shape, *self.action_shape), dtype=torch.int64, device=self.device)
         self.logprobs, self.values, self.rewards, self.boot = (torch.zeros(shape, device=self.device) for _ in range(4))
         self.terminated = torch.zeros(shape, dtype=torch.bool, device=self.device)
         self.truncated = torch.zeros_like(self.terminated)
@@ -88,8 +95,13 @@ class PPOAgent:
         probe = network(torch.zeros((1, *spec.obs_shape), device=spec.device))
         if not (isinstance(probe, tuple) and len(probe) == 2):
             raise ValueError("agent=ppo needs an actor-critic network, obs -> (logits, value): network=actor_critic")
+        interface = getattr(network, "interface", None)
+        if (interface is None) != (spec.interface is None):
+            raise ValueError("action_space=pysc2 and network=sc2le go together (experiment=sc2le)")
+        structured = {} if interface is None else {"make_dist": call_distribution(interface),
+                                                    "action_shape": (len(interface.nvec),)}
         return cls(network, make_optimizer(spec.optimizer, list(network.parameters())), spec.n_actions,
-                   spec.obs_shape, spec.num_envs, device=spec.device, seed=spec.seed, **hyperparameters)
+                   spec.obs_shape, spec.num_envs, device=spec.device, seed=spec.seed, **structured, **hyperparameters)
 
     # -- modes ----------------------------------------------------------------------------
     def train(self) -> PPOAgent:
@@ -115,6 +127,13 @@ class PPOAgent:
         the most likely ones in testing mode (or sampled, with ``sample_in_eval``)."""
         with torch.inference_mode():
             logits, value = self.network(self._tensor(obs))
+        if self.make_dist is not None:  # structured actions (pysc2 calls)
+            dist = self.make_dist(logits)
+            if not self.learning:
+                return (dist.sample(self.eval_gen) if self.sample_in_eval else dist.mode()).cpu().numpy()
+            action = dist.sample(self.gen)
+            self._pending = (action, dist.log_prob(action), value)
+            return action.cpu().numpy()
         if not self.learning:
             if not self.sample_in_eval:
                 return logits.argmax(dim=1).cpu().numpy()
@@ -124,9 +143,10 @@ class PPOAgent:
         self._pending = (action, dist.log_prob(action), value)
         return action.cpu().numpy()
 
-    def act(self, obs, info: dict | None = None) -> int:
+    def act(self, obs, info: dict | None = None):
         """One action for one observation (testing-mode semantics follow :attr:`learning`)."""
-        return int(self.act_batch(np.asarray(obs)[None])[0])
+        action = self.act_batch(np.asarray(obs)[None])[0]
+        return action if self.action_shape else int(action)
 
     # -- learning -------------------------------------------------------------------------
     def observe_batch(self, obs, actions, rewards, next_obs, terminated, truncated=None) -> None:
@@ -167,7 +187,7 @@ class PPOAgent:
             for group, lr0 in zip(self.optimizer.param_groups, self.lr0):
                 group["lr"] = lr0 * frac
         b = self.T * self.num_envs
-        flat = (self.obs.reshape(b, *self.obs_shape), self.actions.reshape(b), self.logprobs.reshape(b),
+        flat = (self.obs.reshape(b, *self.obs_shape), self.actions.reshape(b, *self.action_shape), self.logprobs.reshape(b),
                 advantages.reshape(b), returns.reshape(b), self.values.reshape(b))
         for _ in range(self.epochs):
             for idx in torch.randperm(b, generator=self.gen, device=self.device).tensor_split(self.minibatches):
@@ -177,11 +197,16 @@ class PPOAgent:
 
     def _minibatch(self, obs, actions, old_logprob, advantages, returns, old_values) -> None:
         logits, values = self.network(obs.float())
-        dist = Categorical(logits=logits)
+        if self.make_dist is not None:
+            dist = self.make_dist(logits)
+            logprob, entropy = dist.log_prob(actions), dist.entropy(actions)
+        else:
+            dist = Categorical(logits=logits)
+            logprob, entropy = dist.log_prob(actions), dist.entropy()
         if self.normalize_advantages and len(advantages) > 1:
             advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8)
-        loss, stats = clipped_loss(dist.log_prob(actions), old_logprob, advantages, values, old_values, returns,
-                                   dist.entropy(), self.clip, self.value_coef, self.entropy_coef, self.clip_value)
+        loss, stats = clipped_loss(logprob, old_logprob, advantages, values, old_values, returns,
+                                   entropy, self.clip, self.value_coef, self.entropy_coef, self.clip_value)
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()
         if self.max_grad_norm > 0:

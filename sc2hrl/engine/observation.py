@@ -129,10 +129,8 @@ def _queues(world, w, sel):
     return _unit_vec(world, w, [], kinds), prod
 
 
-def build(world, w, aif, map_name, last_actions=()):
-    """The observation NamedDict of world ``w`` for agent interface format ``aif``."""
-    empty = np.zeros((0, len(features.UnitLayer)), dtype=np.int32)
-    sel = np.nonzero(world.selected[w] & world.alive[w])[0]
+def player_vector(world, w):
+    """pysc2's ``player`` of world ``w`` (int32 (11,), ``features.Player`` order)."""
     army = np.nonzero(world.own_army()[w])[0]
     if world.map.economy:
         used, cap, food_army, food_workers = economy.food(world, w)
@@ -140,6 +138,15 @@ def build(world, w, aif, map_name, last_actions=()):
     else:  # the combat maps: the army's supply, counted as the economy does
         used = food_army = int(units.FOOD[world.kind[w, army]].sum())
         cap, food_workers, idle = 0, 0, 0
+    minerals = world.minerals[w] if world.map.economy else world.collected_minerals[w]
+    return np.array((1, minerals, world.vespene[w], used, cap, food_army, food_workers, idle, len(army), 0, 0),
+                    dtype=np.int32)
+
+
+def build(world, w, aif, map_name, last_actions=()):
+    """The observation NamedDict of world ``w`` for agent interface format ``aif``."""
+    empty = np.zeros((0, len(features.UnitLayer)), dtype=np.int32)
+    sel = np.nonzero(world.selected[w] & world.alive[w])[0]
     groups = np.zeros((10, 2), dtype=np.int32)
     for g in np.nonzero(world.groups[w].any(axis=1))[0]:
         members = np.nonzero(world.groups[w, g] & world.alive[w])[0]
@@ -151,9 +158,7 @@ def build(world, w, aif, map_name, last_actions=()):
     score[11], score[12] = world.spent_minerals[w], world.spent_vespene[w]
     vital = np.zeros((len(features.ScoreByVital), len(features.ScoreVitals)), np.int32)
     vital[:2, 0] = world.damage[w]  # total_damage_dealt / total_damage_taken, life
-    minerals = world.minerals[w] if world.map.economy else world.collected_minerals[w]
-    player = np.array((1, minerals, world.vespene[w], used, cap, food_army, food_workers, idle, len(army), 0, 0),
-                      dtype=np.int32)
+    player = player_vector(world, w)
     build_queue, production_queue = _queues(world, w, sel)
     out = NamedDict({
         "action_result": np.zeros(0, dtype=np.int32),
@@ -186,7 +191,7 @@ def build(world, w, aif, map_name, last_actions=()):
         out["feature_screen"] = _named(screen, [features.ScreenFeatures, None, None])
         mini = np.zeros((N_MINIMAP, m[1], m[0]), dtype=np.int32)
         unit_layers(world, w, m, mini, features.MinimapFeatures._fields, minimap=True)
-        mini[features.MinimapFeatures._fields.index("camera")] = _camera_layer(m, tuple(world.camera[w]))
+        mini[features.MinimapFeatures._fields.index("camera")] = camera_layer(m, tuple(world.camera[w]))
         out["feature_minimap"] = _named(mini, [features.MinimapFeatures, None, None])
     if aif.rgb_dimensions:  # not rendered by the engine: zeros of the right shape
         rs, rm = aif.rgb_dimensions.screen, aif.rgb_dimensions.minimap
@@ -213,7 +218,7 @@ def build(world, w, aif, map_name, last_actions=()):
 _CAMERA = {}
 
 
-def _camera_layer(m, cam):
+def camera_layer(m, cam):
     """The minimap's camera layer: 1 on the pixels the camera centred at ``cam`` shows."""
     key = (m, cam)
     if key not in _CAMERA:

@@ -167,17 +167,17 @@ def unit_layers(world, w, size, layers, names, minimap=False):
                  minimap)
 
 
-def unit_layers_batch(world, size, layers, names, worlds=None):
-    """Fill the screen layers of many worlds at once: ``layers`` (n_worlds, n_layers, S, S)
-    int32, the values :func:`unit_layers` writes world by world (one rasterisation and one
-    scatter per layer for all worlds). ``worlds`` (bool (n_worlds,)) restricts the worlds
-    drawn; the others keep their layers. Screen layers only (no minimap)."""
+def unit_layers_batch(world, size, layers, names, worlds=None, minimap=False):
+    """Fill the screen (or ``minimap``) layers of many worlds at once: ``layers`` (n_worlds, n_layers,
+    S, S) int32, the values :func:`unit_layers` writes world by world (one rasterisation and one
+    scatter per layer for all worlds). ``worlds`` (bool (n_worlds,)) restricts the worlds drawn; the
+    others keep their layers. The minimap's camera layer is the observation's (not drawn here)."""
     sel = np.ones(world.n_worlds, bool) if worlds is None else np.asarray(worlds, bool)
     layers[sel] = 0
-    _static(layers, names, size, False, world, np.flatnonzero(sel), np.flatnonzero(sel))
-    w, u, py, px = rasterize(world, size, sel)
+    _static(layers, names, size, minimap, world, np.flatnonzero(sel), np.flatnonzero(sel))
+    w, u, py, px = rasterize(world, size, sel, minimap=minimap)
     if w.size:
-        _scatter(world, w, u, py, px, w, layers, names, size, False, sel)
+        _scatter(world, w, u, py, px, w, layers, names, size, minimap, sel)
 
 
 def _static(layers, names, size, minimap, world, worlds, slots) -> None:

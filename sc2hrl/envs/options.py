@@ -11,7 +11,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from sc2hrl.envs.action_spaces import ActionSpace, CompassActions, GridActions, ScreenActions
+from sc2hrl.envs.batched import BatchedMinigameEnv
+from sc2hrl.envs.minigame import MinigameEnv
+from sc2hrl.envs.minigame_schema import MinigameEnvConfig
 from sc2hrl.envs.parts import install_part
+from sc2hrl.envs.sc2le import MINIMAP_DEFAULT, SCREEN_DEFAULT, BatchedSC2LEEnv, Interface, SC2LEEnv
 from sc2hrl.envs.target_actions import TargetActions
 
 
@@ -59,3 +63,19 @@ def targets(env, functions: Sequence[str] = ("Move_screen", "Attack_screen"), un
     """``action_space=targets``: :class:`TargetActions` (``unit_commands``: and each command for the
     unit in turn alone)."""
     return install(env, TargetActions(functions, unit_commands))
+
+
+def pysc2(env, screen_features: Sequence[str] = SCREEN_DEFAULT, minimap_features: Sequence[str] = MINIMAP_DEFAULT):
+    """``action_space=pysc2``: pysc2's full action space over SC2LE's observation (``sc2hrl.envs.sc2le``):
+    the minigame env's pysc2 env (or its batched core) with :class:`Interface`'s observation of the
+    ``screen_features`` and ``minimap_features`` and its function-and-arguments actions. The
+    ``env.observation`` part and ``env.channels`` do not apply."""
+    base = env.unwrapped if hasattr(env, "unwrapped") else env
+    if isinstance(base, BatchedMinigameEnv):
+        interface = Interface(base.geometry.size, screen_features, minimap_features)
+        return BatchedSC2LEEnv(base.world, interface, minimap_size=MinigameEnvConfig.minimap_size)
+    if isinstance(base, MinigameEnv):
+        interface = Interface(base.geometry.size, screen_features, minimap_features)
+        source = base._factory if base._factory is not None else base.sc2_env
+        return SC2LEEnv(source, interface, rebuild_on_seed=base.rebuild_on_seed, render_mode=base.render_mode)
+    raise ValueError(f"action_space=pysc2 needs a minigame env (env=move2beacon, ...), got {type(base).__name__}")

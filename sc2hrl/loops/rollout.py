@@ -106,9 +106,9 @@ class _Pool:
                                            [self.infos[j] for j in active] if self.actor.needs_infos else None,
                                            streams=active)
             for j, a in zip(active, actions):
-                self.step(j, int(a))
+                self.step(j, a if np.ndim(a) else int(a))  # a pysc2 call is a vector
 
-    def step(self, j: int, action: int) -> None:
+    def step(self, j: int, action) -> None:
         obs, reward, terminated, truncated, info = self.envs[j].step(action)
         i = self.episode[j]
         self.returns[i] += reward

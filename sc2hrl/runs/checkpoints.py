@@ -43,6 +43,9 @@ def resolve(run_dir: Path, which: str = "latest", best_falls_back: bool = False)
 
 def select(run_dir: Path, which: str) -> list[Path]:
     """:func:`resolve`, or for ``all`` every periodic checkpoint and latest.pt, in training order."""
+    if which == "latest" and not (Path(run_dir) / "checkpoints" / LATEST).is_file() \
+            and (Path(run_dir) / "checkpoints" / BEST).is_file():
+        return [Path(run_dir) / "checkpoints" / BEST]  # a run kept for acting (zoo/) holds best.pt alone
     if which != "all":
         return [resolve(run_dir, which)]
     directory = Path(run_dir) / "checkpoints"

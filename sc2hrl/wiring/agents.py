@@ -22,7 +22,7 @@ from omegaconf import DictConfig
 from sc2hrl.agents.base import Agent, AgentSpec
 from sc2hrl.config.errors import ConfigError
 from sc2hrl.runs import checkpoints as ckpt
-from sc2hrl.wiring.envs import action_mask_of, build_expert, first_env, spaces_of
+from sc2hrl.wiring.envs import action_mask_of, build_expert, first_env, interface_of, spaces_of
 
 SHARED_GROUPS = {"replay": "replay", "schedule": "epsilon"}  # config group -> from_spec argument
 
@@ -30,13 +30,16 @@ SHARED_GROUPS = {"replay": "replay", "schedule": "epsilon"}  # config group -> f
 def agent_spec(cfg: DictConfig, env: gym.Env, device: torch.device) -> AgentSpec:
     """The call-time half of an agent's construction, from the run's env and config."""
     obs_shape, n_actions = spaces_of(env)
+    interface = interface_of(env)
+    extra = {} if interface is None else {"interface": interface}
 
     def network(in_shape, n: int) -> torch.nn.Module:
-        return instantiate(cfg.network, in_shape=list(in_shape), n_actions=int(n)).to(device)
+        return instantiate(cfg.network, in_shape=list(in_shape), n_actions=int(n), **extra).to(device)
 
     return AgentSpec(obs_shape=obs_shape, n_actions=n_actions, num_envs=int(getattr(env, "num_envs", 1)),
                      device=device, seed=int(cfg.seed), network=network, optimizer=instantiate(cfg.optim),
-                     expert=build_expert(cfg, env), env=first_env(env), action_mask=action_mask_of(env))
+                     expert=build_expert(cfg, env), env=first_env(env), action_mask=action_mask_of(env),
+                     interface=interface)
 
 
 def build_agent(cfg: DictConfig, env: gym.Env, device: torch.device, acting_only: bool = False) -> Agent:

@@ -129,10 +129,20 @@ def action_mask_of(env: gym.Env):
     return None
 
 
+def interface_of(env: gym.Env):
+    """The pysc2-call interface of an ``action_space=pysc2`` env (``sc2hrl.envs.sc2le``), or None."""
+    e = first_env(env)
+    return getattr(getattr(e, "unwrapped", e), "interface", None)
+
+
 def spaces_of(env: gym.Env) -> tuple[tuple[int, ...], int]:
-    """Observation shape and number of discrete actions, with a clear error for other spaces."""
+    """Observation shape and number of discrete actions (``action_space=pysc2``: of functions), with a
+    clear error for other spaces."""
     action_space = getattr(env, "single_action_space", env.action_space)
     observation_space = getattr(env, "single_observation_space", env.observation_space)
+    interface = interface_of(env)
+    if interface is not None:
+        return tuple(observation_space.shape), int(interface.n_functions)
     if not isinstance(action_space, gym.spaces.Discrete):
         raise ConfigError(f"the agents need a discrete action space, env has {action_space}; "
                           "use a toy env (sc2hrl/Toy*) or an action_space option that discretises it")

@@ -22,7 +22,7 @@ from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
 from sc2hrl.config.errors import ConfigError
-from sc2hrl.config.run_config import record_resume, resume_config
+from sc2hrl.config.run_config import record_resume, resume_argv, resume_config
 from sc2hrl.config.store import register_configs
 from sc2hrl.config.validate import resolve_device, validate_train
 from sc2hrl.loops.train import Trainer
@@ -47,6 +47,15 @@ def fail(error: BaseException, code: int, run_dir: Path | None = None) -> None:
     sys.exit(code)
 
 
+def budget_left(cfg: DictConfig, agent) -> None:
+    """A resume must leave something to do: refuse one whose budget the run has spent already."""
+    t = cfg.train
+    if agent.episodes >= t.episodes or (t.max_steps and agent.steps >= t.max_steps):
+        raise ConfigError(f"resume: the run has done {agent.episodes} episodes and {agent.steps} env steps, "
+                          f"train.episodes={t.episodes} and train.max_steps={t.max_steps} leave nothing to do; "
+                          "raise one of them")
+
+
 @hydra.main(config_path="conf", config_name="train", version_base="1.3")
 def main(cfg: DictConfig) -> float:
     run_dir = Path(HydraConfig.get().runtime.output_dir)
@@ -69,6 +78,7 @@ def main(cfg: DictConfig) -> float:
                           on_evaluation=trial.report)
         if cfg.resume:
             trainer.restore(ckpt.load(run_dir / "checkpoints" / ckpt.LATEST, map_location=device))
+            budget_left(cfg, agent)
             record_resume(run_dir, changes)
     except RunInUse as e:  # another process trains there: touch nothing
         fail(e, 2)
@@ -91,4 +101,5 @@ def main(cfg: DictConfig) -> float:
 
 
 if __name__ == "__main__":
+    sys.argv = resume_argv(sys.argv)  # a resume's keys compose against the run's own config
     main()

@@ -72,6 +72,7 @@ def facade_rate(map_name, size, steps):
                    use_feature_units=map_name in FEATURE_UNITS)
     agent = AGENTS[map_name]()
     agent.setup(env.observation_spec()[0], env.action_spec()[0])
+    agent.reset()  # as run_loop does: our scripts keep per-episode state
     ts = env.reset()[0]
     spent = 0.0
     for _ in range(steps):

@@ -106,7 +106,7 @@ def build(name: str) -> dict:
 def build_student() -> dict:
     run = SCRATCH / "student"
     shutil.rmtree(run, ignore_errors=True)
-    skills = ",".join(str(ZOO / s) for s in SKILLS)
+    skills = ",".join(f"zoo/{s}" for s in SKILLS)  # relative to the repository: the student's config says so
     wall = run_entry("distill.py", f"skills=[{skills}]", "seed=0", f"distill.test_episodes={TEST_EPISODES}",
                      "progress=false", f"hydra.run.dir={run}")
     heads = read_rows(run / "results" / "distill.csv")

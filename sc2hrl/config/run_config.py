@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import os
 from pathlib import Path
 
 from hydra.core.hydra_config import HydraConfig
@@ -68,16 +70,16 @@ def register_resolvers() -> None:
         OmegaConf.register_new_resolver(name, fn, replace=True)
 
 
-def load_run_config(run: str | Path) -> tuple[Path, DictConfig]:
+def load_run_config(run: str | Path, key: str = "run") -> tuple[Path, DictConfig]:
     """The run directory and its saved ``.hydra/config.yaml`` with the overrides of its resumes
     (``.hydra/resume_<n>.yaml``, in order) applied; one-line errors otherwise."""
     register_resolvers()  # a saved config may name them (agent=grid's extra_actions: sc2hrl.sum)
     run_dir = Path(run).expanduser()
     if not run_dir.is_dir():
-        raise ConfigError(f"run: {run_dir} is not a directory")
+        raise ConfigError(f"{key}: {run_dir} is not a directory")
     path = run_dir / ".hydra" / "config.yaml"
     if not path.is_file():
-        raise ConfigError(f"run: {run_dir} is not a run directory (no .hydra/config.yaml)")
+        raise ConfigError(f"{key}: {run_dir} is not a run directory (no .hydra/config.yaml)")
     text = path.read_text()
     for old, new in MOVED_TARGETS.items():
         text = text.replace(old, new)
@@ -90,7 +92,7 @@ def load_run_config(run: str | Path) -> tuple[Path, DictConfig]:
             for key, value in (OmegaConf.load(resume).get("values") or {}).items():
                 OmegaConf.update(cfg, key, value, merge=False, force_add=True)
     except Exception as e:  # yaml or omegaconf errors of a damaged file
-        raise ConfigError(f"run: cannot read {path}: {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}") from e
+        raise ConfigError(f"{key}: cannot read {path}: {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}") from e
     OmegaConf.set_struct(cfg, True)
     return run_dir, cfg
 
@@ -167,21 +169,50 @@ def resume_config(cfg: DictConfig) -> tuple[Path, DictConfig, dict]:
     Only values can change on resume (``train.episodes=600``); switching a group would not be
     the same run and is refused.
     """
-    run_dir, saved = load_run_config(cfg.resume)
+    run_dir, saved = load_run_config(cfg.resume, key="resume")
     hydra_cfg = HydraConfig.get()
     groups = set(hydra_cfg.runtime.choices)  # env, agent, experiment, hydra/sweeper, ...
+    base = _resume_base()  # the run's own overrides, composed first (resume_argv)
     changes = {}
-    for override in hydra_cfg.overrides.task:
+    for override in hydra_cfg.overrides.task[len(base):]:
         key = override.partition("=")[0].lstrip("+~")
         if key == "resume" or key.startswith("hydra."):
             continue
         if key in groups:
+            if override in base:  # the run's own choice, named again
+                continue
             raise ConfigError(f"resume: cannot switch config group {key!r} of an existing run")
         value = OmegaConf.select(cfg, key)
         changes[key] = OmegaConf.to_container(value, resolve=True) if OmegaConf.is_config(value) else value
         OmegaConf.update(saved, key, value, merge=False)
     saved.resume = str(run_dir)
     return run_dir, saved, changes
+
+
+RESUME_BASE = "SC2HRL_RESUME_BASE"  # the overrides resume_argv put first (their count and text)
+
+
+def resume_argv(argv: list[str]) -> list[str]:
+    """For ``train.py resume=<run> key=value ...``: the run's own overrides (``.hydra/overrides.yaml``:
+    its groups and values, Hydra's settings left out) put before the command's, so that the command's
+    keys compose against the run's config (a PPO run's ``agent.entropy_coef``, a minigame's ``env.*``)
+    and not the default one. :func:`resume_config` then takes only the command's own overrides as
+    changes. Other command lines are returned as they are."""
+    resume = next((a.partition("=")[2] for a in argv[1:] if a.startswith("resume=")), None)
+    if not resume or "-m" in argv or "--multirun" in argv:
+        return argv
+    path = Path(resume).expanduser() / ".hydra" / "overrides.yaml"
+    try:
+        saved = OmegaConf.to_container(OmegaConf.load(path)) if path.is_file() else []
+    except Exception:  # noqa: BLE001 - a damaged file: load_run_config names it later
+        saved = []
+    base = [str(o) for o in (saved or []) if not str(o).startswith(("hydra.", "resume=", "hydra/"))]
+    os.environ[RESUME_BASE] = json.dumps(base)
+    return [argv[0], *base, *argv[1:]]
+
+
+def _resume_base() -> list[str]:
+    return json.loads(os.environ.get(RESUME_BASE, "[]"))
 
 
 def record_resume(run_dir: Path, changes: dict) -> Path:

@@ -83,3 +83,37 @@ def test_a_sweep_with_invalid_fixed_settings_stops_before_its_first_trial(tmp_pa
     assert proc.stderr.strip() == ("error: no trial can run with the sweep's fixed settings: schedule.end (0.99) "
                                    "must not exceed schedule.start (0.95)")
     assert not (sweep / "0").exists()
+
+
+# -- resumes ------------------------------------------------------------------------------------------
+def test_a_resume_overrides_keys_that_only_the_runs_own_config_has(tmp_path):
+    from tests.conftest import run_entry
+
+    run = tmp_path / "ppo"
+    run_entry("train.py", "agent=ppo", "env=gym", "env.id=CartPole-v1", "agent.rollout_steps=16", "train.max_steps=64",
+              "train.progress=false", f"hydra.run.dir={run}")
+    run_entry("train.py", f"resume={run}", "agent.entropy_coef=0.02", "train.max_steps=96")
+    assert "agent.entropy_coef: 0.02" in (run / ".hydra" / "resume_1.yaml").read_text()
+    mini = tmp_path / "compass"
+    run_entry("train.py", "agent=compass", "env=move2beacon", "train.episodes=1", "train.progress=false",
+              f"hydra.run.dir={mini}")
+    run_entry("train.py", f"resume={mini}", "agent=compass", "env.step_mul=8", "train.episodes=2")  # its own group
+    text = (mini / ".hydra" / "resume_1.yaml").read_text()
+    assert "env.step_mul: 8" in text and "agent" not in text.replace("agent=", "")
+
+
+def test_a_resume_with_nothing_left_to_do_is_refused_and_records_nothing(tiny_run):
+    from tests.conftest import run_entry
+
+    latest = (tiny_run / "checkpoints" / "latest.pt").read_bytes()
+    proc = run_entry("train.py", f"resume={tiny_run}", "train.episodes=3", check=False)
+    assert proc.returncode == 2 and proc.stderr.strip().startswith("error: resume: the run has done 8 episodes")
+    assert not list((tiny_run / ".hydra").glob("resume_*.yaml"))
+    assert (tiny_run / "checkpoints" / "latest.pt").read_bytes() == latest
+
+
+def test_a_resume_of_no_run_names_the_resume_key(tmp_path):
+    from tests.conftest import run_entry
+
+    proc = run_entry("train.py", f"resume={tmp_path / 'nope'}", check=False)
+    assert proc.returncode == 2 and proc.stderr.strip().startswith("error: resume: ")

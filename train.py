@@ -34,7 +34,9 @@ from sc2hrl.wiring.envs import build_env, build_vector_env
 from sc2hrl.wiring.runtime import seed_everything, set_engine_kernel, set_threads
 
 register_configs()
-SETUP_ERRORS = (ConfigError, ckpt.CheckpointError, FileNotFoundError, MemoryError, RunInUse)
+# ValueError: a part that refuses the env (action_space=compass on a toy problem, per-unit control on a
+# façade without feature units), raised while the env is built or first reset, before any file is written
+SETUP_ERRORS = (ConfigError, ckpt.CheckpointError, FileNotFoundError, MemoryError, RunInUse, ValueError)
 
 
 def fail(error: BaseException, code: int, run_dir: Path | None = None) -> None:
@@ -90,6 +92,11 @@ def main(cfg: DictConfig) -> float:
         value = trainer.run()
     except (FloatingPointError, ckpt.CheckpointError) as e:
         fail(e, 3)
+    except ValueError as e:  # the env's first reset refused (nothing written yet)
+        if trainer.started:
+            raise
+        made = Path(HydraConfig.get().runtime.output_dir)
+        fail(e, 2, made if not cfg.resume or not (made / ".hydra").exists() else None)
     except KeyboardInterrupt as e:  # a second Ctrl-C: stop at once
         if trial.active():
             raise

@@ -69,6 +69,7 @@ class Trainer:
         self.env_rng_state: list | None = None  # restored sub-env rng states, applied when the run starts
         self.pruned, self.stop_signal, self.solved = False, "", False
         self._stop: StopRequest | None = None  # the running loop's stop request
+        self.started = False  # the env's first reset succeeded
 
     # -- checkpoints ---------------------------------------------------------------------
     def state(self) -> dict:
@@ -104,13 +105,17 @@ class Trainer:
         ``on_evaluation`` saying stop: then ``pruned``); returns the sweep objective."""
         t = self.cfg.train
         agent, env = self.agent.train(), self.env
+        fresh = agent.episodes == 0 and agent.steps == 0
+        if not fresh:
+            _set_env_rng_states(env, self.env_rng_state)
+        # the first reset before any file is written: an env that cannot start (a missing part, the game
+        # not installed) leaves the run directory as Hydra made it
+        first = env.reset(seed=self.cfg.seed if fresh else None)
+        self.started = True
         episodes_csv = CsvLog(self.run_dir / "results" / "episodes.csv", EPISODE_FIELDS)
         evals_csv = CsvLog(self.run_dir / "results" / "train_evaluations.csv", TRAIN_EVAL_FIELDS)
         tb = SummaryWriter(str(self.run_dir / "tb"))
         max_steps = t.max_steps or sys.maxsize
-        fresh = agent.episodes == 0 and agent.steps == 0
-        if not fresh:
-            _set_env_rng_states(env, self.env_rng_state)
         bar = tqdm(total=t.episodes, initial=agent.episodes, desc="train", unit="ep", dynamic_ncols=True,
                    disable=(not sys.stderr.isatty()) if t.progress is None else not t.progress)
         self.pruned, self.stop_signal, self.solved = False, "", False
@@ -118,8 +123,7 @@ class Trainer:
         diverged = False
         try:
             with StopRequest() as stop:
-                self._collect(stop, max_steps, seed=self.cfg.seed if fresh else None, bar=bar,
-                              episodes_csv=episodes_csv, evals_csv=evals_csv, tb=tb)
+                self._collect(stop, max_steps, first, bar=bar, episodes_csv=episodes_csv, evals_csv=evals_csv, tb=tb)
             if stop.requested:
                 self.stop_signal = stop.signal_name
                 tqdm.write(f"{stop.signal_name}: stopping after {agent.episodes} episodes, "
@@ -138,12 +142,12 @@ class Trainer:
             plot_training(self.run_dir)
         return self.objective()
 
-    def _collect(self, stop: StopRequest, max_steps: int, seed, bar, episodes_csv, evals_csv, tb) -> None:
+    def _collect(self, stop: StopRequest, max_steps: int, first, bar, episodes_csv, evals_csv, tb) -> None:
         """Step all envs together until a budget is spent, a stop is requested or the trial is pruned."""
         agent, env, t = self.agent, self.env, self.cfg.train
         self._stop = stop  # a periodic evaluation ends early on it too
         n, episodes = env.num_envs, int(t.episodes)  # plain ints: OmegaConf lookups are slow in a hot loop
-        obs, infos = env.reset(seed=seed)
+        obs, infos = first  # the reset run() made
         env_infos = split_infos(infos, n)  # per env: its latest step's (or reset's) info
         ep_ret, ep_score, ep_len = np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
 

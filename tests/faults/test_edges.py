@@ -117,3 +117,18 @@ def test_a_resume_of_no_run_names_the_resume_key(tmp_path):
 
     proc = run_entry("train.py", f"resume={tmp_path / 'nope'}", check=False)
     assert proc.returncode == 2 and proc.stderr.strip().startswith("error: resume: ")
+
+
+# -- an env that cannot be built or started ------------------------------------------------------------
+@pytest.mark.parametrize("overrides,words", [
+    (["env=cartpole", "action_space=compass"], "needs a minigame env"),
+    (["agent=grid", "env=collect_mineral_shards", "action_space=grid20", "action_space.per_unit=true",
+      "train.episodes=1"], "env.use_feature_units=true"),
+])
+def test_an_env_that_cannot_start_is_one_line_and_leaves_no_run_directory(tmp_path, overrides, words):
+    from tests.conftest import run_entry
+
+    run = tmp_path / "run"
+    proc = run_entry("train.py", *overrides, "train.progress=false", f"hydra.run.dir={run}", check=False)
+    assert proc.returncode == 2 and proc.stderr.strip().startswith("error: ") and "\n" not in proc.stderr.strip()
+    assert words in proc.stderr and not run.exists()

@@ -21,7 +21,7 @@ import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything impo
 from sc2hrl.config.errors import ConfigError
 from sc2hrl.config.store import register_configs
 from sc2hrl.config.validate import resolve_device, validate_distill
-from sc2hrl.loops.distill import run_distill
+from sc2hrl.loops.distill import DistillStopped, run_distill
 from sc2hrl.runs.checkpoints import CheckpointError
 from sc2hrl.runs.run_dir import RunInUse, RunLock, discard_if_untouched
 from sc2hrl.wiring.runtime import seed_everything, set_engine_kernel, set_threads
@@ -44,6 +44,9 @@ def main(cfg: DictConfig) -> float:
         set_engine_kernel(cfg.engine_kernel)
         seed_everything(cfg.seed)
         rows = run_distill(cfg, run_dir, device)
+    except DistillStopped as e:  # a polite stop: the student's state is saved, the same command continues
+        print(str(e), file=sys.stderr)
+        sys.exit(0)
     except (ConfigError, CheckpointError, FileNotFoundError, ValueError) as e:
         discard_if_untouched(run_dir)
         print(f"error: {e}", file=sys.stderr)

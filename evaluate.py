@@ -17,7 +17,7 @@ from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
 from sc2hrl.config.errors import ConfigError
-from sc2hrl.config.run_config import load_run_config
+from sc2hrl.config.run_config import check_output_dir, load_run_config
 from sc2hrl.config.store import register_configs
 from sc2hrl.config.validate import validate_evaluate
 from sc2hrl.loops.evaluation import evaluate_run
@@ -49,4 +49,5 @@ def main(cfg: DictConfig) -> float:
 
 
 if __name__ == "__main__":
+    check_output_dir(sys.argv, "run")  # a run directory that cannot be written: one line, not Hydra's traceback
     main()

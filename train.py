@@ -22,7 +22,7 @@ from omegaconf import DictConfig
 
 import sc2hrl  # noqa: F401 - applies the pysc2 workarounds before anything imports protobuf
 from sc2hrl.config.errors import ConfigError
-from sc2hrl.config.run_config import record_resume, resume_argv, resume_config
+from sc2hrl.config.run_config import check_output_dir, record_resume, resume_argv, resume_config
 from sc2hrl.config.store import register_configs
 from sc2hrl.config.validate import resolve_device, validate_train
 from sc2hrl.loops.train import Trainer
@@ -108,5 +108,6 @@ def main(cfg: DictConfig) -> float:
 
 
 if __name__ == "__main__":
+    check_output_dir(sys.argv, "resume")  # an output directory that cannot be written: one line, not Hydra's traceback
     sys.argv = resume_argv(sys.argv)  # a resume's keys compose against the run's own config
     main()

@@ -223,3 +223,54 @@ def record_resume(run_dir: Path, changes: dict) -> Path:
     path = hydra_dir / f"resume_{n}.yaml"
     OmegaConf.save(OmegaConf.create({"values": changes}), path)
     return path
+
+
+def check_output_dir(argv: list[str], key: str = "resume") -> None:
+    """Before Hydra starts: the directory this command will write into must be creatable and writable
+    (Hydra would fail with a traceback). It is ``hydra.run.dir`` (``hydra.sweep.dir`` with ``-m``)
+    where given, else the run named by ``key`` (``resume=`` for train.py: it runs in the resumed
+    directory; ``run=`` for evaluate.py: it writes under ``<run>/evaluations``). One line, exit 2."""
+    values = dict(a.split("=", 1) for a in argv[1:] if "=" in a and not a.startswith("-"))
+    multirun = "-m" in argv or "--multirun" in argv
+    target = values.get("hydra.sweep.dir" if multirun else "hydra.run.dir")
+    name = "hydra.sweep.dir" if multirun else "hydra.run.dir"
+    if target is None and values.get(key):
+        run = Path(values[key]).expanduser()
+        if not run.is_dir():
+            return  # not a run: the entry point says so itself
+        target, name = str(run / "evaluations") if key == "run" else str(run), key
+    if target is None or "${" in target:
+        return
+    error = _unwritable(Path(target).expanduser().absolute())
+    if error:
+        import sys
+
+        print(f"error: {name}: {error}", file=sys.stderr)
+        sys.exit(2)
+
+
+def _unwritable(path: Path) -> str | None:
+    """Why ``path`` cannot be made or written into, or None (a directory created to try is removed)."""
+    existing = path
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        return f"{existing} is a file, not a directory"
+    made = []
+    try:
+        for part in reversed([path, *path.parents]):
+            if not part.exists():
+                part.mkdir()
+                made.append(part)
+        probe = path / ".sc2hrl_write_test"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as e:
+        return f"cannot write into {path}: {e.strerror or e}"
+    finally:
+        for part in reversed(made):
+            try:
+                part.rmdir()
+            except OSError:
+                pass
+    return None

@@ -36,6 +36,7 @@ from sc2hrl.agents.greedy import GreedyAgent
 from sc2hrl.config.errors import ConfigError
 from sc2hrl.learning.distill import agreement, distillation_loss
 from sc2hrl.learning.optim import make_optimizer
+from sc2hrl.loops.interrupt import StopRequest
 from sc2hrl.loops.rollout import rollout, rollout_vector
 from sc2hrl.networks.multihead import PRIMITIVE, MultiHeadNet, count_parameters
 from sc2hrl.runs import checkpoints as ckpt
@@ -143,20 +144,35 @@ def train_student(student: MultiHeadNet, teachers: list[Teacher], heads: list[in
         first = int(resume["step"])
         progress.update(first)
     student.train()
-    for step in range(first, d.steps):
-        if save is not None and step > first and step % d.save_every == 0:
-            save({"optimizer": opt.state_dict(), "generator": gen.get_state(), "step": step})
-        j = teacher_turn(step, len(heads), d.switch_every)
-        t = teachers[j]
-        idx = torch.randint(0, t.n_train, (d.batch_size,), generator=gen, device=t.obs.device)
-        loss = step_loss(student, t.obs[idx], t.q[idx], heads[j], d)
-        opt.zero_grad(set_to_none=True)
-        loss.backward()
-        opt.step()
-        if step % 50 == 0:
-            tb.add_scalar(f"distill/loss_head{heads[j]}", loss.item(), step)
-        progress.update(1)
+    with StopRequest() as stop:
+        for step in range(first, d.steps):
+            if stop.requested:  # Ctrl-C / SIGTERM: the state of this step, then stop (the same command continues)
+                if save is not None:
+                    save({"optimizer": opt.state_dict(), "generator": gen.get_state(), "step": step})
+                raise DistillStopped(f"{stop.signal_name}: stopped at step {step} of {d.steps}; the same command "
+                                     "continues the student")
+            _one_step(student, teachers, heads, d, opt, gen, tb, progress, step, first, save)
     student.eval()
+
+
+class DistillStopped(Exception):
+    """A stop signal ended the distillation politely (its state saved)."""
+
+
+def _one_step(student, teachers, heads, d, opt, gen, tb, progress, step, first, save) -> None:
+    """One gradient step of the teacher in turn (and the periodic save before it)."""
+    if save is not None and step > first and step % d.save_every == 0:
+        save({"optimizer": opt.state_dict(), "generator": gen.get_state(), "step": step})
+    j = teacher_turn(step, len(heads), d.switch_every)
+    t = teachers[j]
+    idx = torch.randint(0, t.n_train, (d.batch_size,), generator=gen, device=t.obs.device)
+    loss = step_loss(student, t.obs[idx], t.q[idx], heads[j], d)
+    opt.zero_grad(set_to_none=True)
+    loss.backward()
+    opt.step()
+    if step % 50 == 0:
+        tb.add_scalar(f"distill/loss_head{heads[j]}", loss.item(), step)
+    progress.update(1)
 
 
 def step_loss(student: MultiHeadNet, obs: torch.Tensor, teacher_q: torch.Tensor, head: int, d) -> torch.Tensor:

@@ -132,3 +132,34 @@ def test_an_env_that_cannot_start_is_one_line_and_leaves_no_run_directory(tmp_pa
     proc = run_entry("train.py", *overrides, "train.progress=false", f"hydra.run.dir={run}", check=False)
     assert proc.returncode == 2 and proc.stderr.strip().startswith("error: ") and "\n" not in proc.stderr.strip()
     assert words in proc.stderr and not run.exists()
+
+
+# -- a polite stop of distill.py --------------------------------------------------------------------------
+def test_sigterm_of_distill_saves_the_student_at_that_step_and_the_same_command_continues(tmp_path, skill_runs):
+    import torch
+
+    from sc2hrl.runs import checkpoints as ckpt
+    from tests.conftest import run_entry
+
+    args = [f"skills=[{skill_runs['beacon']}]", "distill.states_per_teacher=300", "distill.agreement_states=50",
+            "distill.steps=3000", "distill.save_every=1000", "distill.batch_size=32", "distill.test_episodes=1",
+            "progress=false"]
+    run = tmp_path / "stopped"
+    student = run / "checkpoints" / "student.pt"
+    proc = start("distill.py", *args, f"hydra.run.dir={run}")
+    try:
+        wait_for(lambda: (run / "tb").exists() or proc.poll() is not None, timeout=120)  # training has begun
+        time.sleep(1.0)
+        proc.send_signal(signal.SIGTERM)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0 and "Traceback" not in err and "SIGTERM: stopped at step" in err, err
+    cut = ckpt.load(student)["training"]
+    assert cut is not None and 0 < cut["step"] < 3000 and cut["step"] % 1000 != 0  # this step, not a periodic save
+    run_entry("distill.py", *args, f"hydra.run.dir={run}")  # the same command continues to the end
+    assert ckpt.load(student)["training"] is None
+    reference = tmp_path / "reference"
+    run_entry("distill.py", *args, f"hydra.run.dir={reference}")
+    got, want = ckpt.load(student)["network"], ckpt.load(reference / "checkpoints" / "student.pt")["network"]
+    assert all(torch.equal(got[k], want[k]) for k in want)

@@ -55,6 +55,8 @@ class Map:
     target: str
     report: str
     published: str
+    reaver: float | None = None  # Reaver's A2C (FACTS section 4)
+    env: str = ""  # the env option
 
 
 MAPS = {
@@ -64,7 +66,19 @@ MAPS = {
                "random 17, human 133, FullyConv 103, Reaver 102.8"),
     "dr": Map("DefeatRoaches", 100, 37.60, ">= 100", "~30 mean, max 250 (20x20 grid)",
               "random 1, human 41, FullyConv 100, Reaver 72.5"),
+    "fadz": Map("FindAndDefeatZerglings", 45, 48.2, ">= 22.1 (Reaver)", "-", "random 4, human 46, FullyConv 45, Reaver 22.1",
+                22.1, "find_and_defeat_zerglings"),
+    "dzb": Map("DefeatZerglingsAndBanelings", 62, 298.0, ">= 56.8 (Reaver)", "-",
+               "random 23, human 729, FullyConv 62, Reaver 56.8", 56.8, "defeat_zerglings_and_banelings"),
+    "cmag": Map("CollectMineralsAndGas", 3978, 4632.4, ">= 2267.5 (Reaver)", "-",
+                "random 12, human 6880, FullyConv 3978, Reaver 2267.5", 2267.5, "collect_minerals_and_gas"),
+    "bm": Map("BuildMarines", 3, 114.0, ">= 3 (FullyConv)", "-", "random < 1, human 138, FullyConv 3", None, "build_marines"),
 }
+# the generic agent's maps (experiment=sc2le env=<map>), in SC2LE's order
+SC2LE = ("m2b", "cms", "fadz", "dr", "dzb", "cmag", "bm")
+MAPS["m2b"] = Map(**{**MAPS["m2b"].__dict__, "reaver": 26.3, "env": "move2beacon"})
+MAPS["cms"] = Map(**{**MAPS["cms"].__dict__, "reaver": 102.8, "env": "collect_mineral_shards"})
+MAPS["dr"] = Map(**{**MAPS["dr"].__dict__, "reaver": 72.5, "env": "defeat_roaches"})
 
 
 @dataclass(frozen=True)
@@ -139,6 +153,9 @@ TASKS = {
     "dr/skill_dqfd_hp4_obj": Task("ablations/skill_roaches_dqfd", ["env.observation.hp_levels=4", "action_space.mask_off_objective=true"], "dr", "dr/skill_dqfd_hp4 with clicks onto roach cells only"),
     "dr/skill_dqfd_hp16": Task("ablations/skill_roaches_dqfd", ["env.observation.hp_levels=16"], "dr", "dr/skill_dqfd seeing the hit points in 16 levels"),
     "dr/skill_ev20": Task("skill_roaches", ["eval.episodes=20"], "dr", "skill_roaches, best.pt chosen on 20 evaluation episodes"),
+    # the generic agent: SC2LE's FullyConv over pysc2's full action space, PPO, no expert (sampled tests)
+    **{f"sc2le/{m}": Task("sc2le", [f"env={MAPS[m].env}"], m, "experiment=sc2le: FullyConv, pysc2's actions, PPO")
+       for m in SC2LE},
 }
 # the rows' task names before the tasks named their presets (the same configs: each old task composes to
 # its new task's preset and overrides, checked when they were renamed)
@@ -342,6 +359,38 @@ def plot_recommended(saved: dict, path: Path) -> None:
     plt.close(fig)
 
 
+def plot_sc2le(saved: dict, path: Path) -> None:
+    """The generic agent on every SC2LE map: mean over seeds (band: range) against env steps and wall time,
+    SC2LE's FullyConv and Reaver's A2C as lines."""
+    runs = by_task(saved)
+    maps = [m for m in SC2LE if runs.get(f"sc2le/{m}")]
+    if not maps:
+        return
+    fig, axes = plt.subplots(len(maps), 2, figsize=(12, 2.8 * len(maps)), squeeze=False)
+    for row, m in zip(axes, maps):
+        level, task = MAPS[m], f"sc2le/{m}"
+        for ax, column, xlabel in ((row[0], 0, "env steps"), (row[1], 1, "training wall time (s, 2 cores)")):
+            got = seeds_curve(runs[task], column)
+            if got is not None:
+                x, mean, lo, hi = got
+                ax.plot(x, mean, color="C1", marker="." if len(x) == 1 else None,
+                        label=f"experiment=sc2le (mean of {len(runs[task])} seeds)")
+                ax.fill_between(x, lo, hi, color="C1", alpha=0.25, label="range over seeds")
+            ax.axhline(level.fullyconv, color="k", lw=1, label=f"SC2LE FullyConv {level.fullyconv}")
+            if level.reaver is not None:
+                ax.axhline(level.reaver, color="C2", lw=1, ls="--", label=f"Reaver A2C {level.reaver}")
+            ax.set_xlabel(xlabel)
+            ax.set_xlim(left=0)
+            if column == 0:
+                ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v / 1e6:.1f}M"))
+            ax.set_ylabel("game score (sampled)")
+            ax.set_title(level.name)
+        row[1].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.02, 0.5))
+    fig.tight_layout()
+    fig.savefig(path, dpi=90, bbox_inches="tight")
+    plt.close(fig)
+
+
 def plot_ablations(saved: dict, prefix: str, path: Path) -> None:
     """Every task of one map: the mean over seeds of its evaluations against env steps, the legend beside."""
     runs = by_task(saved)
@@ -412,7 +461,8 @@ def write(saved: dict) -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / "rows.json").write_text(json.dumps(saved, indent=1))
     plot_recommended(saved, OUT / "curves.png")
-    for prefix in MAPS:
+    plot_sc2le(saved, OUT / "sc2le.png")
+    for prefix in ("m2b", "cms", "dr"):
         plot_ablations(saved, prefix, OUT / f"ablations_{prefix}.png")
     commands = "\n".join(f"- {k}: `{r['command']}`" + (f" (ran as `{r['ran_as']}`)" if r.get("ran_as") else "")
                          + (f", commit {r['commit']}" if r.get("commit") else "") for k, r in sorted(saved.items()))
@@ -426,7 +476,10 @@ def write(saved: dict) -> None:
         "- **Protocol**: 100 greedy test episodes of best.pt (latest.pt where a run has none) on seeds "
         "20000-20099, which neither training nor the choice of best.pt (periodic evaluations on seeds 10000+) "
         "sees; the game's own score (not the shaped reward); a 2-core CPU machine.\n"
-        "- **Plots**: `curves.png` (the recommended presets, mean over seeds and range), `ablations_<map>.png`.\n"
+        "- **The generic agent** (`sc2le/<map>`: `experiment=sc2le`) is tested on sampled episodes (its policy's "
+        "draws, as SC2LE and Reaver test), the presets greedily.\n"
+        "- **Plots**: `curves.png` (the recommended presets, mean over seeds and range), `sc2le.png` (the generic "
+        "agent on every SC2LE map, with SC2LE's and Reaver's levels), `ablations_<map>.png`.\n"
         "- Rows marked *ran as* were trained under the task's earlier name; the task's preset and overrides "
         "compose to the same config.\n\n"
         + text + f"\n\nRows came from:\n{commands}\n")

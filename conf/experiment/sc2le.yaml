@@ -24,6 +24,7 @@ agent:
   value_coef: 0.5
   entropy_coef: 0.001
   max_grad_norm: 0.5
+  sample_in_eval: true   # tests sample the policy, as SC2LE's and Reaver's do
 optim:
   lr: 5.0e-4
 train:

@@ -163,3 +163,17 @@ def test_sigterm_of_distill_saves_the_student_at_that_step_and_the_same_command_
     run_entry("distill.py", *args, f"hydra.run.dir={reference}")
     got, want = ckpt.load(student)["network"], ckpt.load(reference / "checkpoints" / "student.pt")["network"]
     assert all(torch.equal(got[k], want[k]) for k in want)
+
+
+# -- an output directory that cannot be written -----------------------------------------------------------
+@pytest.mark.parametrize("where", ["a file in the way", "under a file", "/proc"])
+def test_an_unwritable_output_directory_is_one_line_before_hydra_starts(tmp_path, where):
+    from tests.conftest import run_entry
+
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    target = {"a file in the way": blocker, "under a file": blocker / "run", "/proc": "/proc/sc2hrl_run"}[where]
+    for args in (["train.py", f"hydra.run.dir={target}"], ["train.py", "-m", f"hydra.sweep.dir={target}", "seed=0,1"]):
+        proc = run_entry(*args, check=False)
+        assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+        assert proc.stderr.strip().startswith("error: hydra.") and "\n" not in proc.stderr.strip()

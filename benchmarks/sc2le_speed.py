@@ -1,0 +1,159 @@
+"""Training speed of the generic agent (``experiment=sc2le``) on every SC2LE map, and its update's FLOP rate.
+
+    python benchmarks/sc2le_speed.py [--worlds 1,16,64] [--maps m2b,cms,...] [--rollouts 3]
+
+For each map and number of batched worlds it builds the preset's env and agent in this process, runs
+one warm-up rollout and then ``--rollouts`` rollouts (acting, stepping the batched core, PPO's update),
+and reports env steps per CPU second (``time.process_time``: other jobs on a shared machine do not
+count), learning included. Then, on 64 worlds of MoveToBeacon: a profile of where the time goes
+(acting, env, update) and the update's FLOP rate (``torch.utils.flop_counter`` counts one minibatch's
+forward and backward) beside this core's peak, a large float32 matrix product timed in the same process.
+Writes benchmarks/results/sc2le_speed/README.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import platform
+import time
+from pathlib import Path
+
+import torch
+from hydra import compose, initialize_config_dir
+from torch.utils.flop_counter import FlopCounterMode
+
+import sc2hrl  # noqa: F401 - pysc2 workarounds first
+from sc2hrl.config.store import register_configs
+from sc2hrl.wiring.agents import build_agent
+from sc2hrl.wiring.envs import build_vector_env
+from sc2hrl.wiring.runtime import set_threads
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "benchmarks" / "results" / "sc2le_speed" / "README.md"
+MAPS = {"m2b": "move2beacon", "cms": "collect_mineral_shards", "fadz": "find_and_defeat_zerglings",
+        "dr": "defeat_roaches", "dzb": "defeat_zerglings_and_banelings", "cmag": "collect_minerals_and_gas",
+        "bm": "build_marines"}
+
+
+def setup(env_name: str, worlds: int):
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("train", overrides=["experiment=sc2le", f"env={env_name}", f"env.num_envs={worlds}"])
+    set_threads(cfg.num_threads)
+    env = build_vector_env(cfg)
+    agent = build_agent(cfg, env, torch.device("cpu"))
+    return cfg, env, agent
+
+
+def rollouts(env, agent, n: int, obs=None, clock=None):
+    """``n`` rollouts of ``agent.T`` steps; returns the last observation (and fills ``clock``: seconds
+    spent acting, stepping the env, observing/updating)."""
+    if obs is None:
+        obs, _ = env.reset(seed=0)
+    for _ in range(n * agent.T):
+        t0 = time.process_time()
+        a = agent.act_batch(obs)
+        t1 = time.process_time()
+        nxt, r, term, trunc, _ = env.step(a)
+        t2 = time.process_time()
+        agent.observe_batch(obs, a, r, nxt, term, trunc)
+        t3 = time.process_time()
+        done = term | trunc
+        if done.any():
+            nxt, _ = env.reset(options={"reset_mask": done})
+        t4 = time.process_time()
+        obs = nxt
+        if clock is not None:
+            clock["act"] += t1 - t0
+            clock["env"] += (t2 - t1) + (t4 - t3)
+            clock["update"] += t3 - t2
+    return obs
+
+
+def rate(env_name: str, worlds: int, n: int) -> float:
+    _, env, agent = setup(env_name, worlds)
+    obs = rollouts(env, agent, 1)
+    t = time.process_time()
+    rollouts(env, agent, n, obs)
+    return n * agent.T * worlds / (time.process_time() - t)
+
+
+def peak_gflops(size: int = 1024, repeat: int = 10) -> float:
+    a, b = torch.randn(size, size), torch.randn(size, size)
+    a @ b
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        a @ b
+        best = min(best, time.perf_counter() - t)
+    return 2 * size ** 3 / best / 1e9
+
+
+def update_flops(agent) -> tuple[float, float]:
+    """(GFLOP of one minibatch's forward + backward, its GFLOP/s) on the agent's network."""
+    b = agent.T * agent.num_envs // agent.minibatches
+    obs = torch.rand((b, *agent.obs_shape))
+    actions = torch.zeros((b, *agent.action_shape), dtype=torch.int64)
+
+    def step():
+        logits, values = agent.network(obs)
+        dist = agent.make_dist(logits)
+        loss = -(dist.log_prob(actions).mean() + dist.entropy(actions).mean()) + values.pow(2).mean()
+        agent.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+
+    step()
+    with FlopCounterMode(display=False) as counter:
+        step()
+    flops = counter.get_total_flops()
+    best = float("inf")
+    for _ in range(5):
+        t = time.perf_counter()
+        step()
+        best = min(best, time.perf_counter() - t)
+    return flops / 1e9, flops / best / 1e9
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--worlds", default="1,16,64")
+    parser.add_argument("--maps", default=",".join(MAPS))
+    parser.add_argument("--rollouts", type=int, default=3)
+    args = parser.parse_args()
+    register_configs()
+    worlds = [int(w) for w in args.worlds.split(",")]
+    lines = ["| map | " + " | ".join(f"{w} world{'s' if w > 1 else ''} (env steps/s)" for w in worlds) + " |",
+             "|---|" + "---|" * len(worlds)]
+    for key in args.maps.split(","):
+        rates = [rate(MAPS[key], w, args.rollouts) for w in worlds]
+        lines.append(f"| {MAPS[key]} | " + " | ".join(f"{r:.0f}" for r in rates) + " |")
+        print(lines[-1], flush=True)
+    cfg, env, agent = setup("move2beacon", 64)
+    obs = rollouts(env, agent, 1)
+    clock = {"act": 0.0, "env": 0.0, "update": 0.0}
+    rollouts(env, agent, args.rollouts, obs, clock)
+    total = sum(clock.values())
+    gflop, gflops = update_flops(agent)
+    peak = peak_gflops()
+    params = sum(p.numel() for p in agent.network.parameters())
+    text = (
+        "# The generic agent's training speed (experiment=sc2le)\n\n"
+        f"`python benchmarks/sc2le_speed.py --worlds {args.worlds} --rollouts {args.rollouts}` on {platform.machine()}, "
+        f"torch {torch.__version__}, {torch.get_num_threads()} torch thread(s), {datetime.date.today().isoformat()}. "
+        "Env steps per CPU second of this process, learning included (acting, the batched core, PPO's update: "
+        f"{agent.T}-step rollouts, {agent.epochs} epochs of {agent.minibatches} minibatches), after one warm-up "
+        "rollout.\n\n" + "\n".join(lines) + "\n\n"
+        f"Where the time goes (MoveToBeacon, 64 worlds): acting {clock['act'] / total:.0%}, the env (the batched "
+        f"core and its observations) {clock['env'] / total:.0%}, the update {clock['update'] / total:.0%}.\n\n"
+        f"The update: one minibatch of {agent.T * agent.num_envs // agent.minibatches} observations "
+        f"({list(agent.obs_shape)}), forward and backward, is {gflop:.1f} GFLOP "
+        f"(`torch.utils.flop_counter`; the network has {params:,} parameters) and runs at {gflops:.1f} GFLOP/s; "
+        f"a 1024 x 1024 float32 matrix product in the same process runs at {peak:.1f} GFLOP/s (this core's "
+        f"practical peak): the update is at {gflops / peak:.0%} of it.\n")
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()

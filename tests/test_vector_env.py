@@ -76,3 +76,20 @@ def test_other_modes_and_spaces_take_gymnasiums_step():
     assert all(same(x, y) for x, y in zip(a, b))
     blackjack = SyncVectorEnv([lambda: gym.make("Blackjack-v1")], autoreset_mode=AutoresetMode.DISABLED)
     assert not blackjack._lean  # a Tuple observation
+
+
+def test_subprocess_envs_give_the_same_training_run_as_in_process_ones(tmp_path):
+    """env.vector=async (one façade per subprocess, what the real game needs) against the in-process
+    vector env: the same seeds, the same episodes."""
+    import csv
+
+    from tests.conftest import run_entry
+
+    got = {}
+    for kind in ("sync", "async"):
+        run = tmp_path / kind
+        run_entry("train.py", "agent=compass", "env=move2beacon", "env.num_envs=2", f"env.vector={kind}",
+                  "train.episodes=4", "train.progress=false", f"hydra.run.dir={run}")
+        with open(run / "results" / "episodes.csv", newline="") as f:
+            got[kind] = [{k: v for k, v in r.items() if k != "wall_time"} for r in csv.DictReader(f)]
+    assert len(got["sync"]) == 4 and got["sync"] == got["async"]

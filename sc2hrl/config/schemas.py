@@ -51,6 +51,7 @@ class EnvConfig:
     kwargs: dict[str, Any] = field(default_factory=dict)  # env constructor arguments
     max_episode_steps: int | None = None  # overrides the registered time limit
     num_envs: int = 1  # envs stepped together (one batched forward pass per step)
+    vector: str = "sync"  # sync: the envs in this process; async: one subprocess each (gymnasium's AsyncVectorEnv)
     expert: Any = None  # _target_ node of a scripted expert for supervised episodes
 
 

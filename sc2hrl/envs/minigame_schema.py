@@ -2,7 +2,7 @@
 
 ``register_minigame_configs(cs)`` stores it as ``env/base_minigame``; each minigame env option
 lists ``base_minigame`` first in its defaults, so a misspelt key or a wrong type fails at
-composition. Every field but ``expert``, ``num_envs`` and ``batched`` goes to
+composition. Every field but ``expert``, ``num_envs``, ``vector`` and ``batched`` goes to
 :func:`sc2hrl.envs.minigame.make_minigame`.
 """
 
@@ -54,6 +54,9 @@ class MinigameEnvConfig:
     channels: list[Any] = field(default_factory=list)
     expert: Any = None  # _target_ node of a scripted expert (sc2hrl.agents.minigame_experts)
     num_envs: int = 1  # worlds stepped together by the training loop
+    # sync: the façades in this process; async: one subprocess each (gymnasium's AsyncVectorEnv), what the
+    # real game needs (env.backend=sc2: one game per process, each at a few hundred steps/s)
+    vector: str = "sync"
     batched: bool = False  # num_envs worlds in one batched engine core instead of num_envs facades (embedded)
 
 

@@ -18,7 +18,7 @@ from sc2hrl.envs.vector import SyncVectorEnv
 from sc2hrl.envs.view import see
 
 # the training loop's business (expert, num_envs, batched) and this module's (channels), not the env constructor's
-LOOP_KEYS = ("expert", "num_envs", "batched", "channels")
+LOOP_KEYS = ("expert", "num_envs", "batched", "channels", "vector")
 # MinigameEnvConfig keys the batched core uses; the others must keep their defaults with env.batched=true
 BATCHED_KEYS = ("map_name", "screen_size", "step_mul", "game_steps_per_episode", "observation", "target",
                 "info_screen")
@@ -84,8 +84,16 @@ def build_vector_env(cfg: DictConfig) -> gym.vector.VectorEnv:
     SyncVectorEnv), autoreset disabled (the training loop resets each finished env itself, so
     checkpoints see the state before a reset)."""
     n = int(cfg.env.get("num_envs", 1))
+    kind = str(cfg.env.get("vector", "sync"))
     if cfg.env.get("batched", False):
+        if kind != "sync":
+            raise ConfigError("env.vector=async runs façades in subprocesses; env.batched=true is one batched core")
         return build_batched_env(cfg, n)
+    if kind == "async":  # one subprocess per env (forked: the config and the package are there already)
+        return gym.vector.AsyncVectorEnv([lambda: build_env(cfg) for _ in range(n)], context="fork",
+                                         autoreset_mode=gym.vector.AutoresetMode.DISABLED)
+    if kind != "sync":
+        raise ConfigError(f"env.vector: unknown {kind!r}, choose sync or async")
     return SyncVectorEnv([lambda: build_env(cfg) for _ in range(n)], autoreset_mode=gym.vector.AutoresetMode.DISABLED)
 
 

@@ -31,6 +31,7 @@ log = logging.getLogger(__name__)
 class SweepError(ValueError):
     """A sweep that cannot start as asked (the plugin class prints it as one line, exit 2)."""
 
+DISCARDED_MARK = ".discarded"  # in a discarded trial's run directory
 SIGNATURE_ATTR = "sc2hrl_sweep"  # the creating sweep's search space and fixed overrides (a join must match)
 
 
@@ -170,6 +171,13 @@ class OptunaSweeperImpl(Sweeper):
             out.append(f"hydra.sweep.subdir={trial.number}")
         return out
 
+    def _mark_discarded(self, number: int, reason: str) -> None:
+        """A discarded trial's directory says so (``.discarded``): the aggregation of a sweep's runs
+        (``python -m sc2hrl.sweeps.aggregate``) leaves it out; the trial is redone under a new number."""
+        run = Path(self.sweep_dir) / str(number)
+        if self.trial_subdir and run.is_dir():
+            (run / DISCARDED_MARK).write_text(reason + "\n")
+
     def _tell(self, study: optuna.Study, trial: optuna.trial.Trial, ret: JobReturn, writer: Any) -> None:
         error: BaseException | None = None
         if ret.status == JobStatus.FAILED:
@@ -230,6 +238,7 @@ class OptunaSweeperImpl(Sweeper):
                 except BaseException as e:  # Ctrl-C, a launcher or config error: redo these later
                     for t in trials:
                         budget.discard(study, t, f"interrupted: {type(e).__name__}")
+                        self._mark_discarded(t.number, f"interrupted: {type(e).__name__}")
                     raise
                 self.job_idx += len(returns)
                 for t, ret in zip(trials, returns):

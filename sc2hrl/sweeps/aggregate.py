@@ -20,13 +20,16 @@ import yaml
 
 from sc2hrl.runs.results import pyplot
 
+DISCARDED_MARK = ".discarded"  # written by the Optuna sweeper (hydra_plugins/sc2hrl_optuna_sweeper/_impl.py)
 SEED_KEY = re.compile(r"^\+{0,2}seed=")
 
 
 def find_runs(root: Path, eval_curve: bool = False) -> list[Path]:
     """Run directories under ``root`` that have the results file to aggregate."""
     name = "train_evaluations.csv" if eval_curve else "episodes.csv"
-    return sorted(p.parent.parent for p in Path(root).rglob(f"results/{name}"))
+    # a trial the sweeper discarded (interrupted, redone under another number) is not a run of the sweep
+    return sorted(p.parent.parent for p in Path(root).rglob(f"results/{name}")
+                  if not (p.parent.parent / DISCARDED_MARK).exists())
 
 
 def group_of(run: Path) -> str:

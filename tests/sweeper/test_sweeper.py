@@ -78,6 +78,7 @@ def test_ctrl_c_keeps_finished_trials_and_rerun_redoes_the_interrupted(tmp_path)
     study = load_study(sqlite(sweep))
     assert states(study) == {0: "COMPLETE", 1: "FAIL"}
     assert study.trials[1].user_attrs["discarded"].startswith("interrupted")
+    assert (sweep / "1" / ".discarded").exists()  # the aggregation leaves its directory out
     assert "stopped=True" in (sweep / "1" / "results" / "done.txt").read_text()  # ended politely
     assert (sweep / "optimization_results.yaml").exists()
     run_app(sweep, "hydra.sweeper.n_trials=3", "sleep=0.5")  # the same sweep again

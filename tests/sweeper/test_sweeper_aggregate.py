@@ -33,3 +33,11 @@ def test_moving_average_smooths_each_run(tmp_path):
     run = fake_run(tmp_path, 0, ["seed=0"], [0.0, 2.0, 4.0])
     assert aggregate.load_curve(run, eval_curve=False, window=2).tolist() == [0.0, 1.0, 3.0]
     assert aggregate.group_of(run) == ""
+
+
+def test_a_trial_the_sweeper_discarded_is_left_out(tmp_path):
+    fake_run(tmp_path, 0, ["seed=0"], [1.0, 2.0])
+    cut = fake_run(tmp_path, 1, ["seed=1"], [9.0])  # interrupted, redone as trial 2
+    (cut / aggregate.DISCARDED_MARK).write_text("interrupted: KeyboardInterrupt\n")
+    fake_run(tmp_path, 2, ["seed=1"], [3.0, 4.0])
+    assert [r.name for r in aggregate.find_runs(tmp_path)] == ["0", "2"]

@@ -12,6 +12,7 @@ import math
 import types
 import typing
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import torch
 from hydra.utils import get_method
@@ -201,6 +202,9 @@ def validate_distill(cfg: DictConfig) -> None:
 
     check_known(cfg, DistillConfig)
     check_values(cfg, DISTILL_CHECKS)
+    skills = [str(Path(str(s)).expanduser().resolve()) for s in (cfg.get("skills") or [])]
+    twice = sorted({s for s in skills if skills.count(s) > 1})
+    _check(not twice, f"skills: {', '.join(twice)} named twice (one head per teacher)")
     resolve_device(cfg.device)
 
 
@@ -225,10 +229,20 @@ def validate_train(cfg: DictConfig) -> None:
     margin = OmegaConf.select(a, "policy.margin", default=0) or 0
     _check(margin == 0 or supervised > 0,
            "agent.policy.margin > 0 needs agent.supervised_episodes > 0 (the demonstrations it imitates)")
+    n_envs = cfg.env.get("num_envs", 1)
+    _check(n_envs <= MAX_ENVS or (cfg.env.get("batched", False) and n_envs <= MAX_WORLDS),
+           f"env.num_envs={n_envs}: at most {MAX_ENVS} envs (each its own object, built one by one"
+           f"{'' if cfg.env.get('batched', False) else '; env.batched=true holds up to ' + str(MAX_WORLDS) + ' worlds'})"
+           if not cfg.env.get("batched", False) else
+           f"env.num_envs={n_envs}: at most {MAX_WORLDS} worlds in one batched core")
     _check(not (cfg.train.save_replay and cfg.env.get("num_envs", 1) > 1),
            "train.save_replay=true needs env.num_envs=1: an exact resume would need every env's "
            "unfinished episode, and the other envs' are not in the checkpoint")
     resolve_device(cfg.device)
+
+
+MAX_ENVS = 1024  # vector envs of separate env objects: more takes minutes to build and cannot be stopped meanwhile
+MAX_WORLDS = 16384  # worlds of one batched engine core
 
 
 def resolve_device(name: str) -> torch.device:

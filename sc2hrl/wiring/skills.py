@@ -61,6 +61,9 @@ def load_q_network(run: str | Path, which: str = "best", device: str | torch.dev
     env is then built for its spaces only. A per-unit run's network reads the turn channels
     (:func:`turn_marks`) after its observation."""
     run_dir, cfg = load_run_config(run)
+    if "agent" not in cfg:  # a distill.py run: its student's heads are used through agent.skills.student
+        raise ConfigError(f"{run_dir} is a distillation run (no agent); a skill or teacher is a trained DQN run "
+                          "(a student's heads: agent.skills.kind=distilled agent.skills.student=<it>)")
     if "skills" in cfg.agent:
         raise ConfigError(f"{run_dir} is a hierarchical run; a skill must be a flat DQN run")
     if "policy" not in cfg.agent:

@@ -177,3 +177,25 @@ def test_an_unwritable_output_directory_is_one_line_before_hydra_starts(tmp_path
         proc = run_entry(*args, check=False)
         assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
         assert proc.stderr.strip().startswith("error: hydra.") and "\n" not in proc.stderr.strip()
+
+
+# -- nonsense that passed silently ------------------------------------------------------------------------
+@pytest.mark.parametrize("entry,overrides,words", [
+    ("train.py", ["env.num_envs=100000"], "at most 1024 envs"),
+    ("distill.py", ["skills=[zoo/move2beacon,zoo/move2beacon]"], "named twice"),
+])
+def test_nonsense_is_refused_in_one_line(tmp_path, entry, overrides, words):
+    from tests.conftest import run_entry
+
+    proc = run_entry(entry, *overrides, f"hydra.run.dir={tmp_path / 'run'}", check=False)
+    assert proc.returncode == 2 and proc.stderr.strip().startswith("error: ") and words in proc.stderr, proc.stderr
+    assert not (tmp_path / "run").exists()
+
+
+def test_a_distillation_run_named_as_a_teacher_is_one_line(tmp_path, skill_runs):
+    from tests.conftest import run_entry
+
+    proc = run_entry("distill.py", f"skills=[{skill_runs['student']}]", "progress=false",
+                     f"hydra.run.dir={tmp_path / 'run'}", check=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr and proc.stderr.strip().startswith("error: ")
+    assert "\n" not in proc.stderr.strip() and not (tmp_path / "run").exists()

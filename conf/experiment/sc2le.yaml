@@ -1,7 +1,7 @@
 # @package _global_
 # The agent for any minigame: SC2LE's FullyConv over pysc2's full action space (a function among those
 # available and its arguments), learned by PPO from the game's score alone: no expert, no map-specific
-# channel or flag. 64 batched worlds, a 16 x 16 screen (Reaver's), Reaver's entropy weight.
+# channel or flag. 64 batched worlds, a 16 x 16 screen (Reaver's), Reaver's entropy weight; tests sample the policy.
 #   python train.py experiment=sc2le env=<map>    # move2beacon, collect_mineral_shards, build_marines, ...
 defaults:
   - override /env: move2beacon
@@ -26,7 +26,7 @@ agent:
   max_grad_norm: 0.5
   sample_in_eval: true   # tests sample the policy, as SC2LE's and Reaver's do
 optim:
-  lr: 5.0e-4
+  lr: 2.0e-3   # chosen on the periodic (validation) evaluations of MoveToBeacon, seed 0: 20.7 at 230k env steps; 5e-4: 1.0
 train:
   episodes: 1000000
   max_steps: 5000000

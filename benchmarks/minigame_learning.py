@@ -250,8 +250,11 @@ def bench(task: str, seed: int, episodes: int, train_episodes: int | None, max_s
                         f"hydra.run.dir={run_dir}")
     last = read_rows(run_dir / "results" / "episodes.csv")[-1]
     which = "best" if (run_dir / "checkpoints" / "best.pt").exists() else "latest"
+    # the generic agent's tests: one episode per world of a batched core seeded TEST_SEED (its façade tests
+    # would take as long as its training on the long maps)
+    batched = ["batched=true"] if spec.preset == "sc2le" else []
     run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={which}", f"episodes={episodes}", f"seed={TEST_SEED}",
-              "progress=false", f"hydra.run.dir={run_dir}/eval")
+              *batched, "progress=false", f"hydra.run.dir={run_dir}/eval")
     scores = np.array([float(r["score"]) for r in read_rows(run_dir / "results" / "evaluations.csv")])
     return {"task": task, "seed": seed, "experiment": " ".join(spec.command()), "checkpoint": which,
             "mean": float(scores.mean()), "std": float(scores.std()), "max": float(scores.max()), "episodes": len(scores),
@@ -477,7 +480,8 @@ def write(saved: dict) -> None:
         "20000-20099, which neither training nor the choice of best.pt (periodic evaluations on seeds 10000+) "
         "sees; the game's own score (not the shaped reward); a 2-core CPU machine.\n"
         "- **The generic agent** (`sc2le/<map>`: `experiment=sc2le`) is tested on sampled episodes (its policy's "
-        "draws, as SC2LE and Reaver test), the presets greedily.\n"
+        "draws, as SC2LE and Reaver test), one per world of a batched core seeded 20000 (`evaluate.py "
+        "batched=true`), the presets greedily.\n"
         "- **Plots**: `curves.png` (the recommended presets, mean over seeds and range), `sc2le.png` (the generic "
         "agent on every SC2LE map, with SC2LE's and Reaver's levels), `ablations_<map>.png`.\n"
         "- Rows marked *ran as* were trained under the task's earlier name; the task's preset and overrides "

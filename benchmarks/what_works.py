@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from minigame_learning import MAPS
+from minigame_learning import MAPS, SC2LE
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results"
@@ -81,6 +81,13 @@ def table() -> str:
         published = MAPS[map_key].published
         lines.append(_row(task, command, [r["mean"] for r in rows], [r["train_steps"] for r in rows],
                           [r["train_s"] for r in rows], published))
+    for key in SC2LE:  # the generic agent on the seven SC2LE maps (sampled tests)
+        level = MAPS[key]
+        rows = [r for k, r in mini.items() if k.startswith(f"sc2le/{key}/")]
+        published = f"FullyConv {level.fullyconv}" + (f", Reaver {level.reaver}" if level.reaver is not None else "")
+        lines.append(_row(f"{level.name}, generic agent", f"python train.py experiment=sc2le env={level.env}",
+                          [r["mean"] for r in rows], [r["train_steps"] for r in rows], [r["train_s"] for r in rows],
+                          published))
     series = _load(HIERARCHY_SERIES)
     for kind, (task, command) in HIERARCHY.items():
         runs = [s["runs"][kind] for s in series.values() if kind in s.get("runs", {})]

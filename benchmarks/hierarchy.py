@@ -65,6 +65,7 @@ import time
 import warnings
 from pathlib import Path
 
+import _stats
 import numpy as np
 from _entry import read_rows, run_entry
 
@@ -455,6 +456,30 @@ def score_lines(saved: dict, seeds: list[str], pick) -> list[str]:
     return lines
 
 
+def interval_table(saved: dict, seeds: list[str]) -> str:
+    """Each kind over the seeds as Agarwal et al. (2021) aggregate (``_stats``): the mean and the IQM of the
+    seeds' scores with 95% bootstrap intervals, the worst seed, and against the flat DQN the ratio of the
+    means (not a mean of per-seed ratios) and the probability of improvement, each with its interval."""
+    flat = [saved[s]["runs"]["flat"]["mean"] for s in seeds if saved[s]["runs"].get("flat")]
+    lines = ["| agent | seeds | mean [95% CI] | IQM [95% CI] | worst seed | mean / flat's mean [95% CI] "
+             "| P(improvement over flat) [95% CI] |", "|" + "---|" * 7]
+    for kind, label in KINDS.items():
+        x = [saved[s]["runs"][kind]["mean"] for s in seeds if saved[s]["runs"].get(kind)]
+        if not x:
+            continue
+        m, iq = _stats.interval(x), _stats.interval(x, _stats.iqm)
+        row = (f"| {label} | {len(x)} | {m[0]:.2f} [{m[1]:.2f}, {m[2]:.2f}] | {iq[0]:.2f} [{iq[1]:.2f}, {iq[2]:.2f}] "
+               f"| {min(x):.2f} |")
+        if flat and kind != "flat":
+            r, pi = _stats.ratio_of_means_interval(x, flat), _stats.prob_improvement_interval(x, flat)
+            row += f" {r[0]:.2f} [{r[1]:.2f}, {r[2]:.2f}] | {pi[0]:.2f} [{pi[1]:.2f}, {pi[2]:.2f}] |"
+        else:
+            row += " | |"
+        lines.append(row)
+    return ("\n\nOver the seeds (each seed's score the mean of its test episodes; 95% percentile-bootstrap "
+            "intervals, `benchmarks/_stats.py`; with 3 seeds an interval says little):\n\n" + "\n".join(lines))
+
+
 def epsilon_table(saved: dict, seeds: list[str]) -> str:
     """The runs tested with ``--test-epsilon`` too: each kind per seed and over the flat DQN's own
     epsilon test ('' when no run has one)."""
@@ -495,7 +520,8 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
             f"Each seed trains its own skills and student. Complex-domain runs: the last checkpoint, {episodes} "
             "greedy episodes, seeds 20000+; '/ flat' divides by the flat DQN of the same seed. Scores are the "
             "game's own (beacon +1, shard +1, roach +10, marine lost -1; at most 27 per cycle).\n\n"
-            + "\n".join(lines) + epsilon_table(saved, seeds) + f"\n\n![learning curves]({STEM}.png)\n\n"
+            + "\n".join(lines) + interval_table(saved, seeds) + epsilon_table(saved, seeds)
+            + f"\n\n![learning curves]({STEM}.png)\n\n"
             "Does the controller learn? The game score per training episode (exploring), the first tenth of "
             "the training episodes against the last tenth, per seed:\n\n" + curve_table(saved, seeds) + "\n\n"
             f"## The skills (on their own minigames, {skill_episodes} greedy episodes, best checkpoint)\n\n"

@@ -65,42 +65,50 @@ def renew_marines(world, w) -> list:
     return marines
 
 
-class DefeatRoaches(MinigameMap):
-    """The DefeatRoaches minigame."""
+class MarineWaves(MinigameMap):
+    """A squad of marines against waves of enemies (DefeatRoaches, DefeatZerglingsAndBanelings): the squad
+    and the first wave on opposite sides (:meth:`sides`), ``kill_score`` per enemy death, -1 per marine
+    lost; a cleared wave re-creates the marines (HP kept), adds ``n_reinforce``, re-lines them and spawns
+    the next wave; the episode ends when all marines are dead."""
 
-    name = "DefeatRoaches"
-    max_units = MAX_MARINES + len(ROACH_OFFSETS)
     has_combat = True
     can_end = True
     collisions = True
+    n_marines, n_reinforce, max_marines, kill_score = N_MARINES, N_REINFORCE, MAX_MARINES, 10
+
+    def sides(self, rng):
+        """(marine point, enemy point)."""
+        raise NotImplementedError
+
+    def spawn_enemies(self, world, w, point):
+        raise NotImplementedError
 
     def spawn(self, world, w):
-        mp, rp = sides(world.rngs[w])
-        marines = [world.add_unit(w, units.MARINE, units.SELF, *mp) for _ in range(N_MARINES)]
+        mp, ep = self.sides(world.rngs[w])
+        marines = [world.add_unit(w, units.MARINE, units.SELF, *mp) for _ in range(self.n_marines)]
         line_up(world, w, marines, mp)
-        spawn_roaches(world, w, rp)
+        self.spawn_enemies(world, w, ep)
         world.selected[w, marines] = True
 
     def on_loop(self, world, running):
         if not world.died.any():
             return
-        roaches, marines = count_deaths(world, running)
-        world.score += 10 * roaches - marines
+        kills, marines = count_deaths(world, running)
+        world.score += self.kill_score * kills - marines
         enemies = (world.alive & (world.alliance == units.ENEMY)).sum(axis=1)
-        for w in np.nonzero(running & (roaches > 0) & (enemies == 0))[0]:
+        for w in np.nonzero(running & (kills > 0) & (enemies == 0))[0]:
             self.next_wave(world, w)
 
     def next_wave(self, world, w):
-        """Wave cleared: re-create and re-line the marines, add 5, spawn 4 roaches."""
+        """Wave cleared: re-create and re-line the marines, add ``n_reinforce``, spawn the next wave."""
         marines = renew_marines(world, w)
         if not marines:
             return
-        room = MAX_MARINES - len(marines)
-        for _ in range(min(N_REINFORCE, room)):
+        for _ in range(min(self.n_reinforce, self.max_marines - len(marines))):
             marines.append(world.add_unit(w, units.MARINE, units.SELF, *REGION_CENTER))
-        mp, rp = sides(world.rngs[w])
+        mp, ep = self.sides(world.rngs[w])
         line_up(world, w, marines, mp)
-        spawn_roaches(world, w, rp)
+        self.spawn_enemies(world, w, ep)
         world.selected[w] = False
         world.selected[w, marines] = True
 
@@ -109,3 +117,16 @@ class DefeatRoaches(MinigameMap):
 
     def is_over(self, world):
         return ~(world.alive & (world.alliance == units.SELF)).any(axis=1)
+
+
+class DefeatRoaches(MarineWaves):
+    """The DefeatRoaches minigame: 9 marines, 4 roaches a wave, +10 a roach, 5 more marines a wave."""
+
+    name = "DefeatRoaches"
+    max_units = MAX_MARINES + len(ROACH_OFFSETS)
+
+    def sides(self, rng):
+        return sides(rng)
+
+    def spawn_enemies(self, world, w, point):
+        spawn_roaches(world, w, point)

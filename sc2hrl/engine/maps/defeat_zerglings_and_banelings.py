@@ -20,11 +20,9 @@ join (the real map keeps adding them).
 
 from __future__ import annotations
 
-import numpy as np
-
 from sc2hrl.engine import units
-from sc2hrl.engine.maps.base import MinigameMap, clump, uniform
-from sc2hrl.engine.maps.defeat_roaches import line_up, renew_marines
+from sc2hrl.engine.maps.base import clump, uniform
+from sc2hrl.engine.maps.defeat_roaches import MarineWaves
 
 LEFT = (23.9748, 25.0637, 27.9787, 31.0483)
 RIGHT = (38.0207, 25.0427, 42.0351, 31.0773)
@@ -47,49 +45,17 @@ def spawn_enemies(world, w, point):
         world.add_unit(w, kind, units.ENEMY, *spot)
 
 
-class DefeatZerglingsAndBanelings(MinigameMap):
-    """The DefeatZerglingsAndBanelings minigame."""
+class DefeatZerglingsAndBanelings(MarineWaves):
+    """The DefeatZerglingsAndBanelings minigame: 9 marines, 6 zerglings and 4 banelings a wave, +5 an enemy,
+    4 more marines a wave."""
 
     name = "DefeatZerglingsAndBanelings"
     max_units = MAX_MARINES + N_ZERGLINGS + N_BANELINGS
-    has_combat = True
-    can_end = True
-    collisions = True
     splash = True
+    n_marines, n_reinforce, max_marines, kill_score = N_MARINES, N_REINFORCE, MAX_MARINES, 5
 
-    def spawn(self, world, w):
-        mp, ep = sides(world.rngs[w])
-        marines = [world.add_unit(w, units.MARINE, units.SELF, *mp) for _ in range(N_MARINES)]
-        line_up(world, w, marines, mp)
-        spawn_enemies(world, w, ep)
-        world.selected[w, marines] = True
+    def sides(self, rng):
+        return sides(rng)
 
-    def on_loop(self, world, running):
-        if not world.died.any():
-            return
-        died = world.died & running[:, None]
-        enemies = (died & (world.died_alliance == units.ENEMY)).sum(axis=1)
-        marines = (died & (world.died_alliance == units.SELF)).sum(axis=1)
-        world.score += 5 * enemies - marines
-        left = (world.alive & (world.alliance == units.ENEMY)).sum(axis=1)
-        for w in np.nonzero(running & (enemies > 0) & (left == 0))[0]:
-            self.next_wave(world, w)
-
-    def next_wave(self, world, w):
-        """Wave cleared: re-create and re-line the marines, add 4, spawn 6 + 4 enemies."""
-        marines = renew_marines(world, w)
-        if not marines:
-            return
-        for _ in range(min(N_REINFORCE, MAX_MARINES - len(marines))):
-            marines.append(world.add_unit(w, units.MARINE, units.SELF, *REGION_CENTER))
-        mp, ep = sides(world.rngs[w])
-        line_up(world, w, marines, mp)
-        spawn_enemies(world, w, ep)
-        world.selected[w] = False
-        world.selected[w, marines] = True
-
-    def trigger_margin(self, world):
-        return np.full(world.n_worlds, np.inf)  # its triggers are deaths only
-
-    def is_over(self, world):
-        return ~(world.alive & (world.alliance == units.SELF)).any(axis=1)
+    def spawn_enemies(self, world, w, point):
+        spawn_enemies(world, w, point)

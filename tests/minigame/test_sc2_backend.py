@@ -121,3 +121,32 @@ def test_no_army_on_screen_is_a_no_op():
     env.reset()
     *_, truncated, info = env.step(0)
     assert truncated and env.sc2_env.calls == [0] and info["target_pixel"] is None
+
+
+@pytest.mark.sc2
+@pytest.mark.parametrize("map_name", ["FindAndDefeatZerglings", "DefeatZerglingsAndBanelings",
+                                      "CollectMineralsAndGas", "BuildMarines"])
+def test_the_newer_minigames_are_pysc2_maps_of_the_same_name(map_name):
+    from pysc2 import maps
+
+    assert maps.get(map_name).filename == map_name  # the real game's map behind env.backend=sc2
+    seen = {}
+
+    class Recording(mock_sc2_env.SC2TestEnv):
+        def __init__(self, **kwargs):
+            seen.update(kwargs)
+            super().__init__(**kwargs)
+
+    sc2(map_name, env_class=Recording)(0)
+    assert seen["map_name"] == map_name
+
+
+@pytest.mark.sc2
+def test_the_generic_agents_env_on_the_mock_sc2_env():
+    from sc2hrl.envs.options import pysc2
+
+    env = pysc2(make_minigame("BuildMarines", backend="sc2", sc2_env_class=MOCK))
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == env.interface.shape
+    obs, reward, *_ = env.step(env.action_space.sample())
+    assert obs.shape == env.interface.shape and reward == 0.0

@@ -1,5 +1,7 @@
 """Compose and instantiate every option of every group and every experiment file."""
 
+import gymnasium as gym
+import numpy as np
 import pytest
 import torch
 from hydra import compose, initialize_config_dir
@@ -35,29 +37,38 @@ MINIGAME = ["env=move2beacon", "action_space=compass", "reward=diff", "network=s
 # options that only make sense beside others: each is composed with the partners it needs
 PARTNERS = {
     "env": {o: ["action_space=compass", "reward=diff", "network=small_conv"]
-            for o in ("move2beacon", "collect_mineral_shards", "defeat_roaches", "complex_domain")},
+            for o in ("move2beacon", "collect_mineral_shards", "defeat_roaches", "complex_domain",
+                      "find_and_defeat_zerglings", "defeat_zerglings_and_banelings", "collect_minerals_and_gas",
+                      "build_marines")},
     "agent": {"compass": ["env=move2beacon"], "report_compass": ["env=move2beacon"], "grid": ["env=move2beacon"],
               "hdrln": ["env=complex_domain", "agent.skills.kind=scripted"],
               "hdrln_toy": ["agent.skills.kind=none"]},  # its skill runs: the toy test of test_hierarchy_entrypoints
-    "action_space": {o: MINIGAME[:1] + MINIGAME[2:] for o in ("compass", "grid", "grid20", "screen", "targets")},
+    "action_space": {**{o: MINIGAME[:1] + MINIGAME[2:] for o in ("compass", "grid", "grid20", "screen", "targets")},
+                     "pysc2": ["env=move2beacon", "agent=ppo", "network=sc2le", "env.screen_size=16"]},
     "reward": {o: MINIGAME[:2] + MINIGAME[3:] for o in ("sparse", "distance", "diff", "combat")},
     "network": {"small_conv": MINIGAME[:3], "fully_conv": ["env=move2beacon", "action_space=grid20", "reward=diff",
                                                            "network.grid=[20,20]"],
-                "report_conv": ["env=move2beacon", "action_space=compass", "reward=diff"]},
+                "report_conv": ["env=move2beacon", "action_space=compass", "reward=diff"],
+                "sc2le": ["env=move2beacon", "agent=ppo", "action_space=pysc2", "env.screen_size=16"]},
 }
 
 
 @pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in options(g)])
 def test_compose_and_instantiate_each_option(group, option):
     partners = PARTNERS.get(group, {}).get(option, [])
-    small = [] if (group, option) == ("agent", "ppo") else ["replay.capacity=1000"]  # ppo has no replay
+    ppo = (group, option) in (("agent", "ppo"), ("network", "sc2le"), ("action_space", "pysc2"))
+    small = [] if ppo else ["replay.capacity=1000"]  # ppo has no replay
     cfg = compose_train(*partners, f"{group}={option}", *small)
     assert OmegaConf.is_struct(cfg)
     validate_train(cfg)
     env = build_env(cfg)
     agent = build_agent(cfg, env, torch.device("cpu"))
     obs, info = env.reset(seed=0)
-    assert 0 <= agent.act(obs, info) < env.action_space.n
+    action = agent.act(obs, info)
+    if isinstance(env.action_space, gym.spaces.MultiDiscrete):  # a pysc2 call: a function and its arguments
+        assert env.action_space.contains(np.asarray(action, dtype=env.action_space.dtype))
+    else:
+        assert 0 <= action < env.action_space.n
 
 
 EXPERIMENTS = sorted(str(p.relative_to(CONF / "experiment").with_suffix("")) for p in (CONF / "experiment").rglob("*.yaml")
@@ -70,7 +81,7 @@ def test_experiment_files_compose_and_build(name, request):
     if name.split("/")[-1] in ("hdrln_array", "hdrln_array_units", "hdrln_distilled"):  # their skill runs: zoo/
         runs = request.getfixturevalue("skill_runs")
         extra = [f"agent.skills.runs=[{runs['beacon']},{runs['roaches']}]", f"agent.skills.student={runs['student']}"]
-    small = [] if "ppo" in name or name == "cartpole_v1" else ["replay.capacity=1000"]  # report replays need GBs; ppo has none
+    small = [] if "ppo" in name or name in ("cartpole_v1", "sc2le") else ["replay.capacity=1000"]  # report replays need GBs; ppo has none
     cfg = compose_train(f"experiment={name}", *small, *extra)
     validate_train(cfg)
     env = build_vector_env(cfg) if cfg.env.get("batched", False) else build_env(cfg)

@@ -114,6 +114,14 @@ def update_flops(agent) -> tuple[float, float]:
     return flops / 1e9, flops / best / 1e9
 
 
+def act_flops(agent, n: int = 64) -> float:
+    """GFLOP of one observation's forward pass (acting), from a batch of ``n``."""
+    obs = torch.rand((n, *agent.obs_shape))
+    with torch.no_grad(), FlopCounterMode(display=False) as counter:
+        agent.network(obs)
+    return counter.get_total_flops() / n / 1e9
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--worlds", default="1,16,64")
@@ -135,6 +143,9 @@ def main() -> None:
     total = sum(clock.values())
     gflop, gflops = update_flops(agent)
     peak = peak_gflops()
+    per_obs = gflop / (agent.T * agent.num_envs // agent.minibatches)
+    per_step = act_flops(agent) + agent.epochs * per_obs  # GFLOP the network costs per env step
+    ceiling = peak / per_step
     params = sum(p.numel() for p in agent.network.parameters())
     text = (
         "# The generic agent's training speed (experiment=sc2le)\n\n"
@@ -149,7 +160,11 @@ def main() -> None:
         f"({list(agent.obs_shape)}), forward and backward, is {gflop:.1f} GFLOP "
         f"(`torch.utils.flop_counter`; the network has {params:,} parameters) and runs at {gflops:.1f} GFLOP/s; "
         f"a 1024 x 1024 float32 matrix product in the same process runs at {peak:.1f} GFLOP/s (this core's "
-        f"practical peak): the update is at {gflops / peak:.0%} of it.\n")
+        f"practical peak): the update is at {gflops / peak:.0%} of it.\n\n"
+        f"The ceiling: an env step costs the network {per_step * 1e3:.1f} MFLOP (one forward pass to act, "
+        f"{agent.epochs} forward and backward passes to learn), so at this core's peak the network alone allows "
+        f"at most {ceiling:,.0f} env steps per CPU second whatever the env and the loop do; at the update's own "
+        f"rate, {gflops / per_step:,.0f}.\n")
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(text)
     print(text)

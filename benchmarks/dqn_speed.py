@@ -2,11 +2,15 @@
 
     pip install -e ".[bench]"
     python benchmarks/dqn_speed.py [--seeds 3] [--envs CartPole-v1,Acrobot-v1] [--scale 1.0] [--threads 1]
+    python benchmarks/dqn_speed.py --settings lean --seeds 5
 
-For each env and seed it runs SB3 and us alternately, each in a fresh subprocess, with the
-rl-zoo hyperparameters of that env (network, batch, learning rate, buffer, train frequency,
-gradient steps, target period, linear exploration), then our own best settings (``OURS_BEST``:
-overrides and a budget of their own). It reports env
+For each env and seed it runs SB3 and us alternately, each in a fresh subprocess, with the same
+hyperparameters (network, batch, learning rate, buffer, train frequency, gradient steps, target
+period, linear exploration, loss, gradient clipping): ``--settings zoo`` (default) takes
+rl-baselines3-zoo's for each env and adds our own best settings (``OURS_BEST``: overrides and a
+budget of their own); ``--settings lean`` takes CleanRL's ``dqn.py`` defaults (CartPole-v1, 500k
+steps, one update of batch 128 per 10 steps, a [120, 84] MLP, MSE, no clipping), where the cost of
+everything outside the gradient step shows. It reports env
 steps/s of training, wall seconds and env steps until the rolling mean of 20 episode returns first
 reaches the threshold (475 CartPole, -100 Acrobot), and a final greedy evaluation (20 episodes),
 and writes ``benchmarks/results/dqn_speed/dqn_speed.md`` (or ``--out``) with ratios ours / SB3 from the same run.
@@ -25,8 +29,10 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
+from tqdm import tqdm
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results" / "dqn_speed"
@@ -40,6 +46,17 @@ ZOO = {
                        target=250, train_freq=4, gradient_steps=4, expl_fraction=0.12, final_eps=0.1,
                        net=[256, 256], threshold=-100.0),
 }
+for _hp in ZOO.values():
+    _hp.update(loss="huber", grad_clip=10.0)  # SB3's loss and max_grad_norm, which the zoo keeps
+# CleanRL's dqn.py defaults (a lean peer): linear epsilon 1 -> 0.05 over half the steps, replay 10k,
+# learning from step 10k, one gradient step per 10 env steps, hard target copy every 500 steps, MSE
+# on the TD error, no gradient clipping, Adam at 2.5e-4.
+LEAN = {
+    "CartPole-v1": dict(steps=500_000, lr=2.5e-4, batch=128, buffer=10_000, learning_starts=10_000, gamma=0.99,
+                        target=500, train_freq=10, gradient_steps=1, expl_fraction=0.5, final_eps=0.05,
+                        net=[120, 84], threshold=475.0, loss="mse", grad_clip=0.0),
+}
+SETTINGS = {"zoo": ZOO, "lean": LEAN}
 # Our best settings for wall time to the threshold, with a budget as a multiple of the zoo's: a
 # preset of the package (conf/experiment, which sets everything itself) or overrides on top of the
 # zoo's settings (the linear exploration stretches with the budget). CartPole-v1: best_cartpole_v1
@@ -64,7 +81,8 @@ def ours_overrides(env_id: str, hp: dict, steps: int, seed: int, threads: int) -
         f"agent.learning_starts={max(hp['learning_starts'], hp['batch'])}", f"agent.policy.gamma={hp['gamma']}",
         "agent.target_update_unit=steps", f"agent.target_update_period={hp['target']}",
         f"agent.train_frequency={hp['train_freq']}", f"agent.gradient_steps={hp['gradient_steps']}",
-        "agent.policy.double_dqn=false", "agent.policy.loss=huber", "agent.policy.grad_clip=10", f"optim.lr={hp['lr']}",
+        "agent.policy.double_dqn=false", f"agent.policy.loss={hp['loss']}", f"agent.policy.grad_clip={hp['grad_clip']:g}",
+        f"optim.lr={hp['lr']}",
         "optim.eps=1e-8", f"network.hidden=[{','.join(map(str, hp['net']))}]",
     ]
 
@@ -74,7 +92,8 @@ def budget_overrides(steps: int, seed: int, threads: int) -> list[str]:
             "train.model_save_period=100000000", "train.progress=false"]
 
 
-def run_ours(env_id: str, hp: dict, steps: int, seed: int, best: dict | None, work: Path, threads: int = 1) -> dict:
+def run_ours(env_id: str, hp: dict, steps: int, seed: int, best: dict | None, work: Path, threads: int = 1,
+             episodes: int = 20) -> dict:
     """Our DQN with the zoo's settings (``best=None``), or with ``OURS_BEST``'s preset or overrides."""
     if best is not None and "preset" in best:
         overrides, tag = [f"experiment={best['preset']}", *budget_overrides(steps, seed, threads)], "best"
@@ -86,7 +105,7 @@ def run_ours(env_id: str, hp: dict, steps: int, seed: int, best: dict | None, wo
                    capture_output=True)
     with open(run / "results" / "episodes.csv", newline="") as f:
         rows = list(csv.DictReader(f))
-    subprocess.run([sys.executable, str(ROOT / "evaluate.py"), f"run={run}", "episodes=20", "progress=false",
+    subprocess.run([sys.executable, str(ROOT / "evaluate.py"), f"run={run}", f"episodes={episodes}", "progress=false",
                     f"hydra.run.dir={run}/eval"], cwd=ROOT, check=True, capture_output=True)
     with open(run / "results" / "evaluations.csv", newline="") as f:
         final = float(np.mean([float(r["return"]) for r in csv.DictReader(f)]))
@@ -94,16 +113,23 @@ def run_ours(env_id: str, hp: dict, steps: int, seed: int, best: dict | None, wo
             "wall": [float(r["wall_time"]) for r in rows], "final": final}
 
 
-def sb3_worker(env_id: str, steps: int, seed: int, out: Path, threads: int = 1) -> None:
-    """Runs in its own process: SB3 DQN with the zoo hyperparameters; writes a JSON result."""
+def sb3_worker(settings: str, env_id: str, steps: int, seed: int, out: Path, threads: int = 1,
+               episodes: int = 20) -> None:
+    """Runs in its own process: SB3 DQN with ``SETTINGS[settings][env_id]``; writes a JSON result."""
     import gymnasium as gym
+    import stable_baselines3.dqn.dqn as sb3_dqn
     import torch
+    import torch.nn.functional as F
     from stable_baselines3 import DQN
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.evaluation import evaluate_policy
 
     torch.set_num_threads(threads)  # the same thread setting as ours
-    hp = ZOO[env_id]
+    hp = SETTINGS[settings][env_id]
+    if hp["loss"] == "mse":
+        # SB3's DQN.train hard-codes the Huber loss (F.smooth_l1_loss, its only use of F there) with no
+        # option to change it: swap the name in that one module so both peers minimise the same loss.
+        sb3_dqn.F = SimpleNamespace(smooth_l1_loss=F.mse_loss)
 
     class Record(BaseCallback):
         def __init__(self):
@@ -121,19 +147,19 @@ def sb3_worker(env_id: str, steps: int, seed: int, out: Path, threads: int = 1) 
                 target_update_interval=hp["target"], train_freq=hp["train_freq"],
                 gradient_steps=hp["gradient_steps"], exploration_fraction=hp["expl_fraction"],
                 exploration_final_eps=hp["final_eps"], policy_kwargs={"net_arch": hp["net"]}, seed=seed,
-                device="cpu", verbose=0)
+                max_grad_norm=hp["grad_clip"] or float("inf"), device="cpu", verbose=0)
     rec = Record()
     model.learn(total_timesteps=steps, callback=rec)
-    final, _ = evaluate_policy(model, gym.make(env_id), n_eval_episodes=20, deterministic=True)
+    final, _ = evaluate_policy(model, gym.make(env_id), n_eval_episodes=episodes, deterministic=True)
     out.write_text(json.dumps({"steps": [r[0] for r in rec.rows], "returns": [float(r[1]) for r in rec.rows],
                                "wall": [r[2] for r in rec.rows], "final": float(final)}))
 
 
-def run_sb3(env_id: str, steps: int, seed: int, work: Path, threads: int = 1) -> dict:
+def run_sb3(settings: str, env_id: str, steps: int, seed: int, work: Path, threads: int = 1,
+            episodes: int = 20) -> dict:
     out = work / f"sb3-{env_id}-{seed}.json"
-    subprocess.run([sys.executable, __file__, "--worker", env_id, str(steps), str(seed), str(out),
-                    str(threads)], cwd=ROOT,
-                   check=True)
+    subprocess.run([sys.executable, __file__, "--worker", settings, env_id, str(steps), str(seed), str(out),
+                    str(threads), str(episodes)], cwd=ROOT, check=True)
     return json.loads(out.read_text())
 
 
@@ -171,53 +197,85 @@ def shown(path: Path) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--settings", choices=sorted(SETTINGS), default="zoo",
+                        help="whose hyperparameters both peers use: rl-zoo's (and our best) or CleanRL's lean ones")
     parser.add_argument("--seeds", type=int, default=3)
-    parser.add_argument("--envs", default=",".join(ZOO))
+    parser.add_argument("--envs", default=None, help="comma-separated env ids (default: every env of the settings)")
     parser.add_argument("--scale", type=float, default=1.0, help="budget multiplier")
-    parser.add_argument("--out", type=Path, default=OUT / "dqn_speed.md", help="the results table's file")
+    parser.add_argument("--episodes", type=int, default=None,
+                        help="final greedy test episodes per run (default 20 zoo, 100 lean)")
+    parser.add_argument("--out", type=Path, default=None, help="the results table's file (a .json lands beside it)")
     parser.add_argument("--threads", type=int, default=1, help="torch CPU threads of each peer")
-    parser.add_argument("--worker", nargs=5, help=argparse.SUPPRESS)
+    parser.add_argument("--worker", nargs=7, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
-        env_id, steps, seed, out, threads = args.worker
-        sb3_worker(env_id, int(steps), int(seed), Path(out), int(threads))
+        settings, env_id, steps, seed, out, threads, episodes = args.worker
+        sb3_worker(settings, env_id, int(steps), int(seed), Path(out), int(threads), int(episodes))
         return
+    table_hp = SETTINGS[args.settings]
+    envs = args.envs.split(",") if args.envs else list(table_hp)
+    unknown = [e for e in envs if e not in table_hp]
+    if unknown:
+        parser.error(f"--settings {args.settings} has no {', '.join(unknown)}; it knows {', '.join(table_hp)}")
+    episodes = args.episodes or (100 if args.settings == "lean" else 20)
+    default_out = OUT / ("dqn_speed.md" if args.settings == "zoo" else f"dqn_speed_{args.settings}.md")
+    out = args.out or default_out
     lines = ["| env | peer | env steps/s | wall s | steps to threshold | seconds to threshold | seconds to threshold, "
-             "per seed | final greedy | steps/s ratio vs SB3 |", "|" + "---|" * 9]
+             "per seed | final greedy | final greedy, per seed | steps/s ratio vs SB3 |", "|" + "---|" * 10]
+    record = {"settings": args.settings, "seeds": args.seeds, "scale": args.scale, "episodes": episodes,
+              "threads": args.threads, "hyperparameters": {e: table_hp[e] for e in envs}, "runs": {}}
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
-        for env_id in args.envs.split(","):
-            hp = ZOO[env_id]
+        for env_id in envs:
+            hp = table_hp[env_id]
             steps = int(hp["steps"] * args.scale)
-            res = {"SB3 DQN": [], "ours (same hp)": [], "ours (best)": []}
-            for seed in range(args.seeds):  # alternate peers so machine noise hits both alike
-                res["SB3 DQN"].append(summarise(run_sb3(env_id, steps, seed, work, args.threads), hp["threshold"]))
-                res["ours (same hp)"].append(summarise(run_ours(env_id, hp, steps, seed, None, work, args.threads), hp["threshold"]))
-                best = OURS_BEST[env_id]
-                res["ours (best)"].append(summarise(run_ours(env_id, hp, int(steps * best["scale"]), seed, best, work,
-                                                            args.threads),
-                                                    hp["threshold"]))
+            res = {"SB3 DQN": [], "ours (same hp)": []}
+            best = OURS_BEST.get(env_id) if args.settings == "zoo" else None
+            if best is not None:
+                res["ours (best)"] = []
+            for seed in tqdm(range(args.seeds), desc=env_id, unit="seed"):  # alternate peers: noise hits both
+                res["SB3 DQN"].append(summarise(run_sb3(args.settings, env_id, steps, seed, work, args.threads,
+                                                        episodes), hp["threshold"]))
+                res["ours (same hp)"].append(summarise(run_ours(env_id, hp, steps, seed, None, work, args.threads,
+                                                                episodes), hp["threshold"]))
+                if best is not None:
+                    res["ours (best)"].append(summarise(run_ours(env_id, hp, int(steps * best["scale"]), seed, best,
+                                                                 work, args.threads, episodes), hp["threshold"]))
             base = np.mean([r["sps"] for r in res["SB3 DQN"]])
+            record["runs"][env_id] = {peer: [{"seed": seed, **row} for seed, row in enumerate(rows)]
+                                      for peer, rows in res.items()}
             for peer, rows in res.items():
                 sps = [r["sps"] for r in rows]
                 lines.append(f"| {env_id} | {peer} | {fmt(sps)} | {fmt([r['wall'] for r in rows], 1)} | "
                              f"{fmt([r['to_steps'] for r in rows])} | {fmt([r['to_s'] for r in rows], 1)} | "
                              f"{per_seed([r['to_s'] for r in rows])} | "
-                             f"{fmt([r['final'] for r in rows], 1)} | {np.mean(sps) / base:.2f}x |")
+                             f"{fmt([r['final'] for r in rows], 1)} | {per_seed([r['final'] for r in rows])} | "
+                             f"{np.mean(sps) / base:.2f}x |")
     table = "\n".join(lines)
     print(table)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(
-        "# DQN speed: ours vs Stable-Baselines3 (same hyperparameters, rl-zoo's)\n\n"
-        f"Command: `python benchmarks/dqn_speed.py --seeds {args.seeds} --envs {args.envs} --scale {args.scale}"
-        + (f" --threads {args.threads}" if args.threads != 1 else "")
-        + ("" if args.out.resolve() == OUT / "dqn_speed.md" else f" --out {shown(args.out)}") + "`; "
-        f"2-core CPU, {'one torch thread' if args.threads == 1 else f'{args.threads} torch threads'} each, runs "
-        "alternated. Threshold: rolling mean of 20 episodes "
-        "(475 CartPole, -100 Acrobot). Final greedy: 20 deterministic episodes after training. "
-        "'ours (best)' is `OURS_BEST` in the script, with its own budget: "
-        + "; ".join(best_label(e) for e in OURS_BEST if e in args.envs)
-        + ".\n\n" + table + "\n")
+    command = (f"python benchmarks/dqn_speed.py --settings {args.settings} --seeds {args.seeds} --envs {','.join(envs)}"
+               f" --scale {args.scale:g}" + (f" --episodes {args.episodes}" if args.episodes else "")
+               + (f" --threads {args.threads}" if args.threads != 1 else "")
+               + ("" if out.resolve() == default_out else f" --out {shown(out)}"))
+    whose = ("rl-zoo's" if args.settings == "zoo" else "CleanRL's dqn.py defaults: " + "; ".join(
+        f"{e}: {hp['steps']} steps, lr {hp['lr']:g}, replay {hp['buffer']}, batch {hp['batch']}, one update per "
+        f"{hp['train_freq']} steps from step {hp['learning_starts']}, target every {hp['target']}, epsilon "
+        f"1 -> {hp['final_eps']} over {hp['expl_fraction']:g} of the steps, MLP {hp['net']}, {hp['loss']}, "
+        f"{'no clipping' if not hp['grad_clip'] else 'clip ' + str(hp['grad_clip'])}" for e, hp in table_hp.items()
+        if e in envs))
+    record["command"] = command
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.with_suffix(".json").write_text(json.dumps(record, indent=1, default=float))
+    best_note = ("'ours (best)' is `OURS_BEST` in the script, with its own budget: "
+                 + "; ".join(best_label(e) for e in OURS_BEST if e in envs) + ". ") if args.settings == "zoo" else ""
+    out.write_text(
+        f"# DQN speed: ours vs Stable-Baselines3 (same hyperparameters, {args.settings})\n\n"
+        f"Command: `{command}`; 2-core CPU, "
+        f"{'one torch thread' if args.threads == 1 else f'{args.threads} torch threads'} each, runs alternated "
+        f"per seed. Hyperparameters: {whose}. Threshold: rolling mean of 20 training episodes "
+        f"(475 CartPole, -100 Acrobot). Final greedy: {episodes} deterministic test episodes after training. "
+        + best_note + f"Per-seed rows: [`{out.with_suffix('.json').name}`]({out.with_suffix('.json').name}).\n\n"
+        + table + "\n")
 
 
 if __name__ == "__main__":

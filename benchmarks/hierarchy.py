@@ -74,9 +74,10 @@ OUT = ROOT / "benchmarks" / "results" / "hierarchy"
 RUNS = OUT.parent / "runs" / "hierarchy"  # runs/hierarchy_<tag> with --tag
 STEM = "hierarchy"  # the results files' stem: hierarchy_<tag> with --tag
 DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")  # the final skills' presets
-PRESETS = {"flat": "hdrln_flat", "array": "hdrln_array", "distilled": "hdrln_distilled",
+PRESETS = {"flat": "hdrln_flat", "flat_grid": "hdrln_flat_grid", "array": "hdrln_array", "distilled": "hdrln_distilled",
            "scripted": "ablations/hdrln_scripted"}  # each kind's complex-domain preset
-KINDS = {"flat": "flat DQN (4 compass attack-moves)", "array": "HDRLN, DSN array (moves + 3 trained skills)",
+KINDS = {"flat": "flat DQN (4 compass attack-moves)",
+         "flat_grid": "flat DQN (attack-move to any cell of the skills' 20 x 20 grid)", "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
          "scripted": "HDRLN, scripted skills (reference)"}
 # The controller the ablations vary: as the series ran before experiment=ablations/hdrln_array|distilled took
@@ -281,6 +282,8 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
         ep = read_rows(run_dir / "results" / "episodes.csv")
         out[kind] = {"seed": seed, "mean": mean, "std": std, "wall_s": round(wall),
                      "steps": [int(r["step"]) for r in ep], "scores": [float(r["score"]) for r in ep]}
+        if kind in OPTION_KINDS:  # kept in the JSON: the report is rewritten without the run directories
+            out[kind]["options"] = option_stats(run_dir)
         if test_epsilon:
             m, sd = test_score(run_dir, episodes, epsilon=test_epsilon)
             out[kind]["test_epsilon"] = {"epsilon": test_epsilon, "mean": m, "std": sd}
@@ -351,19 +354,25 @@ def lift(stats: dict, name: str) -> float:
     return (q / p) / ((1 - q) / (1 - p))
 
 
-def option_table(seeds: list[str]) -> str:
+OPTION_KINDS = ("array", "distilled", "scripted")  # the kinds whose controllers choose among options
+
+
+def option_table(saved: dict, seeds: list[str]) -> str:
     """Per seed and HDRLN kind: each option's share of the controller's choices over the last
     fifth of training, and for each skill the share of its choices made with its objective on
-    screen against the share of decisions that had it there."""
+    screen against the share of decisions that had it there (from the run's saved ``options``, else
+    from its TensorBoard log)."""
     lines = ["| seed | agent | option | choices | its choices with the objective on screen | "
              "decisions with it on screen | choice rate with / without it on screen | mean length (steps) |",
              "|---|---|---|---|---|---|---|---|"]
     for seed in seeds:
-        for kind in ("array", "distilled", "scripted"):
+        for kind in OPTION_KINDS:
             run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}"
-            if not (run_dir / "tb").exists():
-                continue
-            stats = option_stats(run_dir)
+            stats = saved[seed]["runs"].get(kind, {}).get("options")
+            if stats is None:
+                if not (run_dir / "tb").exists():
+                    continue
+                stats = option_stats(run_dir)
             for name in sorted({k.split("_", 1)[1] for k in stats if k.startswith("choice_")},
                                key=lambda n: (not n.startswith("move_"), n)):
                 cells = [f"{stats[key + name]:.2f}" if key + name in stats else ""
@@ -456,25 +465,32 @@ def score_lines(saved: dict, seeds: list[str], pick) -> list[str]:
     return lines
 
 
+FLAT_KINDS = ("flat", "flat_grid")  # the flat arms every other kind is compared with
+
+
 def interval_table(saved: dict, seeds: list[str]) -> str:
     """Each kind over the seeds as Agarwal et al. (2021) aggregate (``_stats``): the mean and the IQM of the
-    seeds' scores with 95% bootstrap intervals, the worst seed, and against the flat DQN the ratio of the
-    means (not a mean of per-seed ratios) and the probability of improvement, each with its interval."""
-    flat = [saved[s]["runs"]["flat"]["mean"] for s in seeds if saved[s]["runs"].get("flat")]
-    lines = ["| agent | seeds | mean [95% CI] | IQM [95% CI] | worst seed | mean / flat's mean [95% CI] "
-             "| P(improvement over flat) [95% CI] |", "|" + "---|" * 7]
+    seeds' scores with 95% bootstrap intervals, the worst seed, and against each flat arm run (``FLAT_KINDS``)
+    the ratio of the means (not a mean of per-seed ratios) and the probability of improvement, each with its
+    interval."""
+    scores = {kind: [saved[s]["runs"][kind]["mean"] for s in seeds if saved[s]["runs"].get(kind)] for kind in KINDS}
+    flats = [k for k in FLAT_KINDS if scores[k]]
+    lines = ["| agent | seeds | mean [95% CI] | IQM [95% CI] | worst seed | "
+             + " | ".join(f"mean / {k}'s mean [95% CI] | P(improvement over {k}) [95% CI]" for k in flats) + " |",
+             "|" + "---|" * (5 + 2 * len(flats))]
     for kind, label in KINDS.items():
-        x = [saved[s]["runs"][kind]["mean"] for s in seeds if saved[s]["runs"].get(kind)]
+        x = scores[kind]
         if not x:
             continue
         m, iq = _stats.interval(x), _stats.interval(x, _stats.iqm)
         row = (f"| {label} | {len(x)} | {m[0]:.2f} [{m[1]:.2f}, {m[2]:.2f}] | {iq[0]:.2f} [{iq[1]:.2f}, {iq[2]:.2f}] "
                f"| {min(x):.2f} |")
-        if flat and kind != "flat":
-            r, pi = _stats.ratio_of_means_interval(x, flat), _stats.prob_improvement_interval(x, flat)
+        for flat in flats:
+            if kind == flat:
+                row += " | |"
+                continue
+            r, pi = _stats.ratio_of_means_interval(x, scores[flat]), _stats.prob_improvement_interval(x, scores[flat])
             row += f" {r[0]:.2f} [{r[1]:.2f}, {r[2]:.2f}] | {pi[0]:.2f} [{pi[1]:.2f}, {pi[2]:.2f}] |"
-        else:
-            row += " | |"
         lines.append(row)
     return ("\n\nOver the seeds (each seed's score the mean of its test episodes; 95% percentile-bootstrap "
             "intervals, `benchmarks/_stats.py`; with 3 seeds an interval says little):\n\n" + "\n".join(lines))
@@ -528,7 +544,7 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
             + "\n".join(skill_lines) + "\n\n## The distilled students (each head in its teacher's minigame, "
             f"{skill_episodes} greedy episodes)\n\n" + "\n".join(dist_lines) + "\n"
             + ("\n## What the controllers chose (TensorBoard `options/`, the last fifth of training)\n\n"
-               + options + "\n" if (options := option_table(seeds)) else ""))
+               + options + "\n" if (options := option_table(saved, seeds)) else ""))
 
 
 def main() -> None:

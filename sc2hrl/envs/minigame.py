@@ -11,7 +11,6 @@ command and read the screen. See docs/envs.md.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
@@ -26,7 +25,7 @@ from sc2hrl.envs import observations as ob
 from sc2hrl.envs.action_spaces import ActionSpace
 from sc2hrl.envs.maps import MINIGAMES, default_target
 from sc2hrl.envs.rewards import Reward
-from sc2hrl.envs.sc2_backend import BACKENDS
+from sc2hrl.envs.sc2_backend import BACKENDS, GameSource
 from sc2hrl.envs.scene import MinigameParts, episode_end
 
 PALETTE = np.array([[15, 15, 20], [80, 200, 80], [80, 80, 200], [230, 200, 60], [220, 60, 60]], np.uint8)
@@ -38,7 +37,7 @@ def _call(function_id: int, *args):
     return sc_actions.FunctionCall(function_id, list(args))
 
 
-class MinigameEnv(MinigameParts, gym.Env):
+class MinigameEnv(GameSource, MinigameParts, gym.Env):
     """A pysc2 minigame as a gymnasium env with a Discrete action space and uint8 screens.
 
     Args:
@@ -72,12 +71,8 @@ class MinigameEnv(MinigameParts, gym.Env):
                  render_mode: str | None = None, info_screen: bool = False, map_name: str | None = None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}, got {render_mode!r}")
-        is_env = hasattr(sc2_env, "step") and hasattr(sc2_env, "observation_spec")
-        self._factory: Callable | None = None if is_env else sc2_env
-        self._env = sc2_env if is_env else None
-        if is_env:
+        if self._init_source(sc2_env, rebuild_on_seed):
             screen_size = int(sc2_env.observation_spec()[0]["feature_screen"][-1])
-        self.rebuild_on_seed = bool(rebuild_on_seed)
         self.select_step_mul = int(select_step_mul)
         self.info_screen = bool(info_screen)
         self.render_mode = render_mode
@@ -101,10 +96,7 @@ class MinigameEnv(MinigameParts, gym.Env):
     # -- gymnasium API -------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        if self._factory is not None and (self._env is None or (seed is not None and self.rebuild_on_seed)):
-            if self._env is not None:
-                self._env.close()
-            self._env = self._factory(seed)
+        if self._build_for(seed):
             spec_size = int(self._env.observation_spec()[0]["feature_screen"][-1])
             if spec_size != self.geometry.size:
                 raise ValueError(f"env.screen_size is {self.geometry.size} but the env renders {spec_size}")
@@ -156,12 +148,6 @@ class MinigameEnv(MinigameParts, gym.Env):
             return self._env.render_rgb()
         pr = np.clip(np.asarray(self._timestep.observation["feature_screen"][ob.PLAYER_RELATIVE]), 0, 4)
         return np.repeat(np.repeat(PALETTE[pr], 4, axis=0), 4, axis=1)
-
-    def close(self):
-        if self._env is not None:
-            self._env.close()
-            if self._factory is not None:
-                self._env = None
 
     def observe(self, timestep) -> tuple[np.ndarray, dict]:
         """Adopt a pysc2 ``TimeStep`` played outside this env (pysc2's ``run_loop`` driving a

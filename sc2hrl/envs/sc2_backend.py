@@ -26,6 +26,35 @@ FIX = ("install the StarCraft II Linux package (https://github.com/Blizzard/s2cl
        "or use env.backend=embedded")
 
 
+class GameSource:
+    """The one pysc2-style env an env class wraps, given as that env (kept) or as a :data:`Factory`
+    (built at the first reset and, with ``rebuild_on_seed``, again at every seeded reset, since the
+    engine takes its seed at construction). Shared by ``MinigameEnv`` and ``SC2LEEnv``."""
+
+    def _init_source(self, sc2_env: Any, rebuild_on_seed: bool) -> bool:
+        """Keep ``sc2_env`` (an env or a factory); True where it is an env."""
+        is_env = hasattr(sc2_env, "step") and hasattr(sc2_env, "observation_spec")
+        self._factory: Factory | None = None if is_env else sc2_env
+        self._env = sc2_env if is_env else None
+        self.rebuild_on_seed = bool(rebuild_on_seed)
+        return is_env
+
+    def _build_for(self, seed: int | None) -> bool:
+        """(Re)build the env from the factory where a reset with ``seed`` needs it; True where it did."""
+        if self._factory is None or not (self._env is None or (seed is not None and self.rebuild_on_seed)):
+            return False
+        if self._env is not None:
+            self._env.close()
+        self._env = self._factory(seed)
+        return True
+
+    def close(self):
+        if self._env is not None:
+            self._env.close()
+            if self._factory is not None:
+                self._env = None
+
+
 class SC2NotFoundError(FileNotFoundError):
     """The real StarCraft II (or one of its maps) is not installed; the message says how to fix it."""
 

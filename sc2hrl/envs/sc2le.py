@@ -46,6 +46,7 @@ from sc2hrl.engine import actions as engine_actions
 from sc2hrl.engine import observation as engine_observation
 from sc2hrl.engine import units
 from sc2hrl.engine.render_features import unit_layers_batch
+from sc2hrl.envs.sc2_backend import GameSource
 
 FUNCTIONS = sc_actions.FUNCTIONS
 TYPES = sc_actions.TYPES
@@ -229,7 +230,7 @@ def _native_reward_only(part) -> None:
                          f"{type(part).__name__}")
 
 
-class SC2LEEnv(gym.Env):
+class SC2LEEnv(GameSource, gym.Env):
     """One pysc2-style env (a factory ``random_seed -> env``, or an env) with :class:`Interface`'s
     observation and actions; the reward is the game's score.
 
@@ -240,11 +241,8 @@ class SC2LEEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, sc2_env, interface: Interface, rebuild_on_seed: bool = True, render_mode: str | None = None):
-        is_env = hasattr(sc2_env, "step") and hasattr(sc2_env, "observation_spec")
-        self._factory = None if is_env else sc2_env
-        self._env = sc2_env if is_env else None
+        self._init_source(sc2_env, rebuild_on_seed)
         self.interface = interface
-        self.rebuild_on_seed = bool(rebuild_on_seed)
         self.render_mode = render_mode
         self.observation_space = gym.spaces.Box(0.0, np.inf, interface.shape, np.float32)
         self.action_space = gym.spaces.MultiDiscrete(list(interface.nvec))
@@ -264,10 +262,7 @@ class SC2LEEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        if self._factory is not None and (self._env is None or (seed is not None and self.rebuild_on_seed)):
-            if self._env is not None:
-                self._env.close()
-            self._env = self._factory(seed)
+        self._build_for(seed)
         self._timestep = self._env.reset()[0]
         return self._obs(self._timestep), self._info(0.0, False)
 
@@ -294,12 +289,6 @@ class SC2LEEnv(gym.Env):
         if self.render_mode != "rgb_array" or self._timestep is None or not hasattr(self._env, "render_rgb"):
             return None
         return self._env.render_rgb()
-
-    def close(self):
-        if self._env is not None:
-            self._env.close()
-            if self._factory is not None:
-                self._env = None
 
 
 class BatchedSC2LEEnv(gym.vector.VectorEnv):

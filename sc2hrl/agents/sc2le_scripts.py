@@ -179,7 +179,28 @@ def free_spot(obs, cells: int, anchor, size: int):
 
 
 class _Economy(_Script):
-    """What the economy scripts share: selecting a building, a worker, and building with it."""
+    """What the economy scripts share: selecting a building, a worker, and building with it. A step
+    sends the queued call, else (with a Command Center) an idle worker to gather, else what the
+    script's ``plan(obs, player, command_centers, anchor)`` decides; ``anchor`` is the build site
+    ``ANCHOR_CELLS`` cells east of the Command Center, away from the fields."""
+
+    ANCHOR_CELLS = 6
+
+    def step(self, obs):
+        super().step(obs)
+        call = self._pop(obs)
+        if call is not None:
+            return call
+        cc = units_of(obs, SELF, COMMAND_CENTER)
+        if not len(cc):
+            return NO_OP
+        if self.send_idle(obs):
+            return self._pop(obs) or NO_OP
+        anchor = [xy(cc[0])[0] + int(2.6 * self.ANCHOR_CELLS), xy(cc[0])[1]]
+        return self.plan(obs, obs.observation["player"], cc, anchor)
+
+    def plan(self, obs, p, cc, anchor):
+        raise NotImplementedError
 
     def reset(self):
         super().reset()
@@ -265,18 +286,7 @@ class _Economy(_Script):
 class CollectMineralsAndGasScript(_Economy):
     """Saturate the minerals, train SCVs without pause, depots ahead of the cap, two refineries of three."""
 
-    def step(self, obs):
-        super().step(obs)
-        call = self._pop(obs)
-        if call is not None:
-            return call
-        p = obs.observation["player"]
-        cc = units_of(obs, SELF, COMMAND_CENTER)
-        if not len(cc):
-            return NO_OP
-        anchor = [xy(cc[0])[0] + int(2.6 * 6), xy(cc[0])[1]]  # east of the Command Center, away from the fields
-        if self.send_idle(obs):
-            return self._pop(obs) or NO_OP
+    def plan(self, obs, p, cc, anchor):
         if self.supply_needed(obs, 3) and p.minerals >= 100 and self.build(obs, FN.Build_SupplyDepot_screen, 2, anchor):
             return self._pop(obs) or NO_OP
         refineries = units_of(obs, SELF, REFINERY)
@@ -305,19 +315,9 @@ class BuildMarinesScript(_Economy):
     """SCVs to 16, depots ahead of the cap, Barracks up to five, each training Marines without pause."""
 
     MAX_BARRACKS = 5
+    ANCHOR_CELLS = 7
 
-    def step(self, obs):
-        super().step(obs)
-        call = self._pop(obs)
-        if call is not None:
-            return call
-        p = obs.observation["player"]
-        cc = units_of(obs, SELF, COMMAND_CENTER)
-        if not len(cc):
-            return NO_OP
-        anchor = [xy(cc[0])[0] + int(2.6 * 7), xy(cc[0])[1]]
-        if self.send_idle(obs):
-            return self._pop(obs) or NO_OP
+    def plan(self, obs, p, cc, anchor):
         margin = 2 + 2 * len(units_of(obs, SELF, BARRACKS))
         if self.supply_needed(obs, margin) and p.minerals >= 100 and \
                 self.build(obs, FN.Build_SupplyDepot_screen, 2, anchor):

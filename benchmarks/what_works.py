@@ -40,6 +40,7 @@ MINIGAMES = {  # task -> (command, key prefix, key of minigame_learning.MAPS: it
 HIERARCHY_SERIES = "hierarchy/hierarchy_units.json"  # the skills of zoo/ and of the hdrln_* presets
 HIERARCHY = {  # kind in the series -> (task, command)
     "flat": ("ComplexDomain, flat DQN", "python train.py experiment=hdrln_flat"),
+    "flat_grid": ("ComplexDomain, flat DQN on the skills' grid", "python train.py experiment=hdrln_flat_grid"),
     "array": ("ComplexDomain, HDRLN (DSN array)", "python train.py experiment=hdrln_array"),
     "distilled": ("ComplexDomain, HDRLN (distilled)", "python train.py experiment=hdrln_distilled"),
 }
@@ -93,7 +94,7 @@ def table() -> str:
         runs = [s["runs"][kind] for s in series.values() if kind in s.get("runs", {})]
         steps = [max(r["steps"]) if isinstance(r.get("steps"), list) else r.get("steps", 0) for r in runs]
         lines.append(_row(task, command, [r["mean"] for r in runs], steps, [r["wall_s"] for r in runs],
-                          "(our domain; skills trained apart)" if kind != "flat" else "(our domain)"))
+                          "(our domain)" if kind.startswith("flat") else "(our domain; skills trained apart)"))
     return "\n".join(lines)
 
 

@@ -113,6 +113,44 @@ def run_ours(env_id: str, hp: dict, steps: int, seed: int, best: dict | None, wo
             "wall": [float(r["wall_time"]) for r in rows], "final": final}
 
 
+# (label, function name, a part of its file's path) of the loop's parts; the first is the whole loop
+PROFILE_PARTS = [("the training loop (sc2hrl/loops/train.py:_collect)", "_collect", "loops/train.py"),
+                 ("acting: DQNAgent.act_batch (epsilon-greedy, the numpy forward pass)", "act_batch", "agents/dqn.py"),
+                 ("the env: SyncVectorEnv.step (CartPole and gymnasium's wrappers)", "step", "envs/vector.py"),
+                 ("finished envs: SyncVectorEnv.reset", "reset", "sync_vector_env.py"),
+                 ("storing: ReplayBuffer.add_batch", "add_batch", "learning/replay.py"),
+                 ("gradient steps: DQNAgent._burst (sampling, targets, the step)", "_burst", "agents/dqn.py"),
+                 ("per episode: Trainer._finish_episode (CSV, TensorBoard, counters)", "_finish_episode",
+                  "loops/train.py")]
+
+
+def profile_ours(env_id: str, hp: dict, steps: int, work: Path) -> str:
+    """Our DQN with ``hp`` for ``steps`` env steps under cProfile: microseconds per env step of each
+    part of the loop (``PROFILE_PARTS``, cumulative times; cProfile's own cost inflates the parts made
+    of many small calls, so the shares, not the absolute times, are the result)."""
+    import pstats
+
+    out, run = work / "ours.prof", work / "profiled"
+    subprocess.run([sys.executable, "-m", "cProfile", "-o", str(out), str(ROOT / "train.py"),
+                    *ours_overrides(env_id, hp, steps, 0, 1), f"hydra.run.dir={run}"], cwd=ROOT, check=True,
+                   capture_output=True)
+    stats = pstats.Stats(str(out)).stats
+
+    def cumulative(name: str, where: str) -> tuple[int, float]:
+        got = [(v[1], v[3]) for k, v in stats.items() if k[2] == name and where in k[0]]
+        return (sum(n for n, _ in got), sum(t for _, t in got)) if got else (0, 0.0)
+
+    loop = cumulative(*PROFILE_PARTS[0][1:])[1]
+    lines = ["| part | calls | us per env step | share of the loop |", "|---|---|---|---|"]
+    for label, name, where in PROFILE_PARTS:
+        calls, t = cumulative(name, where)
+        lines.append(f"| {label} | {calls:,} | {t / steps * 1e6:.1f} | {t / loop:.0%} |")
+    return (f"Where our loop's time goes (`--profile {steps}`: {steps:,} env steps of {env_id} at these settings, "
+            "seed 0, under cProfile, whose per-call cost inflates the parts made of many small calls; "
+            "cumulative times, so the gradient steps include their sampling and storing excludes nothing "
+            "else):\n\n" + "\n".join(lines) + "\n")
+
+
 def sb3_worker(settings: str, env_id: str, steps: int, seed: int, out: Path, threads: int = 1,
                episodes: int = 20) -> None:
     """Runs in its own process: SB3 DQN with ``SETTINGS[settings][env_id]``; writes a JSON result."""
@@ -206,6 +244,8 @@ def main() -> None:
                         help="final greedy test episodes per run (default 20 zoo, 100 lean)")
     parser.add_argument("--out", type=Path, default=None, help="the results table's file (a .json lands beside it)")
     parser.add_argument("--threads", type=int, default=1, help="torch CPU threads of each peer")
+    parser.add_argument("--profile", type=int, default=0, metavar="STEPS",
+                        help="also profile our loop for STEPS env steps of the first env (cProfile) and add the table")
     parser.add_argument("--worker", nargs=7, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
@@ -224,6 +264,7 @@ def main() -> None:
              "per seed | final greedy | final greedy, per seed | steps/s ratio vs SB3 |", "|" + "---|" * 10]
     record = {"settings": args.settings, "seeds": args.seeds, "scale": args.scale, "episodes": episodes,
               "threads": args.threads, "hyperparameters": {e: table_hp[e] for e in envs}, "runs": {}}
+    profile = ""
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         for env_id in envs:
@@ -244,6 +285,8 @@ def main() -> None:
             base = np.mean([r["sps"] for r in res["SB3 DQN"]])
             record["runs"][env_id] = {peer: [{"seed": seed, **row} for seed, row in enumerate(rows)]
                                       for peer, rows in res.items()}
+            if args.profile and env_id == envs[0]:
+                profile = profile_ours(env_id, hp, args.profile, work)
             for peer, rows in res.items():
                 sps = [r["sps"] for r in rows]
                 lines.append(f"| {env_id} | {peer} | {fmt(sps)} | {fmt([r['wall'] for r in rows], 1)} | "
@@ -256,6 +299,7 @@ def main() -> None:
     command = (f"python benchmarks/dqn_speed.py --settings {args.settings} --seeds {args.seeds} --envs {','.join(envs)}"
                f" --scale {args.scale:g}" + (f" --episodes {args.episodes}" if args.episodes else "")
                + (f" --threads {args.threads}" if args.threads != 1 else "")
+               + (f" --profile {args.profile}" if args.profile else "")
                + ("" if out.resolve() == default_out else f" --out {shown(out)}"))
     whose = ("rl-zoo's" if args.settings == "zoo" else "CleanRL's dqn.py defaults: " + "; ".join(
         f"{e}: {hp['steps']} steps, lr {hp['lr']:g}, replay {hp['buffer']}, batch {hp['batch']}, one update per "
@@ -275,7 +319,7 @@ def main() -> None:
         f"per seed. Hyperparameters: {whose}. Threshold: rolling mean of 20 training episodes "
         f"(475 CartPole, -100 Acrobot). Final greedy: {episodes} deterministic test episodes after training. "
         + best_note + f"Per-seed rows: [`{out.with_suffix('.json').name}`]({out.with_suffix('.json').name}).\n\n"
-        + table + "\n")
+        + table + "\n" + (f"\n{profile}" if profile else ""))
 
 
 if __name__ == "__main__":

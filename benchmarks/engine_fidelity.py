@@ -24,11 +24,12 @@ from pathlib import Path
 import numpy as np
 
 import sc2hrl  # noqa: F401 - pysc2 workarounds first
-from pysc2.agents import base_agent, random_agent, scripted_agent
+from pysc2.agents import random_agent, scripted_agent
 from pysc2.env import run_loop
 
 from sc2hrl.agents import sc2le_scripts
 from sc2hrl.engine import make_env
+from sc2hrl.loops.pysc2_agent import EpisodeScores
 
 OUT = Path(__file__).resolve().parent / "results" / "engine_fidelity" / "README.md"
 # map -> published (random, DeepMind human, GrandMaster) means (SC2LE paper, FACTS sections 4 and 7)
@@ -74,27 +75,6 @@ RUNS = [
     ("ComplexDomain", random_agent.RandomAgent, False),
     ("ComplexDomain", scripted_agent.DefeatRoaches, False),
 ]
-
-
-class EpisodeScores(base_agent.BaseAgent):
-    """Wraps an agent and records each episode's total reward."""
-
-    def __init__(self, inner):
-        super().__init__()
-        self.inner, self.scores = inner, []
-
-    def setup(self, obs_spec, action_spec):
-        super().setup(obs_spec, action_spec)
-        self.inner.setup(obs_spec, action_spec)
-
-    def reset(self):
-        super().reset()
-        self.inner.reset()
-        self.scores.append(0.0)
-
-    def step(self, obs):
-        self.scores[-1] += obs.reward
-        return self.inner.step(obs)
 
 
 def run(map_name, agent_cls, feature_units, episodes, seed=0):

@@ -79,3 +79,25 @@ class TrainedAgent(base_agent.BaseAgent):
         if target is None or function_id not in available:
             return actions.FunctionCall(NO_OP, [])
         return actions.FunctionCall(function_id, [[0], list(target)])
+
+
+class EpisodeScores(base_agent.BaseAgent):
+    """Any pysc2 agent (``inner``), recording each episode's score (the sum of its rewards) in
+    ``scores`` as it plays through pysc2's ``run_loop``."""
+
+    def __init__(self, inner: base_agent.BaseAgent):
+        super().__init__()
+        self.inner, self.scores = inner, []
+
+    def setup(self, obs_spec, action_spec):
+        super().setup(obs_spec, action_spec)
+        self.inner.setup(obs_spec, action_spec)
+
+    def reset(self):
+        super().reset()
+        self.inner.reset()
+        self.scores.append(0.0)
+
+    def step(self, obs):
+        self.scores[-1] += obs.reward
+        return self.inner.step(obs)

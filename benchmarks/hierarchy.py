@@ -402,9 +402,9 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
         with warnings.catch_warnings():  # grid points before every run's first full window are all NaN
             warnings.simplefilter("ignore", RuntimeWarning)
             mean, low, high = np.nanmean(c, axis=0), np.nanmin(c, axis=0), np.nanmax(c, axis=0)
-        ax.plot(grid, mean, label=KINDS[kind])
-        if len(runs) > 1:
-            ax.fill_between(grid, low, high, alpha=0.2)
+        line, = ax.plot(grid, mean, label=KINDS[kind])
+        if len(runs) > 1:  # the band in its line's colour
+            ax.fill_between(grid, low, high, alpha=0.2, color=line.get_color())
     ax.set_xlabel("env steps")
     ax.set_ylabel(f"game score per training episode (rolling mean of {WINDOW})")
     ax.set_title("ComplexDomain: flat DQN vs HDRLN (mean over seeds; band: min-max)")

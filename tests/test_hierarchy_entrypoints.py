@@ -2,9 +2,13 @@
 
 import csv
 
+import numpy as np
+import torch
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
+from sc2hrl.networks.multihead import PRIMITIVE
 from sc2hrl.runs import checkpoints as ckpt
+from sc2hrl.wiring.skills import build_skills, load_student
 from tests.conftest import DISTILL_TINY, run_entry
 
 HDRLN_TINY = ["agent=hdrln", "env=complex_domain", "env.observation.height=32", "env.observation.width=32",
@@ -57,6 +61,27 @@ def test_train_hdrln_with_the_distilled_network(skill_runs, tmp_path):
         assert len(evals) == 3 and all(int(r["length"]) >= 1 for r in evals)
         scores.append([r["score"] for r in evals])
     assert scores[0] == scores[1]
+
+
+def test_the_students_primitive_head_as_an_option_on_the_complex_domain(skill_runs, tmp_path):
+    """A student distilled with its primitive-action head; HDRLN offers that head as one more option
+    (last), acting for one step per choice through its first teacher's observation and actions."""
+    student = tmp_path / "student"
+    run_entry("distill.py", f"skills=[{skill_runs['beacon']},{skill_runs['roaches']}]", "distill.primitive_head=true",
+              *DISTILL_TINY, f"hydra.run.dir={student}")
+    run = tmp_path / "hdrln"
+    run_entry("train.py", *HDRLN_TINY, "agent.skills.kind=distilled", f"agent.skills.student={student}",
+              "agent.skills.primitive_head=true", f"hydra.run.dir={run}")
+    state = ckpt.load(run / "checkpoints" / "latest.pt")["agent"]
+    assert state["options"][-3:] == ["beacon_head0", "enemies_head1", "primitive_head"]
+    assert state["controller"]["policy"]["updates"] > 0
+    events = EventAccumulator(str(run / "tb"))
+    events.Reload()
+    lengths = [e.value for e in events.Scalars("options/length_primitive_head")]  # chosen while exploring
+    assert lengths and all(v == 1.0 for v in lengths)  # each choice lasted one step
+    proc = run_entry("train.py", *HDRLN_TINY, "agent.skills.kind=distilled", f"agent.skills.student={skill_runs['student']}",
+                     "agent.skills.primitive_head=true", f"hydra.run.dir={tmp_path / 'no'}", check=False)
+    assert proc.returncode == 2 and "has no primitive-action head" in proc.stderr
 
 
 def test_distill_writes_a_student_and_grows_it(skill_runs, tmp_path):
@@ -121,6 +146,24 @@ def test_distill_toy_problem_teachers_into_one_mlp_student(tmp_path):
     run_entry("train.py", *toy_hdrln, "agent.skills.kind=distilled", f"agent.skills.student={student}",
               "agent.primitives.directions=0", f"hydra.run.dir={tmp_path / 'td'}")
     assert ckpt.load(tmp_path / "td" / "checkpoints" / "latest.pt")["agent"]["options"] == ["head0"]
+    # the student's primitive-action head as one more option, one step per choice
+    run_entry("train.py", *toy_hdrln, "agent.skills.kind=distilled", f"agent.skills.student={student}",
+              "agent.primitives.directions=0", "agent.skills.primitive_head=true", f"hydra.run.dir={tmp_path / 'tp'}")
+    state = ckpt.load(tmp_path / "tp" / "checkpoints" / "latest.pt")["agent"]
+    assert state["options"] == ["head0", "primitive_head"] and state["controller"]["policy"]["updates"] > 0
+    skills = build_skills("distilled", student=str(student), primitive_head=True, geometry=None,
+                          toy=((4,), 3, "sc2hrl/ToyCartPole-v0"))
+    prim = skills[-1]
+    assert [s.name for s in skills] == ["head0", "primitive_head"] and prim.max_steps == 1
+    net, _ = load_student(student)
+    obs = np.random.default_rng(0).normal(size=(16, 4)).astype(np.float32)
+    with torch.no_grad():
+        expected = net(torch.as_tensor(obs), PRIMITIVE).argmax(dim=1).tolist()
+    assert prim.act_batch([{}] * 16, obs) == expected  # the primitive head's greedy actions
+    assert prim.terminated({}, 1)  # one step per choice
+    proc = run_entry("train.py", *toy_hdrln, "agent.skills.kind=array", f"agent.skills.runs=[{runs[0]}]",
+                     "agent.skills.primitive_head=true", f"hydra.run.dir={tmp_path / 'tq'}", check=False)
+    assert proc.returncode == 2 and "primitive_head=true needs agent.skills.kind=distilled" in proc.stderr
     proc = run_entry("train.py", *toy_hdrln, f"agent.skills.runs=[{runs[1]}]", f"hydra.run.dir={tmp_path / 'tx'}",
                      check=False)
     assert proc.returncode == 2 and "trained on the same problem" in proc.stderr

@@ -166,6 +166,9 @@ class SkillsConfig:
     max_steps: int = 40  # a skill ends after k = max_steps env steps if its objective is still on screen
     epsilon: float = 0.0  # skills act epsilon-greedily (0: greedy)
     function: str | None = None  # scripted skills' function; null: Attack_screen on enemies, else Move_screen
+    # kind=distilled: the student's primitive-action head (distill.primitive_head=true) as one more option,
+    # one step per choice (the 2019 report's student had that head beside its skill heads)
+    primitive_head: bool = False
 
 
 @dataclass

@@ -23,7 +23,7 @@ from sc2hrl.envs import channels as ch
 from sc2hrl.envs.maps import MINIGAMES
 from sc2hrl.envs.masks import ArmyCellMask, OwnCellMask
 from sc2hrl.envs.objectives import OBJECTIVES
-from sc2hrl.networks.multihead import MultiHeadNet
+from sc2hrl.networks.multihead import PRIMITIVE, MultiHeadNet
 from sc2hrl.runs import checkpoints as ckpt
 from sc2hrl.wiring.envs import build_env
 
@@ -159,13 +159,18 @@ def array_skills(runs, objectives, checkpoint, max_steps, epsilon, geometry, dev
 
 
 def distilled_skills(student, objectives, max_steps, epsilon, geometry, device, seed,
-                     toy: tuple | None = None) -> list[Skill]:
+                     toy: tuple | None = None, primitive_head: bool = False) -> list[Skill]:
     """One skill per head of the distilled student of a distill.py run (``toy``: of a toy env, only
-    the heads of its problem; a toy student's shorter vectors are zero-padded by the student)."""
+    the heads of its problem; a toy student's shorter vectors are zero-padded by the student); with
+    ``primitive_head`` one more, last: the student's primitive-action head (the 2019 report's),
+    acting for one step at a time on the observation and actions its first head's teacher had."""
     if not student:
         raise ConfigError("agent.skills.kind=distilled needs agent.skills.student=<distill.py run dir>")
     net, state = load_student(student, device)
     net.requires_grad_(False)
+    if primitive_head and net.primitive is None:
+        raise ConfigError(f"agent.skills.primitive_head=true: student {student} has no primitive-action head "
+                          "(distil it with distill.primitive_head=true)")
     skills: list[Skill] = []
     for i, head in enumerate(state["heads"]):
         cfg = OmegaConf.create(head["config"])
@@ -181,22 +186,35 @@ def distilled_skills(student, objectives, max_steps, epsilon, geometry, device, 
         q_values = masked_q(lambda x, h=i: net(x, h), run_action_mask(cfg, base))  # as its teacher acted
         skills.append(PolicySkill(f"{objective}_head{i}", base.observation, base.actions, q_values, objective,
                                   max_steps, epsilon, device, seed + i, marks=turn_marks(cfg, base)))
+    if primitive_head:  # one step per choice: the controller picks a primitive action through it each time
+        n, q_values = len(state["heads"]), (lambda x: net(x, PRIMITIVE))
+        if toy is not None:
+            skills.append(VectorPolicySkill("primitive_head", q_values, toy[1], 1, epsilon, device, seed + n))
+        else:
+            cfg = OmegaConf.create(state["heads"][0]["config"])
+            base = minigame_parts(cfg)
+            skills.append(PolicySkill("primitive_head", base.observation, base.actions, q_values, None, 1, epsilon,
+                                      device, seed + n, marks=turn_marks(cfg, base)))
     return skills
 
 
 def build_skills(kind: str = "array", runs=(), student: str | None = None, objectives=(), checkpoint: str = "best",
-                 max_steps: int = 40, epsilon: float = 0.0, function: str | None = None, *, geometry,
-                 device: str | torch.device = "cpu", seed: int = 0, toy: tuple | None = None) -> list[Skill]:
+                 max_steps: int = 40, epsilon: float = 0.0, function: str | None = None, primitive_head: bool = False,
+                 *, geometry, device: str | torch.device = "cpu", seed: int = 0,
+                 toy: tuple | None = None) -> list[Skill]:
     """The skills of ``agent.skills`` (``kind``: ``array`` of run directories, ``distilled`` heads of
     a student, ``scripted`` objectives, ``none``) for an env of this screen ``geometry``; on a toy
     problem ``geometry`` is None and ``toy`` is (observation shape, number of actions, env id)."""
     kind = str(getattr(kind, "value", kind))
     runs, objectives = list(runs), list(objectives)
     toy = None if toy is None else (tuple(int(v) for v in toy[0]), int(toy[1]), str(toy[2]))
+    if primitive_head and kind != "distilled":
+        raise ConfigError(f"agent.skills.primitive_head=true needs agent.skills.kind=distilled (a student's head), "
+                          f"got kind={kind}")
     if kind == "array":
         return array_skills(runs, objectives, checkpoint, max_steps, epsilon, geometry, device, seed, toy)
     if kind == "distilled":
-        skills = distilled_skills(student, objectives, max_steps, epsilon, geometry, device, seed, toy)
+        skills = distilled_skills(student, objectives, max_steps, epsilon, geometry, device, seed, toy, primitive_head)
         if toy is not None and not skills:
             raise ConfigError(f"student {student} has no head for {toy[2]}: distil a teacher of that problem")
         return skills

@@ -388,6 +388,8 @@ def plot_sc2le(saved: dict, path: Path) -> None:
                 ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v / 1e6:.1f}M"))
             ax.set_ylabel("game score (sampled)")
             ax.set_title(level.name)
+            top = max(level.fullyconv, level.reaver or 0)  # the published levels clear of the frame
+            ax.set_ylim(top=max(ax.get_ylim()[1], 1.1 * top))
         row[1].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.02, 0.5))
     fig.tight_layout()
     fig.savefig(path, dpi=90, bbox_inches="tight")

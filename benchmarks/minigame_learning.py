@@ -328,6 +328,17 @@ def by_task(saved: dict) -> dict[str, list[dict]]:
     return out
 
 
+def finish_axis(ax, column: int, xlabel: str, ylabel: str, title: str, millions: bool) -> None:
+    """Labels and title of one panel; the env-step axis (``column`` 0) in thousands or millions."""
+    ax.set_xlabel(xlabel)
+    ax.set_xlim(left=0)
+    if column == 0:
+        text = (lambda v, _: f"{v / 1e6:.1f}M") if millions else (lambda v, _: f"{v / 1000:.0f}k")
+        ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(text))
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+
+
 def plot_recommended(saved: dict, path: Path) -> None:
     """The recommended presets' evaluations during training, one row per map: mean over seeds with the
     seeds' range as a band, against env steps (left) and wall time (right); the published FullyConv level
@@ -350,12 +361,7 @@ def plot_recommended(saved: dict, path: Path) -> None:
                             label="one seed's evaluations" if i == 0 else None)
             ax.axhline(level.fullyconv, color="k", lw=1, label=f"SC2LE FullyConv {level.fullyconv}")
             ax.axhline(level.expert, color="grey", lw=1, ls=":", label=f"our scripted expert {level.expert}")
-            ax.set_xlabel(xlabel)
-            ax.set_xlim(left=0)
-            if column == 0:
-                ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v / 1000:.0f}k"))
-            ax.set_ylabel("game score (greedy)")
-            ax.set_title(level.name)
+            finish_axis(ax, column, xlabel, "game score (greedy)", level.name, millions=False)
         row[1].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.02, 0.5))
     fig.tight_layout()
     fig.savefig(path, dpi=90, bbox_inches="tight")
@@ -382,12 +388,7 @@ def plot_sc2le(saved: dict, path: Path) -> None:
             ax.axhline(level.fullyconv, color="k", lw=1, label=f"SC2LE FullyConv {level.fullyconv}")
             if level.reaver is not None:
                 ax.axhline(level.reaver, color="C2", lw=1, ls="--", label=f"Reaver A2C {level.reaver}")
-            ax.set_xlabel(xlabel)
-            ax.set_xlim(left=0)
-            if column == 0:
-                ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v / 1e6:.1f}M"))
-            ax.set_ylabel("game score (sampled)")
-            ax.set_title(level.name)
+            finish_axis(ax, column, xlabel, "game score (sampled)", level.name, millions=True)
             top = max(level.fullyconv, level.reaver or 0)  # the published levels clear of the frame
             ax.set_ylim(top=max(ax.get_ylim()[1], 1.1 * top))
         row[1].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.02, 0.5))

@@ -400,7 +400,8 @@ def plot_sc2le(saved: dict, path: Path) -> None:
 def plot_ablations(saved: dict, prefix: str, path: Path) -> None:
     """Every task of one map: the mean over seeds of its evaluations against env steps, the legend beside."""
     runs = by_task(saved)
-    tasks = [t for t in TASKS if TASKS[t].map == prefix and runs.get(t)]
+    # the generic agent (sampled tests) has its own plot, sc2le.png
+    tasks = [t for t in TASKS if TASKS[t].map == prefix and runs.get(t) and not t.startswith("sc2le/")]
     fig, ax = plt.subplots(figsize=(13, 5.5))
     for i, task in enumerate(tasks):
         got = seeds_curve(runs[task], 0)
@@ -409,6 +410,7 @@ def plot_ablations(saved: dict, prefix: str, path: Path) -> None:
         x, mean, _, _ = got
         style = "-" if task in RECOMMENDED or "/" not in task else ("--" if i % 2 else ":")
         ax.plot(x, mean, style, color=f"C{i % 10}", lw=2.5 if "/" not in task else 1.2,
+                marker="o" if len(x) == 1 else None,  # one evaluation: a point, not an invisible line
                 label=f"{task} ({len(runs[task])} seeds)")
     level = MAPS[prefix]
     ax.axhline(level.fullyconv, color="k", lw=1, label=f"SC2LE FullyConv {level.fullyconv}")

@@ -172,6 +172,7 @@ def distilled_skills(student, objectives, max_steps, epsilon, geometry, device, 
         raise ConfigError(f"agent.skills.primitive_head=true: student {student} has no primitive-action head "
                           "(distil it with distill.primitive_head=true)")
     skills: list[Skill] = []
+    first = None  # (config, parts) of the first minigame head
     for i, head in enumerate(state["heads"]):
         cfg = OmegaConf.create(head["config"])
         if toy is not None:
@@ -181,6 +182,7 @@ def distilled_skills(student, objectives, max_steps, epsilon, geometry, device, 
                                             device, seed + i))
             continue
         base = minigame_parts(cfg)
+        first = first or (cfg, base)  # the primitive head acts through its first teacher's parts
         _check_geometry(base, geometry, f"head {i} of {student}")
         objective = _objective(cfg, objectives[i] if i < len(objectives) else None)
         q_values = masked_q(lambda x, h=i: net(x, h), run_action_mask(cfg, base))  # as its teacher acted
@@ -191,8 +193,7 @@ def distilled_skills(student, objectives, max_steps, epsilon, geometry, device, 
         if toy is not None:
             skills.append(VectorPolicySkill("primitive_head", q_values, toy[1], 1, epsilon, device, seed + n))
         else:
-            cfg = OmegaConf.create(state["heads"][0]["config"])
-            base = minigame_parts(cfg)
+            cfg, base = first
             skills.append(PolicySkill("primitive_head", base.observation, base.actions, q_values, None, 1, epsilon,
                                       device, seed + n, marks=turn_marks(cfg, base)))
     return skills

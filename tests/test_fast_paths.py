@@ -204,6 +204,14 @@ def test_numpy_forward_matches_torch_and_follows_the_optimiser():
     assert np.allclose(net.numpy_q(x), net(torch.from_numpy(x)).detach().numpy(), atol=1e-4)
     net.net[3].weight.data = torch.zeros(16, 32)  # new storage (what .to() does): the views are rebuilt
     assert np.allclose(net.numpy_q(x), net(torch.from_numpy(x)).detach().numpy(), atol=1e-5)
+    net.net[1].bias = torch.nn.Parameter(torch.ones(32))  # a new Parameter object: the views follow it
+    assert np.allclose(net.numpy_q(x), net(torch.from_numpy(x)).detach().numpy(), atol=1e-5)
+    net.net[5] = torch.nn.Linear(16, 4)  # a replaced layer
+    assert np.allclose(net.numpy_q(x), net(torch.from_numpy(x)).detach().numpy(), atol=1e-5)
+    handle = net.net[2].register_forward_hook(lambda *a: None)  # a hook added after the views were made
+    assert net.numpy_q(x) is None
+    handle.remove()
+    assert np.allclose(net.numpy_q(x), net(torch.from_numpy(x)).detach().numpy(), atol=1e-5)
     assert MLP([3], 2, activation="tanh").numpy_q(np.zeros((1, 3), np.float32)) is None
     net.double()
     assert net.numpy_q(x) is None

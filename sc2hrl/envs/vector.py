@@ -44,7 +44,10 @@ class SyncVectorEnv(gym.vector.SyncVectorEnv):
             env_obs[i], rewards[i], terminations[i], truncations[i], info = env.step(actions[i])
             if info:
                 infos = self._add_info(infos, info, i)
-        np.stack(env_obs, axis=0, out=self._observations)
+        if len(env_obs) == 1:  # one env: a row copy, what np.stack does, without its checks and list work
+            self._observations[0] = env_obs[0]
+        else:
+            np.stack(env_obs, axis=0, out=self._observations)
         self._autoreset_envs = np.logical_or(terminations, truncations)
         obs = self._observations.copy() if self.copy else self._observations
         return obs, rewards.copy(), terminations.copy(), truncations.copy(), infos

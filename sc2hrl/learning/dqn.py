@@ -200,6 +200,16 @@ class DQNPolicy(nn.Module):
         for start in range(0, n, chunk):
             m = min(chunk, n - start)
             big = sample_many(batch_size, m) if sample_many else self.sample(batch_size)
+            lean = self._lean_burst(big)
+            if lean is not None:  # a ReLU MLP with fused Adam, plain targets: the targets on flat buffers too
+                flat, target_linears = lean
+                y_all = flat.td_targets(target_linears, big.next_obs.flatten(1), big.reward, big.terminated, big.k,
+                                        self.gamma)
+                loss_sum, q_sum = flat.steps(big.obs.flatten(1), big.action.long(), y_all, batch_size)
+                self.updates += m
+                losses.append(loss_sum)
+                qs.append(q_sum.view(1))
+                continue
             with torch.no_grad():
                 q_next = self.target(big.next_obs)
             masks = self.next_masks(big.next_obs, big.next_mask)
@@ -227,6 +237,18 @@ class DQNPolicy(nn.Module):
                 qs.append(q)
         # the sum of the n batch means of Q(s, a): all n * batch_size values summed, / batch_size
         return torch.stack(losses).sum(), torch.cat(qs).sum() / batch_size
+
+    def _lean_burst(self, big: Batch) -> tuple[FlatMLPBurst, list[nn.Linear]] | None:
+        """The flat steps and the target network's layers where a chunk's targets need nothing but
+        the target's forward pass (no Double DQN, no action masks, a ReLU MLP target), else None."""
+        if self.double_dqn or big.next_mask is not None or self.action_mask is not None or big.k is None:
+            return None
+        get = getattr(self.target, "relu_linears", None)
+        target_linears = get() if self.fast_step and get is not None else None
+        if target_linears is None:
+            return None
+        flat = self._flat_burst(big)
+        return None if flat is None else (flat, target_linears)
 
     def _flat_burst(self, big: Batch) -> FlatMLPBurst | None:
         """The flat-buffer steps of a ReLU MLP with fused Adam for this chunk (no margin loss on

@@ -41,7 +41,10 @@ class FlatMLPBurst:
         self.loss = loss
         self.grad_clip = float(grad_clip)
         self._ptrs: tuple | None = None  # data pointers of params, grads, moments when last bound
+        self._bound: tuple | None = None  # (optimiser state, per parameter (param, its state, m, v, grad, data pointer))
+        self._counts: tuple = ()  # (the first step count, the others, the first repeated, a one)
         self._buffers: dict = {}
+        self._targets: dict = {}  # rows -> (key, target layers with output buffers, best, discount, y)
 
     # ----------------------------------------------------------------- binding
     def _usable(self) -> bool:
@@ -63,8 +66,33 @@ class FlatMLPBurst:
         return tuple((p.data_ptr(), -1 if p.grad is None else p.grad.data_ptr(), state[p]["exp_avg"].data_ptr(),
                       state[p]["exp_avg_sq"].data_ptr()) for p in self.params)
 
+    def _unchanged(self) -> bool:
+        """Whether everything the last ``bind`` checked and built still holds, by identity: the same
+        optimiser state and parameter list, each parameter's data where it was, its gradient and
+        Adam moments the flat views, no hook, the group's plain kernel (the step counts stay equal
+        meanwhile: the flat steps set them equal and any other step advances all of them). The
+        cheap test of a burst after the first (``bind``'s full one reads every step count back
+        from its tensor)."""
+        bound = self._bound
+        opt = self.optimizer
+        if bound is None or opt.state is not bound[0] or plain_fused_adam_group(opt) is None:
+            return False
+        group_params = opt.param_groups[0]["params"]
+        if len(group_params) != len(self.params) or any(a is not b for a, b in zip(group_params, self.params)):
+            return False
+        state = opt.state
+        for p, slot, m, v, grad, ptr in bound[1]:
+            if (state.get(p) is not slot or slot.get("exp_avg") is not m or slot.get("exp_avg_sq") is not v
+                    or p.grad is not grad or p.data_ptr() != ptr or not p.requires_grad or p._backward_hooks
+                    or getattr(p, "_post_accumulate_grad_hooks", None)):
+                return False
+        return True
+
     def bind(self) -> bool:
         """Whether the flat path applies now; (re)builds the flat buffers where a tensor moved."""
+        if self._ptrs is not None and self._unchanged():
+            return True
+        self._bound = None
         if not self._usable():
             self._ptrs = None
             return False
@@ -90,7 +118,46 @@ class FlatMLPBurst:
         self._flat = flat
         self._buffers = {}
         self._ptrs = self._current_ptrs()
+        counts = [state[p]["step"] for p in self.params]
+        self._counts = (counts[0], counts[1:], [counts[0]] * (len(counts) - 1),
+                        torch.ones((), dtype=counts[0].dtype, device=counts[0].device))
+        self._bound = (state, [(p, state[p], state[p]["exp_avg"], state[p]["exp_avg_sq"], p.grad, p.data_ptr())
+                               for p in self.params])
         return True
+
+    # ----------------------------------------------------------------- targets
+    def td_targets(self, target_linears: list[nn.Linear], next_obs: torch.Tensor, reward: torch.Tensor,
+                   terminated: torch.Tensor, k: torch.Tensor, gamma: float) -> torch.Tensor:
+        """``R + gamma**k * (1 - terminated) * max_a Q_target(s', a)`` of a sampled chunk, through the
+        target network's ``target_linears`` (a ReLU MLP of this one's shape) into buffers made once per
+        chunk size: the ops of ``DQNPolicy.td_target`` on the target's forward pass (``addmm`` is what
+        ``F.linear`` calls), in the same order, so the same numbers, without the module call and the
+        temporaries (``benchmarks/dqn_speed.py``'s profile: a third of a one-step burst's time outside
+        its products). Returns a buffer that the next call overwrites."""
+        rows = next_obs.shape[0]
+        key = (rows, tuple(id(lin) for lin in target_linears),
+               tuple(lin.weight.data_ptr() for lin in target_linears))
+        got = self._targets.get(rows)
+        if got is None or got[0] != key:
+            kw = {"dtype": next_obs.dtype, "device": next_obs.device}
+            layers = [(lin.bias, lin.weight.t(), torch.empty(rows, lin.out_features, **kw), i < len(target_linears) - 1)
+                      for i, lin in enumerate(target_linears)]
+            got = self._targets[rows] = (key, layers, torch.empty(rows, **kw), torch.empty(rows, **kw),
+                                         torch.empty(rows, **kw))
+        _, layers, best, discount, y = got
+        with torch.no_grad():
+            act = next_obs
+            for bias, weight_t, out, relu in layers:
+                torch.addmm(bias, act, weight_t, out=out)
+                if relu:
+                    out.clamp_(min=0.0)
+                act = out
+            torch.amax(act, 1, out=best)
+            torch.pow(gamma, k, out=discount)
+            discount.mul_(torch.mul(terminated, -1.0, out=y).add_(1.0))  # 1 - terminated, exactly
+            discount.mul_(best)
+            torch.add(reward, discount, out=y)
+        return y
 
     # ----------------------------------------------------------------- steps
     def _scratch(self, batch: int) -> dict:
@@ -134,8 +201,7 @@ class FlatMLPBurst:
         q_taken = torch.empty(m, batch, 1, dtype=obs.dtype, device=obs.device)
         diffs = torch.empty_like(q_taken)
         group = self.optimizer.param_groups[0]
-        step_counts = [self.optimizer.state[p]["step"] for p in self.params]
-        count, one = step_counts[0], torch.ones((), dtype=step_counts[0].dtype, device=step_counts[0].device)
+        count, others, repeated, one = self._counts  # the step counts bound with the flat buffers
         adam = dict(amsgrad=False, lr=group["lr"], beta1=group["betas"][0], beta2=group["betas"][1],
                     weight_decay=group["weight_decay"], eps=group["eps"], maximize=group["maximize"],
                     grad_scale=None, found_inf=None)
@@ -187,8 +253,8 @@ class FlatMLPBurst:
                         flat_grad.mul_(torch.clamp(clip / (norm + 1e-6), max=1.0))
                 count.add_(one)  # the other parameters' counts are set to it after the burst
                 torch._fused_adam_(flat_param, [flat_grad], flat_m, flat_v, [], [count], **adam)
-            for other in step_counts[1:]:
-                other.copy_(count)
+            if others:
+                torch._foreach_copy_(others, repeated)
             if huber:  # smooth L1: c * (d - c / 2) with c = clamp(d, -1, 1)
                 c = diffs.clamp(-1.0, 1.0)
                 per_row = c * (diffs - 0.5 * c)

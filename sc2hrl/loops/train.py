@@ -147,6 +147,8 @@ class Trainer:
         agent, env, t = self.agent, self.env, self.cfg.train
         self._stop = stop  # a periodic evaluation ends early on it too
         n, episodes = env.num_envs, int(t.episodes)  # plain ints: OmegaConf lookups are slow in a hot loop
+        # the per-episode periods (log, evaluate, save), read once
+        self._periods = (int(t.log_every_episodes), int(self.cfg.eval.every_episodes or 0), int(t.model_save_period))
         obs, infos = first  # the reset run() made
         env_infos = split_infos(infos, n)  # per env: its latest step's (or reset's) info
         ep_ret, ep_score, ep_len = np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
@@ -187,7 +189,8 @@ class Trainer:
 
     def _finish_episode(self, ret: float, score: float, length: int, bar, episodes_csv, evals_csv, tb) -> None:
         """Count, log, evaluate and checkpoint after one finished learning episode."""
-        agent, t, e = self.agent, self.cfg.train, self.cfg.eval
+        agent = self.agent
+        log_every, eval_every, save_every = self._periods
         agent.end_episode()
         now = time.perf_counter()
         self.wall_time += now - self._t0
@@ -201,7 +204,7 @@ class Trainer:
             raise FloatingPointError(f"loss became {loss} at step {agent.steps}; "
                                      "lower optim.lr or use agent.policy.loss=huber")
         n = agent.episodes
-        if n % t.log_every_episodes == 0:
+        if n % log_every == 0:
             episodes_csv.write(episode=n, step=agent.steps, **{"return": ret}, length=length, epsilon=eps,
                                loss=loss, mean_q=q, wall_time=round(self.wall_time, 3), score=score)
             scalars = {"episode/return": ret, "episode/score": score, "episode/length": length,
@@ -210,9 +213,9 @@ class Trainer:
         bar.update(1)
         bar.set_postfix(steps=agent.steps, sps=f"{sps:.0f}", ret=f"{np.mean(self.recent):.1f}", eps=f"{eps:.3f}",
                         refresh=False)
-        if e.every_episodes and n % e.every_episodes == 0:
+        if eval_every and n % eval_every == 0:
             self.pruned = self._evaluate(evals_csv, tb)
-        if n % t.model_save_period == 0:
+        if n % save_every == 0:
             self.save(periodic=True)
 
     def objective(self) -> float:

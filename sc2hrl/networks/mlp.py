@@ -41,7 +41,7 @@ class MLP(nn.Module):
         trunk, width = mlp_trunk(in_shape, hidden, activation)
         self.net = nn.Sequential(*trunk, nn.Linear(width, n_actions))  # one Sequential: checkpoint keys net.N
         self.activation = activation
-        self._numpy_views: tuple | None = None  # (data pointers, [(weight, bias) arrays]) of numpy_q
+        self._numpy_views: tuple | None = None  # numpy_q's parameter views and what they depend on
         self._layout: tuple | None = None  # (the Sequential's modules, their hook dicts, its Linears)
 
     def relu_linears(self) -> list[nn.Linear] | None:
@@ -67,25 +67,42 @@ class MLP(nn.Module):
         On a CartPole-sized net it takes an env step of the loop from ~249 us to ~156 us
         (``benchmarks/update_step.py``, torch greedy against this). The two BLAS libraries may round the
         last bit differently, so an exact tie between two actions can break the other way."""
+        views = self._numpy_views
+        # the cached views while nothing changed: the same layers, no hook, parameters where they were
+        if (views is None or self._forward_hooks or self._forward_pre_hooks or self.activation != "relu"
+                or tuple(self.net._modules.values()) != views[0] or any(views[1])
+                or not all(slots[name] is t for slots, name, t in views[2])
+                or [t.data_ptr() for _, _, t in views[2]] != views[3]):
+            views = self._numpy_bind()
+            if views is None:
+                return None
+        layers = views[4]
+        one = len(x) == 1  # one observation (acting in one env): matrix-vector products, about half the time
+        h = x.reshape(-1) if one else x.reshape(len(x), -1)
+        last = len(layers) - 1
+        for i, (w, b) in enumerate(layers):
+            h = w @ h if one else h @ w.T
+            h += b
+            if i < last:
+                np.maximum(h, 0.0, out=h)
+        return h[None] if one else h
+
+    def _numpy_bind(self) -> tuple | None:
+        """``numpy_q``'s views of the parameters (None where it does not apply), with what they depend
+        on: (the Sequential's modules, their hook dicts, each parameter's (slot dict, name, tensor), their
+        data pointers, the [(weight, bias) arrays])."""
+        self._numpy_views = None
         linears = self.relu_linears()
         if linears is None or self._forward_hooks or self._forward_pre_hooks:
             return None
         params = [t for lin in linears for t in (lin.weight, lin.bias)]
-        ptrs = tuple(t.data_ptr() for t in params)  # a replaced layer or parameter, or moved memory: new views
-        if self._numpy_views is None or self._numpy_views[0] != ptrs:
-            if any(t.device.type != "cpu" or t.dtype != torch.float32 for t in params):
-                return None
-            arrays = [t.detach().numpy() for t in params]
-            self._numpy_views = (ptrs, list(zip(arrays[::2], arrays[1::2])))
-        layers = self._numpy_views[1]
-        one = len(x) == 1  # one observation (acting in one env): matrix-vector products, about half the time
-        h = x.reshape(-1) if one else x.reshape(len(x), -1)
-        for i, (w, b) in enumerate(layers):
-            h = w @ h if one else h @ w.T
-            h += b
-            if i < len(layers) - 1:
-                np.maximum(h, 0.0, out=h)
-        return h[None] if one else h
+        if any(t.device.type != "cpu" or t.dtype != torch.float32 for t in params):
+            return None
+        arrays = [t.detach().numpy() for t in params]
+        slots = [(lin._parameters, name, lin._parameters[name]) for lin in linears for name in ("weight", "bias")]
+        self._numpy_views = (self._layout[0], self._layout[1], slots, [t.data_ptr() for t in params],
+                             list(zip(arrays[::2], arrays[1::2])))
+        return self._numpy_views
 
     def forward(self, x):
         linears = self.relu_linears()

@@ -28,8 +28,9 @@ def rows(run):
         return [tuple(r[c] for c in COLUMNS) for r in csv.DictReader(f)]
 
 
-def kill_at(run, delay: float) -> bool:
-    """Start the run (fresh or resumed), kill -9 it after ``delay`` s; True if it was still running."""
+def kill_at(run, delay: float) -> bool | None:
+    """Start the run (fresh or resumed), kill -9 it after ``delay`` s; True if it was still running,
+    None if it had finished the whole run by then (exit 0)."""
     args = [f"resume={run}"] if (run / "checkpoints" / "latest.pt").exists() else [f"hydra.run.dir={run}"]
     proc = subprocess.Popen([sys.executable, str(ROOT / "train.py"), *RUN, *args], cwd=ROOT,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -38,7 +39,7 @@ def kill_at(run, delay: float) -> bool:
     if alive:
         os.kill(proc.pid, signal.SIGKILL)
     proc.wait(timeout=60)
-    return alive
+    return True if alive else (None if proc.returncode == 0 else False)
 
 
 def test_kill_9_then_resume_loses_nothing_and_matches_an_uninterrupted_run(tmp_path):
@@ -46,15 +47,18 @@ def test_kill_9_then_resume_loses_nothing_and_matches_an_uninterrupted_run(tmp_p
     run_entry("train.py", *RUN, f"hydra.run.dir={reference}")
     run = tmp_path / "killed"
     rng = np.random.default_rng(0)
-    kills = 0
+    kills, finished = 0, False
     for delay in rng.uniform(2.5, 4.5, size=3):  # interpreter start ~2 s, then episodes and checkpoints
-        kills += kill_at(run, float(delay))
+        killed = kill_at(run, float(delay))
         if (run / "checkpoints" / "latest.pt").exists():
             ckpt.load(run / "checkpoints" / "latest.pt")  # loadable after every kill
-    if not (run / "checkpoints" / "latest.pt").exists():
-        run_entry("train.py", *RUN, f"hydra.run.dir={run}")
-    else:
-        run_entry("train.py", *RUN, f"resume={run}")
+        if killed is None:  # a fast machine: the run (or its resume) finished before the kill
+            finished = True
+            break
+        kills += killed
+    if not finished:
+        fresh = not (run / "checkpoints" / "latest.pt").exists()
+        run_entry("train.py", *RUN, f"hydra.run.dir={run}" if fresh else f"resume={run}")
     assert kills >= 1
     assert not list(run.rglob("*.tmp"))
     got, want = rows(run), rows(reference)

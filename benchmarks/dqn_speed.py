@@ -238,6 +238,7 @@ def main() -> None:
     parser.add_argument("--settings", choices=sorted(SETTINGS), default="zoo",
                         help="whose hyperparameters both peers use: rl-zoo's (and our best) or CleanRL's lean ones")
     parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--first-seed", type=int, default=0, help="seeds FIRST ... FIRST + SEEDS - 1")
     parser.add_argument("--envs", default=None, help="comma-separated env ids (default: every env of the settings)")
     parser.add_argument("--scale", type=float, default=1.0, help="budget multiplier")
     parser.add_argument("--episodes", type=int, default=None,
@@ -262,7 +263,8 @@ def main() -> None:
     out = args.out or default_out
     lines = ["| env | peer | env steps/s | wall s | steps to threshold | seconds to threshold | seconds to threshold, "
              "per seed | final greedy | final greedy, per seed | steps/s ratio vs SB3 |", "|" + "---|" * 10]
-    record = {"settings": args.settings, "seeds": args.seeds, "scale": args.scale, "episodes": episodes,
+    record = {"settings": args.settings, "seeds": args.seeds, "first_seed": args.first_seed, "scale": args.scale,
+              "episodes": episodes,
               "threads": args.threads, "hyperparameters": {e: table_hp[e] for e in envs}, "runs": {}}
     profile = ""
     with tempfile.TemporaryDirectory() as tmp:
@@ -274,7 +276,8 @@ def main() -> None:
             best = OURS_BEST.get(env_id) if args.settings == "zoo" else None
             if best is not None:
                 res["ours (best)"] = []
-            for seed in tqdm(range(args.seeds), desc=env_id, unit="seed"):  # alternate peers: noise hits both
+            seeds = range(args.first_seed, args.first_seed + args.seeds)
+            for seed in tqdm(seeds, desc=env_id, unit="seed"):  # alternate peers: noise hits both
                 res["SB3 DQN"].append(summarise(run_sb3(args.settings, env_id, steps, seed, work, args.threads,
                                                         episodes), hp["threshold"]))
                 res["ours (same hp)"].append(summarise(run_ours(env_id, hp, steps, seed, None, work, args.threads,
@@ -296,7 +299,8 @@ def main() -> None:
                              f"{np.mean(sps) / base:.2f}x |")
     table = "\n".join(lines)
     print(table)
-    command = (f"python benchmarks/dqn_speed.py --settings {args.settings} --seeds {args.seeds} --envs {','.join(envs)}"
+    command = (f"python benchmarks/dqn_speed.py --settings {args.settings} --seeds {args.seeds}"
+               + (f" --first-seed {args.first_seed}" if args.first_seed else "") + f" --envs {','.join(envs)}"
                f" --scale {args.scale:g}" + (f" --episodes {args.episodes}" if args.episodes else "")
                + (f" --threads {args.threads}" if args.threads != 1 else "")
                + (f" --profile {args.profile}" if args.profile else "")

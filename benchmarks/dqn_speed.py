@@ -286,7 +286,7 @@ def main() -> None:
                     res["ours (best)"].append(summarise(run_ours(env_id, hp, int(steps * best["scale"]), seed, best,
                                                                  work, args.threads, episodes), hp["threshold"]))
             base = np.mean([r["sps"] for r in res["SB3 DQN"]])
-            record["runs"][env_id] = {peer: [{"seed": seed, **row} for seed, row in enumerate(rows)]
+            record["runs"][env_id] = {peer: [{"seed": seed, **row} for seed, row in zip(seeds, rows)]
                                       for peer, rows in res.items()}
             if args.profile and env_id == envs[0]:
                 profile = profile_ours(env_id, hp, args.profile, work)

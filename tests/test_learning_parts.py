@@ -323,3 +323,23 @@ def test_the_margin_makes_the_greedy_action_the_experts_where_td_alone_does_not(
             return float((policy(torch.as_tensor(obs)).argmax(1).numpy() == expert_action).mean())
 
     assert agreement(0.8) >= 0.9 and agreement(0.0) <= 0.5
+
+
+def test_sampling_into_kept_buffers_draws_the_same_rows_into_the_same_tensors():
+    buf = ReplayBuffer(100, (3,), seed=0)
+    rng = np.random.default_rng(0)
+    obs = rng.normal(size=(60, 3)).astype(np.float32)
+    buf.add_batch(obs, rng.integers(0, 2, 60), rng.normal(size=60), obs[::-1].copy(), rng.random(60) < 0.1)
+    state = buf.generator.get_state()
+    fresh = [buf.sample_many(8, 2) for _ in range(3)]
+    buf.generator.set_state(state)
+    kept = []
+    for want in fresh:
+        got = buf.sample_many(8, 2, reuse=True)
+        for field in ("obs", "action", "reward", "next_obs", "terminated", "k"):
+            assert torch.equal(getattr(got, field), getattr(want, field)), field
+        kept.append(got)
+    # the same tensors each call (the last draw overwrote the first's), another shape gets its own
+    assert kept[0].obs is kept[2].obs and kept[0].reward.data_ptr() == kept[2].reward.data_ptr()
+    assert torch.equal(kept[0].obs, fresh[2].obs)
+    assert buf.sample_many(8, 3, reuse=True).obs.data_ptr() != kept[0].obs.data_ptr()

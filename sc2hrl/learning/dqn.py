@@ -199,7 +199,9 @@ class DQNPolicy(nn.Module):
         losses, qs = [], []
         for start in range(0, n, chunk):
             m = min(chunk, n - start)
-            big = sample_many(batch_size, m) if sample_many else self.sample(batch_size)
+            # a plain replay samples into kept buffers: the flat steps then keep their views of them
+            big = (sample_many(batch_size, m, reuse=True) if type(self.replay) is ReplayBuffer
+                   else sample_many(batch_size, m) if sample_many else self.sample(batch_size))
             lean = self._lean_burst(big)
             if lean is not None:  # a ReLU MLP with fused Adam, plain targets: the targets on flat buffers too
                 flat, target_linears = lean
@@ -236,6 +238,8 @@ class DQNPolicy(nn.Module):
                 losses.append(loss)
                 qs.append(q)
         # the sum of the n batch means of Q(s, a): all n * batch_size values summed, / batch_size
+        if len(losses) == 1 and qs[0].numel() == 1:  # one chunk on the flat path: its sums as they are
+            return losses[0], qs[0].view(()) / batch_size
         return torch.stack(losses).sum(), torch.cat(qs).sum() / batch_size
 
     def _lean_burst(self, big: Batch) -> tuple[FlatMLPBurst, list[nn.Linear]] | None:

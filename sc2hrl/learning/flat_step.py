@@ -44,6 +44,7 @@ class FlatMLPBurst:
         self._bound: tuple | None = None  # (optimiser state, per parameter (param, its state, m, v, grad, data pointer))
         self._counts: tuple = ()  # (the first step count, the others, the first repeated, a one)
         self._buffers: dict = {}
+        self._views_cache: tuple | None = None  # (key, steps' views and buffers, the inputs they view)
         self._targets: dict = {}  # rows -> (key, target layers with output buffers, best, discount, y)
 
     # ----------------------------------------------------------------- binding
@@ -116,7 +117,7 @@ class FlatMLPBurst:
                 state[p]["exp_avg"], state[p]["exp_avg_sq"] = views["m"], views["v"]
                 offset += n
         self._flat = flat
-        self._buffers = {}
+        self._buffers, self._views_cache = {}, None
         self._ptrs = self._current_ptrs()
         counts = [state[p]["step"] for p in self.params]
         self._counts = (counts[0], counts[1:], [counts[0]] * (len(counts) - 1),
@@ -189,6 +190,30 @@ class FlatMLPBurst:
                                     "backward": backward}
         return self._buffers[batch]
 
+    def _views(self, obs: torch.Tensor, action: torch.Tensor, y: torch.Tensor | None, m: int, batch: int,
+               buf: dict) -> tuple:
+        """Each step's rows of a burst's inputs as views, and its output buffers: (observations,
+        their transposes, actions, Q(s, a) rows, TD errors, targets (None: given per step), the
+        one-hot buffer and its per-step views, the actions as (m, batch, 1), Q(s, a), TD errors).
+        Made again only when an input is not the same memory as at the last call (a slice per step
+        and tensor costs more than its use; a replay sampling into kept buffers hands the same
+        tensors every time). The cache holds the inputs, so equal data pointers mean the same memory."""
+        inputs = (obs, action) if y is None else (obs, action, y)
+        key = (tuple((t.data_ptr(), t.shape, t.stride(), t.dtype) for t in inputs), y is None, m, batch, id(buf))
+        got = self._views_cache
+        if got is not None and got[0] == key:
+            return got[1]
+        q_taken = torch.empty(m, batch, 1, dtype=obs.dtype, device=obs.device)
+        diffs = torch.empty_like(q_taken)
+        xs, xs_t = obs.view(m, batch, -1).unbind(0), obs.view(m, batch, -1).transpose(1, 2).unbind(0)
+        idx, qs, ds = (t.view(m, batch, 1).unbind(0) for t in (action, q_taken, diffs))
+        ys = None if y is None else y.view(m, batch, 1).unbind(0)
+        onehot_all = torch.zeros(m, batch, buf["q_all"].shape[1], dtype=obs.dtype, device=obs.device)
+        views = (xs, xs_t, idx, qs, ds, ys, onehot_all, onehot_all.unbind(0), action.view(m, batch, 1), q_taken,
+                 diffs)
+        self._views_cache = (key, views, inputs, buf)
+        return views
+
     def steps(self, obs: torch.Tensor, action: torch.Tensor, y: torch.Tensor | None, batch: int,
               targets=None) -> tuple[torch.Tensor, torch.Tensor]:
         """``len(obs) // batch`` gradient steps, step ``j`` on rows ``j * batch ...`` of ``obs``
@@ -198,8 +223,8 @@ class FlatMLPBurst:
         of their Q(s, a) rows)."""
         m = obs.shape[0] // batch
         buf = self._scratch(batch)
-        q_taken = torch.empty(m, batch, 1, dtype=obs.dtype, device=obs.device)
-        diffs = torch.empty_like(q_taken)
+        xs, xs_t, idx, qs, ds, ys, onehot_all, onehot, action_v, q_taken, diffs = self._views(
+            obs, action, None if targets is not None else y, m, batch, buf)
         group = self.optimizer.param_groups[0]
         count, others, repeated, one = self._counts  # the step counts bound with the flat buffers
         adam = dict(amsgrad=False, lr=group["lr"], beta1=group["betas"][0], beta2=group["betas"][1],
@@ -210,13 +235,8 @@ class FlatMLPBurst:
         clip, on_cpu, huber = self.grad_clip, obs.device.type == "cpu", self.loss == "huber"
         scale = (1.0 if huber else 2.0) / batch
         q_all, dq, forward, backward = buf["q_all"], buf["dq"], buf["forward"], buf["backward"]
-        # each step's rows as views, made once per burst (a slice per step and tensor costs more than its use)
-        xs, xs_t = obs.view(m, batch, -1).unbind(0), obs.view(m, batch, -1).transpose(1, 2).unbind(0)
-        idx, qs, ds = (t.view(m, batch, 1).unbind(0) for t in (action, q_taken, diffs))
-        ys = None if targets is not None else y.view(m, batch, 1).unbind(0)
-        onehot = torch.zeros(m, batch, q_all.shape[1], dtype=obs.dtype, device=obs.device)
         # each step's taken actions, times the loss's 1 / batch (2 / batch for mse)
-        onehot = onehot.scatter_(2, action.view(m, batch, 1), scale).unbind(0)
+        onehot_all.zero_().scatter_(2, action_v, scale)
         addmm, mm, tsum, thr = torch.addmm, torch.mm, torch.sum, torch.ops.aten.threshold_backward.grad_input
         with torch.no_grad():
             for j in range(m):

@@ -132,6 +132,7 @@ class ReplayBuffer:
         self.size = 0
         self.generator = torch.Generator(device=self.device)
         self.generator.manual_seed(int(seed))
+        self._reused: dict = {}  # sample_many(reuse=True)'s buffers, per (rows, masks kept, flags kept)
         # numpy views of CPU storage (same memory): cheaper writes of a few rows than torch indexing
         self._host = tuple(getattr(self, f).numpy() for f in FIELDS) if self.device.type == "cpu" else None
 
@@ -241,9 +242,11 @@ class ReplayBuffer:
         uniform over the learner's own transitions."""
         return self.sample_many(batch_size, 1)
 
-    def sample_many(self, batch_size: int, n: int) -> Batch:
+    def sample_many(self, batch_size: int, n: int, reuse: bool = False) -> Batch:
         """``n`` mini-batches stacked along dim 0 (rows ``j * batch_size ...`` are batch ``j``): the
-        same transitions and generator state as ``n`` successive :meth:`sample` calls."""
+        same transitions and generator state as ``n`` successive :meth:`sample` calls. ``reuse``: into
+        buffers kept per batch shape, so the Batch holds the same tensors at every call (a caller can
+        keep views of them) and stays valid only until the next ``reuse`` call."""
         if self.size == 0:
             raise RuntimeError("cannot sample from an empty replay buffer")
         if self.expert_fraction is None or not self.sealed or self.floor == 0:  # sealed: own rows exist
@@ -254,6 +257,22 @@ class ReplayBuffer:
                              for part in (torch.randint(0, self.floor, (m,), generator=g, device=dev),
                                           torch.randint(self.floor, self.size, (batch_size - m,), generator=g,
                                                         device=dev))])
+        if reuse:
+            key = (n * batch_size, self.next_mask is not None, self.expert is not None)
+            kept = self._reused.get(key)
+            if kept is None:
+                kept = self._reused[key] = {}
+
+            def rows(t):  # into the kept buffer of this field
+                if t is None:
+                    return None
+                out = kept.get(id(t))
+                if out is None or out[0] is not t:
+                    out = kept[id(t)] = (t, torch.empty((len(idx), *t.shape[1:]), dtype=t.dtype, device=t.device))
+                return torch.index_select(t, 0, idx, out=out[1])
+            return Batch(rows(self.obs).float(), rows(self.action), rows(self.reward), rows(self.next_obs).float(),
+                         rows(self.terminated), rows(self.k), rows(self.next_mask), rows(self.expert))
+
         def rows(t):  # index_select: the same rows as t[idx], in a third of the time on a CPU
             return None if t is None else t.index_select(0, idx)
         return Batch(rows(self.obs).float(), rows(self.action), rows(self.reward), rows(self.next_obs).float(),

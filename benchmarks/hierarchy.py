@@ -74,10 +74,13 @@ OUT = ROOT / "benchmarks" / "results" / "hierarchy"
 RUNS = OUT.parent / "runs" / "hierarchy"  # runs/hierarchy_<tag> with --tag
 STEM = "hierarchy"  # the results files' stem: hierarchy_<tag> with --tag
 DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")  # the final skills' presets
-PRESETS = {"flat": "hdrln_flat", "flat_grid": "hdrln_flat_grid", "array": "hdrln_array", "distilled": "hdrln_distilled",
+PRESETS = {"flat": "hdrln_flat", "flat_grid": "hdrln_flat_grid", "flat_ppo": "hdrln_flat_ppo", "array": "hdrln_array",
+           "distilled": "hdrln_distilled",
            "scripted": "ablations/hdrln_scripted"}  # each kind's complex-domain preset
 KINDS = {"flat": "flat DQN (4 compass attack-moves)",
-         "flat_grid": "flat DQN (attack-move to any cell of the skills' 20 x 20 grid)", "array": "HDRLN, DSN array (moves + 3 trained skills)",
+         "flat_grid": "flat DQN (attack-move to any cell of the skills' 20 x 20 grid)",
+         "flat_ppo": "flat PPO (attack-move to any cell of the skills' 20 x 20 grid)",
+         "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
          "scripted": "HDRLN, scripted skills (reference)"}
 # The controller the ablations vary: as the series ran before experiment=ablations/hdrln_array|distilled took
@@ -465,7 +468,7 @@ def score_lines(saved: dict, seeds: list[str], pick) -> list[str]:
     return lines
 
 
-FLAT_KINDS = ("flat", "flat_grid")  # the flat arms every other kind is compared with
+FLAT_KINDS = ("flat", "flat_grid", "flat_ppo")  # the flat arms every other kind is compared with
 
 
 def interval_table(saved: dict, seeds: list[str]) -> str:

@@ -41,6 +41,7 @@ HIERARCHY_SERIES = "hierarchy/hierarchy_units.json"  # the skills of zoo/ and of
 HIERARCHY = {  # kind in the series -> (task, command)
     "flat": ("ComplexDomain, flat DQN", "python train.py experiment=hdrln_flat"),
     "flat_grid": ("ComplexDomain, flat DQN on the skills' grid", "python train.py experiment=hdrln_flat_grid"),
+    "flat_ppo": ("ComplexDomain, flat PPO on the skills' grid", "python train.py experiment=hdrln_flat_ppo"),
     "array": ("ComplexDomain, HDRLN (DSN array)", "python train.py experiment=hdrln_array"),
     "distilled": ("ComplexDomain, HDRLN (distilled)", "python train.py experiment=hdrln_distilled"),
 }

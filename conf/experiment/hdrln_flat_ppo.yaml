@@ -1,0 +1,39 @@
+# @package _global_
+# The complex domain's flat PPO baseline over the skills' own primitive action: attack-move the army to
+# any cell of the skills' 20 x 20 grid (spatial logits of a narrow FullyConv) on the 20 x 20 view of
+# experiment=hdrln_flat_grid, with the same env-step budget; PPO's settings are those of
+# experiment=ablations/ppo_complex (64 batched worlds, rollouts of 32, one epoch of 4 minibatches).
+# benchmarks/hierarchy.py's `flat_ppo`.
+#   python train.py experiment=hdrln_flat_ppo
+defaults:
+  - override /env: complex_domain
+  - override /agent: ppo
+  - override /action_space: grid20
+  - override /reward: sparse
+  - _self_
+env:
+  observation:
+    height: 20
+    width: 20
+  num_envs: 64
+  batched: true
+action_space:
+  function: Attack_screen   # an attack-move reaches a beacon or a shard as a move does, and fights on the way
+network:
+  kind: fully_conv
+  channels: [8, 16]
+  kernels: [5, 3]
+  grid: [20, 20]
+agent:
+  rollout_steps: 32
+  epochs: 1
+  minibatches: 4
+  gamma: 0.99
+  entropy_coef: 0.01
+optim:
+  lr: 5.0e-4
+train:
+  episodes: 100000
+  max_steps: 200000
+  model_save_period: 320
+num_threads: 2

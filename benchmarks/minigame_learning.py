@@ -333,7 +333,9 @@ def finish_axis(ax, column: int, xlabel: str, ylabel: str, title: str, millions:
     ax.set_xlabel(xlabel)
     ax.set_xlim(left=0)
     if column == 0:
-        text = (lambda v, _: f"{v / 1e6:.1f}M") if millions else (lambda v, _: f"{v / 1000:.0f}k")
+        # millions with as many decimals as the ticks need (0.05M steps apart: 0.15M, not a second 0.1M)
+        text = (lambda v, _: f"{v / 1e6:.2f}".rstrip("0").rstrip(".") + "M") if millions \
+            else (lambda v, _: f"{v / 1000:.0f}k")
         ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(text))
     ax.set_ylabel(ylabel)
     ax.set_title(title)
@@ -389,8 +391,8 @@ def plot_sc2le(saved: dict, path: Path) -> None:
             if level.reaver is not None:
                 ax.axhline(level.reaver, color="C2", lw=1, ls="--", label=f"Reaver A2C {level.reaver}")
             finish_axis(ax, column, xlabel, "game score (sampled)", level.name, millions=True)
-            top = max(level.fullyconv, level.reaver or 0)  # the published levels clear of the frame
-            ax.set_ylim(top=max(ax.get_ylim()[1], 1.1 * top))
+            top = max(level.fullyconv, level.reaver or 0)  # the published levels clear of the frame, from 0 up
+            ax.set_ylim(bottom=min(ax.get_ylim()[0], 0.0), top=max(ax.get_ylim()[1], 1.1 * top))
         row[1].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.02, 0.5))
     fig.tight_layout()
     fig.savefig(path, dpi=90, bbox_inches="tight")

@@ -1,9 +1,10 @@
 # @package _global_
 # The complex domain's flat PPO baseline over the skills' own primitive action: attack-move the army to
 # any cell of the skills' 20 x 20 grid (spatial logits of a narrow FullyConv) on the 20 x 20 view of
-# experiment=hdrln_flat_grid, with the same env-step budget; PPO's settings are those of
-# experiment=ablations/ppo_complex (64 batched worlds, rollouts of 32, one epoch of 4 minibatches).
-# benchmarks/hierarchy.py's `flat_ppo`.
+# experiment=hdrln_flat_grid, with the same env-step budget: 64 batched worlds, rollouts of 32, one epoch
+# of 4 minibatches (experiment=ablations/ppo_complex's), learning rate, entropy bonus, clip range and GAE
+# lambda the best of a 12-trial study of our sweeper on validation episodes
+# (benchmarks/results/sweep_ppo_complex/). benchmarks/hierarchy.py's `flat_ppo`.
 #   python train.py experiment=hdrln_flat_ppo
 defaults:
   - override /env: complex_domain
@@ -29,9 +30,11 @@ agent:
   epochs: 1
   minibatches: 4
   gamma: 0.99
-  entropy_coef: 0.01
+  entropy_coef: 0.00022415019992766134   # the study's best trial (8), as it ran
+  clip: 0.22249517013206804
+  gae_lambda: 0.8518455250532434
 optim:
-  lr: 5.0e-4
+  lr: 0.002245793693308044
 train:
   episodes: 100000
   max_steps: 200000

@@ -387,6 +387,10 @@ def plot_sc2le(saved: dict, path: Path) -> None:
                 ax.plot(x, mean, color="C1", marker="." if len(x) == 1 else None,
                         label=f"experiment=sc2le (mean of {len(runs[task])} seeds)")
                 ax.fill_between(x, lo, hi, color="C1", alpha=0.25, label="range over seeds")
+            else:  # no validation during training (episodes longer than the evaluation period): the test scores
+                xs = [r["train_steps"] if column == 0 else r["train_s"] for r in runs[task]]
+                ax.plot(xs, [r["mean"] for r in runs[task]], "o", color="C1",
+                        label=f"experiment=sc2le, test score per seed ({len(xs)})")
             ax.axhline(level.fullyconv, color="k", lw=1, label=f"SC2LE FullyConv {level.fullyconv}")
             if level.reaver is not None:
                 ax.axhline(level.reaver, color="C2", lw=1, ls="--", label=f"Reaver A2C {level.reaver}")

@@ -132,7 +132,7 @@ class ReplayBuffer:
         self.size = 0
         self.generator = torch.Generator(device=self.device)
         self.generator.manual_seed(int(seed))
-        self._reused: dict = {}  # sample_many(reuse=True)'s buffers, per (rows, masks kept, flags kept)
+        self._reused: dict = {}  # sample_many(reuse=True)'s buffers: rows -> {id(field): (field, buffer)}
         # numpy views of CPU storage (same memory): cheaper writes of a few rows than torch indexing
         self._host = tuple(getattr(self, f).numpy() for f in FIELDS) if self.device.type == "cpu" else None
 
@@ -257,24 +257,17 @@ class ReplayBuffer:
                              for part in (torch.randint(0, self.floor, (m,), generator=g, device=dev),
                                           torch.randint(self.floor, self.size, (batch_size - m,), generator=g,
                                                         device=dev))])
-        if reuse:
-            key = (n * batch_size, self.next_mask is not None, self.expert is not None)
-            kept = self._reused.get(key)
-            if kept is None:
-                kept = self._reused[key] = {}
-
-            def rows(t):  # into the kept buffer of this field
-                if t is None:
-                    return None
-                out = kept.get(id(t))
-                if out is None or out[0] is not t:
-                    out = kept[id(t)] = (t, torch.empty((len(idx), *t.shape[1:]), dtype=t.dtype, device=t.device))
-                return torch.index_select(t, 0, idx, out=out[1])
-            return Batch(rows(self.obs).float(), rows(self.action), rows(self.reward), rows(self.next_obs).float(),
-                         rows(self.terminated), rows(self.k), rows(self.next_mask), rows(self.expert))
+        kept = self._reused.setdefault(len(idx), {}) if reuse else None
 
         def rows(t):  # index_select: the same rows as t[idx], in a third of the time on a CPU
-            return None if t is None else t.index_select(0, idx)
+            if t is None:
+                return None
+            if kept is None:
+                return t.index_select(0, idx)
+            out = kept.get(id(t))  # with reuse: into this field's kept buffer
+            if out is None or out[0] is not t:
+                out = kept[id(t)] = (t, torch.empty((len(idx), *t.shape[1:]), dtype=t.dtype, device=t.device))
+            return torch.index_select(t, 0, idx, out=out[1])
         return Batch(rows(self.obs).float(), rows(self.action), rows(self.reward), rows(self.next_obs).float(),
                      rows(self.terminated), rows(self.k), rows(self.next_mask), rows(self.expert))
 

@@ -56,7 +56,7 @@ PARTNERS = {
 @pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in options(g)])
 def test_compose_and_instantiate_each_option(group, option):
     partners = PARTNERS.get(group, {}).get(option, [])
-    ppo = (group, option) in (("agent", "ppo"), ("network", "sc2le"), ("action_space", "pysc2"))
+    ppo = (group, option) in (("agent", "ppo"), ("agent", "a2c"), ("network", "sc2le"), ("action_space", "pysc2"))
     small = [] if ppo else ["replay.capacity=1000"]  # ppo has no replay
     cfg = compose_train(*partners, f"{group}={option}", *small)
     assert OmegaConf.is_struct(cfg)
@@ -81,8 +81,9 @@ def test_experiment_files_compose_and_build(name, request):
     if name.split("/")[-1] in ("hdrln_array", "hdrln_array_units", "hdrln_distilled"):  # their skill runs: zoo/
         runs = request.getfixturevalue("skill_runs")
         extra = [f"agent.skills.runs=[{runs['beacon']},{runs['roaches']}]", f"agent.skills.student={runs['student']}"]
-    small = [] if "ppo" in name or name in ("cartpole_v1", "sc2le") else ["replay.capacity=1000"]  # report replays need GBs; ppo has none
-    cfg = compose_train(f"experiment={name}", *small, *extra)
+    cfg = compose_train(f"experiment={name}", *extra)
+    if cfg.replay is not None:  # the report's replays need GBs; actor-critic presets have none
+        cfg = compose_train(f"experiment={name}", "replay.capacity=1000", *extra)
     validate_train(cfg)
     env = build_vector_env(cfg) if cfg.env.get("batched", False) else build_env(cfg)
     build_agent(cfg, env, torch.device("cpu"))

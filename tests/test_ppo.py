@@ -162,3 +162,61 @@ def test_separate_critic_trunk_keeps_the_value_loss_off_the_policy_features():
     assert any(p.grad is not None and p.grad.any() for p in net.value.parameters())
     with pytest.raises(ValueError, match="shared=false"):
         ActorCritic((2, 8, 8), 64, kind="fully_conv", grid=[8, 8], shared=False)
+
+
+class TinyActorCritic(torch.nn.Module):
+    def __init__(self):
+        super().__init__()
+        self.pi, self.v = torch.nn.Linear(2, 3), torch.nn.Linear(2, 1)
+
+    def forward(self, x):
+        return self.pi(x), self.v(x).squeeze(-1)
+
+
+def a2c_preset():
+    """The agent=a2c group's values, read from its yaml (what a user gets)."""
+    from omegaconf import OmegaConf
+
+    return OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "agent" / "a2c.yaml").agent)
+
+
+def test_a2c_preset_is_one_a2c_step_the_policy_gradient_on_n_step_returns():
+    """agent=a2c is PPOAgent with one pass of one minibatch: its update must equal, to float precision,
+    a hand-written A2C step: -mean(log pi(a) * (R - V)) + value_coef * 0.5 * mean((V - R)^2) - beta * mean(H),
+    R the n-step discounted return bootstrapped from V at the rollout's end (Mnih et al. 2016)."""
+    hp = a2c_preset()
+    assert hp["epochs"] == 1 and hp["minibatches"] == 1 and hp["gae_lambda"] == 1.0
+    torch.manual_seed(0)
+    net = TinyActorCritic()
+    before = TinyActorCritic()
+    before.load_state_dict(net.state_dict())
+    hp["rollout_steps"] = 3
+    agent = PPOAgent(net, torch.optim.SGD(net.parameters(), lr=1.0), 3, (2,), num_envs=2, **hp)
+    gen = np.random.default_rng(1)
+    obs_seq = [gen.normal(size=(2, 2)).astype(np.float32) for _ in range(4)]
+    rewards = [[1.0, 0.0], [0.0, 2.0], [0.5, -1.0]]
+    actions = []
+    for t in range(3):
+        a = agent.act_batch(obs_seq[t])
+        actions.append(a)
+        agent.observe_batch(obs_seq[t], a, rewards[t], obs_seq[t + 1], [False, False], [False, False])
+    assert agent.updates == 1
+
+    obs = torch.as_tensor(np.stack(obs_seq[:3]))  # (T, N, 2)
+    logits, values = before(obs.reshape(6, 2))
+    with torch.no_grad():
+        ret = before(torch.as_tensor(obs_seq[3]))[1]  # bootstrap V(s_T)
+        returns = torch.zeros(3, 2)
+        for t in (2, 1, 0):
+            ret = torch.tensor(rewards[t]) + 0.99 * ret  # the schema's gamma, which a2c keeps
+            returns[t] = ret
+        returns = returns.reshape(6)
+        adv = returns - values.detach()
+    dist = torch.distributions.Categorical(logits=logits)
+    taken = torch.as_tensor(np.stack(actions)).reshape(6)
+    loss = (-(dist.log_prob(taken) * adv).mean() + hp["value_coef"] * 0.5 * ((values - returns) ** 2).mean()
+            - hp["entropy_coef"] * dist.entropy().mean())
+    grads = torch.autograd.grad(loss, list(before.parameters()))
+    assert torch.sqrt(sum((g ** 2).sum() for g in grads)) < hp["max_grad_norm"]  # no clipping in this step
+    for p_new, p_old, g in zip(net.parameters(), before.parameters(), grads):
+        assert torch.allclose(p_new.detach(), p_old.detach() - g, atol=1e-6), (p_new, p_old - g)

@@ -1,7 +1,7 @@
-"""Does hierarchy pay on the complex domain? Flat DQN vs HDRLN (DSN array, distilled network), per seed.
+"""Does hierarchy pay on the complex domain? Flat arms vs HDRLN (DSN array, distilled network), per seed.
 
     python benchmarks/hierarchy.py [--seeds 0,1,2] [--max-steps 200000] [--episodes 50]
-                                   [--skill-episodes 100] [--only flat,array,distilled,scripted]
+                                   [--skill-episodes 100] [--only flat,flat_grid,flat_ppo,flat_sc2le,array,distilled,scripted]
                                    [--skills skill_beacon,skill_shards,skill_roaches]
                                    [--retrain-skills] [--test-epsilon 0.05]
                                    [--train-extra "..."] [--skill-extra "..."] [--distill-extra "..."]
@@ -17,8 +17,11 @@ against skills as good as that seed makes them):
    minigame (the protocol of ``minigame_learning.py``: best checkpoint, test seeds 20000+).
 2. ``distill.py seed=s`` distils that seed's three skills into one student, each head tested for
    ``--skill-episodes`` episodes beside its teacher (its table: ``results/distill.md``).
-3. ``train.py experiment=hdrln_<kind> seed=s`` for each kind with that seed's skills and student,
-   all with the same env-step budget (``train.max_steps``); the last checkpoint plays
+3. ``train.py experiment=<PRESETS[kind]> seed=s`` for each kind with that seed's skills and student,
+   all with the same env-step budget (``train.max_steps``): the flat arms ``flat`` (4 compass
+   attack-moves), ``flat_grid`` and ``flat_ppo`` (DQN and PPO on the skills' 20 x 20 grid) and
+   ``flat_sc2le`` (the generic agent, ``experiment=sc2le env=complex_domain``), HDRLN's ``array``
+   and ``distilled``, the ``scripted`` reference; the last checkpoint plays
    ``--episodes`` greedy test episodes on the complex domain (``evaluate.py``); with
    ``--test-epsilon E`` as many again with ``evaluate.py epsilon=E`` (an HDRLN controller draws a
    uniform option per decision with probability E, the DQN Atari protocol at its own decisions).
@@ -74,12 +77,13 @@ OUT = ROOT / "benchmarks" / "results" / "hierarchy"
 RUNS = OUT.parent / "runs" / "hierarchy"  # runs/hierarchy_<tag> with --tag
 STEM = "hierarchy"  # the results files' stem: hierarchy_<tag> with --tag
 DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")  # the final skills' presets
-PRESETS = {"flat": "hdrln_flat", "flat_grid": "hdrln_flat_grid", "flat_ppo": "hdrln_flat_ppo", "array": "hdrln_array",
-           "distilled": "hdrln_distilled",
-           "scripted": "ablations/hdrln_scripted"}  # each kind's complex-domain preset
+PRESETS = {"flat": "hdrln_flat", "flat_grid": "hdrln_flat_grid", "flat_ppo": "hdrln_flat_ppo",
+           "flat_sc2le": "sc2le env=complex_domain", "array": "hdrln_array", "distilled": "hdrln_distilled",
+           "scripted": "ablations/hdrln_scripted"}  # each kind's complex-domain preset (and overrides)
 KINDS = {"flat": "flat DQN (4 compass attack-moves)",
          "flat_grid": "flat DQN (attack-move to any cell of the skills' 20 x 20 grid)",
          "flat_ppo": "flat PPO (attack-move to any cell of the skills' 20 x 20 grid)",
+         "flat_sc2le": "the generic agent (SC2LE's FullyConv over pysc2's full action space, PPO)",
          "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
          "scripted": "HDRLN, scripted skills (reference)"}
@@ -279,7 +283,7 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
         shutil.rmtree(run_dir, ignore_errors=True)
         own = {"array": [f"agent.skills.runs=[{skill_runs}]", *units],
                "distilled": [f"agent.skills.student={RUNS / f's{seed}' / 'student'}", *units]}.get(kind, [])
-        wall = run_entry("train.py", f"experiment={PRESETS[kind]}", f"seed={seed}", f"train.max_steps={max_steps}",
+        wall = run_entry("train.py", *f"experiment={PRESETS[kind]}".split(), f"seed={seed}", f"train.max_steps={max_steps}",
                          *own, "train.progress=false", *extra, f"hydra.run.dir={run_dir}")
         mean, std = test_score(run_dir, episodes)
         ep = read_rows(run_dir / "results" / "episodes.csv")
@@ -410,7 +414,7 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
             ax.fill_between(grid, low, high, alpha=0.2, color=line.get_color())
     ax.set_xlabel("env steps")
     ax.set_ylabel(f"game score per training episode (rolling mean of {WINDOW})")
-    ax.set_title("ComplexDomain: flat DQN vs HDRLN (mean over seeds; band: min-max)")
+    ax.set_title("ComplexDomain: the flat arms and HDRLN (mean over seeds; band: min-max)")
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
@@ -468,7 +472,7 @@ def score_lines(saved: dict, seeds: list[str], pick) -> list[str]:
     return lines
 
 
-FLAT_KINDS = ("flat", "flat_grid", "flat_ppo")  # the flat arms every other kind is compared with
+FLAT_KINDS = ("flat", "flat_grid", "flat_ppo", "flat_sc2le")  # the flat arms every other kind is compared with
 
 
 def interval_table(saved: dict, seeds: list[str]) -> str:

@@ -42,6 +42,7 @@ HIERARCHY = {  # kind in the series -> (task, command)
     "flat": ("ComplexDomain, flat DQN", "python train.py experiment=hdrln_flat"),
     "flat_grid": ("ComplexDomain, flat DQN on the skills' grid", "python train.py experiment=hdrln_flat_grid"),
     "flat_ppo": ("ComplexDomain, flat PPO on the skills' grid", "python train.py experiment=hdrln_flat_ppo"),
+    "flat_sc2le": ("ComplexDomain, the generic agent", "python train.py experiment=sc2le env=complex_domain"),
     "array": ("ComplexDomain, HDRLN (DSN array)", "python train.py experiment=hdrln_array"),
     "distilled": ("ComplexDomain, HDRLN (distilled)", "python train.py experiment=hdrln_distilled"),
 }
@@ -93,6 +94,8 @@ def table() -> str:
     series = _load(HIERARCHY_SERIES)
     for kind, (task, command) in HIERARCHY.items():
         runs = [s["runs"][kind] for s in series.values() if kind in s.get("runs", {})]
+        if not runs:  # an arm the series has not run yet
+            continue
         steps = [max(r["steps"]) if isinstance(r.get("steps"), list) else r.get("steps", 0) for r in runs]
         lines.append(_row(task, command, [r["mean"] for r in runs], steps, [r["wall_s"] for r in runs],
                           "(our domain)" if kind.startswith("flat") else "(our domain; skills trained apart)"))

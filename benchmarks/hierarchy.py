@@ -83,7 +83,7 @@ PRESETS = {"flat": "hdrln_flat", "flat_grid": "hdrln_flat_grid", "flat_ppo": "hd
 KINDS = {"flat": "flat DQN (4 compass attack-moves)",
          "flat_grid": "flat DQN (attack-move to any cell of the skills' 20 x 20 grid)",
          "flat_ppo": "flat PPO (attack-move to any cell of the skills' 20 x 20 grid)",
-         "flat_sc2le": "the generic agent (SC2LE's FullyConv over pysc2's full action space, PPO)",
+         "flat_sc2le": "the generic agent (SC2LE's FullyConv over pysc2's full action space, PPO; tests sample)",
          "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
          "scripted": "HDRLN, scripted skills (reference)"}
@@ -291,7 +291,7 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
                      "steps": [int(r["step"]) for r in ep], "scores": [float(r["score"]) for r in ep]}
         if kind in OPTION_KINDS:  # kept in the JSON: the report is rewritten without the run directories
             out[kind]["options"] = option_stats(run_dir)
-        if test_epsilon:
+        if test_epsilon and kind not in SAMPLING_KINDS:
             m, sd = test_score(run_dir, episodes, epsilon=test_epsilon)
             out[kind]["test_epsilon"] = {"epsilon": test_epsilon, "mean": m, "std": sd}
     return out
@@ -361,6 +361,7 @@ def lift(stats: dict, name: str) -> float:
     return (q / p) / ((1 - q) / (1 - p))
 
 
+SAMPLING_KINDS = ("flat_sc2le",)  # tested by sampling their policy (a pysc2 call): no --test-epsilon run
 OPTION_KINDS = ("array", "distilled", "scripted")  # the kinds whose controllers choose among options
 
 

@@ -56,6 +56,11 @@ def evaluate_run(run_dir: Path, train_cfg: DictConfig, cfg: DictConfig, out_dir:
     if cfg.epsilon:  # the same agent acts, a uniform action replaces its own with probability epsilon;
         # an agent that decides above the env's actions (HDRLN: options) takes it at its own decisions
         own = getattr(agent, "with_test_epsilon", None)
+        if own is None and not hasattr(probe.action_space, "n"):
+            raise ConfigError(f"epsilon= draws a uniform action of a discrete action space; this run's actions are "
+                              f"{type(probe.action_space).__name__} (a pysc2 call: a uniform one ignores which "
+                              "functions are available). Such an agent tests by sampling its own policy "
+                              "(agent.sample_in_eval): leave epsilon=0")
         actor = own(cfg.epsilon, cfg.seed) if own else TestEpsilon(agent, cfg.epsilon, int(probe.action_space.n),
                                                                    seed=cfg.seed)
     results = run_dir / "results"

@@ -188,6 +188,8 @@ def test_experiment_sc2le_trains_and_evaluates_on_a_map(tmp_path):
               "train.max_steps=96", "eval.every_episodes=0", "train.progress=false", f"hydra.run.dir={run}")
     run_entry("evaluate.py", f"run={run}", "episodes=1", "progress=false", "batched=true")
     assert (run / "results" / "evaluations.csv").exists()
+    refused = run_entry("evaluate.py", f"run={run}", "episodes=1", "progress=false", "epsilon=0.05", check=False)
+    assert refused.returncode == 2 and "epsilon= draws a uniform action of a discrete action space" in refused.stderr
     run_entry("train.py", "experiment=sc2le", "env=move2beacon", "env.num_envs=2", "env.batched=false",
               "agent.rollout_steps=8", "train.max_steps=32", "eval.every_episodes=0", "train.progress=false",
               f"hydra.run.dir={tmp_path / 'facades'}")  # the façades (pysc2 calls through EmbeddedSC2Env)

@@ -297,6 +297,66 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
     return out
 
 
+def skill_steps(seed_result: dict) -> int:
+    """The env steps a seed's skills trained for (demonstrations included), from its saved skills."""
+    return sum(int(r["steps"]) for r in seed_result.get("skills", {}).values())
+
+
+def equal_total(names: tuple, kinds: list[str], seed: int, args, extra: list[str], saved: dict) -> None:
+    """Each flat arm of ``kinds`` on seed ``seed`` with the hierarchy's total env steps: ``--max-steps``
+    (the controller's own) plus the steps the seed's three skills trained for; kept under the seed's
+    ``total`` (run directories ``hdrln_<kind>_total``)."""
+    before = saved.get(str(seed), {})
+    if not before.get("skills"):
+        raise SystemExit(f"--equal-total needs seed {seed}'s skills: run benchmarks/hierarchy.py --seeds {seed} first")
+    budget = args.max_steps + skill_steps(before)
+    runs = hierarchy(names, kinds, seed, budget, args.episodes, extra, suffix="_total")
+    command = (f"python benchmarks/hierarchy.py --seeds {seed} --max-steps {args.max_steps} --episodes {args.episodes} "
+               f"--only {args.only} --equal-total" + (f" --tag {args.tag}" if args.tag else "")
+               + (f' --train-extra "{args.train_extra}"' if extra else ""))
+    for run in runs.values():
+        run.update(budget=budget, command=command)
+    before.setdefault("total", {}).update(runs)
+
+
+def total_table(saved: dict, seeds: list[str]) -> str:
+    """HDRLN against the flat arms run with ``--equal-total``: scores, env steps and wall time, the
+    skills' own training counted on the hierarchy's side ('' when no seed has such a run)."""
+    flats = [k for k in FLAT_KINDS if any(k in saved[s].get("total", {}) for s in seeds)]
+    if not flats:
+        return ""
+    lines = ["| agent | seeds | mean [95% CI] | worst seed | env steps per seed, skills' included | wall s per seed, "
+             "skills' included (seeds with it recorded) | array's mean / this mean [95% CI] | P(array > this) [95% CI] |",
+             "|---|---|---|---|---|---|---|---|"]
+    array = [saved[s]["runs"]["array"] for s in seeds if "array" in saved[s].get("runs", {})]
+    array_seeds = [s for s in seeds if "array" in saved[s].get("runs", {})]
+    walls = [saved[s]["runs"]["array"]["wall_s"] + sum(r["wall_s"] for r in saved[s]["skills"].values())
+             for s in array_seeds if all(r.get("wall_s") for r in saved[s]["skills"].values())]
+    steps = [max(saved[s]["runs"]["array"]["steps"]) + skill_steps(saved[s]) for s in array_seeds]
+    x = [r["mean"] for r in array]
+
+    def row(label, scores, steps, walls, ratio=""):
+        m = _stats.interval(scores)
+        wall = f"{np.mean(walls):.0f} ({len(walls)})" if walls else ""
+        return (f"| {label} | {len(scores)} | {m[0]:.2f} [{m[1]:.2f}, {m[2]:.2f}] | {min(scores):.2f} | "
+                f"{np.mean(steps) / 1e6:.3f}M | {wall} | {ratio}")
+
+    if x:
+        lines.append(row(KINDS["array"], x, steps, walls, " | |"))
+    for kind in flats:
+        runs = [saved[s]["total"][kind] for s in seeds if kind in saved[s].get("total", {})]
+        y = [r["mean"] for r in runs]
+        cells = " | |"
+        if x:
+            r, pi = _stats.ratio_of_means_interval(x, y), _stats.prob_improvement_interval(x, y)
+            cells = f"{r[0]:.2f} [{r[1]:.2f}, {r[2]:.2f}] | {pi[0]:.2f} [{pi[1]:.2f}, {pi[2]:.2f}] |"
+        lines.append(row(f"{KINDS[kind]}, the hierarchy's total env steps", y, [max(r["steps"]) for r in runs],
+                         [r["wall_s"] for r in runs], cells))
+    return ("\n\n## At equal total env steps (`--equal-total`)\n\nThe hierarchy's budget counts its skills' own "
+            "training (demonstrations included) beside the controller's steps; each flat arm here trained for that "
+            "total on the same seed, tested as above:\n\n" + "\n".join(lines))
+
+
 def option_stats(run_dir: Path, last: float = 0.2) -> dict[str, float]:
     """Mean of each ``options/*`` TensorBoard scalar over the last ``last`` of training's episodes."""
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
@@ -544,7 +604,7 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
             f"Each seed trains its own skills and student. Complex-domain runs: the last checkpoint, {episodes} "
             "greedy episodes, seeds 20000+; '/ flat' divides by the flat DQN of the same seed. Scores are the "
             "game's own (beacon +1, shard +1, roach +10, marine lost -1; at most 27 per cycle).\n\n"
-            + "\n".join(lines) + interval_table(saved, seeds) + epsilon_table(saved, seeds)
+            + "\n".join(lines) + interval_table(saved, seeds) + epsilon_table(saved, seeds) + total_table(saved, seeds)
             + f"\n\n![learning curves]({STEM}.png)\n\n"
             "Does the controller learn? The game score per training episode (exploring), the first tenth of "
             "the training episodes against the last tenth, per seed:\n\n" + curve_table(saved, seeds) + "\n\n"
@@ -572,6 +632,10 @@ def main() -> None:
     parser.add_argument("--train-extra", default="", help="overrides added to every train.py call")
     parser.add_argument("--skill-extra", default="", help="overrides added to the skills' train.py calls alone")
     parser.add_argument("--distill-extra", default="", help="overrides added to every distill.py call")
+    parser.add_argument("--equal-total", action="store_true",
+                        help="only the flat arms of --only, each given the hierarchy's total env steps: --max-steps "
+                             "plus the seed's skills' own training steps (its saved skills); the table 'at equal "
+                             "total env steps'")
     parser.add_argument("--report", action="store_true",
                         help="only rewrite hierarchy.md and hierarchy.png from hierarchy.json and the run directories")
     parser.add_argument("--ablation", choices=sorted(ABLATIONS),
@@ -601,7 +665,13 @@ def main() -> None:
     if args.ablation:
         ablate(args.ablation, names, seeds, kinds, args, extra, saved)
         return
-    for seed in [] if args.report else seeds:
+    if args.equal_total:
+        if set(kinds) - set(FLAT_KINDS):
+            parser.error(f"--equal-total trains flat arms only ({', '.join(FLAT_KINDS)}), got --only {args.only}")
+        for seed in seeds:
+            equal_total(names, kinds, seed, args, extra, saved)
+            store.write_text(json.dumps(saved, indent=1))
+    for seed in [] if args.report or args.equal_total else seeds:
         t0 = time.perf_counter()
         before = saved.get(str(seed), {})
         # the flat and scripted runs need no trained skill: without array/distilled the seed's saved ones stay

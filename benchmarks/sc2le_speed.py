@@ -1,6 +1,7 @@
 """Training speed of the generic agent (``experiment=sc2le``) on every SC2LE map, and its update's FLOP rate.
 
     python benchmarks/sc2le_speed.py [--worlds 1,16,64] [--maps m2b,cms,...] [--rollouts 3]
+    python benchmarks/sc2le_speed.py --experiment sc2le_a2c      # the same agent learned by A2C
 
 For each map and number of batched worlds it builds the preset's env and agent in this process, runs
 one warm-up rollout and then ``--rollouts`` rollouts (acting, stepping the batched core, PPO's update),
@@ -8,7 +9,7 @@ and reports env steps per CPU second (``time.process_time``: other jobs on a sha
 count), learning included. Then, on 64 worlds of MoveToBeacon: a profile of where the time goes
 (acting, env, update) and the update's FLOP rate (``torch.utils.flop_counter`` counts one minibatch's
 forward and backward) beside this core's peak, a large float32 matrix product timed in the same process.
-Writes benchmarks/results/sc2le_speed/README.md.
+Writes benchmarks/results/sc2le_speed/README.md (``--experiment sc2le``) or ``<experiment>.md``.
 """
 
 from __future__ import annotations
@@ -36,9 +37,12 @@ MAPS = {"m2b": "move2beacon", "cms": "collect_mineral_shards", "fadz": "find_and
         "bm": "build_marines"}
 
 
+EXPERIMENT = "sc2le"  # the preset measured (--experiment)
+
+
 def setup(env_name: str, worlds: int):
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose("train", overrides=["experiment=sc2le", f"env={env_name}", f"env.num_envs={worlds}"])
+        cfg = compose("train", overrides=[f"experiment={EXPERIMENT}", f"env={env_name}", f"env.num_envs={worlds}"])
     set_threads(cfg.num_threads)
     env = build_vector_env(cfg)
     agent = build_agent(cfg, env, torch.device("cpu"))
@@ -127,7 +131,11 @@ def main() -> None:
     parser.add_argument("--worlds", default="1,16,64")
     parser.add_argument("--maps", default=",".join(MAPS))
     parser.add_argument("--rollouts", type=int, default=3)
+    parser.add_argument("--experiment", default="sc2le", help="the preset: sc2le (PPO) or sc2le_a2c")
     args = parser.parse_args()
+    global EXPERIMENT
+    EXPERIMENT = args.experiment
+    algo = "A2C" if args.experiment.endswith("a2c") else "PPO"
     register_configs()
     worlds = [int(w) for w in args.worlds.split(",")]
     lines = ["| map | " + " | ".join(f"{w} world{'s' if w > 1 else ''} (env steps/s)" for w in worlds) + " |",
@@ -148,10 +156,11 @@ def main() -> None:
     ceiling = peak / per_step
     params = sum(p.numel() for p in agent.network.parameters())
     text = (
-        "# The generic agent's training speed (experiment=sc2le)\n\n"
-        f"`python benchmarks/sc2le_speed.py --worlds {args.worlds} --rollouts {args.rollouts}` on {platform.machine()}, "
+        f"# The generic agent's training speed (experiment={args.experiment})\n\n"
+        f"`python benchmarks/sc2le_speed.py --worlds {args.worlds} --rollouts {args.rollouts}"
+        + (f" --experiment {args.experiment}" if args.experiment != "sc2le" else "") + f"` on {platform.machine()}, "
         f"torch {torch.__version__}, {torch.get_num_threads()} torch thread(s), {datetime.date.today().isoformat()}. "
-        "Env steps per CPU second of this process, learning included (acting, the batched core, PPO's update: "
+        f"Env steps per CPU second of this process, learning included (acting, the batched core, {algo}'s update: "
         f"{agent.T}-step rollouts, {agent.epochs} epochs of {agent.minibatches} minibatches), after one warm-up "
         "rollout.\n\n" + "\n".join(lines) + "\n\n"
         f"Where the time goes (MoveToBeacon, 64 worlds): acting {clock['act'] / total:.0%}, the env (the batched "
@@ -165,8 +174,9 @@ def main() -> None:
         f"{agent.epochs} forward and backward passes to learn), so at this core's peak the network alone allows "
         f"at most {ceiling:,.0f} env steps per CPU second whatever the env and the loop do; at the update's own "
         f"rate, {gflops / per_step:,.0f}.\n")
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(text)
+    out = OUT if args.experiment == "sc2le" else OUT.with_name(f"{args.experiment}.md")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
     print(text)
 
 

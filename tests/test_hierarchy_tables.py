@@ -1,0 +1,34 @@
+"""benchmarks/hierarchy.py's tables at equal total env steps, from a hand-made series."""
+
+import sys
+
+from tests.conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
+import hierarchy  # noqa: E402
+
+
+def seed(array_score, flat_score, skill_wall=100):
+    skills = {name: {"mean": 1.0, "std": 0.0, "steps": steps, "episodes": 1, "wall_s": skill_wall}
+              for name, steps in (("beacon", 1000), ("shards", 2000), ("roaches", 3000))}
+    return {"skills": skills, "runs": {"array": {"mean": array_score, "wall_s": 50, "steps": [400, 800]}},
+            "total": {"flat_ppo": {"mean": flat_score, "wall_s": 70, "steps": [3000, 6800], "budget": 6800}}}
+
+
+def test_the_hierarchy_counts_its_skills_steps_and_wall_and_is_compared_by_the_ratio_of_means():
+    saved = {"0": seed(30.0, 10.0), "1": seed(20.0, 10.0)}
+    assert hierarchy.skill_steps(saved["0"]) == 6000
+    text = hierarchy.total_table(saved, ["0", "1"])
+    array_row, flat_row = [line for line in text.splitlines() if line.startswith("| ") and "seeds" not in line]
+    # the array: 800 controller steps + 6000 skill steps; 50 s + 3 x 100 s of skills; mean 25
+    assert "| 25.00 [" in array_row and "| 0.007M |" in array_row and "| 350 (2) |" in array_row
+    # the flat arm at its own steps and wall; ratio of the means 25 / 10 (not a mean of ratios, 2.5 either way
+    # here), the array better on every pair
+    assert "| 10.00 [" in flat_row and "| 0.007M |" in flat_row and "| 70 (2) |" in flat_row
+    assert "| 2.50 [" in flat_row and "| 1.00 [1.00, 1.00] |" in flat_row
+
+
+def test_no_equal_total_run_no_table():
+    saved = {"0": seed(30.0, 10.0)}
+    del saved["0"]["total"]
+    assert hierarchy.total_table(saved, ["0"]) == ""

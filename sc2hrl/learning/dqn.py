@@ -202,27 +202,23 @@ class DQNPolicy(nn.Module):
             # a plain replay samples into kept buffers: the flat steps then keep their views of them
             big = (sample_many(batch_size, m, reuse=True) if type(self.replay) is ReplayBuffer
                    else sample_many(batch_size, m) if sample_many else self.sample(batch_size))
-            lean = self._lean_burst(big)
-            if lean is not None:  # a ReLU MLP with fused Adam, plain targets: the targets on flat buffers too
-                flat, target_linears = lean
+            flat = self._flat_burst(big)
+            target_linears = self._plain_target_linears(big) if flat is not None else None
+            if target_linears is not None:  # plain targets of a ReLU MLP: on the flat path's own buffers too
                 y_all = flat.td_targets(target_linears, big.next_obs.flatten(1), big.reward, big.terminated, big.k,
                                         self.gamma)
-                loss_sum, q_sum = flat.steps(big.obs.flatten(1), big.action.long(), y_all, batch_size)
-                self.updates += m
-                losses.append(loss_sum)
-                qs.append(q_sum.view(1))
-                continue
-            with torch.no_grad():
-                q_next = self.target(big.next_obs)
-            masks = self.next_masks(big.next_obs, big.next_mask)
-            y_all = None if self.double_dqn else self.td_target(big.reward, big.next_obs, big.terminated, big.k,
-                                                                  q_next, masks)
+                targets = None
+            else:
+                with torch.no_grad():
+                    q_next = self.target(big.next_obs)
+                masks = self.next_masks(big.next_obs, big.next_mask)
+                y_all = None if self.double_dqn else self.td_target(big.reward, big.next_obs, big.terminated,
+                                                                      big.k, q_next, masks)
 
-            def targets(j, big=big, q_next=q_next, masks=masks):  # Double DQN: with the weights after step j - 1
-                rows = slice(j * batch_size, (j + 1) * batch_size)
-                return self.td_target(big.reward[rows], big.next_obs[rows], big.terminated[rows], big.k[rows],
-                                      q_next[rows], None if masks is None else masks[rows])
-            flat = self._flat_burst(big)
+                def targets(j, big=big, q_next=q_next, masks=masks):  # Double DQN: the weights after step j - 1
+                    rows = slice(j * batch_size, (j + 1) * batch_size)
+                    return self.td_target(big.reward[rows], big.next_obs[rows], big.terminated[rows], big.k[rows],
+                                          q_next[rows], None if masks is None else masks[rows])
             if flat is not None:
                 loss_sum, q_sum = flat.steps(big.obs.flatten(1), big.action.long(), y_all, batch_size,
                                              targets if self.double_dqn else None)
@@ -242,17 +238,13 @@ class DQNPolicy(nn.Module):
             return losses[0], qs[0].view(()) / batch_size
         return torch.stack(losses).sum(), torch.cat(qs).sum() / batch_size
 
-    def _lean_burst(self, big: Batch) -> tuple[FlatMLPBurst, list[nn.Linear]] | None:
-        """The flat steps and the target network's layers where a chunk's targets need nothing but
-        the target's forward pass (no Double DQN, no action masks, a ReLU MLP target), else None."""
+    def _plain_target_linears(self, big: Batch) -> list[nn.Linear] | None:
+        """The target network's layers where a chunk's targets need nothing but its forward pass (no
+        Double DQN, no action masks, a ReLU MLP target), else None."""
         if self.double_dqn or big.next_mask is not None or self.action_mask is not None or big.k is None:
             return None
         get = getattr(self.target, "relu_linears", None)
-        target_linears = get() if self.fast_step and get is not None else None
-        if target_linears is None:
-            return None
-        flat = self._flat_burst(big)
-        return None if flat is None else (flat, target_linears)
+        return get() if self.fast_step and get is not None else None
 
     def _flat_burst(self, big: Batch) -> FlatMLPBurst | None:
         """The flat-buffer steps of a ReLU MLP with fused Adam for this chunk (no margin loss on

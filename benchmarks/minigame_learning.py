@@ -355,8 +355,9 @@ def plot_recommended(saved: dict, path: Path) -> None:
                 x, mean, lo, hi = got
                 n = len(runs[task])
                 ax.plot(x, mean, color="C0", marker="." if len(x) == 1 else None,
-                        label=f"experiment={task} (mean of {n} seeds)")
-                ax.fill_between(x, lo, hi, color="C0", alpha=0.25, label="range over seeds")
+                        label=f"experiment={task} (mean of {n} seeds)" if n > 1 else f"experiment={task} (1 seed)")
+                if n > 1:
+                    ax.fill_between(x, lo, hi, color="C0", alpha=0.25, label="range over seeds")
                 for i, r in enumerate(runs[task]):  # each seed's evaluations
                     pts = np.array(r["curve"], float)
                     ax.plot(pts[:, column], pts[:, 2], ".", color="C0", alpha=0.5, ms=4,
@@ -384,9 +385,11 @@ def plot_sc2le(saved: dict, path: Path) -> None:
             got = seeds_curve(runs[task], column)
             if got is not None:
                 x, mean, lo, hi = got
+                n = len(runs[task])
                 ax.plot(x, mean, color="C1", marker="." if len(x) == 1 else None,
-                        label=f"experiment=sc2le (mean of {len(runs[task])} seeds)")
-                ax.fill_between(x, lo, hi, color="C1", alpha=0.25, label="range over seeds")
+                        label=f"experiment=sc2le (mean of {n} seeds)" if n > 1 else "experiment=sc2le (1 seed)")
+                if n > 1:
+                    ax.fill_between(x, lo, hi, color="C1", alpha=0.25, label="range over seeds")
             else:  # no validation during training (episodes longer than the evaluation period): the test scores
                 xs = [r["train_steps"] if column == 0 else r["train_s"] for r in runs[task]]
                 ax.plot(xs, [r["mean"] for r in runs[task]], "o", color="C1",

@@ -1,9 +1,10 @@
 """Which pysc2 functions a generic-agent run (``experiment=sc2le``) samples on its own map.
 
-    python benchmarks/sc2le_functions.py [--tasks sc2le/m2b] [--seeds 0,1,2] [--steps 64]
+    python benchmarks/sc2le_functions.py [--tasks sc2le/m2b,sc2le/cms] [--seeds 0,1,2] [--steps 64]
+    python benchmarks/sc2le_functions.py            # every generic-agent run directory there is
 
 For each run directory of ``benchmarks/minigame_learning.py`` (``runs/minigame_learning/<task>_s<seed>``)
-it loads best.pt, plays ``--steps`` steps on the run's own batched env (64 worlds, reset seed 123),
+it loads best.pt (latest.pt where a run has none, as the tests do), plays ``--steps`` steps on the run's own batched env (64 worlds, reset seed 123),
 sampling as in the tests, and counts the function of every call. Where a seed stays far below the others,
 this says what its policy does instead. Writes
 benchmarks/results/minigame_learning/sc2le_functions.md.
@@ -34,7 +35,7 @@ def functions(run: Path, steps: int) -> Counter:
     _, cfg = load_run_config(run)
     env = build_vector_env(cfg)
     agent = build_agent(cfg, env, torch.device("cpu"), acting_only=True)
-    path = ckpt.select(run, "best")[0]
+    path = ckpt.select(run, "best" if (run / "checkpoints" / "best.pt").exists() else "latest")[0]  # as tested
     ckpt.restore_into(agent, ckpt.load(path)["agent"], path)
     obs, _ = env.reset(seed=123)
     count: Counter = Counter()
@@ -51,13 +52,18 @@ def functions(run: Path, steps: int) -> Counter:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--tasks", default="sc2le/m2b")
-    parser.add_argument("--seeds", default="0,1,2")
+    parser.add_argument("--tasks", default="all", help="comma-separated; all: every sc2le task with a run")
+    parser.add_argument("--seeds", default="all", help="comma-separated; all: every seed a task has a run of")
     parser.add_argument("--steps", type=int, default=64)
     args = parser.parse_args()
     lines = ["| task | seed | the functions it samples (share of calls, the six most frequent) |", "|---|---|---|"]
-    for task in args.tasks.split(","):
-        for seed in args.seeds.split(","):
+    present = sorted(RUNS.glob("sc2le__*_s*"))
+    tasks = (list(dict.fromkeys(p.name.rsplit("_s", 1)[0].replace("__", "/") for p in present))
+             if args.tasks == "all" else args.tasks.split(","))
+    for task in tasks:
+        seeds = (sorted(p.name.rsplit("_s", 1)[1] for p in present if p.name.startswith(task.replace("/", "__") + "_s"))
+                 if args.seeds == "all" else args.seeds.split(","))
+        for seed in seeds:
             run = RUNS / f"{task.replace('/', '__')}_s{seed}"
             if not run.is_dir():
                 raise SystemExit(f"{run} is not a directory: run benchmarks/minigame_learning.py --only {task} "
@@ -69,7 +75,7 @@ def main() -> None:
             print(lines[-1], flush=True)
     OUT.write_text("# The functions the generic agent's runs sample\n\n"
                    f"`python benchmarks/sc2le_functions.py --tasks {args.tasks} --seeds {args.seeds} --steps {args.steps}`: "
-                   f"best.pt of each run, {args.steps} steps on its own batched env (reset seed 123), sampled calls.\n\n"
+                   f"best.pt of each run (latest.pt without one), {args.steps} steps on its own batched env (reset seed 123), sampled calls.\n\n"
                    + "\n".join(lines) + "\n")
 
 

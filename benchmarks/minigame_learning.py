@@ -156,6 +156,10 @@ TASKS = {
     # the generic agent: SC2LE's FullyConv over pysc2's full action space, PPO, no expert (sampled tests)
     **{f"sc2le/{m}": Task("sc2le", [f"env={MAPS[m].env}"], m, "experiment=sc2le: FullyConv, pysc2's actions, PPO")
        for m in SC2LE},
+    # the same agent learned by A2C at Reaver's settings (experiment=sc2le_a2c)
+    **{f"sc2le_a2c/{m}": Task("sc2le_a2c", [f"env={MAPS[m].env}"], m,
+                              "experiment=sc2le_a2c: FullyConv, pysc2's actions, A2C")
+       for m in SC2LE},
 }
 # the rows' task names before the tasks named their presets (the same configs: each old task composes to
 # its new task's preset and overrides, checked when they were renamed)
@@ -252,7 +256,7 @@ def bench(task: str, seed: int, episodes: int, train_episodes: int | None, max_s
     which = "best" if (run_dir / "checkpoints" / "best.pt").exists() else "latest"
     # the generic agent's tests: one episode per world of a batched core seeded TEST_SEED (its façade tests
     # would take as long as its training on the long maps)
-    batched = ["batched=true"] if spec.preset == "sc2le" else []
+    batched = ["batched=true"] if spec.preset.startswith("sc2le") else []
     run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={which}", f"episodes={episodes}", f"seed={TEST_SEED}",
               *batched, "progress=false", f"hydra.run.dir={run_dir}/eval")
     scores = np.array([float(r["score"]) for r in read_rows(run_dir / "results" / "evaluations.csv")])
@@ -380,20 +384,24 @@ def plot_sc2le(saved: dict, path: Path) -> None:
         return
     fig, axes = plt.subplots(len(maps), 2, figsize=(12, 2.8 * len(maps)), squeeze=False)
     for row, m in zip(axes, maps):
-        level, task = MAPS[m], f"sc2le/{m}"
+        level = MAPS[m]
         for ax, column, xlabel in ((row[0], 0, "env steps"), (row[1], 1, "training wall time (s, 2 cores)")):
-            got = seeds_curve(runs[task], column)
-            if got is not None:
-                x, mean, lo, hi = got
-                n = len(runs[task])
-                ax.plot(x, mean, color="C1", marker="." if len(x) == 1 else None,
-                        label=f"experiment=sc2le (mean of {n} seeds)" if n > 1 else "experiment=sc2le (1 seed)")
-                if n > 1:
-                    ax.fill_between(x, lo, hi, color="C1", alpha=0.25, label="range over seeds")
-            else:  # no validation during training (episodes longer than the evaluation period): the test scores
-                xs = [r["train_steps"] if column == 0 else r["train_s"] for r in runs[task]]
-                ax.plot(xs, [r["mean"] for r in runs[task]], "o", color="C1",
-                        label=f"experiment=sc2le, test score per seed ({len(xs)})")
+            for preset, color in (("sc2le", "C1"), ("sc2le_a2c", "C4")):  # PPO, and A2C where it ran
+                got_runs = runs.get(f"{preset}/{m}", [])
+                if not got_runs:
+                    continue
+                got = seeds_curve(got_runs, column)
+                if got is not None:
+                    x, mean, lo, hi = got
+                    n = len(got_runs)
+                    ax.plot(x, mean, color=color, marker="." if len(x) == 1 else None,
+                            label=f"experiment={preset} (mean of {n} seeds)" if n > 1 else f"experiment={preset} (1 seed)")
+                    if n > 1:
+                        ax.fill_between(x, lo, hi, color=color, alpha=0.25, label="range over seeds")
+                else:  # no validation during training (episodes longer than the evaluation period): the test scores
+                    xs = [r["train_steps"] if column == 0 else r["train_s"] for r in got_runs]
+                    ax.plot(xs, [r["mean"] for r in got_runs], "o", color=color,
+                            label=f"experiment={preset}, test score per seed ({len(xs)})")
             ax.axhline(level.fullyconv, color="k", lw=1, label=f"SC2LE FullyConv {level.fullyconv}")
             if level.reaver is not None:
                 ax.axhline(level.reaver, color="C2", lw=1, ls="--", label=f"Reaver A2C {level.reaver}")
@@ -410,7 +418,7 @@ def plot_ablations(saved: dict, prefix: str, path: Path) -> None:
     """Every task of one map: the mean over seeds of its evaluations against env steps, the legend beside."""
     runs = by_task(saved)
     # the generic agent (sampled tests) has its own plot, sc2le.png
-    tasks = [t for t in TASKS if TASKS[t].map == prefix and runs.get(t) and not t.startswith("sc2le/")]
+    tasks = [t for t in TASKS if TASKS[t].map == prefix and runs.get(t) and not t.startswith("sc2le")]
     fig, ax = plt.subplots(figsize=(13, 5.5))
     for i, task in enumerate(tasks):
         got = seeds_curve(runs[task], 0)

@@ -42,7 +42,7 @@ HIERARCHY = {  # kind in the series -> (task, command)
     "flat": ("ComplexDomain, flat DQN", "python train.py experiment=hdrln_flat"),
     "flat_grid": ("ComplexDomain, flat DQN on the skills' grid", "python train.py experiment=hdrln_flat_grid"),
     "flat_ppo": ("ComplexDomain, flat PPO on the skills' grid", "python train.py experiment=hdrln_flat_ppo"),
-    "flat_sc2le": ("ComplexDomain, the generic agent", "python train.py experiment=sc2le env=complex_domain"),
+    "flat_sc2le": ("ComplexDomain, the generic agent", "python train.py experiment=sc2le env=complex_domain train.max_steps=200000"),
     "array": ("ComplexDomain, HDRLN (DSN array)", "python train.py experiment=hdrln_array"),
     "distilled": ("ComplexDomain, HDRLN (distilled)", "python train.py experiment=hdrln_distilled"),
 }

@@ -477,9 +477,9 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
     ax.set_ylabel(f"game score per training episode (rolling mean of {WINDOW})")
     ax.set_title("ComplexDomain: the flat arms and HDRLN (mean over seeds; band: min-max)")
     ax.grid(alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=8)  # below: clear of the curves
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
 

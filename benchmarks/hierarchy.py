@@ -458,7 +458,7 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
     import matplotlib.pyplot as plt
 
     grid = np.linspace(0, max_steps, 49)[1:]
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig, ax = plt.subplots(figsize=(9, 5.5))
     for kind, runs in results.items():
         curves = []
         for r in runs:  # rolling mean of WINDOW episodes, on a common env-step grid
@@ -474,7 +474,7 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
         if len(runs) > 1:  # the band in its line's colour
             ax.fill_between(grid, low, high, alpha=0.2, color=line.get_color())
     ax.set_xlabel("env steps")
-    ax.set_ylabel(f"game score per training episode (rolling mean of {WINDOW})")
+    ax.set_ylabel(f"game score per training episode\n(rolling mean of {WINDOW})")
     ax.set_title("ComplexDomain: the flat arms and HDRLN (mean over seeds; band: min-max)")
     ax.grid(alpha=0.3)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=8)  # below: clear of the curves

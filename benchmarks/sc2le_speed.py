@@ -161,7 +161,7 @@ def main() -> None:
         + (f" --experiment {args.experiment}" if args.experiment != "sc2le" else "") + f"` on {platform.machine()}, "
         f"torch {torch.__version__}, {torch.get_num_threads()} torch thread(s), {datetime.date.today().isoformat()}. "
         f"Env steps per CPU second of this process, learning included (acting, the batched core, {algo}'s update: "
-        f"{agent.T}-step rollouts, {agent.epochs} epochs of {agent.minibatches} minibatches), after one warm-up "
+        f"{agent.T}-step rollouts, {agent.epochs} epoch{'s' if agent.epochs > 1 else ''} of {agent.minibatches} minibatch{'es' if agent.minibatches > 1 else ''}), after one warm-up "
         "rollout.\n\n" + "\n".join(lines) + "\n\n"
         f"Where the time goes (MoveToBeacon, 64 worlds): acting {clock['act'] / total:.0%}, the env (the batched "
         f"core and its observations) {clock['env'] / total:.0%}, the update {clock['update'] / total:.0%}.\n\n"
@@ -171,7 +171,7 @@ def main() -> None:
         f"a 1024 x 1024 float32 matrix product in the same process runs at {peak:.1f} GFLOP/s (this core's "
         f"practical peak): the update is at {gflops / peak:.0%} of it.\n\n"
         f"The ceiling: an env step costs the network {per_step * 1e3:.1f} MFLOP (one forward pass to act, "
-        f"{agent.epochs} forward and backward passes to learn), so at this core's peak the network alone allows "
+        f"{agent.epochs} forward and backward pass{'es' if agent.epochs > 1 else ''} to learn), so at this core's peak the network alone allows "
         f"at most {ceiling:,.0f} env steps per CPU second whatever the env and the loop do; at the update's own "
         f"rate, {gflops / per_step:,.0f}.\n")
     out = OUT if args.experiment == "sc2le" else OUT.with_name(f"{args.experiment}.md")

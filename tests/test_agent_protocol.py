@@ -32,6 +32,8 @@ SETUPS = {
               "env.observation.width=32"],
     "ppo": ["env=move2beacon", "action_space=grid20", "network.kind=fully_conv", "network.grid=[20,20]",
             "env.observation.height=20", "env.observation.width=20", "agent.rollout_steps=16"],
+    "a2c": ["env=move2beacon", "action_space=grid20", "network.kind=fully_conv", "network.grid=[20,20]",
+            "env.observation.height=20", "env.observation.width=20"],
     # a toy-problem agent: trained and evaluated here; it cannot play a minigame through pysc2
     "hdrln_toy": ["env=cartpole", "agent.skills.kind=none", "env.max_episode_steps=80"],
 }
@@ -43,7 +45,7 @@ DQN_TINY = ["agent.learning_starts=10", "agent.batch_size=8", "replay.capacity=4
 
 def tiny(option: str) -> list[str]:
     common = [o for o in COMMON if not o.startswith("env.")] if option in TOY else COMMON
-    return common + ([] if option == "ppo" else DQN_TINY)
+    return common + ([] if option in ("ppo", "a2c") else DQN_TINY)  # actor-critics: no replay
 
 
 def compose_cfg(config: str, overrides) -> OmegaConf:

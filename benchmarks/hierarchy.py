@@ -328,12 +328,11 @@ def total_table(saved: dict, seeds: list[str]) -> str:
     lines = ["| agent | seeds | mean [95% CI] | worst seed | env steps per seed, skills' included | wall s per seed, "
              "skills' included (seeds with it recorded) | array's mean / this mean [95% CI] | P(array > this) [95% CI] |",
              "|---|---|---|---|---|---|---|---|"]
-    array = [saved[s]["runs"]["array"] for s in seeds if "array" in saved[s].get("runs", {})]
     array_seeds = [s for s in seeds if "array" in saved[s].get("runs", {})]
     walls = [saved[s]["runs"]["array"]["wall_s"] + sum(r["wall_s"] for r in saved[s]["skills"].values())
              for s in array_seeds if all(r.get("wall_s") for r in saved[s]["skills"].values())]
     steps = [max(saved[s]["runs"]["array"]["steps"]) + skill_steps(saved[s]) for s in array_seeds]
-    x = [r["mean"] for r in array]
+    x = [saved[s]["runs"]["array"]["mean"] for s in array_seeds]
 
     def row(label, scores, steps, walls, ratio=""):
         m = _stats.interval(scores)

@@ -35,7 +35,7 @@ def functions(run: Path, steps: int) -> Counter:
     _, cfg = load_run_config(run)
     env = build_vector_env(cfg)
     agent = build_agent(cfg, env, torch.device("cpu"), acting_only=True)
-    path = ckpt.select(run, "best" if (run / "checkpoints" / "best.pt").exists() else "latest")[0]  # as tested
+    path = ckpt.resolve(run, "best", best_falls_back=True)  # as tested: latest.pt where a run has no best.pt
     ckpt.restore_into(agent, ckpt.load(path)["agent"], path)
     obs, _ = env.reset(seed=123)
     count: Counter = Counter()

@@ -37,12 +37,9 @@ MAPS = {"m2b": "move2beacon", "cms": "collect_mineral_shards", "fadz": "find_and
         "bm": "build_marines"}
 
 
-EXPERIMENT = "sc2le"  # the preset measured (--experiment)
-
-
-def setup(env_name: str, worlds: int):
+def setup(env_name: str, worlds: int, experiment: str = "sc2le"):
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose("train", overrides=[f"experiment={EXPERIMENT}", f"env={env_name}", f"env.num_envs={worlds}"])
+        cfg = compose("train", overrides=[f"experiment={experiment}", f"env={env_name}", f"env.num_envs={worlds}"])
     set_threads(cfg.num_threads)
     env = build_vector_env(cfg)
     agent = build_agent(cfg, env, torch.device("cpu"))
@@ -74,8 +71,8 @@ def rollouts(env, agent, n: int, obs=None, clock=None):
     return obs
 
 
-def rate(env_name: str, worlds: int, n: int) -> float:
-    _, env, agent = setup(env_name, worlds)
+def rate(env_name: str, worlds: int, n: int, experiment: str = "sc2le") -> float:
+    _, env, agent = setup(env_name, worlds, experiment)
     obs = rollouts(env, agent, 1)
     t = time.process_time()
     rollouts(env, agent, n, obs)
@@ -133,18 +130,16 @@ def main() -> None:
     parser.add_argument("--rollouts", type=int, default=3)
     parser.add_argument("--experiment", default="sc2le", help="the preset: sc2le (PPO) or sc2le_a2c")
     args = parser.parse_args()
-    global EXPERIMENT
-    EXPERIMENT = args.experiment
     algo = "A2C" if args.experiment.endswith("a2c") else "PPO"
     register_configs()
     worlds = [int(w) for w in args.worlds.split(",")]
     lines = ["| map | " + " | ".join(f"{w} world{'s' if w > 1 else ''} (env steps/s)" for w in worlds) + " |",
              "|---|" + "---|" * len(worlds)]
     for key in args.maps.split(","):
-        rates = [rate(MAPS[key], w, args.rollouts) for w in worlds]
+        rates = [rate(MAPS[key], w, args.rollouts, args.experiment) for w in worlds]
         lines.append(f"| {MAPS[key]} | " + " | ".join(f"{r:.0f}" for r in rates) + " |")
         print(lines[-1], flush=True)
-    cfg, env, agent = setup("move2beacon", 64)
+    cfg, env, agent = setup("move2beacon", 64, args.experiment)
     obs = rollouts(env, agent, 1)
     clock = {"act": 0.0, "env": 0.0, "update": 0.0}
     rollouts(env, agent, args.rollouts, obs, clock)

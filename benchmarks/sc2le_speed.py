@@ -2,6 +2,7 @@
 
     python benchmarks/sc2le_speed.py [--worlds 1,16,64] [--maps m2b,cms,...] [--rollouts 3]
     python benchmarks/sc2le_speed.py --experiment sc2le_a2c      # the same agent learned by A2C
+    python benchmarks/sc2le_speed.py --precision bfloat16       # float32 against agent.precision=bfloat16
 
 For each map and number of batched worlds it builds the preset's env and agent in this process, runs
 one warm-up rollout and then ``--rollouts`` rollouts (acting, stepping the batched core, PPO's update),
@@ -9,7 +10,10 @@ and reports env steps per CPU second (``time.process_time``: other jobs on a sha
 count), learning included. Then, on 64 worlds of MoveToBeacon: a profile of where the time goes
 (acting, env, update) and the update's FLOP rate (``torch.utils.flop_counter`` counts one minibatch's
 forward and backward) beside this core's peak, a large float32 matrix product timed in the same process.
-Writes benchmarks/results/sc2le_speed/README.md (``--experiment sc2le``) or ``<experiment>.md``.
+With ``--precision bfloat16`` every cell runs twice in this process, float32 then bfloat16 (the
+network's forward passes under autocast), and the table gives both and their ratio; the FLOP rate is
+bfloat16's beside a bfloat16 matrix product. Writes benchmarks/results/sc2le_speed/README.md
+(``--experiment sc2le``), ``<experiment>.md``, or ``<experiment>_bfloat16.md``.
 """
 
 from __future__ import annotations
@@ -37,9 +41,10 @@ MAPS = {"m2b": "move2beacon", "cms": "collect_mineral_shards", "fadz": "find_and
         "bm": "build_marines"}
 
 
-def setup(env_name: str, worlds: int, experiment: str = "sc2le"):
+def setup(env_name: str, worlds: int, experiment: str = "sc2le", precision: str = "float32"):
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose("train", overrides=[f"experiment={experiment}", f"env={env_name}", f"env.num_envs={worlds}"])
+        cfg = compose("train", overrides=[f"experiment={experiment}", f"env={env_name}", f"env.num_envs={worlds}",
+                                          f"agent.precision={precision}"])
     set_threads(cfg.num_threads)
     env = build_vector_env(cfg)
     agent = build_agent(cfg, env, torch.device("cpu"))
@@ -71,16 +76,16 @@ def rollouts(env, agent, n: int, obs=None, clock=None):
     return obs
 
 
-def rate(env_name: str, worlds: int, n: int, experiment: str = "sc2le") -> float:
-    _, env, agent = setup(env_name, worlds, experiment)
+def rate(env_name: str, worlds: int, n: int, experiment: str = "sc2le", precision: str = "float32") -> float:
+    _, env, agent = setup(env_name, worlds, experiment, precision)
     obs = rollouts(env, agent, 1)
     t = time.process_time()
     rollouts(env, agent, n, obs)
     return n * agent.T * worlds / (time.process_time() - t)
 
 
-def peak_gflops(size: int = 1024, repeat: int = 10) -> float:
-    a, b = torch.randn(size, size), torch.randn(size, size)
+def peak_gflops(size: int = 1024, repeat: int = 10, dtype: torch.dtype = torch.float32) -> float:
+    a, b = torch.randn(size, size, dtype=dtype), torch.randn(size, size, dtype=dtype)
     a @ b
     best = float("inf")
     for _ in range(repeat):
@@ -97,7 +102,7 @@ def update_flops(agent) -> tuple[float, float]:
     actions = torch.zeros((b, *agent.action_shape), dtype=torch.int64)
 
     def step():
-        logits, values = agent.network(obs)
+        logits, values = agent.forward(obs)
         dist = agent.make_dist(logits)
         loss = -(dist.log_prob(actions).mean() + dist.entropy(actions).mean()) + values.pow(2).mean()
         agent.optimizer.zero_grad(set_to_none=True)
@@ -119,7 +124,7 @@ def act_flops(agent, n: int = 64) -> float:
     """GFLOP of one observation's forward pass (acting), from a batch of ``n``."""
     obs = torch.rand((n, *agent.obs_shape))
     with torch.no_grad(), FlopCounterMode(display=False) as counter:
-        agent.network(obs)
+        agent.forward(obs)
     return counter.get_total_flops() / n / 1e9
 
 
@@ -129,23 +134,37 @@ def main() -> None:
     parser.add_argument("--maps", default=",".join(MAPS))
     parser.add_argument("--rollouts", type=int, default=3)
     parser.add_argument("--experiment", default="sc2le", help="the preset: sc2le (PPO) or sc2le_a2c")
+    parser.add_argument("--precision", default="float32", choices=["float32", "bfloat16"],
+                        help="bfloat16: each cell in float32 and in bfloat16, and their ratio")
     args = parser.parse_args()
     algo = "A2C" if args.experiment.endswith("a2c") else "PPO"
     register_configs()
     worlds = [int(w) for w in args.worlds.split(",")]
-    lines = ["| map | " + " | ".join(f"{w} world{'s' if w > 1 else ''} (env steps/s)" for w in worlds) + " |",
-             "|---|" + "---|" * len(worlds)]
+    mixed = args.precision != "float32"
+    if mixed:
+        head = [f"{w} world{'s' if w > 1 else ''}: float32 / bfloat16 (env steps/s), ratio" for w in worlds]
+    else:
+        head = [f"{w} world{'s' if w > 1 else ''} (env steps/s)" for w in worlds]
+    lines = ["| map | " + " | ".join(head) + " |", "|---|" + "---|" * len(worlds)]
     for key in args.maps.split(","):
-        rates = [rate(MAPS[key], w, args.rollouts, args.experiment) for w in worlds]
-        lines.append(f"| {MAPS[key]} | " + " | ".join(f"{r:.0f}" for r in rates) + " |")
+        cells = []
+        for w in worlds:
+            base = rate(MAPS[key], w, args.rollouts, args.experiment)
+            if mixed:
+                fast = rate(MAPS[key], w, args.rollouts, args.experiment, args.precision)
+                cells.append(f"{base:.0f} / {fast:.0f}, {fast / base:.2f}x")
+            else:
+                cells.append(f"{base:.0f}")
+        lines.append(f"| {MAPS[key]} | " + " | ".join(cells) + " |")
         print(lines[-1], flush=True)
-    cfg, env, agent = setup("move2beacon", 64, args.experiment)
+    cfg, env, agent = setup("move2beacon", 64, args.experiment, args.precision)
     obs = rollouts(env, agent, 1)
     clock = {"act": 0.0, "env": 0.0, "update": 0.0}
     rollouts(env, agent, args.rollouts, obs, clock)
     total = sum(clock.values())
     gflop, gflops = update_flops(agent)
-    peak = peak_gflops()
+    dtype = torch.bfloat16 if mixed else torch.float32
+    peak = peak_gflops(dtype=dtype)
     per_obs = gflop / (agent.T * agent.num_envs // agent.minibatches)
     per_step = act_flops(agent) + agent.epochs * per_obs  # GFLOP the network costs per env step
     ceiling = peak / per_step
@@ -153,23 +172,29 @@ def main() -> None:
     text = (
         f"# The generic agent's training speed (experiment={args.experiment})\n\n"
         f"`python benchmarks/sc2le_speed.py --worlds {args.worlds} --rollouts {args.rollouts}"
-        + (f" --experiment {args.experiment}" if args.experiment != "sc2le" else "") + f"` on {platform.machine()}, "
+        + (f" --experiment {args.experiment}" if args.experiment != "sc2le" else "")
+        + (f" --precision {args.precision}" if mixed else "") + f"` on {platform.machine()}, "
         f"torch {torch.__version__}, {torch.get_num_threads()} torch thread(s), {datetime.date.today().isoformat()}. "
         f"Env steps per CPU second of this process, learning included (acting, the batched core, {algo}'s update: "
         f"{agent.T}-step rollouts, {agent.epochs} epoch{'s' if agent.epochs > 1 else ''} of {agent.minibatches} minibatch{'es' if agent.minibatches > 1 else ''}), after one warm-up "
-        "rollout.\n\n" + "\n".join(lines) + "\n\n"
+        "rollout." + (f" Each cell in float32, then with `agent.precision={args.precision}` (the network's forward "
+                      "passes under autocast; weights, optimiser and losses float32), in this process."
+                      " The profile and FLOP rate below are the latter's." if mixed else "")
+        + "\n\n" + "\n".join(lines) + "\n\n"
         f"Where the time goes (MoveToBeacon, 64 worlds): acting {clock['act'] / total:.0%}, the env (the batched "
         f"core and its observations) {clock['env'] / total:.0%}, the update {clock['update'] / total:.0%}.\n\n"
         f"The update: one minibatch of {agent.T * agent.num_envs // agent.minibatches} observations "
         f"({list(agent.obs_shape)}), forward and backward, is {gflop:.1f} GFLOP "
         f"(`torch.utils.flop_counter`; the network has {params:,} parameters) and runs at {gflops:.1f} GFLOP/s; "
-        f"a 1024 x 1024 float32 matrix product in the same process runs at {peak:.1f} GFLOP/s (this core's "
+        f"a 1024 x 1024 {str(dtype).removeprefix('torch.')} matrix product in the same process runs at {peak:.1f} GFLOP/s (this core's "
         f"practical peak): the update is at {gflops / peak:.0%} of it.\n\n"
         f"The ceiling: an env step costs the network {per_step * 1e3:.1f} MFLOP (one forward pass to act, "
         f"{agent.epochs} forward and backward pass{'es' if agent.epochs > 1 else ''} to learn), so at this core's peak the network alone allows "
         f"at most {ceiling:,.0f} env steps per CPU second whatever the env and the loop do; at the update's own "
         f"rate, {gflops / per_step:,.0f}.\n")
     out = OUT if args.experiment == "sc2le" else OUT.with_name(f"{args.experiment}.md")
+    if mixed:
+        out = OUT.with_name(f"{args.experiment}_{args.precision}.md")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text)
     print(text)

@@ -9,6 +9,11 @@ episode's final state (:func:`sc2hrl.learning.ppo.gae`). In testing mode the age
 likely action (``sample_in_eval``: samples instead). The network is any ``obs -> (logits, value)``
 module (``network=actor_critic``); a network with an ``interface`` (``network=sc2le`` over
 ``action_space=pysc2``) acts with pysc2 calls, a vector per step (``sc2hrl.learning.calls``).
+
+``precision=bfloat16`` runs the network's forward passes (acting and learning) under
+``torch.autocast`` in bfloat16: the weights, the optimiser and everything after the network's outputs
+(distributions, advantages, losses) stay float32. On a CPU with AVX512-BF16 (or any recent GPU) the
+convolutions and matrix products run about twice as fast; the rounding is bfloat16's 8 bits of mantissa.
 """
 
 from __future__ import annotations
@@ -22,6 +27,7 @@ from sc2hrl.learning.calls import call_distribution
 from sc2hrl.learning.optim import make_optimizer
 from sc2hrl.learning.ppo import clipped_loss, explained_variance, gae
 
+PRECISIONS = {"float32": None, "bfloat16": torch.bfloat16}  # agent.precision -> autocast dtype (None: off)
 STATS = ("loss", "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction")
 
 
@@ -44,6 +50,8 @@ class PPOAgent:
         make_dist: ``logits -> distribution`` for structured actions (``sample``, ``mode``, ``log_prob``,
             ``entropy(actions)``); None: a categorical over ``n_actions``.
         action_shape: the shape of one action (``()`` for a categorical one).
+        precision: ``float32`` or ``bfloat16`` (the network's forward passes under autocast; see the
+            module docstring).
     """
 
     needs_infos = False
@@ -54,7 +62,9 @@ class PPOAgent:
                  value_coef: float = 0.5, entropy_coef: float = 0.01, max_grad_norm: float = 0.5,
                  clip_value: bool = True, normalize_advantages: bool = True, anneal_steps: int | None = None,
                  sample_in_eval: bool = False, device: str | torch.device = "cpu", seed: int = 0,
-                 make_dist=None, action_shape: tuple[int, ...] = ()):
+                 make_dist=None, action_shape: tuple[int, ...] = (), precision: str = "float32"):
+        if precision not in PRECISIONS:
+            raise ValueError(f"agent.precision must be one of {sorted(PRECISIONS)}, got {precision!r}")
         if rollout_steps < 1 or epochs < 1 or minibatches < 1:
             raise ValueError("agent.rollout_steps, agent.epochs and agent.minibatches must be >= 1")
         if minibatches > rollout_steps * num_envs:
@@ -69,6 +79,8 @@ class PPOAgent:
         self.clip_value, self.normalize_advantages = bool(clip_value), bool(normalize_advantages)
         self.anneal_steps, self.sample_in_eval = anneal_steps, bool(sample_in_eval)
         self.device = torch.device(device)
+        self.precision = precision
+        self._autocast = PRECISIONS[precision]
         self.lr0 = [g["lr"] for g in optimizer.param_groups]
         self.gen = torch.Generator(device=self.device).manual_seed(int(seed))
         self.eval_gen = torch.Generator(device=self.device).manual_seed(int(seed) + 1)
@@ -118,6 +130,14 @@ class PPOAgent:
         """No per-stream state (the rollout keeps its rows by position)."""
 
     # -- acting ---------------------------------------------------------------------------
+    def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """The network's ``(logits, value)`` in float32, its forward pass under ``precision``."""
+        if self._autocast is None:
+            return self.network(obs)
+        with torch.autocast(self.device.type, dtype=self._autocast):
+            logits, value = self.network(obs)
+        return logits.float(), value.float()
+
     def _tensor(self, obs) -> torch.Tensor:
         t = torch.as_tensor(np.asarray(obs), device=self.device).float()
         return t.unsqueeze(0) if t.dim() == len(self.obs_shape) else t
@@ -126,7 +146,7 @@ class PPOAgent:
         """Sampled actions while learning (their log-probabilities and values kept for the rollout);
         the most likely ones in testing mode (or sampled, with ``sample_in_eval``)."""
         with torch.inference_mode():
-            logits, value = self.network(self._tensor(obs))
+            logits, value = self.forward(self._tensor(obs))
         if self.make_dist is not None:  # structured actions (pysc2 calls)
             dist = self.make_dist(logits)
             if not self.learning:
@@ -168,7 +188,7 @@ class PPOAgent:
         self.truncated[t] = torch.as_tensor(trunc, device=self.device)
         if trunc.any():  # a time limit: bootstrap from the value of the episode's final state
             with torch.inference_mode():
-                self.boot[t, torch.as_tensor(trunc)] = self.network(self._tensor(np.asarray(next_obs)[trunc]))[1]
+                self.boot[t, torch.as_tensor(trunc)] = self.forward(self._tensor(np.asarray(next_obs)[trunc]))[1]
         self.t += 1
         self.steps += self.num_envs
         if self.t == self.T:
@@ -177,7 +197,7 @@ class PPOAgent:
 
     def _update(self, next_obs) -> None:
         with torch.no_grad():
-            last = self.network(self._tensor(next_obs))[1]
+            last = self.forward(self._tensor(next_obs))[1]
         next_values = torch.cat([self.values[1:], last[None]])
         next_values = torch.where(self.truncated, self.boot, next_values)
         advantages, returns = gae(self.rewards, self.values, next_values, self.terminated, self.truncated,
@@ -196,7 +216,7 @@ class PPOAgent:
         self.updates += 1
 
     def _minibatch(self, obs, actions, old_logprob, advantages, returns, old_values) -> None:
-        logits, values = self.network(obs.float())
+        logits, values = self.forward(obs.float())
         if self.make_dist is not None:
             dist = self.make_dist(logits)
             logprob, entropy = dist.log_prob(actions), dist.entropy(actions)

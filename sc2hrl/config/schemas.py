@@ -220,6 +220,9 @@ class PPOAgentConfig:
     normalize_advantages: bool = True  # per minibatch
     anneal_steps: int | None = None  # anneal the learning rate linearly to 0 over this many env steps
     sample_in_eval: bool = False  # testing mode samples instead of taking the most likely action
+    # float32, or bfloat16: the network's forward passes under torch.autocast (weights, optimiser and
+    # losses stay float32); about twice as fast on a CPU with AVX512-BF16 or a recent GPU
+    precision: str = "float32"
 
 
 @dataclass

@@ -94,14 +94,53 @@ def test_the_network_masks_the_functions_that_are_not_available():
     assert set(torch.nonzero(fn[1] > MASKED / 2).flatten().tolist()) == {0, 2, 3}
 
 
-def _tiny_agent(seed=0):
+def _tiny_agent(seed=0, precision="float32"):
     iface = Interface(8, ["player_relative"], ["camera"])
     torch.manual_seed(seed)
     net = SC2LEFullyConv(iface.shape, iface.n_functions, iface, embed=2, channels=[4], kernels=[3], fc=16, fc_pool=2)
     opt = torch.optim.Adam(net.parameters(), lr=1e-3)
     agent = PPOAgent(net, opt, iface.n_functions, iface.shape, num_envs=2, rollout_steps=2, epochs=1, minibatches=1,
-                     seed=seed, make_dist=call_distribution(iface), action_shape=(len(iface.nvec),))
+                     seed=seed, make_dist=call_distribution(iface), action_shape=(len(iface.nvec),),
+                     precision=precision)
     return iface, net, agent
+
+
+def _tiny_obs(iface, steps=3):
+    obs = np.random.default_rng(0).random((steps, 2, *iface.shape)).astype(np.float32)
+    obs[:, :, iface.mask_plane:] = 0
+    flat = obs[:, :, iface.mask_plane:].reshape(steps, 2, -1)
+    flat[:, :, [0, 1, 7, 12]] = 1.0  # no_op, move_camera, select_army-like ids available
+    return obs
+
+
+def test_bfloat16_precision_runs_the_forward_passes_in_bfloat16_and_keeps_the_weights_float32():
+    iface, net32, a32 = _tiny_agent()
+    _, net16, a16 = _tiny_agent(precision="bfloat16")
+    obs = torch.as_tensor(_tiny_obs(iface)[0])
+    seen = []
+    hook = net16.fc.register_forward_hook(lambda module, inputs, output: seen.append(output.dtype))
+    logits16, value16 = a16.forward(obs)
+    hook.remove()
+    logits32, value32 = a32.forward(obs)
+    assert seen == [torch.bfloat16] and logits16.dtype == value16.dtype == torch.float32
+    finite = logits32 > -1e8  # the masked functions are -1e9 in both
+    assert torch.equal(finite, logits16 > -1e8)
+    assert not torch.equal(logits16[finite], logits32[finite])  # rounded ...
+    assert torch.allclose(logits16[finite], logits32[finite], atol=0.05)  # ... to bfloat16's 3 digits
+    assert torch.allclose(value16, value32, atol=0.05)
+    before = torch.cat([p.detach().flatten() for p in net32.parameters()])
+    for t, o in enumerate(_tiny_obs(iface)[:2]):  # one rollout, one update, as in float32
+        for agent in (a32, a16):
+            actions = agent.act_batch(o)
+            agent.observe_batch(o, actions, np.array([1.0, 0.0]), o, np.array([False, t == 1]), np.zeros(2, bool))
+        assert torch.equal(a16.actions[t], a32.actions[t])  # the same draws from the same generator
+    assert a16.updates == a32.updates == 1 and all(p.dtype == torch.float32 for p in net16.parameters())
+    step16 = torch.cat([p.detach().flatten() for p in net16.parameters()]) - before
+    step32 = torch.cat([p.detach().flatten() for p in net32.parameters()]) - before
+    assert step32.abs().max() > 5e-4  # Adam moved the weights by about its lr ...
+    assert torch.cosine_similarity(step16, step32, dim=0) > 0.9, "bfloat16's update is not float32's"
+    with pytest.raises(ValueError, match="agent.precision must be one of"):
+        _tiny_agent(precision="float16")
 
 
 def test_one_update_is_the_clipped_ppo_step_of_the_calls_log_probabilities():

@@ -160,6 +160,10 @@ TASKS = {
     **{f"sc2le_a2c/{m}": Task("sc2le_a2c", [f"env={MAPS[m].env}"], m,
                               "experiment=sc2le_a2c: FullyConv, pysc2's actions, A2C")
        for m in SC2LE},
+    # experiment=sc2le with the network's forward passes in bfloat16 (agent.precision): learns as float32 does?
+    **{f"sc2le_bf16/{m}": Task("sc2le", [f"env={MAPS[m].env}", "agent.precision=bfloat16"], m,
+                               "experiment=sc2le agent.precision=bfloat16: the same agent, forward passes in bfloat16")
+       for m in SC2LE},
 }
 # the rows' task names before the tasks named their presets (the same configs: each old task composes to
 # its new task's preset and overrides, checked when they were renamed)
@@ -386,8 +390,10 @@ def plot_sc2le(saved: dict, path: Path) -> None:
     for row, m in zip(axes, maps):
         level = MAPS[m]
         for ax, column, xlabel in ((row[0], 0, "env steps"), (row[1], 1, "training wall time (s, 2 cores)")):
-            for preset, color in (("sc2le", "C1"), ("sc2le_a2c", "C4")):  # PPO, and A2C where it ran
-                got_runs = runs.get(f"{preset}/{m}", [])
+            for prefix, preset, color in (("sc2le", "experiment=sc2le", "C1"),  # PPO, and the others where they ran
+                                          ("sc2le_a2c", "experiment=sc2le_a2c", "C4"),
+                                          ("sc2le_bf16", "experiment=sc2le agent.precision=bfloat16", "C5")):
+                got_runs = runs.get(f"{prefix}/{m}", [])
                 if not got_runs:
                     continue
                 got = seeds_curve(got_runs, column)
@@ -395,13 +401,13 @@ def plot_sc2le(saved: dict, path: Path) -> None:
                     x, mean, lo, hi = got
                     n = len(got_runs)
                     ax.plot(x, mean, color=color, marker="." if len(x) == 1 else None,
-                            label=f"experiment={preset} (mean of {n} seeds)" if n > 1 else f"experiment={preset} (1 seed)")
+                            label=f"{preset} (mean of {n} seeds)" if n > 1 else f"{preset} (1 seed)")
                     if n > 1:
                         ax.fill_between(x, lo, hi, color=color, alpha=0.25, label="range over seeds")
                 else:  # no validation during training (episodes longer than the evaluation period): the test scores
                     xs = [r["train_steps"] if column == 0 else r["train_s"] for r in got_runs]
                     ax.plot(xs, [r["mean"] for r in got_runs], "o", color=color,
-                            label=f"experiment={preset}, test score per seed ({len(xs)})")
+                            label=f"{preset}, test score per seed ({len(xs)})")
             ax.axhline(level.fullyconv, color="k", lw=1, label=f"SC2LE FullyConv {level.fullyconv}")
             if level.reaver is not None:
                 ax.axhline(level.reaver, color="C2", lw=1, ls="--", label=f"Reaver A2C {level.reaver}")

@@ -128,6 +128,58 @@ def act_flops(agent, n: int = 64) -> float:
     return counter.get_total_flops() / n / 1e9
 
 
+def agreement(env, agent, precision: str) -> dict:
+    """How closely ``precision``'s learning step follows float32's on the agent's own rollout: one rollout
+    of ``agent.T`` steps acted in float32 (no update), then on it the max |log-probability difference|
+    of the actions taken (the first epoch's ratio is 1 exactly in float32) and the cosine between the
+    two precisions' gradients of the PPO loss (real GAE advantages and returns), overall and per tensor."""
+    from sc2hrl.agents.ppo import PRECISIONS
+    from sc2hrl.learning.ppo import clipped_loss, gae
+
+    wanted = PRECISIONS[precision]
+    agent._autocast = None
+    obs, _ = env.reset(seed=1)
+    steps = []
+    for _ in range(agent.T):
+        o = agent._tensor(obs)
+        with torch.inference_mode():
+            logits, value = agent.forward(o)
+        dist = agent.make_dist(logits)
+        action = dist.sample(agent.gen)
+        obs, r, term, trunc, _ = env.step(action.numpy())
+        steps.append((o, action, dist.log_prob(action), value, torch.as_tensor(r, dtype=torch.float32),
+                      torch.as_tensor(term), torch.as_tensor(trunc)))
+        if (term | trunc).any():
+            obs, _ = env.reset(options={"reset_mask": term | trunc})
+    o, a, old_lp, v, r, te, tr = (torch.stack(x) for x in zip(*steps))
+    with torch.inference_mode():
+        last = agent.forward(agent._tensor(obs))[1]
+    adv, ret = gae(r, v, torch.cat([v[1:], last[None]]), te, tr, agent.gamma, agent.lam)
+    flat = [x.reshape(agent.T * agent.num_envs, *x.shape[2:]) for x in (o, a, old_lp, adv, ret, v)]
+
+    def grad(autocast):
+        agent._autocast = autocast
+        logits, values = agent.forward(flat[0])
+        dist = agent.make_dist(logits)
+        logprob = dist.log_prob(flat[1])
+        loss, _ = clipped_loss(logprob, flat[2], flat[3], values, flat[5], flat[4], dist.entropy(flat[1]),
+                               agent.clip, agent.value_coef, agent.entropy_coef, agent.clip_value)
+        agent.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        return logprob.detach(), {n: p.grad.flatten().clone() for n, p in agent.network.named_parameters()}
+
+    lp32, g32 = grad(None)
+    lp, g = grad(wanted)
+    agent._autocast = wanted
+    cos = {n: float(torch.cosine_similarity(g[n], g32[n], dim=0)) for n in g}
+    worst = min(cos, key=cos.get)
+    total = float(torch.cosine_similarity(torch.cat(list(g.values())), torch.cat(list(g32.values())), dim=0))
+    return {"logprob": float((lp - flat[2]).abs().max()), "logprob32": float((lp32 - flat[2]).abs().max()),
+            "cosine": total, "worst": worst, "worst_cosine": cos[worst],
+            "worst_norms": float(g[worst].norm() / g32[worst].norm()),
+            "second": min((c, n) for n, c in cos.items() if n != worst)}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--worlds", default="1,16,64")
@@ -169,6 +221,18 @@ def main() -> None:
     per_step = act_flops(agent) + agent.epochs * per_obs  # GFLOP the network costs per env step
     ceiling = peak / per_step
     params = sum(p.numel() for p in agent.network.parameters())
+    fidelity = ""
+    if mixed:
+        got = agreement(env, agent, args.precision)
+        fidelity = (
+            f"\n\nDoes {args.precision} learn the same step? On one rollout of this agent ({agent.T} steps x "
+            f"{agent.num_envs} worlds, acted in float32 after the rollouts above): the actions' log-probabilities "
+            f"differ from the acting pass's by at most {got['logprob']:.1e} ({got['logprob32']:.1e} in float32), "
+            f"and the gradient of the PPO loss (this rollout's GAE advantages) points where float32's does: cosine "
+            f"{got['cosine']:.5f} over all weights, at least {got['second'][0]:.4f} per tensor but one: "
+            f"`{got['worst']}` ({got['worst_cosine']:.2f}, norm {got['worst_norms']:.0f}x float32's)"
+            + (", whose exact gradient is zero (a softmax over pixels ignores a shift of all its logits), so "
+               "float32's is rounding noise too." if got["worst"] == "spatial.bias" else "."))
     text = (
         f"# The generic agent's training speed (experiment={args.experiment})\n\n"
         f"`python benchmarks/sc2le_speed.py --worlds {args.worlds} --rollouts {args.rollouts}"
@@ -191,7 +255,7 @@ def main() -> None:
         f"The ceiling: an env step costs the network {per_step * 1e3:.1f} MFLOP (one forward pass to act, "
         f"{agent.epochs} forward and backward pass{'es' if agent.epochs > 1 else ''} to learn), so at this core's peak the network alone allows "
         f"at most {ceiling:,.0f} env steps per CPU second whatever the env and the loop do; at the update's own "
-        f"rate, {gflops / per_step:,.0f}.\n")
+        f"rate, {gflops / per_step:,.0f}." + fidelity + "\n")
     out = OUT if args.experiment == "sc2le" else OUT.with_name(f"{args.experiment}.md")
     if mixed:
         out = OUT.with_name(f"{args.experiment}_{args.precision}.md")

@@ -123,9 +123,10 @@ def test_ppo_resume_continues_exactly(tmp_path):
     assert rows(tmp_path / "split") == rows(tmp_path / "straight")
 
 
-def test_ppo_learns_cartpole_far_beyond_a_random_policy(tmp_path):
+@pytest.mark.parametrize("precision", ["float32", "bfloat16"])
+def test_ppo_learns_cartpole_far_beyond_a_random_policy(tmp_path, precision):
     cfg = compose_ppo("env=gym", "env.id=CartPole-v1", "env.num_envs=4", "train.max_steps=40000",
-                      "train.episodes=100000", "seed=0")
+                      "train.episodes=100000", "seed=0", f"agent.precision={precision}")
     agent = train_in_process(cfg, tmp_path / "run")
     agent.eval()
     learned = rollout(agent, lambda: build_env(cfg), episodes=10, num_envs=5, seed=100).mean

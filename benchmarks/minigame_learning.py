@@ -164,6 +164,10 @@ TASKS = {
     **{f"sc2le_bf16/{m}": Task("sc2le", [f"env={MAPS[m].env}", "agent.precision=bfloat16"], m,
                                "experiment=sc2le agent.precision=bfloat16: the same agent, forward passes in bfloat16")
        for m in SC2LE},
+    # experiment=sc2le with ten times Reaver's entropy weight: does the early collapse onto one function go?
+    **{f"sc2le_ent/{m}": Task("sc2le", [f"env={MAPS[m].env}", "agent.entropy_coef=0.01"], m,
+                              "experiment=sc2le agent.entropy_coef=0.01: ten times the entropy weight")
+       for m in SC2LE},
 }
 # the rows' task names before the tasks named their presets (the same configs: each old task composes to
 # its new task's preset and overrides, checked when they were renamed)
@@ -392,7 +396,8 @@ def plot_sc2le(saved: dict, path: Path) -> None:
         for ax, column, xlabel in ((row[0], 0, "env steps"), (row[1], 1, "training wall time (s, 2 cores)")):
             for prefix, preset, color in (("sc2le", "experiment=sc2le", "C1"),  # PPO, and the others where they ran
                                           ("sc2le_a2c", "experiment=sc2le_a2c", "C4"),
-                                          ("sc2le_bf16", "experiment=sc2le agent.precision=bfloat16", "C5")):
+                                          ("sc2le_bf16", "experiment=sc2le agent.precision=bfloat16", "C5"),
+                                          ("sc2le_ent", "experiment=sc2le agent.entropy_coef=0.01", "C6")):
                 got_runs = runs.get(f"{prefix}/{m}", [])
                 if not got_runs:
                     continue

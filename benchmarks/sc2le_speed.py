@@ -29,7 +29,9 @@ from hydra import compose, initialize_config_dir
 from torch.utils.flop_counter import FlopCounterMode
 
 import sc2hrl  # noqa: F401 - pysc2 workarounds first
+from sc2hrl.agents.ppo import PRECISIONS
 from sc2hrl.config.store import register_configs
+from sc2hrl.learning.ppo import clipped_loss, gae
 from sc2hrl.wiring.agents import build_agent
 from sc2hrl.wiring.envs import build_vector_env
 from sc2hrl.wiring.runtime import set_threads
@@ -133,9 +135,6 @@ def agreement(env, agent, precision: str) -> dict:
     of ``agent.T`` steps acted in float32 (no update), then on it the max |log-probability difference|
     of the actions taken (the first epoch's ratio is 1 exactly in float32) and the cosine between the
     two precisions' gradients of the PPO loss (real GAE advantages and returns), overall and per tensor."""
-    from sc2hrl.agents.ppo import PRECISIONS
-    from sc2hrl.learning.ppo import clipped_loss, gae
-
     wanted = PRECISIONS[precision]
     agent._autocast = None
     obs, _ = env.reset(seed=1)

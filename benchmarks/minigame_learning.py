@@ -394,13 +394,12 @@ def plot_sc2le(saved: dict, path: Path) -> None:
     for row, m in zip(axes, maps):
         level = MAPS[m]
         for ax, column, xlabel in ((row[0], 0, "env steps"), (row[1], 1, "training wall time (s, 2 cores)")):
-            for prefix, preset, color in (("sc2le", "experiment=sc2le", "C1"),  # PPO, and the others where they ran
-                                          ("sc2le_a2c", "experiment=sc2le_a2c", "C4"),
-                                          ("sc2le_bf16", "experiment=sc2le agent.precision=bfloat16", "C5"),
-                                          ("sc2le_ent", "experiment=sc2le agent.entropy_coef=0.01", "C6")):
+            # PPO, and the others where they ran
+            for prefix, color in (("sc2le", "C1"), ("sc2le_a2c", "C4"), ("sc2le_bf16", "C5"), ("sc2le_ent", "C6")):
                 got_runs = runs.get(f"{prefix}/{m}", [])
                 if not got_runs:
                     continue
+                preset = " ".join(o for o in TASKS[f"{prefix}/{m}"].command() if not o.startswith("env="))
                 got = seeds_curve(got_runs, column)
                 if got is not None:
                     x, mean, lo, hi = got

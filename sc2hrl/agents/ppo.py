@@ -13,7 +13,8 @@ module (``network=actor_critic``); a network with an ``interface`` (``network=sc
 ``precision=bfloat16`` runs the network's forward passes (acting and learning) under
 ``torch.autocast`` in bfloat16: the weights, the optimiser and everything after the network's outputs
 (distributions, advantages, losses) stay float32. On a CPU with AVX512-BF16 (or any recent GPU) the
-convolutions and matrix products run about twice as fast; the rounding is bfloat16's 8 bits of mantissa.
+convolutions and matrix products run about twice as fast (the generic agent's whole training loop 1.3-1.7x
+on 64 worlds, ``benchmarks/sc2le_speed.py --precision bfloat16``); the rounding is bfloat16's 8 bits of mantissa.
 """
 
 from __future__ import annotations
@@ -79,7 +80,6 @@ class PPOAgent:
         self.clip_value, self.normalize_advantages = bool(clip_value), bool(normalize_advantages)
         self.anneal_steps, self.sample_in_eval = anneal_steps, bool(sample_in_eval)
         self.device = torch.device(device)
-        self.precision = precision
         self._autocast = PRECISIONS[precision]
         self.lr0 = [g["lr"] for g in optimizer.param_groups]
         self.gen = torch.Generator(device=self.device).manual_seed(int(seed))

@@ -221,7 +221,7 @@ class PPOAgentConfig:
     anneal_steps: int | None = None  # anneal the learning rate linearly to 0 over this many env steps
     sample_in_eval: bool = False  # testing mode samples instead of taking the most likely action
     # float32, or bfloat16: the network's forward passes under torch.autocast (weights, optimiser and
-    # losses stay float32); about twice as fast on a CPU with AVX512-BF16 or a recent GPU
+    # losses stay float32); the generic agent trains 1.3-1.7x faster on 64 worlds of an AVX512-BF16 CPU
     precision: str = "float32"
 
 

@@ -146,11 +146,7 @@ def test_bfloat16_precision_runs_the_forward_passes_in_bfloat16_and_keeps_the_we
 def test_one_update_is_the_clipped_ppo_step_of_the_calls_log_probabilities():
     """A tape of one rollout: the agent's update equals the same loss computed by hand on the tape."""
     iface, net, agent = _tiny_agent()
-    rng = np.random.default_rng(0)
-    obs = rng.random((3, 2, *iface.shape)).astype(np.float32)
-    obs[:, :, iface.mask_plane:] = 0
-    flat = obs[:, :, iface.mask_plane:].reshape(3, 2, -1)
-    flat[:, :, [0, 1, 7, 12]] = 1.0  # no_op, move_camera, select_army-like ids available
+    obs = _tiny_obs(iface)
     reference = SC2LEFullyConv(iface.shape, iface.n_functions, iface, embed=2, channels=[4], kernels=[3], fc=16,
                                fc_pool=2)
     reference.load_state_dict(net.state_dict())

@@ -559,8 +559,11 @@ def interval_table(saved: dict, seeds: list[str]) -> str:
             r, pi = _stats.ratio_of_means_interval(x, scores[flat]), _stats.prob_improvement_interval(x, scores[flat])
             row += f" {r[0]:.2f} [{r[1]:.2f}, {r[2]:.2f}] | {pi[0]:.2f} [{pi[1]:.2f}, {pi[2]:.2f}] |"
         lines.append(row)
+    counts = sorted({len(x) for x in scores.values() if x})
+    few = f"{counts[0]}" if len(counts) == 1 else f"{counts[0]} to {counts[-1]}"
     return ("\n\nOver the seeds (each seed's score the mean of its test episodes; 95% percentile-bootstrap "
-            "intervals, `benchmarks/_stats.py`; with 3 seeds an interval says little):\n\n" + "\n".join(lines))
+            f"intervals, `benchmarks/_stats.py`; with {few} seeds an interval says little; each arm on its own seeds: "
+            "a ratio is of the two arms' means, a probability of improvement over all pairs of their seeds):\n\n" + "\n".join(lines))
 
 
 def epsilon_table(saved: dict, seeds: list[str]) -> str:

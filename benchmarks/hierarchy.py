@@ -54,6 +54,11 @@ then grows the student by the roach skill three ways (frozen trunk, free trunk, 
 rehearsal) and writes ``distill_growth[_<tag>].md``: each head's student / teacher ratio per variant and
 seed, the mean and the worst seed; a variant already run is kept, so a run cut off resumes.
 
+``--zoo`` gives every seed the shipped skills and student of ``zoo/`` (``benchmarks/zoo.py`` trained
+them once, on seed 0) instead of its own: nothing but the complex-domain runs trains, the user's
+setting of ``experiment=hdrln_array``, where the skills were paid for before the task (their rows are
+zoo/'s). With a small ``--max-steps`` it asks what the skills buy a controller with little budget of its own.
+
 ``--tag NAME`` keeps a second series apart (other skills, say): its runs go under
 ``runs/hierarchy_<NAME>/`` and its files are ``hierarchy_<NAME>.md/.png/.json`` (and
 ``hierarchy_<NAME>_ablations.*``); the untagged series is left as it is.
@@ -75,6 +80,8 @@ from _entry import read_rows, run_entry
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results" / "hierarchy"
 RUNS = OUT.parent / "runs" / "hierarchy"  # runs/hierarchy_<tag> with --tag
+ZOO = ROOT / "zoo"  # the shipped skills and student (benchmarks/zoo.py), every seed's with --zoo
+USE_ZOO = False  # --zoo: skill_dir and student_dir are the zoo's
 STEM = "hierarchy"  # the results files' stem: hierarchy_<tag> with --tag
 DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")  # the final skills' presets
 PRESETS = {"flat": "hdrln_flat", "flat_grid": "hdrln_flat_grid", "flat_ppo": "hdrln_flat_ppo",
@@ -135,11 +142,36 @@ def test_score(run_dir: Path, episodes: int, checkpoint: str = "latest", epsilon
     return float(scores.mean()), float(scores.std())
 
 
+def skill_dir(seed: int, name: str) -> Path:
+    """The run directory of seed ``seed``'s skill ``name`` (with ``--zoo`` the shipped one)."""
+    return ZOO / name if USE_ZOO else RUNS / f"s{seed}" / name
+
+
+def student_dir(seed: int) -> Path:
+    """The run directory of seed ``seed``'s distilled student (with ``--zoo`` the shipped one)."""
+    return ZOO / "student" if USE_ZOO else RUNS / f"s{seed}" / "student"
+
+
+def zoo_skills(names: tuple) -> dict:
+    """The rows of ``skills`` for the shipped skills, from ``zoo/entries.json`` (100 greedy episodes of
+    best.pt on seeds 20000+, the protocol of ``skills``): nothing is trained or tested again."""
+    entries = json.loads((ZOO / "entries.json").read_text())
+    missing = [n for n in names if n not in entries or not (ZOO / n / "checkpoints").exists()]
+    if missing:
+        raise SystemExit(f"--zoo: zoo/ has no {', '.join(missing)}: build it with python benchmarks/zoo.py")
+    return {n: {"mean": entries[n]["mean"], "std": entries[n]["std"], "steps": int(entries[n]["env_steps"]),
+                "episodes": int(read_rows(ZOO / n / "results" / "episodes.csv")[-1]["episode"]),
+                "wall_s": entries[n]["wall_s"], "checkpoint": entries[n]["checkpoint"]} for n in names}
+
+
 def skills(names: tuple, seed: int, episodes: int, retrain: bool, extra: list[str]) -> dict:
-    """Seed ``seed``'s three skills, trained (or reused) and tested on their own minigames."""
+    """Seed ``seed``'s three skills, trained (or reused) and tested on their own minigames (with
+    ``--zoo`` the shipped ones, as ``zoo/`` reports them)."""
+    if USE_ZOO:
+        return zoo_skills(names)
     out = {}
     for name in names:  # each name is its run directory's and its experiment's
-        run_dir = RUNS / f"s{seed}" / name
+        run_dir = skill_dir(seed, name)
         wall = None
         if retrain or not (run_dir / "checkpoints" / "latest.pt").exists():
             shutil.rmtree(run_dir, ignore_errors=True)
@@ -154,11 +186,12 @@ def skills(names: tuple, seed: int, episodes: int, retrain: bool, extra: list[st
 
 
 def distill(names: tuple, seed: int, retrain: bool, test_episodes: int, extra: list[str]) -> list[dict]:
-    """Seed ``seed``'s student of its three skills: the rows of its ``distill.csv``."""
-    student = RUNS / f"s{seed}" / "student"
-    if retrain or not (student / "checkpoints" / "student.pt").exists():
+    """Seed ``seed``'s student of its three skills: the rows of its ``distill.csv`` (with ``--zoo`` the
+    shipped student's, not distilled again)."""
+    student = student_dir(seed)
+    if not USE_ZOO and (retrain or not (student / "checkpoints" / "student.pt").exists()):
         shutil.rmtree(student, ignore_errors=True)
-        runs = ",".join(str(RUNS / f"s{seed}" / s) for s in names)
+        runs = ",".join(str(skill_dir(seed, s)) for s in names)
         run_entry("distill.py", f"skills=[{runs}]", f"seed={seed}", f"distill.test_episodes={test_episodes}",
                   "progress=false", *extra, f"hydra.run.dir={student}")
     return [{"map": r["map"], "teacher": float(r["teacher_score"]), "student": float(r["student_score"]),
@@ -276,13 +309,13 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
     """Each kind's complex-domain run of seed ``seed``, with that seed's skills and student (run
     directories ``hdrln_<kind><suffix>``); with ``test_epsilon`` each is tested that way too."""
     out: dict[str, dict] = {}
-    skill_runs = ",".join(str(RUNS / f"s{seed}" / s) for s in names)
-    units = unit_overrides(RUNS / f"s{seed}" / s for s in names) if {"array", "distilled"} & set(kinds) else []
+    skill_runs = ",".join(str(skill_dir(seed, s)) for s in names)
+    units = unit_overrides(skill_dir(seed, s) for s in names) if {"array", "distilled"} & set(kinds) else []
     for kind in kinds:  # kinds alternate within each seed, so machine load drifts hit all alike
         run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}{suffix}"
         shutil.rmtree(run_dir, ignore_errors=True)
         own = {"array": [f"agent.skills.runs=[{skill_runs}]", *units],
-               "distilled": [f"agent.skills.student={RUNS / f's{seed}' / 'student'}", *units]}.get(kind, [])
+               "distilled": [f"agent.skills.student={student_dir(seed)}", *units]}.get(kind, [])
         wall = run_entry("train.py", *f"experiment={PRESETS[kind]}".split(), f"seed={seed}", f"train.max_steps={max_steps}",
                          *own, "train.progress=false", *extra, f"hydra.run.dir={run_dir}")
         mean, std = test_score(run_dir, episodes)
@@ -602,8 +635,11 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
     commands = "\n".join(f"- seed {s}: `{command}` ({', '.join(kinds)}"
                          + (f"; {saved[s]['minutes']:.0f} min)" if command == saved[s]["command"] else ")")
                          for s in seeds for command, kinds in made_by(saved[s]).items())
+    own = ("Every seed's array and student are zoo/'s skills and student (trained once, seed 0, by "
+           "`benchmarks/zoo.py`; their rows below are zoo/'s): only the complex-domain runs train."
+           if all(saved[s].get("zoo") for s in seeds) else "Each seed trains its own skills and student.")
     return ("# Hierarchy on the complex domain (embedded engine, 2-core CPU)\n\n" + commands + "\n\n"
-            f"Each seed trains its own skills and student. Complex-domain runs: the last checkpoint, {episodes} "
+            f"{own} Complex-domain runs: the last checkpoint, {episodes} "
             "greedy episodes, seeds 20000+; '/ flat' divides by the flat DQN of the same seed. Scores are the "
             "game's own (beacon +1, shard +1, roach +10, marine lost -1; at most 27 per cycle).\n\n"
             + "\n".join(lines) + interval_table(saved, seeds) + epsilon_table(saved, seeds) + total_table(saved, seeds)
@@ -629,6 +665,8 @@ def main() -> None:
     parser.add_argument("--skills", default=",".join(DEFAULT_SKILLS),
                         help="the beacon, shards and roach skills' experiments, in that order")
     parser.add_argument("--retrain-skills", action="store_true")
+    parser.add_argument("--zoo", action="store_true",
+                        help="every seed's skills and student are zoo/'s (trained once): only the complex-domain runs train")
     parser.add_argument("--test-epsilon", type=float, default=0.0,
                         help="also test each complex-domain run with evaluate.py epsilon=E (0: greedy only)")
     parser.add_argument("--train-extra", default="", help="overrides added to every train.py call")
@@ -647,7 +685,7 @@ def main() -> None:
                              "--skill-extra; a finished variant is kept "
                              "unless --retrain-skills): writes distill_growth[_<tag>].md")
     args = parser.parse_args()
-    global RUNS, STEM
+    global RUNS, STEM, USE_ZOO
     try:
         STEM = series(args.tag)
     except ValueError as e:
@@ -657,6 +695,9 @@ def main() -> None:
     if len(names) != 3:
         parser.error(f"--skills needs the beacon, shards and roach skills, got {args.skills!r}")
     seeds, kinds, extra = [int(s) for s in args.seeds.split(",")], args.only.split(","), args.train_extra.split()
+    USE_ZOO = args.zoo
+    if args.zoo and (args.growth or args.retrain_skills or args.skills != ",".join(DEFAULT_SKILLS)):
+        parser.error("--zoo takes zoo/'s final skills and student as they are: no --growth, --retrain-skills or --skills")
     if args.growth:
         print(growth(names, seeds, args.retrain_skills, args.skill_episodes, args.tag, args.skill_extra.split(),
                      args.distill_extra.split()))
@@ -686,10 +727,11 @@ def main() -> None:
         result["runs"] = hierarchy(names, kinds, seed, args.max_steps, args.episodes, extra,
                                    test_epsilon=args.test_epsilon)
         result["minutes"] = (time.perf_counter() - t0) / 60
+        result["zoo"] = args.zoo
         result["command"] = (f"python benchmarks/hierarchy.py --seeds {seed} --max-steps {args.max_steps} "
                              f"--episodes {args.episodes} --skill-episodes {args.skill_episodes} --only {args.only}"
                              + (f" --skills {args.skills}" if names != DEFAULT_SKILLS else "")
-                             + (f" --tag {args.tag}" if args.tag else "")
+                             + (" --zoo" if args.zoo else "") + (f" --tag {args.tag}" if args.tag else "")
                              + (f" --test-epsilon {args.test_epsilon:g}" if args.test_epsilon else "")
                              + (f' --train-extra "{args.train_extra}"' if extra else "")
                              + (f' --skill-extra "{args.skill_extra}"' if args.skill_extra else "")
@@ -717,7 +759,7 @@ def ablate(name: str, names: tuple, seeds: list[int], kinds: list[str], args, ex
     store = OUT / f"{STEM}_ablations.json"
     ablations = json.loads(store.read_text()) if store.exists() else {}
     for seed in seeds:
-        if "array" in kinds and not (RUNS / f"s{seed}" / names[0] / "checkpoints").exists():
+        if "array" in kinds and not (skill_dir(seed, names[0]) / "checkpoints").exists():
             raise SystemExit(f"--ablation needs seed {seed}'s skills: run benchmarks/hierarchy.py --seeds {seed} first")
         runs = hierarchy(names, kinds, seed, args.max_steps, args.episodes, extra + ABLATION_BASE + ABLATIONS[name][1],
                          suffix=f"_{name}")

@@ -1,6 +1,9 @@
 """benchmarks/hierarchy.py's tables at equal total env steps, from a hand-made series."""
 
+import json
 import sys
+
+import pytest
 
 from tests.conftest import ROOT
 
@@ -32,3 +35,22 @@ def test_no_equal_total_run_no_table():
     saved = {"0": seed(30.0, 10.0)}
     del saved["0"]["total"]
     assert hierarchy.total_table(saved, ["0"]) == ""
+
+
+def test_zoo_gives_every_seed_the_shipped_skills_and_student_without_training(monkeypatch):
+    entries = json.loads((ROOT / "zoo" / "entries.json").read_text())
+    monkeypatch.setattr(hierarchy, "run_entry", lambda *a, **k: pytest.fail(f"--zoo trained or distilled: {a}"))
+    monkeypatch.setattr(hierarchy, "USE_ZOO", True)
+    assert [hierarchy.skill_dir(s, "skill_beacon") for s in (0, 3)] == [ROOT / "zoo" / "skill_beacon"] * 2
+    assert hierarchy.student_dir(4) == ROOT / "zoo" / "student"
+    rows = hierarchy.skills(hierarchy.DEFAULT_SKILLS, 4, 100, True, [])
+    assert {n: (r["mean"], r["steps"]) for n, r in rows.items()} == {
+        n: (entries[n]["mean"], entries[n]["env_steps"]) for n in hierarchy.DEFAULT_SKILLS}
+    # the equal-total budget counts the shipped skills' own env steps
+    assert hierarchy.skill_steps({"skills": rows}) == sum(entries[n]["env_steps"] for n in hierarchy.DEFAULT_SKILLS)
+    heads = hierarchy.distill(hierarchy.DEFAULT_SKILLS, 4, True, 100, [])  # retrain asked: the zoo's stays
+    assert [h["map"] for h in heads] == ["MoveToBeacon", "CollectMineralShards", "DefeatRoaches"]
+    with pytest.raises(SystemExit, match="zoo/ has no nope"):
+        hierarchy.zoo_skills(("skill_beacon", "nope"))
+    monkeypatch.setattr(hierarchy, "USE_ZOO", False)
+    assert hierarchy.skill_dir(3, "skill_beacon") == hierarchy.RUNS / "s3" / "skill_beacon"

@@ -1,7 +1,7 @@
 """Does hierarchy pay on the complex domain? Flat arms vs HDRLN (DSN array, distilled network), per seed.
 
     python benchmarks/hierarchy.py [--seeds 0,1,2] [--max-steps 200000] [--episodes 50]
-                                   [--skill-episodes 100] [--only flat,flat_grid,flat_ppo,flat_sc2le,array,distilled,scripted]
+                                   [--skill-episodes 100] [--only flat,flat_grid,flat_ppo,flat_sc2le,array,distilled,distilled_primitive,scripted]
                                    [--skills skill_beacon,skill_shards,skill_roaches]
                                    [--retrain-skills] [--test-epsilon 0.05]
                                    [--train-extra "..."] [--skill-extra "..."] [--distill-extra "..."]
@@ -21,7 +21,8 @@ against skills as good as that seed makes them):
    all with the same env-step budget (``train.max_steps``): the flat arms ``flat`` (4 compass
    attack-moves), ``flat_grid`` and ``flat_ppo`` (DQN and PPO on the skills' 20 x 20 grid) and
    ``flat_sc2le`` (the generic agent, ``experiment=sc2le env=complex_domain``), HDRLN's ``array``
-   and ``distilled``, the ``scripted`` reference; the last checkpoint plays
+   and ``distilled``, ``distilled_primitive`` (a student distilled with ``distill.primitive_head=true``,
+   its primitive-action head a fourth option: ``agent.skills.primitive_head=true``), the ``scripted`` reference; the last checkpoint plays
    ``--episodes`` greedy test episodes on the complex domain (``evaluate.py``); with
    ``--test-epsilon E`` as many again with ``evaluate.py epsilon=E`` (an HDRLN controller draws a
    uniform option per decision with probability E, the DQN Atari protocol at its own decisions).
@@ -86,6 +87,7 @@ STEM = "hierarchy"  # the results files' stem: hierarchy_<tag> with --tag
 DEFAULT_SKILLS = ("skill_beacon", "skill_shards", "skill_roaches")  # the final skills' presets
 PRESETS = {"flat": "hdrln_flat", "flat_grid": "hdrln_flat_grid", "flat_ppo": "hdrln_flat_ppo",
            "flat_sc2le": "sc2le env=complex_domain", "array": "hdrln_array", "distilled": "hdrln_distilled",
+           "distilled_primitive": "hdrln_distilled",
            "scripted": "ablations/hdrln_scripted"}  # each kind's complex-domain preset (and overrides)
 KINDS = {"flat": "flat DQN (4 compass attack-moves)",
          "flat_grid": "flat DQN (attack-move to any cell of the skills' 20 x 20 grid)",
@@ -93,6 +95,7 @@ KINDS = {"flat": "flat DQN (4 compass attack-moves)",
          "flat_sc2le": "the generic agent (SC2LE's FullyConv over pysc2's full action space, PPO; tests sample)",
          "array": "HDRLN, DSN array (moves + 3 trained skills)",
          "distilled": "HDRLN, distilled network (moves + 3 heads)",
+         "distilled_primitive": "HDRLN, distilled network with its primitive-action head (moves + 3 heads + that head)",
          "scripted": "HDRLN, scripted skills (reference)"}
 # The controller the ablations vary: as the series ran before experiment=ablations/hdrln_array|distilled took
 # initiation sets and a deliberation cost of 0.3 as defaults (from deliberation_sets_0.3 below), so
@@ -152,6 +155,12 @@ def student_dir(seed: int) -> Path:
     return ZOO / "student" if USE_ZOO else RUNS / f"s{seed}" / "student"
 
 
+def primitive_student_dir(seed: int) -> Path:
+    """The run directory of the student distilled with ``distill.primitive_head=true`` from seed
+    ``seed``'s skills (with ``--zoo`` one from zoo/'s skills, shared by every seed)."""
+    return RUNS / "zoo_student_primitive" if USE_ZOO else RUNS / f"s{seed}" / "student_primitive"
+
+
 def zoo_skills(names: tuple) -> dict:
     """The rows of ``skills`` for the shipped skills, from ``zoo/entries.json`` (100 greedy episodes of
     best.pt on seeds 20000+, the protocol of ``skills``): nothing is trained or tested again."""
@@ -185,17 +194,23 @@ def skills(names: tuple, seed: int, episodes: int, retrain: bool, extra: list[st
     return out
 
 
-def distill(names: tuple, seed: int, retrain: bool, test_episodes: int, extra: list[str]) -> list[dict]:
+def distill(names: tuple, seed: int, retrain: bool, test_episodes: int, extra: list[str],
+            primitive: bool = False) -> list[dict]:
     """Seed ``seed``'s student of its three skills: the rows of its ``distill.csv`` (with ``--zoo`` the
-    shipped student's, not distilled again)."""
-    student = student_dir(seed)
-    if not USE_ZOO and (retrain or not (student / "checkpoints" / "student.pt").exists()):
+    shipped student's, not distilled again). ``primitive``: the student with the primitive-action head
+    (``distill.primitive_head=true``; with ``--zoo`` distilled once from zoo/'s skills, on seed 0 as
+    zoo/student was); its rows then include the head's (``head`` "primitive", one per teacher's map)."""
+    student = primitive_student_dir(seed) if primitive else student_dir(seed)
+    fresh = retrain and not USE_ZOO
+    if (primitive or not USE_ZOO) and (fresh or not (student / "checkpoints" / "student.pt").exists()):
         shutil.rmtree(student, ignore_errors=True)
         runs = ",".join(str(skill_dir(seed, s)) for s in names)
-        run_entry("distill.py", f"skills=[{runs}]", f"seed={seed}", f"distill.test_episodes={test_episodes}",
-                  "progress=false", *extra, f"hydra.run.dir={student}")
+        run_entry("distill.py", f"skills=[{runs}]", f"seed={0 if USE_ZOO else seed}",
+                  f"distill.test_episodes={test_episodes}", "progress=false",
+                  *(["distill.primitive_head=true"] if primitive else []), *extra, f"hydra.run.dir={student}")
     return [{"map": r["map"], "teacher": float(r["teacher_score"]), "student": float(r["student_score"]),
-             "ratio": float(r["score_ratio"]), "agreement": float(r["agreement"])}
+             "ratio": float(r["score_ratio"]), "agreement": float(r["agreement"]),
+             **({"head": r["head"]} if primitive else {})}
             for r in read_rows(student / "results" / "distill.csv")]
 
 
@@ -310,12 +325,14 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
     directories ``hdrln_<kind><suffix>``); with ``test_epsilon`` each is tested that way too."""
     out: dict[str, dict] = {}
     skill_runs = ",".join(str(skill_dir(seed, s)) for s in names)
-    units = unit_overrides(skill_dir(seed, s) for s in names) if {"array", "distilled"} & set(kinds) else []
+    units = unit_overrides(skill_dir(seed, s) for s in names) if set(OPTION_KINDS[:3]) & set(kinds) else []
     for kind in kinds:  # kinds alternate within each seed, so machine load drifts hit all alike
         run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}{suffix}"
         shutil.rmtree(run_dir, ignore_errors=True)
         own = {"array": [f"agent.skills.runs=[{skill_runs}]", *units],
-               "distilled": [f"agent.skills.student={student_dir(seed)}", *units]}.get(kind, [])
+               "distilled": [f"agent.skills.student={student_dir(seed)}", *units],
+               "distilled_primitive": [f"agent.skills.student={primitive_student_dir(seed)}",
+                                       "agent.skills.primitive_head=true", *units]}.get(kind, [])
         wall = run_entry("train.py", *f"experiment={PRESETS[kind]}".split(), f"seed={seed}", f"train.max_steps={max_steps}",
                          *own, "train.progress=false", *extra, f"hydra.run.dir={run_dir}")
         mean, std = test_score(run_dir, episodes)
@@ -454,7 +471,8 @@ def lift(stats: dict, name: str) -> float:
 
 
 SAMPLING_KINDS = ("flat_sc2le",)  # tested by sampling their policy (a pysc2 call): no --test-epsilon run
-OPTION_KINDS = ("array", "distilled", "scripted")  # the kinds whose controllers choose among options
+# the kinds whose controllers choose among options (the first three among trained skills)
+OPTION_KINDS = ("array", "distilled", "distilled_primitive", "scripted")
 
 
 def option_table(saved: dict, seeds: list[str]) -> str:
@@ -623,15 +641,8 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
         skill_lines.append(f"| {name} | " + " | ".join(f"{g['mean']:.2f} +- {g['std']:.1f} ({g['steps']} steps)"
                                                      if g else "" for g in got)
                            + f" | {np.mean(means):.2f} | {min(means):.2f} |")
-    dist_lines = ["| head (teacher map) | " + " | ".join(f"seed {s}: student / teacher" for s in seeds)
-                  + " | worst |", "|" + "---|" * (len(seeds) + 2)]
-    heads = max((saved[s].get("distill") or [] for s in seeds), key=len)
-    for j, head in enumerate(heads):
-        rows = [(saved[s].get("distill") or [None] * (j + 1))[j] for s in seeds]
-        ratios = [r["ratio"] for r in rows if r]
-        dist_lines.append(f"| {j} ({head['map']}) | " + " | ".join(
-            f"{r['student']:.2f} / {r['teacher']:.2f} = {r['ratio']:.2f}" if r else "" for r in rows)
-            + f" | {min(ratios):.2f} |")
+    dist_lines = distill_lines(saved, seeds, "distill")
+    primitive = distill_lines(saved, seeds, "distill_primitive")
     commands = "\n".join(f"- seed {s}: `{command}` ({', '.join(kinds)}"
                          + (f"; {saved[s]['minutes']:.0f} min)" if command == saved[s]["command"] else ")")
                          for s in seeds for command, kinds in made_by(saved[s]).items())
@@ -649,8 +660,25 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
             f"## The skills (on their own minigames, {skill_episodes} greedy episodes, best checkpoint)\n\n"
             + "\n".join(skill_lines) + "\n\n## The distilled students (each head in its teacher's minigame, "
             f"{skill_episodes} greedy episodes)\n\n" + "\n".join(dist_lines) + "\n"
+            + ("\n## The student with a primitive-action head (`distill.primitive_head=true`; head 'primitive' "
+               "is tested in every teacher's minigame)\n\n" + "\n".join(primitive) + "\n" if len(primitive) > 2 else "")
             + ("\n## What the controllers chose (TensorBoard `options/`, the last fifth of training)\n\n"
                + options + "\n" if (options := option_table(saved, seeds)) else ""))
+
+
+def distill_lines(saved: dict, seeds: list[str], key: str) -> list[str]:
+    """The Markdown rows of the students' table from each seed's ``key`` rows (``distill`` or
+    ``distill_primitive``): per head, the student / teacher score on each seed and the worst ratio."""
+    lines = ["| head (teacher map) | " + " | ".join(f"seed {s}: student / teacher" for s in seeds)
+             + " | worst |", "|" + "---|" * (len(seeds) + 2)]
+    heads = max((saved[s].get(key) or [] for s in seeds), key=len)
+    for j, head in enumerate(heads):
+        rows = [(saved[s].get(key) or [None] * (j + 1))[j] for s in seeds]
+        ratios = [r["ratio"] for r in rows if r]
+        lines.append(f"| {head.get('head', j)} ({head['map']}) | " + " | ".join(
+            f"{r['student']:.2f} / {r['teacher']:.2f} = {r['ratio']:.2f}" if r else "" for r in rows)
+            + f" | {min(ratios):.2f} |")
+    return lines
 
 
 def main() -> None:
@@ -718,12 +746,15 @@ def main() -> None:
         t0 = time.perf_counter()
         before = saved.get(str(seed), {})
         # the flat and scripted runs need no trained skill: without array/distilled the seed's saved ones stay
-        trained = bool({"array", "distilled"} & set(kinds))
+        trained = bool(set(OPTION_KINDS[:3]) & set(kinds))
         result = {"skills": skills(names, seed, args.skill_episodes, args.retrain_skills,
                                    extra + args.skill_extra.split()) if trained
                   else before.get("skills", {})}
         result["distill"] = (distill(names, seed, args.retrain_skills, args.skill_episodes, args.distill_extra.split())
                              if "distilled" in kinds else before.get("distill", []))
+        result["distill_primitive"] = (distill(names, seed, args.retrain_skills, args.skill_episodes,
+                                               args.distill_extra.split(), primitive=True)
+                                       if "distilled_primitive" in kinds else before.get("distill_primitive", []))
         result["runs"] = hierarchy(names, kinds, seed, args.max_steps, args.episodes, extra,
                                    test_epsilon=args.test_epsilon)
         result["minutes"] = (time.perf_counter() - t0) / 60

@@ -16,6 +16,7 @@ import json
 import sys
 from pathlib import Path
 
+import _stats
 import numpy as np
 from minigame_learning import MAPS, SC2LE
 
@@ -63,15 +64,28 @@ def _steps(steps: list[int]) -> str:
     return f"{s / 1e6:.1f}M" if s >= 1e6 else f"{s / 1e3:.0f}k"
 
 
+IQM_SEEDS = 4  # from this many seeds a row also gives the IQM with its 95% bootstrap interval
+
+
+def _score(scores: list[float]) -> str:
+    """Mean over seeds (worst seed); from ``IQM_SEEDS`` seeds on, the IQM with its interval too
+    (Agarwal et al. 2021, ``_stats``)."""
+    text = f"{np.mean(scores):.2f} (worst {min(scores):.2f})"
+    if len(scores) >= IQM_SEEDS:
+        point, low, high = _stats.interval(scores, _stats.iqm)
+        text += f"; IQM {point:.2f} [{low:.2f}, {high:.2f}]"
+    return text
+
+
 def _row(task, command, scores, steps, seconds, published) -> str:
     if not scores:
         return f"| {task} | `{command}` | not run | | | | {published} |"
-    return (f"| {task} | `{command}` | {np.mean(scores):.2f} (worst {min(scores):.2f}) | {len(scores)} | "
+    return (f"| {task} | `{command}` | {_score(scores)} | {len(scores)} | "
             f"{_steps(steps)} | {_minutes(seconds)} | {published} |")
 
 
 def table() -> str:
-    lines = ["| task | command | test score: mean over seeds (worst seed) | seeds | env steps | train time, 2 CPU cores "
+    lines = [f"| task | command | test score: mean over seeds (worst seed; from {IQM_SEEDS} seeds the IQM [95% CI]) | seeds | env steps | train time, 2 CPU cores "
              "| published |", "|---|---|---|---|---|---|---|"]
     toy = _load("toy_learning/toy_learning.json")
     for task, (command, prefix, published) in TOY.items():

@@ -33,6 +33,16 @@ def test_the_what_works_table_is_the_generated_one():
     assert proc.returncode == 0, proc.stderr
 
 
+def test_a_row_of_four_seeds_or_more_gives_the_iqm_with_its_interval():
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import what_works
+
+    assert what_works._score([1.0, 2.0, 3.0]) == "2.00 (worst 1.00)"
+    # the IQM of 1, 2, 3, 10 is the mean of 2 and 3: the outlier moves the mean, not the IQM
+    four = what_works._score([1.0, 2.0, 3.0, 10.0])
+    assert four.startswith("4.00 (worst 1.00); IQM 2.50 [") and four.endswith("]")
+
+
 @pytest.mark.parametrize("doc,command", TRAIN_COMMANDS)
 def test_every_documented_train_command_composes(doc, command):
     args = shlex.split(re.sub(r"<[^>]*>", "PLACEHOLDER", command))[2:]

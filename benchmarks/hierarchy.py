@@ -325,7 +325,7 @@ def hierarchy(names: tuple, kinds: list[str], seed: int, max_steps: int, episode
     directories ``hdrln_<kind><suffix>``); with ``test_epsilon`` each is tested that way too."""
     out: dict[str, dict] = {}
     skill_runs = ",".join(str(skill_dir(seed, s)) for s in names)
-    units = unit_overrides(skill_dir(seed, s) for s in names) if set(OPTION_KINDS[:3]) & set(kinds) else []
+    units = unit_overrides(skill_dir(seed, s) for s in names) if set(SKILL_KINDS) & set(kinds) else []
     for kind in kinds:  # kinds alternate within each seed, so machine load drifts hit all alike
         run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}{suffix}"
         shutil.rmtree(run_dir, ignore_errors=True)
@@ -471,8 +471,8 @@ def lift(stats: dict, name: str) -> float:
 
 
 SAMPLING_KINDS = ("flat_sc2le",)  # tested by sampling their policy (a pysc2 call): no --test-epsilon run
-# the kinds whose controllers choose among options (the first three among trained skills)
-OPTION_KINDS = ("array", "distilled", "distilled_primitive", "scripted")
+SKILL_KINDS = ("array", "distilled", "distilled_primitive")  # the kinds over a seed's trained skills
+OPTION_KINDS = (*SKILL_KINDS, "scripted")  # the kinds whose controllers choose among options
 
 
 def option_table(saved: dict, seeds: list[str]) -> str:
@@ -746,7 +746,7 @@ def main() -> None:
         t0 = time.perf_counter()
         before = saved.get(str(seed), {})
         # the flat and scripted runs need no trained skill: without array/distilled the seed's saved ones stay
-        trained = bool(set(OPTION_KINDS[:3]) & set(kinds))
+        trained = bool(set(SKILL_KINDS) & set(kinds))
         result = {"skills": skills(names, seed, args.skill_episodes, args.retrain_skills,
                                    extra + args.skill_extra.split()) if trained
                   else before.get("skills", {})}

@@ -164,6 +164,15 @@ TASKS = {
     **{f"sc2le_bf16/{m}": Task("sc2le", [f"env={MAPS[m].env}", "agent.precision=bfloat16"], m,
                                "experiment=sc2le agent.precision=bfloat16: the same agent, forward passes in bfloat16")
        for m in SC2LE},
+    # A2C at the values of Reaver's a2c/sc2 configs (advantages normalised, Adam lr 5e-4) instead of
+    # sc2le_a2c's older ones (advantages as they are, lr 7e-4): the values Reaver's MoveToBeacon figure came from
+    **{f"sc2le_a2c_norm/{m}": Task("sc2le_a2c", [f"env={MAPS[m].env}", "agent.normalize_advantages=true", "optim.lr=5e-4"], m,
+                                   "experiment=sc2le_a2c agent.normalize_advantages=true optim.lr=5e-4: Reaver's a2c/sc2 values")
+       for m in SC2LE},
+    # experiment=sc2le at half its learning rate (chosen on seed 0 against 5e-4, 1e-3 never tried)
+    **{f"sc2le_lr1e3/{m}": Task("sc2le", [f"env={MAPS[m].env}", "optim.lr=1e-3"], m,
+                                "experiment=sc2le optim.lr=1e-3: half the preset's learning rate")
+       for m in SC2LE},
     # experiment=sc2le with ten times Reaver's entropy weight: does the early collapse onto one function go?
     **{f"sc2le_ent/{m}": Task("sc2le", [f"env={MAPS[m].env}", "agent.entropy_coef=0.01"], m,
                               "experiment=sc2le agent.entropy_coef=0.01: ten times the entropy weight")
@@ -395,7 +404,8 @@ def plot_sc2le(saved: dict, path: Path) -> None:
         level = MAPS[m]
         for ax, column, xlabel in ((row[0], 0, "env steps"), (row[1], 1, "training wall time (s, 2 cores)")):
             # PPO, and the others where they ran
-            for prefix, color in (("sc2le", "C1"), ("sc2le_a2c", "C4"), ("sc2le_bf16", "C5"), ("sc2le_ent", "C6")):
+            for prefix, color in (("sc2le", "C1"), ("sc2le_a2c", "C4"), ("sc2le_bf16", "C5"), ("sc2le_ent", "C6"),
+                                  ("sc2le_a2c_norm", "C7"), ("sc2le_lr1e3", "C8")):
                 got_runs = runs.get(f"{prefix}/{m}", [])
                 if not got_runs:
                     continue

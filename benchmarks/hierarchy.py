@@ -60,6 +60,11 @@ them once, on seed 0) instead of its own: nothing but the complex-domain runs tr
 setting of ``experiment=hdrln_array``, where the skills were paid for before the task (their rows are
 zoo/'s). With a small ``--max-steps`` it asks what the skills buy a controller with little budget of its own.
 
+``--equal-total`` trains each flat arm of ``--only`` for the hierarchy's total env steps on the seed
+(its skills' training counted); ``--equal-wall`` then tests each such run's last periodic checkpoint
+written within the wall time the seed's skills and array controller took, which compares only where
+the two trained side by side (the same load on the machine), as the table says.
+
 ``--tag NAME`` keeps a second series apart (other skills, say): its runs go under
 ``runs/hierarchy_<NAME>/`` and its files are ``hierarchy_<NAME>.md/.png/.json`` (and
 ``hierarchy_<NAME>_ablations.*``); the untagged series is left as it is.
@@ -369,6 +374,74 @@ def equal_total(names: tuple, kinds: list[str], seed: int, args, extra: list[str
     before.setdefault("total", {}).update(runs)
 
 
+def hierarchy_wall(seed_result: dict) -> float | None:
+    """The wall seconds seed ``seed_result``'s DSN array cost: its three skills' training and its
+    controller's (None where a skill was reused, so its training time was not recorded)."""
+    walls = [r.get("wall_s") for r in seed_result.get("skills", {}).values()]
+    array = seed_result.get("runs", {}).get("array", {}).get("wall_s")
+    if not walls or None in walls or array is None:
+        return None
+    return float(sum(walls) + array)
+
+
+def equal_wall(kinds: list[str], seed: int, episodes: int, saved: dict) -> None:
+    """Each flat arm of ``kinds`` at the seed's hierarchy's wall time: the last periodic checkpoint its
+    ``--equal-total`` run (``hdrln_<kind>_total``) had written when the hierarchy (skills and array
+    controller) had spent its own, tested as the other runs are; kept under the seed's ``wall``. Wall
+    times compare only where the two ran under the same load, side by side."""
+    from sc2hrl.runs.checkpoints import periodic
+
+    before = saved.get(str(seed), {})
+    budget = hierarchy_wall(before)
+    if budget is None:
+        raise SystemExit(f"--equal-wall needs seed {seed}'s skills and array trained with their wall times "
+                         f"recorded: run benchmarks/hierarchy.py --seeds {seed} --only array first")
+    for kind in kinds:
+        run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}_total"
+        if not (run_dir / "results" / "episodes.csv").exists():
+            raise SystemExit(f"--equal-wall needs {run_dir}: run --seeds {seed} --only {kind} --equal-total first")
+        rows = {int(r["episode"]): r for r in read_rows(run_dir / "results" / "episodes.csv")}
+        within = [(ep, path) for ep, path in periodic(run_dir / "checkpoints")
+                  if ep in rows and float(rows[ep]["wall_time"]) <= budget]
+        if not within:
+            raise SystemExit(f"{run_dir}: no checkpoint within the hierarchy's {budget:.0f} s")
+        ep, path = within[-1]
+        row = rows[ep]
+        out = run_dir / f"eval_wall_{ep:06d}"
+        run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={path.name}", f"episodes={episodes}", "seed=20000",
+                  "progress=false", "num_envs=8", f"hydra.run.dir={out}")
+        scores = np.array([float(r["score"]) for r in read_rows(out / "results" / "evaluations.csv")])
+        before.setdefault("wall", {})[kind] = {
+            "mean": float(scores.mean()), "std": float(scores.std()), "checkpoint": path.name,
+            "step": int(row["step"]), "wall_s": round(float(row["wall_time"])), "hierarchy_wall_s": round(budget),
+            "command": f"python benchmarks/hierarchy.py --seeds {seed} --episodes {episodes} --only {kind} "
+                       f"--equal-wall" + (f" --tag {STEM[len('hierarchy_'):]}" if STEM != "hierarchy" else "")}
+
+
+def wall_table(saved: dict, seeds: list[str]) -> str:
+    """HDRLN against the flat arms' ``--equal-wall`` checkpoints, seed by seed ('' when none)."""
+    got = [(s, k, saved[s]["wall"][k]) for s in seeds for k in FLAT_KINDS if k in saved[s].get("wall", {})]
+    if not got:
+        return ""
+    lines = ["| seed | agent | wall s | env steps | test score (mean +- std) | array's score / this |",
+             "|---|---|---|---|---|---|"]
+    for s in sorted({s for s, _, _ in got}, key=int):
+        array = saved[s]["runs"]["array"]
+        skills = skill_steps(saved[s])
+        lines.append(f"| {s} | {KINDS['array']}, skills' training included | {hierarchy_wall(saved[s]):.0f} | "
+                     f"{(max(array['steps']) + skills) / 1e6:.3f}M | {array['mean']:.2f} +- {array['std']:.1f} | |")
+        for seed, kind, r in got:
+            if seed == s:
+                lines.append(f"| {s} | {KINDS[kind]}, its checkpoint at that wall time ({r['checkpoint']}) | "
+                             f"{r['wall_s']} | {r['step'] / 1e6:.3f}M | {r['mean']:.2f} +- {r['std']:.1f} | "
+                             f"{array['mean'] / r['mean']:.2f} |")
+    return ("\n\n## At equal wall time (`--equal-wall`)\n\nThe seed's hierarchy (its three skills trained, then its "
+            "array's controller) and the flat arm's `--equal-total` run trained side by side, one beside the other "
+            "on the machine's two cores, so both met the same load; the flat arm's row is the last periodic "
+            "checkpoint it had written when the hierarchy had spent its wall time, tested as above. One seed "
+            "is an anecdote, not an interval:\n\n" + "\n".join(lines))
+
+
 def total_table(saved: dict, seeds: list[str]) -> str:
     """HDRLN against the flat arms run with ``--equal-total``: scores, env steps and wall time, the
     skills' own training counted on the hierarchy's side ('' when no seed has such a run)."""
@@ -654,6 +727,7 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
             "greedy episodes, seeds 20000+; '/ flat' divides by the flat DQN of the same seed. Scores are the "
             "game's own (beacon +1, shard +1, roach +10, marine lost -1; at most 27 per cycle).\n\n"
             + "\n".join(lines) + interval_table(saved, seeds) + epsilon_table(saved, seeds) + total_table(saved, seeds)
+            + wall_table(saved, seeds)
             + f"\n\n![learning curves]({STEM}.png)\n\n"
             "Does the controller learn? The game score per training episode (exploring), the first tenth of "
             "the training episodes against the last tenth, per seed:\n\n" + curve_table(saved, seeds) + "\n\n"
@@ -704,6 +778,10 @@ def main() -> None:
                         help="only the flat arms of --only, each given the hierarchy's total env steps: --max-steps "
                              "plus the seed's skills' own training steps (its saved skills); the table 'at equal "
                              "total env steps'")
+    parser.add_argument("--equal-wall", action="store_true",
+                        help="only the flat arms of --only with an --equal-total run on the seed: each tested at the "
+                             "checkpoint it had reached when the seed's hierarchy (skills and array) had spent its wall "
+                             "time (meaningful where the two trained side by side); the table 'at equal wall time'")
     parser.add_argument("--report", action="store_true",
                         help="only rewrite hierarchy.md and hierarchy.png from hierarchy.json and the run directories")
     parser.add_argument("--ablation", choices=sorted(ABLATIONS),
@@ -736,13 +814,19 @@ def main() -> None:
     if args.ablation:
         ablate(args.ablation, names, seeds, kinds, args, extra, saved)
         return
+    if args.equal_wall:
+        if set(kinds) - set(FLAT_KINDS):
+            parser.error(f"--equal-wall tests flat arms only ({', '.join(FLAT_KINDS)}), got --only {args.only}")
+        for seed in seeds:
+            equal_wall(kinds, seed, args.episodes, saved)
+            store.write_text(json.dumps(saved, indent=1))
     if args.equal_total:
         if set(kinds) - set(FLAT_KINDS):
             parser.error(f"--equal-total trains flat arms only ({', '.join(FLAT_KINDS)}), got --only {args.only}")
         for seed in seeds:
             equal_total(names, kinds, seed, args, extra, saved)
             store.write_text(json.dumps(saved, indent=1))
-    for seed in [] if args.report or args.equal_total else seeds:
+    for seed in [] if args.report or args.equal_total or args.equal_wall else seeds:
         t0 = time.perf_counter()
         before = saved.get(str(seed), {})
         # the flat and scripted runs need no trained skill: without array/distilled the seed's saved ones stay

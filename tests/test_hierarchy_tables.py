@@ -14,7 +14,7 @@ import hierarchy  # noqa: E402
 def seed(array_score, flat_score, skill_wall=100):
     skills = {name: {"mean": 1.0, "std": 0.0, "steps": steps, "episodes": 1, "wall_s": skill_wall}
               for name, steps in (("beacon", 1000), ("shards", 2000), ("roaches", 3000))}
-    return {"skills": skills, "runs": {"array": {"mean": array_score, "wall_s": 50, "steps": [400, 800]}},
+    return {"skills": skills, "runs": {"array": {"mean": array_score, "std": 2.0, "wall_s": 50, "steps": [400, 800]}},
             "total": {"flat_ppo": {"mean": flat_score, "wall_s": 70, "steps": [3000, 6800], "budget": 6800}}}
 
 
@@ -54,3 +54,41 @@ def test_zoo_gives_every_seed_the_shipped_skills_and_student_without_training(mo
         hierarchy.zoo_skills(("skill_beacon", "nope"))
     monkeypatch.setattr(hierarchy, "USE_ZOO", False)
     assert hierarchy.skill_dir(3, "skill_beacon") == hierarchy.RUNS / "s3" / "skill_beacon"
+
+
+def test_equal_wall_tests_the_last_checkpoint_written_within_the_hierarchys_wall_time(tmp_path, monkeypatch):
+    saved = {"0": seed(30.0, 10.0)}  # the hierarchy: 3 skills x 100 s + its controller's 50 s
+    assert hierarchy.hierarchy_wall(saved["0"]) == 350.0
+    run = tmp_path / "s0" / "hdrln_flat_ppo_total"
+    (run / "results").mkdir(parents=True)
+    (run / "checkpoints").mkdir()
+    rows = ["episode,step,wall_time,score"] + [f"{ep},{ep * 100},{ep * 1.5},0" for ep in range(1, 401)]
+    (run / "results" / "episodes.csv").write_text("\n".join(rows) + "\n")
+    for ep in (100, 200, 300, 400):  # written at 150, 300, 450 and 600 s
+        (run / "checkpoints" / f"ep_{ep:06d}.pt").write_bytes(b"")
+    calls = []
+
+    def fake_evaluate(*args):
+        calls.append(args)
+        out = next(a for a in args if a.startswith("hydra.run.dir=")).split("=", 1)[1]
+        (tmp_path / out).mkdir(parents=True, exist_ok=True)
+        (tmp_path / out / "results").mkdir(exist_ok=True)
+        (tmp_path / out / "results" / "evaluations.csv").write_text("episode,score\n1,12\n2,14\n")
+
+    monkeypatch.setattr(hierarchy, "RUNS", tmp_path)
+    monkeypatch.setattr(hierarchy, "run_entry", fake_evaluate)
+    hierarchy.equal_wall(["flat_ppo"], 0, 2, saved)
+    assert "checkpoint=ep_000200.pt" in calls[0]  # 300 s <= 350 s < 450 s
+    got = saved["0"]["wall"]["flat_ppo"]
+    assert (got["step"], got["wall_s"], got["hierarchy_wall_s"], got["mean"]) == (20000, 300, 350, 13.0)
+    text = hierarchy.wall_table(saved, ["0"])
+    assert "| 0 | HDRLN, DSN array (moves + 3 trained skills), skills' training included | 350 | 0.007M | 30.00 +- 2.0 | |" in text
+    assert "(ep_000200.pt) | 300 | 0.020M | 13.00 +- 1.0 | 2.31 |" in text  # 30 / 13
+
+
+def test_equal_wall_refuses_a_seed_whose_skills_wall_time_was_not_recorded():
+    saved = {"0": seed(30.0, 10.0, skill_wall=None)}
+    assert hierarchy.hierarchy_wall(saved["0"]) is None
+    with pytest.raises(SystemExit, match="wall times recorded"):
+        hierarchy.equal_wall(["flat_ppo"], 0, 2, saved)
+    assert hierarchy.wall_table(saved, ["0"]) == ""

@@ -855,6 +855,10 @@ def main() -> None:
             run["command"] = result["command"]
         old = {k: {**v, "command": v.get("command", before.get("command"))} for k, v in before.get("runs", {}).items()}
         result["runs"] = {**{k: v for k, v in old.items() if k not in result["runs"]}, **result["runs"]}
+        if "total" in before:  # the flat arms at the hierarchy's total env steps stand (the skills' budget is fixed);
+            result["total"] = before["total"]  # at its wall time they do not where the skills or the array trained again
+        if "wall" in before and not trained:
+            result["wall"] = before["wall"]
         saved[str(seed)] = result
         OUT.mkdir(parents=True, exist_ok=True)
         store.write_text(json.dumps(saved, indent=1))

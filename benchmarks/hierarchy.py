@@ -400,7 +400,12 @@ def equal_wall(kinds: list[str], seed: int, episodes: int, saved: dict) -> None:
         run_dir = RUNS / f"s{seed}" / f"hdrln_{kind}_total"
         if not (run_dir / "results" / "episodes.csv").exists():
             raise SystemExit(f"--equal-wall needs {run_dir}: run --seeds {seed} --only {kind} --equal-total first")
-        rows = {int(r["episode"]): r for r in read_rows(run_dir / "results" / "episodes.csv")}
+        episodes_csv = read_rows(run_dir / "results" / "episodes.csv")
+        if float(episodes_csv[-1]["wall_time"]) <= budget:  # done within the hierarchy's time: its whole run
+            raise SystemExit(f"{run_dir} finished its {int(episodes_csv[-1]['step']):,} env steps in "
+                             f"{float(episodes_csv[-1]['wall_time']):.0f} s, within the hierarchy's {budget:.0f} s: "
+                             "its wall time is not the hierarchy's; give it a budget that outlasts the hierarchy")
+        rows = {int(r["episode"]): r for r in episodes_csv}
         within = [(ep, path) for ep, path in periodic(run_dir / "checkpoints")
                   if ep in rows and float(rows[ep]["wall_time"]) <= budget]
         if not within:

@@ -91,3 +91,13 @@ def test_equal_wall_refuses_a_seed_whose_skills_wall_time_was_not_recorded():
     with pytest.raises(SystemExit, match="wall times recorded"):
         hierarchy.equal_wall(["flat_ppo"], 0, 2, saved)
     assert hierarchy.wall_table(saved, ["0"]) == ""
+
+
+def test_equal_wall_refuses_a_flat_run_that_finished_within_the_hierarchys_wall_time(tmp_path, monkeypatch):
+    saved = {"0": seed(30.0, 10.0)}  # 350 s
+    run = tmp_path / "s0" / "hdrln_flat_ppo_total"
+    (run / "results").mkdir(parents=True)
+    (run / "results" / "episodes.csv").write_text("episode,step,wall_time,score\n1,100,150.0,0\n2,200,300.0,0\n")
+    monkeypatch.setattr(hierarchy, "RUNS", tmp_path)
+    with pytest.raises(SystemExit, match="finished its 200 env steps in 300 s, within the hierarchy's 350 s"):
+        hierarchy.equal_wall(["flat_ppo"], 0, 2, saved)

@@ -401,10 +401,18 @@ def equal_wall(kinds: list[str], seed: int, episodes: int, saved: dict) -> None:
         if not (run_dir / "results" / "episodes.csv").exists():
             raise SystemExit(f"--equal-wall needs {run_dir}: run --seeds {seed} --only {kind} --equal-total first")
         episodes_csv = read_rows(run_dir / "results" / "episodes.csv")
-        if float(episodes_csv[-1]["wall_time"]) <= budget:  # done within the hierarchy's time: its whole run
-            raise SystemExit(f"{run_dir} finished its {int(episodes_csv[-1]['step']):,} env steps in "
-                             f"{float(episodes_csv[-1]['wall_time']):.0f} s, within the hierarchy's {budget:.0f} s: "
-                             "its wall time is not the hierarchy's; give it a budget that outlasts the hierarchy")
+        command = (f"python benchmarks/hierarchy.py --seeds {seed} --episodes {episodes} --only {kind} --equal-wall"
+                   + (f" --tag {STEM[len('hierarchy_'):]}" if STEM != "hierarchy" else ""))
+        last = episodes_csv[-1]
+        if float(last["wall_time"]) <= budget:  # its whole run took no longer than the hierarchy: a bound
+            total = before.get("total", {}).get(kind)
+            if total is None:
+                raise SystemExit(f"seed {seed} has no --equal-total row for {kind}: run it first")
+            before.setdefault("wall", {})[kind] = {
+                "mean": total["mean"], "std": total["std"], "checkpoint": "latest.pt", "finished_first": True,
+                "step": int(last["step"]), "wall_s": round(float(last["wall_time"])), "hierarchy_wall_s": round(budget),
+                "command": command}
+            continue
         rows = {int(r["episode"]): r for r in episodes_csv}
         within = [(ep, path) for ep, path in periodic(run_dir / "checkpoints")
                   if ep in rows and float(rows[ep]["wall_time"]) <= budget]
@@ -421,8 +429,7 @@ def equal_wall(kinds: list[str], seed: int, episodes: int, saved: dict) -> None:
         before.setdefault("wall", {})[kind] = {
             "mean": float(scores.mean()), "std": float(scores.std()), "checkpoint": path.name,
             "step": int(row["step"]), "wall_s": round(float(row["wall_time"])), "hierarchy_wall_s": round(budget),
-            "command": f"python benchmarks/hierarchy.py --seeds {seed} --episodes {episodes} --only {kind} "
-                       f"--equal-wall" + (f" --tag {STEM[len('hierarchy_'):]}" if STEM != "hierarchy" else "")}
+            "command": command}
 
 
 def wall_table(saved: dict, seeds: list[str]) -> str:
@@ -439,14 +446,17 @@ def wall_table(saved: dict, seeds: list[str]) -> str:
                      f"{(max(array['steps']) + skills) / 1e6:.3f}M | {array['mean']:.2f} +- {array['std']:.1f} | |")
         for seed, kind, r in got:
             if seed == s:
-                lines.append(f"| {s} | {KINDS[kind]}, its checkpoint at that wall time ({r['checkpoint']}) | "
+                what = ("its whole equal-total run, done sooner (latest.pt)" if r.get("finished_first")
+                        else f"its checkpoint at that wall time ({r['checkpoint']})")
+                lines.append(f"| {s} | {KINDS[kind]}, {what} | "
                              f"{r['wall_s']} | {r['step'] / 1e6:.3f}M | {r['mean']:.2f} +- {r['std']:.1f} | "
                              f"{array['mean'] / r['mean']:.2f} |")
     return ("\n\n## At equal wall time (`--equal-wall`)\n\nThe seed's hierarchy (its three skills trained, then its "
             "array's controller) and the flat arm's `--equal-total` run trained side by side, one beside the other "
             "on the machine's two cores, so both met the same load; the flat arm's row is the last periodic "
-            "checkpoint it had written when the hierarchy had spent its wall time, tested as above. One seed "
-            "is an anecdote, not an interval:\n\n" + "\n".join(lines))
+            "checkpoint it had written when the hierarchy had spent its wall time, tested as above (where its "
+            "whole run took less time than the hierarchy, that run's own row: the flat arm had less time). A few "
+            "seeds are anecdotes, not an interval:\n\n" + "\n".join(lines))
 
 
 def total_table(saved: dict, seeds: list[str]) -> str:

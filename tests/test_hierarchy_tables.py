@@ -93,11 +93,16 @@ def test_equal_wall_refuses_a_seed_whose_skills_wall_time_was_not_recorded():
     assert hierarchy.wall_table(saved, ["0"]) == ""
 
 
-def test_equal_wall_refuses_a_flat_run_that_finished_within_the_hierarchys_wall_time(tmp_path, monkeypatch):
-    saved = {"0": seed(30.0, 10.0)}  # 350 s
+def test_a_flat_run_done_within_the_hierarchys_wall_time_stands_with_its_whole_run(tmp_path, monkeypatch):
+    saved = {"0": seed(30.0, 10.0)}  # 350 s; the flat arm's equal-total row: 10.0
+    saved["0"]["total"]["flat_ppo"]["std"] = 3.0
     run = tmp_path / "s0" / "hdrln_flat_ppo_total"
     (run / "results").mkdir(parents=True)
     (run / "results" / "episodes.csv").write_text("episode,step,wall_time,score\n1,100,150.0,0\n2,200,300.0,0\n")
     monkeypatch.setattr(hierarchy, "RUNS", tmp_path)
-    with pytest.raises(SystemExit, match="finished its 200 env steps in 300 s, within the hierarchy's 350 s"):
-        hierarchy.equal_wall(["flat_ppo"], 0, 2, saved)
+    monkeypatch.setattr(hierarchy, "run_entry", lambda *a, **k: pytest.fail(f"tested again: {a}"))
+    hierarchy.equal_wall(["flat_ppo"], 0, 2, saved)
+    got = saved["0"]["wall"]["flat_ppo"]
+    assert (got["mean"], got["step"], got["wall_s"], got["finished_first"]) == (10.0, 200, 300, True)
+    assert "its whole equal-total run, done sooner (latest.pt) | 300 | 0.000M | 10.00 +- 3.0 | 3.00 |" in \
+        hierarchy.wall_table(saved, ["0"])

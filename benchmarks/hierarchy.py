@@ -420,14 +420,9 @@ def equal_wall(kinds: list[str], seed: int, episodes: int, saved: dict) -> None:
             raise SystemExit(f"{run_dir}: no checkpoint within the hierarchy's {budget:.0f} s")
         ep, path = within[-1]
         row = rows[ep]
-        out = run_dir / f"eval_wall_{ep:06d}"
-        run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={path.name}", f"episodes={episodes}", "seed=20000",
-                  "progress=false", "num_envs=8", f"hydra.run.dir={out}")
-        # evaluate.py writes its rows into its own output directory (and into the run's results/, which
-        # the next evaluation of the run overwrites)
-        scores = np.array([float(r["score"]) for r in read_rows(out / "evaluations.csv")])
+        mean, std = test_score(run_dir, episodes, checkpoint=path.name)
         before.setdefault("wall", {})[kind] = {
-            "mean": float(scores.mean()), "std": float(scores.std()), "checkpoint": path.name,
+            "mean": mean, "std": std, "checkpoint": path.name,
             "step": int(row["step"]), "wall_s": round(float(row["wall_time"])), "hierarchy_wall_s": round(budget),
             "command": command}
 

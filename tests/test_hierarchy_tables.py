@@ -68,11 +68,9 @@ def test_equal_wall_tests_the_last_checkpoint_written_within_the_hierarchys_wall
         (run / "checkpoints" / f"ep_{ep:06d}.pt").write_bytes(b"")
     calls = []
 
-    def fake_evaluate(*args):
+    def fake_evaluate(*args):  # evaluate.py writes its rows into the run's results/ too
         calls.append(args)
-        out = next(a for a in args if a.startswith("hydra.run.dir=")).split("=", 1)[1]
-        (tmp_path / out).mkdir(parents=True, exist_ok=True)  # evaluate.py's rows land in its output directory
-        (tmp_path / out / "evaluations.csv").write_text("episode,score\n1,12\n2,14\n")
+        (run / "results" / "evaluations.csv").write_text("episode,score\n1,12\n2,14\n")
 
     monkeypatch.setattr(hierarchy, "RUNS", tmp_path)
     monkeypatch.setattr(hierarchy, "run_entry", fake_evaluate)

@@ -56,3 +56,11 @@ def profile(x, taus) -> np.ndarray:
     """Performance profile: the fraction of runs scoring above each threshold of ``taus``."""
     x = np.asarray(x, float)
     return np.array([(x > t).mean() for t in np.asarray(taus, float)])
+
+
+def profile_interval(x, taus, reps: int = 2000, seed: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The performance profile of ``x`` over ``taus`` and its pointwise 95% bootstrap band (runs resampled)."""
+    rng = np.random.default_rng(seed)
+    x, taus = np.asarray(x, float), np.asarray(taus, float)
+    draws = np.array([profile(rng.choice(x, len(x)), taus) for _ in range(reps)])
+    return profile(x, taus), np.percentile(draws, 2.5, axis=0), np.percentile(draws, 97.5, axis=0)

@@ -618,6 +618,39 @@ def plot(results: dict, path: Path, max_steps: int) -> None:
     plt.close(fig)
 
 
+def profile_arms(saved: dict, seeds: list[str]) -> dict[str, list[float]]:
+    """Each arm's per-seed test scores, for the arms with 3 or more seeds (those drawn as profiles)."""
+    arms = {k: [saved[s]["runs"][k]["mean"] for s in seeds if k in saved[s].get("runs", {})] for k in KINDS}
+    return {k: v for k, v in arms.items() if len(v) >= 3}
+
+
+def plot_profiles(saved: dict, seeds: list[str], path: Path) -> None:
+    """Performance profiles (Agarwal et al. 2021) of the arms with 3 or more seeds: the fraction of seeds
+    whose test score exceeds each threshold, with a 95% bootstrap band over seeds."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    arms = profile_arms(saved, seeds)
+    if not arms:
+        return
+    taus = np.linspace(0, max(max(v) for v in arms.values()) * 1.05, 200)
+    fig, ax = plt.subplots(figsize=(9, 5))
+    for kind, scores in arms.items():
+        curve, low, high = _stats.profile_interval(scores, taus)
+        line, = ax.step(taus, curve, where="post", label=f"{KINDS[kind]} ({len(scores)} seeds)")
+        ax.fill_between(taus, low, high, step="post", alpha=0.15, color=line.get_color())
+    ax.set_xlabel("test score (mean of a seed's test episodes)")
+    ax.set_ylabel("fraction of seeds scoring above")
+    ax.set_title("ComplexDomain: performance profiles over seeds (band: 95% bootstrap)")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
 def first_last_tenth(scores) -> str:
     """``"<mean of the first tenth> -> <mean of the last tenth>"`` of a run's training-episode scores."""
     scores = np.asarray(scores)
@@ -740,6 +773,9 @@ def tables(saved: dict, episodes: int, skill_episodes: int) -> str:
             "game's own (beacon +1, shard +1, roach +10, marine lost -1; at most 27 per cycle).\n\n"
             + "\n".join(lines) + interval_table(saved, seeds) + epsilon_table(saved, seeds) + total_table(saved, seeds)
             + wall_table(saved, seeds)
+            + (f"\n\nPerformance profiles over the seeds (the fraction of seeds scoring above each test score; "
+               f"band: 95% bootstrap over seeds):\n\n![performance profiles]({STEM}_profiles.png)"
+               if profile_arms(saved, seeds) else "")
             + f"\n\n![learning curves]({STEM}.png)\n\n"
             "Does the controller learn? The game score per training episode (exploring), the first tenth of "
             "the training episodes against the last tenth, per seed:\n\n" + curve_table(saved, seeds) + "\n\n"
@@ -879,6 +915,7 @@ def main() -> None:
         for kind, r in saved[s]["runs"].items():
             by_kind.setdefault(kind, []).append(r)
     plot(by_kind, OUT / f"{STEM}.png", args.max_steps)
+    plot_profiles(saved, sorted(saved, key=int), OUT / f"{STEM}_profiles.png")
     text = tables(saved, args.episodes, args.skill_episodes)
     (OUT / f"{STEM}.md").write_text(text)
     print(text)

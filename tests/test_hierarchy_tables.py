@@ -104,3 +104,13 @@ def test_a_flat_run_done_within_the_hierarchys_wall_time_stands_with_its_whole_r
     assert (got["mean"], got["step"], got["wall_s"], got["finished_first"]) == (10.0, 200, 300, True)
     assert "its whole equal-total run, done sooner (latest.pt) | 300 | 0.000M | 10.00 +- 3.0 | 3.00 |" in \
         hierarchy.wall_table(saved, ["0"])
+
+
+def test_profiles_are_drawn_for_the_arms_with_three_seeds_or_more(tmp_path):
+    saved = {str(s): seed(30.0 + s, 10.0) for s in range(3)}
+    saved["2"]["runs"]["flat"] = {"mean": 5.0, "std": 1.0, "steps": [800], "scores": [5.0]}
+    assert hierarchy.profile_arms(saved, ["0", "1", "2"]) == {"array": [30.0, 31.0, 32.0]}  # flat: one seed
+    hierarchy.plot_profiles(saved, ["0", "1", "2"], tmp_path / "p.png")
+    assert (tmp_path / "p.png").stat().st_size > 0
+    hierarchy.plot_profiles(saved, ["0", "1"], tmp_path / "none.png")  # two seeds: no profile, no file
+    assert not (tmp_path / "none.png").exists()

@@ -31,3 +31,17 @@ def test_intervals_hold_their_point_and_shrink_with_more_runs():
     r, lo, hi = _stats.ratio_of_means_interval([30, 29, 31], [10, 9, 11])
     assert r == pytest.approx(3.0) and lo < 3.0 < hi
     assert _stats.profile([1, 2, 3], [0, 2, 5]).tolist() == [1.0, 1 / 3, 0.0]
+
+
+def test_the_profile_band_holds_the_profile_and_narrows_with_more_runs():
+    rng = np.random.default_rng(1)
+    taus = np.linspace(0, 20, 21)
+    widths = []
+    for x in (rng.normal(10, 3, 5), rng.normal(10, 3, 200)):
+        curve, low, high = _stats.profile_interval(x, taus)
+        assert np.array_equal(curve, _stats.profile(x, taus))
+        assert (low <= curve).all() and (curve <= high).all()
+        widths.append((high - low).mean())
+    assert widths[1] < widths[0]
+    curve, low, high = _stats.profile_interval([5.0, 5.0], [0.0, 6.0])  # one value: no spread
+    assert curve.tolist() == low.tolist() == high.tolist() == [1.0, 0.0]

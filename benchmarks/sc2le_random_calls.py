@@ -23,7 +23,7 @@ from hydra import compose, initialize_config_dir
 import sc2hrl  # noqa: F401 - pysc2 workarounds first
 from pysc2.lib import actions
 from sc2hrl.config.store import register_configs
-from sc2hrl.wiring.envs import build_vector_env
+from sc2hrl.wiring.envs import build_vector_env, interface_of
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results" / "minigame_learning"
@@ -80,7 +80,7 @@ def main() -> None:
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
         cfg = compose("train", overrides=["experiment=sc2le", f"env={args.map}"])
     env = build_vector_env(cfg)
-    interface = env.unwrapped.interface if hasattr(env, "unwrapped") else env.interface
+    interface = interface_of(env)
     rng = np.random.default_rng(args.seed)
     command = (f"python benchmarks/sc2le_random_calls.py --map {args.map} --episodes {args.episodes} "
                f"--seed {args.seed}")

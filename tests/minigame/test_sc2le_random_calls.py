@@ -8,7 +8,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from sc2hrl.config.store import register_configs
-from sc2hrl.wiring.envs import build_vector_env
+from sc2hrl.wiring.envs import build_vector_env, interface_of
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -28,7 +28,7 @@ def env_of(worlds):
 
 def test_calls_that_never_move_the_marine_never_score_and_whole_episodes_are_counted(bench):
     env = env_of(3)
-    interface = env.unwrapped.interface if hasattr(env, "unwrapped") else env.interface
+    interface = interface_of(env)
     rng = np.random.default_rng(0)
     for family in ("no_op", "selections (select_point, select_rect, select_army, select_control_group)"):
         got = bench.play(env, interface, np.asarray(bench.FAMILIES[family], np.int64), 4, rng)

@@ -89,9 +89,52 @@ class Task:
     overrides: list[str] = field(default_factory=list)
     map: str = ""
     note: str = ""
+    extends: str = ""  # a task whose run (same seed) this one continues: a resume with the overrides it adds
 
     def command(self) -> list[str]:
         return [f"experiment={self.preset}", *self.overrides]
+
+    def added(self) -> list[str]:
+        """The overrides this task adds to the task it extends: what its resume passes."""
+        base = TASKS[self.extends].overrides if self.extends else []
+        return [o for o in self.overrides if o not in base]
+
+
+@dataclass(frozen=True)
+class Variant:
+    """The generic agent's variant ``<prefix>/<map>``: ``experiment=<preset> env=<map> <overrides>``, drawn in
+    sc2le.png in ``color``; ``extends``: the variant whose runs it continues (a resume, not a fresh run)."""
+
+    preset: str
+    overrides: list[str]
+    note: str
+    color: str
+    extends: str = ""
+
+
+SC2LE_VARIANTS = {
+    "sc2le": Variant("sc2le", [], "experiment=sc2le: FullyConv, pysc2's actions, PPO", "C1"),
+    # the same agent learned by A2C at Reaver's settings (experiment=sc2le_a2c)
+    "sc2le_a2c": Variant("sc2le_a2c", [], "experiment=sc2le_a2c: FullyConv, pysc2's actions, A2C", "C4"),
+    # the network's forward passes in bfloat16 (agent.precision): does it learn as float32 does?
+    "sc2le_bf16": Variant("sc2le", ["agent.precision=bfloat16"],
+                          "experiment=sc2le agent.precision=bfloat16: the same agent, forward passes in bfloat16", "C5"),
+    # A2C at the values of Reaver's a2c/sc2 configs (advantages normalised, Adam lr 5e-4) instead of
+    # sc2le_a2c's older ones (advantages as they are, lr 7e-4): the values Reaver's MoveToBeacon figure came from
+    "sc2le_a2c_norm": Variant("sc2le_a2c", ["agent.normalize_advantages=true", "optim.lr=5e-4"],
+                              "experiment=sc2le_a2c agent.normalize_advantages=true optim.lr=5e-4: Reaver's a2c/sc2 values",
+                              "C7"),
+    # half the preset's learning rate (chosen on seed 0 against 5e-4, 1e-3 never tried)
+    "sc2le_lr1e3": Variant("sc2le", ["optim.lr=1e-3"], "experiment=sc2le optim.lr=1e-3: half the preset's learning rate",
+                           "C8"),
+    # ten times Reaver's entropy weight: does the early collapse onto one function go?
+    "sc2le_ent": Variant("sc2le", ["agent.entropy_coef=0.01"],
+                         "experiment=sc2le agent.entropy_coef=0.01: ten times the entropy weight", "C6"),
+    # the preset's 500k-step runs (--max-steps 500000) resumed to 1M env steps: what twice the samples buy
+    "sc2le_1m": Variant("sc2le", ["train.max_steps=1000000"],
+                        "experiment=sc2le train.max_steps=1000000: the 500k runs of sc2le resumed to 1M env steps",
+                        "C9", extends="sc2le"),
+}
 
 
 RECOMMENDED = ("move2beacon", "collect_mineral_shards", "defeat_roaches")
@@ -153,30 +196,10 @@ TASKS = {
     "dr/skill_dqfd_hp4_obj": Task("ablations/skill_roaches_dqfd", ["env.observation.hp_levels=4", "action_space.mask_off_objective=true"], "dr", "dr/skill_dqfd_hp4 with clicks onto roach cells only"),
     "dr/skill_dqfd_hp16": Task("ablations/skill_roaches_dqfd", ["env.observation.hp_levels=16"], "dr", "dr/skill_dqfd seeing the hit points in 16 levels"),
     "dr/skill_ev20": Task("skill_roaches", ["eval.episodes=20"], "dr", "skill_roaches, best.pt chosen on 20 evaluation episodes"),
-    # the generic agent: SC2LE's FullyConv over pysc2's full action space, PPO, no expert (sampled tests)
-    **{f"sc2le/{m}": Task("sc2le", [f"env={MAPS[m].env}"], m, "experiment=sc2le: FullyConv, pysc2's actions, PPO")
-       for m in SC2LE},
-    # the same agent learned by A2C at Reaver's settings (experiment=sc2le_a2c)
-    **{f"sc2le_a2c/{m}": Task("sc2le_a2c", [f"env={MAPS[m].env}"], m,
-                              "experiment=sc2le_a2c: FullyConv, pysc2's actions, A2C")
-       for m in SC2LE},
-    # experiment=sc2le with the network's forward passes in bfloat16 (agent.precision): learns as float32 does?
-    **{f"sc2le_bf16/{m}": Task("sc2le", [f"env={MAPS[m].env}", "agent.precision=bfloat16"], m,
-                               "experiment=sc2le agent.precision=bfloat16: the same agent, forward passes in bfloat16")
-       for m in SC2LE},
-    # A2C at the values of Reaver's a2c/sc2 configs (advantages normalised, Adam lr 5e-4) instead of
-    # sc2le_a2c's older ones (advantages as they are, lr 7e-4): the values Reaver's MoveToBeacon figure came from
-    **{f"sc2le_a2c_norm/{m}": Task("sc2le_a2c", [f"env={MAPS[m].env}", "agent.normalize_advantages=true", "optim.lr=5e-4"], m,
-                                   "experiment=sc2le_a2c agent.normalize_advantages=true optim.lr=5e-4: Reaver's a2c/sc2 values")
-       for m in SC2LE},
-    # experiment=sc2le at half its learning rate (chosen on seed 0 against 5e-4, 1e-3 never tried)
-    **{f"sc2le_lr1e3/{m}": Task("sc2le", [f"env={MAPS[m].env}", "optim.lr=1e-3"], m,
-                                "experiment=sc2le optim.lr=1e-3: half the preset's learning rate")
-       for m in SC2LE},
-    # experiment=sc2le with ten times Reaver's entropy weight: does the early collapse onto one function go?
-    **{f"sc2le_ent/{m}": Task("sc2le", [f"env={MAPS[m].env}", "agent.entropy_coef=0.01"], m,
-                              "experiment=sc2le agent.entropy_coef=0.01: ten times the entropy weight")
-       for m in SC2LE},
+    # the generic agent and its variants (SC2LE_VARIANTS), on every SC2LE map (sampled tests)
+    **{f"{prefix}/{m}": Task(v.preset, [f"env={MAPS[m].env}", *v.overrides], m, v.note,
+                             f"{v.extends}/{m}" if v.extends else "")
+       for prefix, v in SC2LE_VARIANTS.items() for m in SC2LE},
 }
 # the rows' task names before the tasks named their presets (the same configs: each old task composes to
 # its new task's preset and overrides, checked when they were renamed)
@@ -267,9 +290,24 @@ def bench(task: str, seed: int, episodes: int, train_episodes: int | None, max_s
     shutil.rmtree(run_dir, ignore_errors=True)
     budget = [f"train.episodes={train_episodes}"] if train_episodes else []
     budget += [f"train.max_steps={max_steps}"] if max_steps else []
-    train_s = run_entry("train.py", *spec.command(), f"seed={seed}", *budget, "train.progress=false",
-                        f"hydra.run.dir={run_dir}")
+    source = run_dir_of(spec.extends, seed) if spec.extends else None
+    resumed = None
+    if source is not None and (source / "checkpoints" / "latest.pt").exists():
+        # continue the extended task's run in a copy of its directory (its own tests left behind): training
+        # resumes exactly where that run stopped, so this equals a fresh run of the task's own command
+        shutil.copytree(source, run_dir, ignore=shutil.ignore_patterns("eval", "eval_*"))
+        before = read_rows(run_dir / "results" / "episodes.csv")[-1]
+        resumed = {"task": spec.extends, "train_steps": int(before["step"]), "wall_s": float(before["wall_time"])}
+        run_entry("train.py", f"resume={run_dir}", *spec.added(), *budget, "train.progress=false")
+    else:
+        if source is not None:
+            print(f"{task}: no run of {spec.extends} seed {seed} in {source}: training from scratch")
+        train_s = run_entry("train.py", *spec.command(), f"seed={seed}", *budget, "train.progress=false",
+                            f"hydra.run.dir={run_dir}")
     last = read_rows(run_dir / "results" / "episodes.csv")[-1]
+    if resumed is not None:
+        # the whole run's training wall time (the loop's clock carries over a resume), start-up not counted
+        train_s = float(last["wall_time"])
     which = "best" if (run_dir / "checkpoints" / "best.pt").exists() else "latest"
     # the generic agent's tests: one episode per world of a batched core seeded TEST_SEED (its façade tests
     # would take as long as its training on the long maps)
@@ -281,7 +319,8 @@ def bench(task: str, seed: int, episodes: int, train_episodes: int | None, max_s
             "mean": float(scores.mean()), "std": float(scores.std()), "max": float(scores.max()), "episodes": len(scores),
             "train_steps": int(last["step"]), "train_episodes": int(last["episode"]), "train_s": round(train_s),
             "curve": curve(run_dir), "commit": commit(), "date": datetime.date.today().isoformat(),
-            "command": command(task, seed, episodes, train_episodes, max_steps)}
+            "command": command(task, seed, episodes, train_episodes, max_steps),
+            **({"resumed_from": resumed} if resumed else {})}
 
 
 def commit() -> str:
@@ -404,8 +443,7 @@ def plot_sc2le(saved: dict, path: Path) -> None:
         level = MAPS[m]
         for ax, column, xlabel in ((row[0], 0, "env steps"), (row[1], 1, "training wall time (s, 2 cores)")):
             # PPO, and the others where they ran
-            for prefix, color in (("sc2le", "C1"), ("sc2le_a2c", "C4"), ("sc2le_bf16", "C5"), ("sc2le_ent", "C6"),
-                                  ("sc2le_a2c_norm", "C7"), ("sc2le_lr1e3", "C8")):
+            for prefix, color in ((p, v.color) for p, v in SC2LE_VARIANTS.items()):
                 got_runs = runs.get(f"{prefix}/{m}", [])
                 if not got_runs:
                     continue

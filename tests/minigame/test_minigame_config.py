@@ -155,3 +155,19 @@ def test_every_benchmark_task_is_a_preset_with_a_few_overrides(compose_train):
     for name in bench.RECOMMENDED:
         assert bench.TASKS[name].preset == name and not bench.TASKS[name].overrides
     assert set(bench.RENAMED.values()) <= set(bench.TASKS)
+
+
+def test_a_task_that_extends_another_resumes_its_config_with_its_own_overrides_only():
+    """A task continuing another's runs (``extends``): the same preset and every override of the task it
+    extends, so its resume (``train.py resume=<copy> <added>``) trains the config its own command names."""
+    bench = _benchmark_tasks()
+    extending = {name: t for name, t in bench.TASKS.items() if t.extends}
+    assert extending, "no task extends another"
+    for name, task in extending.items():
+        base = bench.TASKS[task.extends]
+        assert task.preset == base.preset and task.map == base.map, name
+        assert set(base.overrides) <= set(task.overrides), name
+        assert task.added() and not set(task.added()) & set(base.overrides), name
+    assert bench.TASKS["sc2le_1m/dzb"].added() == ["train.max_steps=1000000"]
+    assert bench.TASKS["sc2le_1m/dzb"].extends == "sc2le/dzb"
+    assert bench.TASKS["sc2le/dzb"].added() == bench.TASKS["sc2le/dzb"].overrides  # extends nothing: all its own

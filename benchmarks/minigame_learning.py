@@ -134,6 +134,10 @@ SC2LE_VARIANTS = {
     "sc2le_1m": Variant("sc2le", ["train.max_steps=1000000"],
                         "experiment=sc2le train.max_steps=1000000: the 500k runs of sc2le resumed to 1M env steps",
                         "C9", extends="sc2le"),
+    # sc2le_ent's 500k-step runs resumed to 1M env steps
+    "sc2le_ent_1m": Variant("sc2le", ["agent.entropy_coef=0.01", "train.max_steps=1000000"],
+                            "experiment=sc2le agent.entropy_coef=0.01 train.max_steps=1000000: sc2le_ent's 500k runs "
+                            "resumed to 1M env steps", "C3", extends="sc2le_ent"),
 }
 
 

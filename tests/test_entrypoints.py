@@ -196,3 +196,26 @@ def test_evaluate_masks_the_cells_of_minigame_runs_only(tiny_run, key):
     proc = run_entry("evaluate.py", f"run={tiny_run}", "episodes=1", f"{key}=true", "progress=false",
                      f"hydra.run.dir={tiny_run / 'eval_mask'}", check=False)
     assert proc.returncode == 2 and f"{key}= tests minigame runs" in proc.stderr
+
+
+def test_eval_every_steps_evaluates_at_the_first_episode_end_past_each_period_and_resumes_exactly(tmp_path):
+    """``eval.every_steps=N``: one evaluation at the first episode end at or past each multiple of N env
+    steps (best.pt from them), none by episodes with ``eval.every_episodes=0``; a resume keeps the
+    periods already evaluated, so a split run evaluates where the straight one does."""
+    common = [*TINY, "train.save_replay=true", "seed=5", "eval.every_episodes=0", "eval.every_steps=60",
+              "eval.episodes=1"]
+    straight, split = tmp_path / "straight", tmp_path / "split"
+    run_entry("train.py", *common, f"hydra.run.dir={straight}")
+    run_entry("train.py", *common, "train.episodes=4", f"hydra.run.dir={split}")
+    run_entry("train.py", f"resume={split}", "train.episodes=8", f"hydra.run.dir={tmp_path / 'resume_log'}")
+    ends = [int(r["step"]) for r in rows(straight / "results" / "episodes.csv")]
+    expected, marks = [], 0
+    for step in ends:
+        if step // 60 > marks:
+            expected.append(step)
+            marks = step // 60
+    assert len(expected) >= 2 and ends[-1] // 60 >= 2  # the run crosses at least two periods
+    got = [int(r["step"]) for r in rows(straight / "results" / "train_evaluations.csv")]
+    assert got == expected
+    assert (straight / "checkpoints" / "best.pt").exists()
+    assert [r["step"] for r in rows(split / "results" / "train_evaluations.csv")] == [str(s) for s in expected]

@@ -239,6 +239,7 @@ class TrainSection:
 @dataclass
 class EvalSection:
     every_episodes: int = 0  # periodic greedy evaluation during training; 0 disables
+    every_steps: int = 0  # also (or instead) at the first episode end past every N env steps; 0 disables
     episodes: int = 10  # test episodes per evaluation
     num_envs: int = 8  # envs stepped together during evaluation
     reset_options: dict[str, Any] = field(default_factory=dict)  # e.g. {start: down} for pendulum

@@ -65,6 +65,7 @@ CHECKS: dict[str, tuple[Callable, str]] = {
     "train.keep_checkpoints": NON_NEGATIVE,
     "train.log_every_episodes": POSITIVE,
     "eval.every_episodes": NON_NEGATIVE,
+    "eval.every_steps": NON_NEGATIVE,
     "eval.episodes": POSITIVE,
     "eval.num_envs": POSITIVE,
     "env.num_envs": POSITIVE,

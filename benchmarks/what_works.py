@@ -18,7 +18,7 @@ from pathlib import Path
 
 import _stats
 import numpy as np
-from minigame_learning import MAPS, SC2LE
+from minigame_learning import MAPS, SC2LE, TASKS
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results"
@@ -38,6 +38,9 @@ MINIGAMES = {  # task -> (command, key prefix, key of minigame_learning.MAPS: it
     "CollectMineralShards": ("python train.py experiment=collect_mineral_shards", "collect_mineral_shards/", "cms"),
     "DefeatRoaches": ("python train.py experiment=defeat_roaches", "defeat_roaches/", "dr"),
 }
+# the generic agent's variants (minigame_learning.SC2LE_VARIANTS) that get a row on a map once 3 seeds ran
+# there: prefix -> what the row's task adds to the map's name
+SC2LE_ROWS = {"sc2le_1m": "1M env steps", "sc2le_val": "validated every 75k env steps"}
 HIERARCHY_SERIES = "hierarchy/hierarchy_units.json"  # the skills of zoo/ and of the hdrln_* presets
 HIERARCHY = {  # kind in the series -> (task, command)
     "flat": ("ComplexDomain, flat DQN", "python train.py experiment=hdrln_flat"),
@@ -105,6 +108,16 @@ def table() -> str:
         lines.append(_row(f"{level.name}, generic agent", f"python train.py experiment=sc2le env={level.env}",
                           [r["mean"] for r in rows], [r["train_steps"] for r in rows], [r["train_s"] for r in rows],
                           published))
+    for prefix, label in SC2LE_ROWS.items():
+        for key in SC2LE:
+            rows = [r for k, r in mini.items() if k.startswith(f"{prefix}/{key}/")]
+            if len(rows) < 3:
+                continue
+            level = MAPS[key]
+            published = f"FullyConv {level.fullyconv}" + (f", Reaver {level.reaver}" if level.reaver is not None else "")
+            command = "python train.py " + " ".join(TASKS[f"{prefix}/{key}"].command())
+            lines.append(_row(f"{level.name}, generic agent, {label}", command, [r["mean"] for r in rows],
+                              [r["train_steps"] for r in rows], [r["train_s"] for r in rows], published))
     series = _load(HIERARCHY_SERIES)
     for kind, (task, command) in HIERARCHY.items():
         runs = [s["runs"][kind] for s in series.values() if kind in s.get("runs", {})]

@@ -64,7 +64,7 @@ class Trainer:
         self.ckpt_dir = self.run_dir / "checkpoints"
         self.best_eval = -math.inf
         self.last_eval: float | None = None
-        self.eval_marks: int | None = None  # env-step periods (eval.every_steps) evaluated so far
+        self.eval_mark: int | None = None  # env steps up to which eval.every_steps periods are evaluated
         self.wall_time = 0.0
         self.recent = deque(maxlen=20)
         self.env_rng_state: list | None = None  # restored sub-env rng states, applied when the run starts
@@ -77,7 +77,7 @@ class Trainer:
         t = self.cfg.train
         return {"agent": self.agent.get_state(with_replay=t.save_replay), "rng": ckpt.rng_state(),
                 "env_rng": _env_rng_states(self.env), "best_eval": self.best_eval, "last_eval": self.last_eval,
-                "wall_time": self.wall_time, "recent": list(self.recent), "eval_marks": self.eval_marks}
+                "wall_time": self.wall_time, "recent": list(self.recent), "eval_mark": self.eval_mark}
 
     def restore(self, state: dict) -> None:
         """Continue from a checkpoint dict; the results files are cut back to its episode count
@@ -89,7 +89,7 @@ class Trainer:
             cut_rows(self.run_dir / "results" / name, "episode", self.agent.episodes)
         ckpt.set_rng_state(state["rng"])
         self.best_eval, self.last_eval = state["best_eval"], state["last_eval"]
-        self.eval_marks = state.get("eval_marks")  # None (a checkpoint before eval.every_steps): no catch-up
+        self.eval_mark = state.get("eval_mark")  # None (a checkpoint before eval.every_steps): no catch-up
         self.wall_time = state["wall_time"]
         self.recent.extend(state["recent"])
         self.env_rng_state = state["env_rng"]
@@ -152,8 +152,8 @@ class Trainer:
         # the per-episode periods (log, evaluate, save), read once
         self._periods = (int(t.log_every_episodes), int(self.cfg.eval.every_episodes or 0), int(t.model_save_period))
         self._eval_steps = int(self.cfg.eval.get("every_steps", 0) or 0)
-        if self._eval_steps and self.eval_marks is None:  # a fresh run, or a resume of a run without them
-            self.eval_marks = agent.steps // self._eval_steps
+        if self._eval_steps and self.eval_mark is None:  # a fresh run, or a resume of a run without it
+            self.eval_mark = agent.steps // self._eval_steps * self._eval_steps
         obs, infos = first  # the reset run() made
         env_infos = split_infos(infos, n)  # per env: its latest step's (or reset's) info
         ep_ret, ep_score, ep_len = np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
@@ -219,9 +219,10 @@ class Trainer:
         bar.set_postfix(steps=agent.steps, sps=f"{sps:.0f}", ret=f"{np.mean(self.recent):.1f}", eps=f"{eps:.3f}",
                         refresh=False)
         # by episodes, or at the first episode end past each env-step period (one evaluation where both fall)
-        by_steps = bool(self._eval_steps) and agent.steps // self._eval_steps > self.eval_marks
+        # (the mark in env steps, so that a resume with another period goes on from the same point)
+        by_steps = bool(self._eval_steps) and agent.steps // self._eval_steps > self.eval_mark // self._eval_steps
         if by_steps:
-            self.eval_marks = agent.steps // self._eval_steps
+            self.eval_mark = agent.steps // self._eval_steps * self._eval_steps
         if (eval_every and n % eval_every == 0) or by_steps:
             self.pruned = self._evaluate(evals_csv, tb)
         if n % save_every == 0:

@@ -64,7 +64,7 @@ def _minutes(seconds: list[float]) -> str:
 
 def _steps(steps: list[int]) -> str:
     s = float(np.mean(steps))
-    return f"{s / 1e6:.1f}M" if s >= 1e6 else f"{s / 1e3:.0f}k"
+    return f"{s / 1e6:.1f}M" if s >= 999_500 else f"{s / 1e3:.0f}k"  # (999,936 steps: 1.0M)
 
 
 IQM_SEEDS = 4  # from this many seeds a row also gives the IQM with its 95% bootstrap interval

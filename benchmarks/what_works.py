@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -105,7 +106,10 @@ def table() -> str:
         level = MAPS[key]
         rows = [r for k, r in mini.items() if k.startswith(f"sc2le/{key}/")]
         published = f"FullyConv {level.fullyconv}" + (f", Reaver {level.reaver}" if level.reaver is not None else "")
-        lines.append(_row(f"{level.name}, generic agent", f"python train.py experiment=sc2le env={level.env}",
+        # the budget the rows ran with (minigame_learning.py --max-steps), so that the command reproduces them
+        budgets = {m.group(1) for r in rows if (m := re.search(r"--max-steps (\d+)", r["command"]))}
+        budget = f" train.max_steps={budgets.pop()}" if len(budgets) == 1 else ""
+        lines.append(_row(f"{level.name}, generic agent", f"python train.py experiment=sc2le env={level.env}{budget}",
                           [r["mean"] for r in rows], [r["train_steps"] for r in rows], [r["train_s"] for r in rows],
                           published))
     for prefix, label in SC2LE_ROWS.items():

@@ -4,6 +4,7 @@
                                            [--episodes 100] [--train-episodes N] [--max-steps N]
     python benchmarks/minigame_learning.py --only <task> --seeds 0,1 --retest-epsilon 0.05
     python benchmarks/minigame_learning.py --only <per-unit task> --seeds 0,1 --retest-mask
+    python benchmarks/minigame_learning.py --only <task> --seeds 0,1 --retest-checkpoint latest
     python benchmarks/minigame_learning.py --list          # the tasks, a line each
 
 A task is a preset (``conf/experiment/<preset>.yaml``) and at most a few overrides, written beside it:
@@ -17,7 +18,8 @@ over seeds and worst seed beside the published levels, every row with its comman
 ``curves.png`` (the recommended presets' evaluations during training against env steps and wall time,
 mean over seeds with the range as a band, the published FullyConv level as a line) and
 ``ablations_<map>.png`` (every task of a map, mean over seeds). Rows of runs not re-run are kept.
-``--retest-epsilon E`` trains nothing: it tests those runs' checkpoints again acting epsilon-greedily
+``--retest-checkpoint latest`` trains nothing: it tests those runs' latest.pt beside the best.pt their validations
+chose. ``--retest-epsilon E`` trains nothing: it tests those runs' checkpoints again acting epsilon-greedily
 (``evaluate.py epsilon=E``, the DQN Atari protocol's 0.05); ``--retest-mask`` tests per-unit runs with the
 own cell of the unit in turn masked (``evaluate.py mask_own_cell=true``).
 """
@@ -337,19 +339,30 @@ def commit() -> str:
     return out.stdout.strip() or "unknown"
 
 
-def retest(row: dict, episodes: int, epsilon: float = 0.0, mask_own_cell: bool = False) -> None:
-    """Test a benchmarked run's checkpoint again, acting epsilon-greedily (``evaluate.py epsilon=``) or
-    with the own-cell mask (``evaluate.py mask_own_cell=true``): how much of the greedy score the
-    endless loops of a deterministic policy cost. Kept in the row."""
-    flag = "--retest-mask" if mask_own_cell else "--retest-epsilon"
+def retest(row: dict, episodes: int, epsilon: float = 0.0, mask_own_cell: bool = False, checkpoint: str = "") -> None:
+    """Test a benchmarked run again: its checkpoint acting epsilon-greedily (``evaluate.py epsilon=``) or
+    with the own-cell mask (``evaluate.py mask_own_cell=true``), how much of the greedy score the endless
+    loops of a deterministic policy cost; or another of its checkpoints (``checkpoint``: latest against the
+    best.pt the validations chose), under the row's own test protocol. Kept in the row."""
+    if checkpoint:
+        flag, label, out_name = "--retest-checkpoint", f"checkpoint={checkpoint}", f"eval_checkpoint_{checkpoint}"
+        tail = f"--retest-checkpoint {checkpoint}"
+    elif mask_own_cell:
+        flag, label, out_name, tail = "--retest-mask", "mask_own_cell=true", "eval_mask_own_cell", "--retest-mask"
+    else:
+        flag, label, out_name = "--retest-epsilon", f"epsilon={epsilon:g}", f"eval_epsilon_{epsilon:g}"
+        tail = f"--retest-epsilon {epsilon:g}"
     run_dir = run_dir_of(row["task"], row["seed"])
     if not (run_dir / "checkpoints").exists():
         sys.exit(f"{flag}: no run directory {run_dir} (this checkout has not trained it)")
-    label = "mask_own_cell=true" if mask_own_cell else f"epsilon={epsilon:g}"
-    out = run_dir / ("eval_mask_own_cell" if mask_own_cell else f"eval_epsilon_{epsilon:g}")
-    run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={row['checkpoint']}", f"episodes={episodes}", f"seed={TEST_SEED}",
-              f"epsilon={epsilon}", *(["mask_own_cell=true"] if mask_own_cell else []), "progress=false",
-              f"hydra.run.dir={out}")
+    if checkpoint and not (run_dir / "checkpoints" / f"{checkpoint}.pt").exists():
+        sys.exit(f"{flag}: {run_dir} has no checkpoints/{checkpoint}.pt")
+    out = run_dir / out_name
+    # the generic agent's tests: one episode per world of a batched core, as in bench()
+    batched = ["batched=true"] if TASKS[row["task"]].preset.startswith("sc2le") else []
+    run_entry("evaluate.py", f"run={run_dir}", f"checkpoint={checkpoint or row['checkpoint']}", f"episodes={episodes}",
+              f"seed={TEST_SEED}", *([] if checkpoint else [f"epsilon={epsilon}"]),
+              *(["mask_own_cell=true"] if mask_own_cell else []), *batched, "progress=false", f"hydra.run.dir={out}")
     scores = np.array([float(r["score"]) for r in read_rows(out / "evaluations.csv")])
     greedy = np.array([float(r["score"]) for r in read_rows(run_dir / "eval" / "evaluations.csv")])
     row.setdefault("retests", {})[label] = {
@@ -357,12 +370,12 @@ def retest(row: dict, episodes: int, epsilon: float = 0.0, mask_own_cell: bool =
         "episodes": len(scores), "greedy_median": float(np.median(greedy)), "stuck": int((scores < 50).sum()),
         "greedy_stuck": int((greedy < 50).sum()),
         "command": f"python benchmarks/minigame_learning.py --only {row['task']} --seeds {row['seed']} "
-                   f"--episodes {episodes} " + ("--retest-mask" if mask_own_cell else f"--retest-epsilon {epsilon:g}")}
+                   f"--episodes {episodes} {tail}"}
 
 
 def retest_table(saved: dict) -> str:
-    """Greedy tests beside the retests of the same checkpoints (epsilon-greedy, own-cell mask)."""
-    lines = ["| task | seed | greedy: mean (median) | tested with | mean +- std (median) | episodes | command |",
+    """The rows' tests beside their retests (epsilon-greedy, own-cell mask, another checkpoint)."""
+    lines = ["| task | seed | test: mean (median) | tested with | mean +- std (median) | episodes | command |",
              "|" + "---|" * 7]
     for _, r in sorted(saved.items()):
         tests = {f"epsilon={eps}": t for eps, t in r.get("test_epsilon", {}).items()}  # rows before "retests"
@@ -374,7 +387,8 @@ def retest_table(saved: dict) -> str:
         return ""
     return ("\n\nThe same checkpoints tested again acting epsilon-greedily (`--retest-epsilon`, `evaluate.py "
             "epsilon=`) or greedily with the own cell of the unit in turn masked (`--retest-mask`, `evaluate.py "
-            "mask_own_cell=true`); test seeds 20000+:\n\n" + "\n".join(lines))
+            "mask_own_cell=true`), or the run's other checkpoint under the row's own protocol (`--retest-checkpoint "
+            "latest`: the last one beside the best.pt the validations chose); test seeds 20000+:\n\n" + "\n".join(lines))
 
 
 def seeds_curve(runs: list[dict], column: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
@@ -589,6 +603,8 @@ def main() -> None:
                         help="no training: test the runs of --only/--seeds again with this test epsilon")
     parser.add_argument("--retest-mask", action="store_true",
                         help="no training: test the per-unit runs of --only/--seeds again with mask_own_cell=true")
+    parser.add_argument("--retest-checkpoint", default="",
+                        help="no training: test this checkpoint (latest) of the runs of --only/--seeds too")
     parser.add_argument("--list", action="store_true", help="list the tasks and exit")
     args = parser.parse_args()
     if args.list:
@@ -602,10 +618,11 @@ def main() -> None:
         if task not in TASKS:
             sys.exit(f"unknown task {task!r}; python benchmarks/minigame_learning.py --list shows them")
         for seed in seeds:
-            if args.retest_epsilon is not None or args.retest_mask:
+            if args.retest_epsilon is not None or args.retest_mask or args.retest_checkpoint:
                 if f"{task}/s{seed}" not in saved:
                     sys.exit(f"--retest: {task} seed {seed} has no row to test again")
-                retest(saved[f"{task}/s{seed}"], args.episodes, args.retest_epsilon or 0.0, args.retest_mask)
+                retest(saved[f"{task}/s{seed}"], args.episodes, args.retest_epsilon or 0.0, args.retest_mask,
+                       args.retest_checkpoint)
             else:
                 saved[f"{task}/s{seed}"] = bench(task, seed, args.episodes, args.train_episodes, args.max_steps)
             OUT.mkdir(parents=True, exist_ok=True)

@@ -136,10 +136,6 @@ SC2LE_VARIANTS = {
     "sc2le_1m": Variant("sc2le", ["train.max_steps=1000000"],
                         "experiment=sc2le train.max_steps=1000000: the 500k runs of sc2le resumed to 1M env steps",
                         "C9", extends="sc2le"),
-    # sc2le_ent's 500k-step runs resumed to 1M env steps
-    "sc2le_ent_1m": Variant("sc2le", ["agent.entropy_coef=0.01", "train.max_steps=1000000"],
-                            "experiment=sc2le agent.entropy_coef=0.01 train.max_steps=1000000: sc2le_ent's 500k runs "
-                            "resumed to 1M env steps", "C3", extends="sc2le_ent"),
     # validations every 75k env steps (eval.every_steps) instead of every 640 episodes, which the long maps
     # never reach in 500k steps (their runs kept latest.pt), and 750k env steps
     "sc2le_val": Variant("sc2le", ["eval.every_episodes=0", "eval.every_steps=75000", "train.max_steps=750000"],

@@ -457,7 +457,7 @@ def plot_sc2le(saved: dict, path: Path) -> None:
     maps = [m for m in SC2LE if runs.get(f"sc2le/{m}")]
     if not maps:
         return
-    fig, axes = plt.subplots(len(maps), 2, figsize=(12, 2.8 * len(maps)), squeeze=False)
+    fig, axes = plt.subplots(len(maps), 2, figsize=(15, 2.8 * len(maps)), squeeze=False)
     for row, m in zip(axes, maps):
         level = MAPS[m]
         for ax, column, xlabel in ((row[0], 0, "env steps"), (row[1], 1, "training wall time (s, 2 cores)")):

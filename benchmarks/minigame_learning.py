@@ -462,7 +462,8 @@ def plot_sc2le(saved: dict, path: Path) -> None:
         level = MAPS[m]
         for ax, column, xlabel in ((row[0], 0, "env steps"), (row[1], 1, "training wall time (s, 2 cores)")):
             # PPO, and the others where they ran
-            for prefix, color in ((p, v.color) for p, v in SC2LE_VARIANTS.items()):
+            for prefix, variant in SC2LE_VARIANTS.items():
+                color = variant.color
                 got_runs = runs.get(f"{prefix}/{m}", [])
                 if not got_runs:
                     continue

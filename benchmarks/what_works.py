@@ -102,26 +102,21 @@ def table() -> str:
         published = MAPS[map_key].published
         lines.append(_row(task, command, [r["mean"] for r in rows], [r["train_steps"] for r in rows],
                           [r["train_s"] for r in rows], published))
-    for key in SC2LE:  # the generic agent on the seven SC2LE maps (sampled tests)
-        level = MAPS[key]
-        rows = [r for k, r in mini.items() if k.startswith(f"sc2le/{key}/")]
-        published = f"FullyConv {level.fullyconv}" + (f", Reaver {level.reaver}" if level.reaver is not None else "")
-        # the budget the rows ran with (minigame_learning.py --max-steps), so that the command reproduces them
-        budgets = {m.group(1) for r in rows if (m := re.search(r"--max-steps (\d+)", r["command"]))}
-        budget = f" train.max_steps={budgets.pop()}" if len(budgets) == 1 else ""
-        lines.append(_row(f"{level.name}, generic agent", f"python train.py experiment=sc2le env={level.env}{budget}",
-                          [r["mean"] for r in rows], [r["train_steps"] for r in rows], [r["train_s"] for r in rows],
-                          published))
-    for prefix, label in SC2LE_ROWS.items():
+    # the generic agent on the seven SC2LE maps (sampled tests), then its longer variants where 3 seeds ran
+    for prefix, label in {"sc2le": "", **SC2LE_ROWS}.items():
         for key in SC2LE:
             rows = [r for k, r in mini.items() if k.startswith(f"{prefix}/{key}/")]
-            if len(rows) < 3:
+            if prefix != "sc2le" and len(rows) < 3:
                 continue
             level = MAPS[key]
             published = f"FullyConv {level.fullyconv}" + (f", Reaver {level.reaver}" if level.reaver is not None else "")
-            command = "python train.py " + " ".join(TASKS[f"{prefix}/{key}"].command())
-            lines.append(_row(f"{level.name}, generic agent, {label}", command, [r["mean"] for r in rows],
-                              [r["train_steps"] for r in rows], [r["train_s"] for r in rows], published))
+            # the budget the rows ran with (minigame_learning.py --max-steps), so that the command reproduces them
+            budgets = {m.group(1) for r in rows if (m := re.search(r"--max-steps (\d+)", r["command"]))}
+            budget = [f"train.max_steps={budgets.pop()}"] if len(budgets) == 1 else []
+            command = " ".join(["python train.py", *TASKS[f"{prefix}/{key}"].command(), *budget])
+            lines.append(_row(f"{level.name}, generic agent" + (f", {label}" if label else ""), command,
+                              [r["mean"] for r in rows], [r["train_steps"] for r in rows], [r["train_s"] for r in rows],
+                              published))
     series = _load(HIERARCHY_SERIES)
     for kind, (task, command) in HIERARCHY.items():
         runs = [s["runs"][kind] for s in series.values() if kind in s.get("runs", {})]
